@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.16)
+project(invjac VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: learning and tracking are numeric hot loops.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(INVJAC_BUILD_TESTS "Build the test suite" ON)
+option(INVJAC_BUILD_APPS "Build the command-line apps" ON)
+option(INVJAC_BUILD_BENCH "Build the benchmarks" ON)
+option(INVJAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(INVJAC_WERROR "Treat warnings as errors" OFF)
+
+if(INVJAC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui video)
+find_package(Ceres REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+set(INVJAC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+if(INVJAC_WERROR)
+  list(APPEND INVJAC_WARNINGS -Werror)
+endif()
+
+# One library; each module owns a folder under src/ and include/invjac/.
+# Globbing (with CONFIGURE_DEPENDS) keeps module work independent of this file.
+file(GLOB_RECURSE INVJAC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(invjac ${INVJAC_SOURCES})
+add_library(invjac::invjac ALIAS invjac)
+target_include_directories(invjac PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(invjac PRIVATE ${INVJAC_WARNINGS})
+target_link_libraries(invjac
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Ceres::ceres Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+# OpenCV's imported targets carry no include dirs on some distributions.
+target_include_directories(invjac SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
+target_compile_definitions(invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS invjac EXPORT invjacTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/invjac DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT invjacTargets NAMESPACE invjac:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/invjac)
+configure_package_config_file(cmake/invjacConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/invjacConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/invjac)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/invjacConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/invjacConfig.cmake ${PROJECT_BINARY_DIR}/invjacConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/invjac)
+
+if(INVJAC_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(apps)
+endif()
+
+if(INVJAC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(INVJAC_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  add_subdirectory(bench)
+endif()

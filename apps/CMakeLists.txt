@@ -1,0 +1,9 @@
+# Every apps/invjac-*.cpp is one command-line tool of the same name.
+file(GLOB INVJAC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/invjac-*.cpp)
+foreach(src ${INVJAC_APP_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
+  target_link_libraries(${name} PRIVATE invjac::invjac CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

@@ -1,0 +1,17 @@
+#pragma once
+// A minimal parallel for-loop over [0, n) on std::thread.
+//
+// Work is split into contiguous chunks; each index is processed exactly once,
+// so a body that writes only to slot i gives results independent of the
+// thread count. The first exception thrown by any body is rethrown.
+#include <cstddef>
+#include <functional>
+
+namespace invjac {
+
+// Number of worker threads to use for `requested` (0 = all hardware threads).
+int resolveThreads(int requested);
+
+void parallelFor(std::size_t n, const std::function<void(std::size_t)>& body, int threads = 0);
+
+}  // namespace invjac

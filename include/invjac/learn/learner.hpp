@@ -1,0 +1,85 @@
+#pragma once
+// The generic J⊕ learner (Lapresté, Jurie, Dhome, Chaumette, ICRA 2004;
+// the hyperplane approximation of Jurie & Dhome, PAMI 2002).
+//
+// Around a reference theta0, draw N perturbations dTheta (n x N), measure
+// dX = f(theta0 + dTheta) - f(theta0) (m x N) and solve J dX = dTheta in least
+// squares: J⊕ = dTheta dX⁺ (n x m). Online, the parameter correction for a
+// feature difference dx is one matrix-vector product J⊕ dx.
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "invjac/learn/sampler.hpp"
+
+namespace invjac {
+
+// f: R^n -> R^m. Must be safe to call concurrently from several threads
+// (learning evaluates perturbations in parallel); set threads = 1 otherwise.
+using VectorFunction = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
+
+enum class LearnSolver {
+  // Thin SVD of dX (Eigen's BDCSVD): the most accurate, gives the singular
+  // values directly. Default.
+  SVD,
+  // Eigen-decomposition of the Gram matrix dX dXᵀ (m x m): much faster when
+  // N >> m, but squares the condition number; use with a ridge term.
+  Gram,
+};
+
+struct LearnOptions {
+  int samples = 100;            // N, number of learning perturbations
+  int heldout_samples = 0;      // fresh perturbations for the held-out residual (0: none)
+  double ridge = 0.0;           // Tikhonov term rho: J = dTheta dXᵀ (dX dXᵀ + rho I)⁻¹
+  // Singular values of dX below rank_tolerance are treated as zero. Negative:
+  // the default max(m, N) * eps * sigma_max (as in numpy.linalg.matrix_rank).
+  double rank_tolerance = -1.0;
+  LearnSolver solver = LearnSolver::SVD;
+  std::uint64_t seed = 1;       // fixes dTheta (and the held-out set) whatever the thread count
+  int threads = 0;              // 0: all hardware threads
+  bool progress = false;        // progress on stderr
+  std::string label = "learning J⊕";
+  bool keep_samples = false;    // keep dTheta and dX in the result
+};
+
+struct LearnDiagnostics {
+  Eigen::VectorXd singular_values;  // of dX, descending
+  int rank = 0;                     // numerical rank of dX
+  double rank_tolerance = 0;        // the tolerance used for rank and truncation
+  double train_residual = 0;        // RMS over samples of |J dx - dtheta| on the learning set
+  double heldout_residual = -1;     // same on held-out perturbations (-1: not computed)
+  double condition_number() const;  // sigma_max / sigma_rank (inf when rank is 0)
+};
+
+struct LearnResult {
+  Eigen::MatrixXd J;  // J⊕, n x m
+  LearnDiagnostics diagnostics;
+  Eigen::MatrixXd dTheta, dX;  // filled when keep_samples
+  Eigen::VectorXd x0;          // f(theta0)
+};
+
+// Learns J⊕ of f around theta0 from sampler's perturbations.
+// Throws std::invalid_argument for N < 1, a sampler of the wrong dimension,
+// an empty theta0, or f returning non-finite values or sizes that vary.
+LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd& theta0,
+                                 const PerturbationSampler& sampler, const LearnOptions& options = {});
+
+// dX = f(theta0 + dTheta.col(k)) - x0 for every k, in parallel. Throws on
+// non-finite values or inconsistent output sizes.
+Eigen::MatrixXd featureDifferences(const VectorFunction& f, const Eigen::VectorXd& theta0, const Eigen::VectorXd& x0,
+                                   const Eigen::MatrixXd& dTheta, int threads = 0, bool progress = false,
+                                   const std::string& label = "learning J⊕");
+
+// Solves J dX = dTheta in least squares (the core of the learner), with
+// truncation below the rank tolerance and an optional ridge. Fills diag
+// (singular values, rank, training residual) when given. Never returns NaN or
+// Inf for finite input.
+Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge = 0.0,
+                                     double rank_tolerance = -1.0, LearnSolver solver = LearnSolver::SVD,
+                                     LearnDiagnostics* diag = nullptr);
+
+// RMS over columns of |J dX - dTheta|.
+double predictionResidual(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX);
+
+}  // namespace invjac

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the library and tests with ASan + UBSan (Debug-ish, -O1) and runs the suite.
+# Any sanitizer report fails the run.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD_DIR:-$root/build-asan}
+"$root/scripts/install-deps.sh"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINVJAC_SANITIZE=ON \
+  -DINVJAC_BUILD_APPS=ON -DINVJAC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" >/dev/null
+cmake --build "$build" -j "$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# INVJAC_SANITIZED lets heavy tests shrink their problem sizes (same assertions).
+export INVJAC_SANITIZED=1
+(cd "$build" && ctest --output-on-failure -j "$(nproc)")
+echo "test-sanitizers.sh: clean" >&2

@@ -1,0 +1,46 @@
+#include "invjac/core/progress.hpp"
+
+#include <cstdio>
+
+namespace invjac {
+namespace {
+std::atomic<bool> g_enabled{true};
+}
+
+void Progress::setEnabled(bool enabled) { g_enabled = enabled; }
+bool Progress::enabled() { return g_enabled; }
+
+Progress::Progress(std::string label, std::size_t total, bool enabled)
+    : label_(std::move(label)), total_(total), enabled_(enabled && g_enabled) {
+  start_ = last_ = std::chrono::steady_clock::now();
+}
+
+Progress::~Progress() { finish(); }
+
+void Progress::tick(std::size_t n) {
+  const std::size_t done = done_.fetch_add(n) + n;
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  if (!lock.owns_lock() || finished_) return;
+  if (now - last_ < std::chrono::milliseconds(200)) return;
+  last_ = now;
+  print(done, false);
+}
+
+void Progress::finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (finished_) return;
+  finished_ = true;
+  if (enabled_) print(done_.load(), true);
+}
+
+void Progress::print(std::size_t done, bool final) {
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double pct = total_ ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;
+  std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s", label_.c_str(), pct, done, total_, secs,
+               final ? "\n" : "");
+  std::fflush(stderr);
+}
+
+}  // namespace invjac

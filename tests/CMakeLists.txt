@@ -1,0 +1,21 @@
+include(GoogleTest)
+# One test binary per module folder (tests/<module>/*.cpp), so module suites
+# build and run independently.
+file(GLOB INVJAC_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${INVJAC_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND NOT dir MATCHES "/(consumer|data)$")
+    get_filename_component(module ${dir} NAME)
+    file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(srcs)
+      add_executable(test_${module} ${srcs})
+      target_compile_options(test_${module} PRIVATE ${INVJAC_WARNINGS})
+      target_link_libraries(test_${module} PRIVATE invjac::invjac GTest::gtest GTest::gtest_main
+        nlohmann_json::nlohmann_json)
+      target_compile_definitions(test_${module} PRIVATE
+        INVJAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        INVJAC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+      gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+        DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()
