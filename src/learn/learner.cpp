@@ -1,0 +1,187 @@
+#include "invjac/learn/learner.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "invjac/core/parallel.hpp"
+#include "invjac/core/progress.hpp"
+
+namespace invjac {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// The held-out set gets its own stream family so it never overlaps the learning set.
+constexpr std::uint64_t kHeldoutSeedSalt = 0xC0FFEE5EED5A17ULL;
+
+double defaultTolerance(Eigen::Index rows, Eigen::Index cols, double sigma_max) {
+  return static_cast<double>(std::max(rows, cols)) * kEps * sigma_max;
+}
+
+// Spectral filter of the pseudo-inverse with ridge: sigma / (sigma^2 + rho),
+// zero below the tolerance (truncation keeps noise directions out of J).
+double filter(double sigma, double tol, double ridge) {
+  if (sigma <= tol || sigma <= 0) return 0.0;
+  return sigma / (sigma * sigma + ridge);
+}
+
+Eigen::MatrixXd solveSvd(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
+                         LearnDiagnostics& d) {
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(dX, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  const double smax = s.size() ? s[0] : 0.0;
+  const double tol = tol_in >= 0 ? tol_in : defaultTolerance(dX.rows(), dX.cols(), smax);
+  Eigen::VectorXd f(s.size());
+  int rank = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    f[i] = filter(s[i], tol, ridge);
+    if (s[i] > tol) ++rank;
+  }
+  d.singular_values = s;
+  d.rank = rank;
+  d.rank_tolerance = tol;
+  // J = dTheta V diag(f) Uᵀ
+  return ((dTheta * svd.matrixV()) * f.asDiagonal()) * svd.matrixU().transpose();
+}
+
+Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
+                          LearnDiagnostics& d) {
+  const Eigen::Index m = dX.rows(), N = dX.cols();
+  // Decompose the smaller Gram matrix; both give dX⁺ = dXᵀ (dX dXᵀ)⁺ = (dXᵀ dX)⁺ dXᵀ.
+  const bool features_side = m <= N;
+  const Eigen::MatrixXd G = features_side ? Eigen::MatrixXd(dX * dX.transpose()) : Eigen::MatrixXd(dX.transpose() * dX);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);
+  if (eig.info() != Eigen::Success) throw std::runtime_error("learner: eigen-decomposition of dX dXᵀ failed");
+  // Eigenvalues ascending -> singular values descending.
+  const Eigen::Index k = G.rows();
+  Eigen::VectorXd s(k);
+  for (Eigen::Index i = 0; i < k; ++i) s[i] = std::sqrt(std::max(0.0, eig.eigenvalues()[k - 1 - i]));
+  const double smax = k ? s[0] : 0.0;
+  // Squaring loses half the digits: never trust singular values below sqrt(eps) sigma_max.
+  const double tol = tol_in >= 0 ? tol_in
+                                 : std::max(defaultTolerance(m, N, smax),
+                                            std::sqrt(static_cast<double>(std::max(m, N)) * kEps) * smax);
+  Eigen::VectorXd w(k);  // 1 / (sigma^2 + rho) on the eigenbasis, ascending order as the solver's
+  int rank = 0;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double sigma = s[k - 1 - i];
+    const bool kept = sigma > tol && sigma > 0;
+    w[i] = kept ? 1.0 / (sigma * sigma + ridge) : 0.0;
+    if (kept) ++rank;
+  }
+  d.singular_values = s.head(std::min(m, N));
+  d.rank = rank;
+  d.rank_tolerance = tol;
+  const Eigen::MatrixXd& Q = eig.eigenvectors();
+  if (features_side) {
+    const Eigen::MatrixXd A = dTheta * dX.transpose();  // n x m
+    return ((A * Q) * w.asDiagonal()) * Q.transpose();
+  }
+  return (((dTheta * Q) * w.asDiagonal()) * Q.transpose()) * dX.transpose();
+}
+
+void checkFinite(const Eigen::MatrixXd& M, const char* what) {
+  if (!M.allFinite()) throw std::invalid_argument(std::string("learner: ") + what + " contains NaN or Inf");
+}
+
+}  // namespace
+
+double LearnDiagnostics::condition_number() const {
+  if (rank <= 0 || singular_values.size() == 0) return std::numeric_limits<double>::infinity();
+  return singular_values[0] / singular_values[rank - 1];
+}
+
+double predictionResidual(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX) {
+  if (dX.cols() == 0) return 0.0;
+  const Eigen::MatrixXd r = J * dX - dTheta;
+  return std::sqrt(r.squaredNorm() / static_cast<double>(dX.cols()));
+}
+
+Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge,
+                                     double rank_tolerance, LearnSolver solver, LearnDiagnostics* diag) {
+  if (dX.cols() < 1) throw std::invalid_argument("learner: need at least one sample (N >= 1)");
+  if (dTheta.cols() != dX.cols())
+    throw std::invalid_argument("learner: dTheta has " + std::to_string(dTheta.cols()) + " samples but dX has " +
+                                std::to_string(dX.cols()));
+  if (dTheta.rows() < 1 || dX.rows() < 1) throw std::invalid_argument("learner: empty parameter or feature vectors");
+  if (!std::isfinite(ridge) || ridge < 0)
+    throw std::invalid_argument("learner: ridge must be finite and non-negative, got " + std::to_string(ridge));
+  if (std::isnan(rank_tolerance)) throw std::invalid_argument("learner: rank tolerance is NaN");
+  checkFinite(dTheta, "dTheta");
+  checkFinite(dX, "dX");
+
+  LearnDiagnostics local;
+  LearnDiagnostics& d = diag ? *diag : local;
+  Eigen::MatrixXd J = solver == LearnSolver::SVD ? solveSvd(dTheta, dX, ridge, rank_tolerance, d)
+                                                 : solveGram(dTheta, dX, ridge, rank_tolerance, d);
+  // Finite input and a filtered spectrum cannot produce NaN; guard anyway so
+  // no caller ever receives one (e.g. overflow from absurd magnitudes).
+  if (!J.allFinite()) throw std::runtime_error("learner: solution overflowed (features or perturbations too large)");
+  d.train_residual = predictionResidual(J, dTheta, dX);
+  return J;
+}
+
+Eigen::MatrixXd featureDifferences(const VectorFunction& f, const Eigen::VectorXd& theta0, const Eigen::VectorXd& x0,
+                                   const Eigen::MatrixXd& dTheta, int threads, bool progress,
+                                   const std::string& label) {
+  if (dTheta.rows() != theta0.size())
+    throw std::invalid_argument("learner: perturbations have dimension " + std::to_string(dTheta.rows()) +
+                                " but theta0 has " + std::to_string(theta0.size()));
+  const Eigen::Index m = x0.size(), N = dTheta.cols();
+  Eigen::MatrixXd dX(m, N);
+  Progress bar(label, static_cast<std::size_t>(N), progress);
+  parallelFor(
+      static_cast<std::size_t>(N),
+      [&](std::size_t k) {
+        const Eigen::Index c = static_cast<Eigen::Index>(k);
+        const Eigen::VectorXd x = f(theta0 + dTheta.col(c));
+        if (x.size() != m)
+          throw std::invalid_argument("learner: f returned " + std::to_string(x.size()) + " features for sample " +
+                                      std::to_string(k) + ", expected " + std::to_string(m));
+        if (!x.allFinite())
+          throw std::invalid_argument("learner: f returned NaN or Inf for sample " + std::to_string(k));
+        dX.col(c) = x - x0;
+        bar.tick();
+      },
+      threads);
+  bar.finish();
+  return dX;
+}
+
+LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd& theta0,
+                                 const PerturbationSampler& sampler, const LearnOptions& o) {
+  if (!f) throw std::invalid_argument("learner: no function given");
+  if (theta0.size() == 0) throw std::invalid_argument("learner: theta0 is empty");
+  if (!theta0.allFinite()) throw std::invalid_argument("learner: theta0 contains NaN or Inf");
+  if (o.samples < 1) throw std::invalid_argument("learner: need N >= 1 samples, got " + std::to_string(o.samples));
+  if (o.heldout_samples < 0) throw std::invalid_argument("learner: held-out sample count must be >= 0");
+  if (sampler.dimension() != theta0.size())
+    throw std::invalid_argument("learner: sampler has dimension " + std::to_string(sampler.dimension()) +
+                                " but theta0 has " + std::to_string(theta0.size()));
+
+  LearnResult r;
+  r.x0 = f(theta0);
+  if (r.x0.size() == 0) throw std::invalid_argument("learner: f returned no features");
+  if (!r.x0.allFinite()) throw std::invalid_argument("learner: f(theta0) contains NaN or Inf");
+
+  const Eigen::MatrixXd dTheta = sampler.draw(o.samples, o.seed);
+  const Eigen::MatrixXd dX = featureDifferences(f, theta0, r.x0, dTheta, o.threads, o.progress, o.label);
+  r.J = solveInverseJacobian(dTheta, dX, o.ridge, o.rank_tolerance, o.solver, &r.diagnostics);
+
+  if (o.heldout_samples > 0) {
+    const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, o.seed ^ kHeldoutSeedSalt);
+    const Eigen::MatrixXd hX = featureDifferences(f, theta0, r.x0, hTheta, o.threads, false, o.label);
+    r.diagnostics.heldout_residual = predictionResidual(r.J, hTheta, hX);
+  }
+  if (o.keep_samples) {
+    r.dTheta = dTheta;
+    r.dX = dX;
+  }
+  return r;
+}
+
+}  // namespace invjac
