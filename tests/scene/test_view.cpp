@@ -1,0 +1,159 @@
+// Views of the planar target: homography, rendering and the fast sampling path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "invjac/core/random.hpp"
+#include "invjac/scene/view.hpp"
+
+namespace invjac {
+namespace {
+
+const double kDeg = M_PI / 180.0;
+
+// A few poses: frontal, rotated in plane, oblique, far (minified) and close.
+std::vector<Pose> testPoses() {
+  return {
+      Pose::fromThetaU({0, 0, 2.0}, {0, 0, 0}),
+      Pose::fromThetaU({0.1, -0.05, 2.5}, {0, 0, 40 * kDeg}),
+      Pose::fromThetaU({-0.2, 0.1, 2.2}, {35 * kDeg, -20 * kDeg, 10 * kDeg}),
+      Pose::fromThetaU({0.0, 0.0, 9.0}, {10 * kDeg, 15 * kDeg, -30 * kDeg}),
+      Pose::fromThetaU({0.05, 0.02, 0.8}, {-5 * kDeg, 8 * kDeg, 0}),
+  };
+}
+
+TEST(Homography, AgreesWithProjectedCorners) {
+  const PinholeCamera cam(520, 510, 322.3, 236.1, 640, 480);
+  const PlanarTarget target = PlanarTarget::builtin(0.8, 0.6);
+  const double W = target.texture().cols, H = target.texture().rows;
+  // Texture corners in pixel coordinates: the outer texel edges.
+  const std::vector<Eigen::Vector2d> tex = {{-0.5, -0.5}, {W - 0.5, -0.5}, {W - 0.5, H - 0.5}, {-0.5, H - 0.5}};
+  for (const Pose& cMo : testPoses()) {
+    const Eigen::Matrix3d Hm = homographyFromPose(cam, target, cMo);
+    const auto corners = projectCorners(cam, target, cMo);
+    const auto c3 = target.corners();
+    for (std::size_t i = 0; i < 4; ++i) {
+      const Eigen::Vector3d p = Hm * tex[i].homogeneous();
+      EXPECT_LT((p.hnormalized() - corners[i]).norm(), 1e-9);
+      EXPECT_LT((cam.project(cMo * c3[i]) - corners[i]).norm(), 1e-12);
+    }
+    // An interior texel centre too: texture (u, v) -> plane -> camera -> pixel.
+    const Eigen::Vector3d plane = target.textureToPlane() * Eigen::Vector3d(123, 45, 1);
+    const Eigen::Vector2d expected = cam.project(cMo * Eigen::Vector3d(plane.x(), plane.y(), 0));
+    EXPECT_LT(((Hm * Eigen::Vector3d(123, 45, 1)).hnormalized() - expected).norm(), 1e-9);
+  }
+}
+
+TEST(Target, CornersAndTexelEdges) {
+  const PlanarTarget target = PlanarTarget::builtin(1.2, 0.9);
+  const auto c = target.corners();
+  EXPECT_DOUBLE_EQ(c[0].x(), -0.6);
+  EXPECT_DOUBLE_EQ(c[0].y(), -0.45);
+  EXPECT_DOUBLE_EQ(c[2].x(), 0.6);
+  EXPECT_DOUBLE_EQ(c[2].y(), 0.45);
+  const double W = target.texture().cols, H = target.texture().rows;
+  const Eigen::Vector3d tl = target.textureToPlane() * Eigen::Vector3d(-0.5, -0.5, 1);
+  const Eigen::Vector3d br = target.textureToPlane() * Eigen::Vector3d(W - 0.5, H - 0.5, 1);
+  EXPECT_NEAR(tl.x(), -0.6, 1e-12);
+  EXPECT_NEAR(tl.y(), -0.45, 1e-12);
+  EXPECT_NEAR(br.x(), 0.6, 1e-12);
+  EXPECT_NEAR(br.y(), 0.45, 1e-12);
+}
+
+TEST(ViewRenderer, FastPathEqualsRenderAtPixelCentres) {
+  const PinholeCamera cam;
+  const ViewRenderer renderer(cam, PlanarTarget::builtin());
+  Rng rng(7);
+  std::vector<Eigen::Vector2d> points;
+  for (int k = 0; k < 500; ++k) points.emplace_back(rng.uniformInt(0, cam.width - 1), rng.uniformInt(0, cam.height - 1));
+  for (const Pose& cMo : testPoses()) {
+    const cv::Mat view = renderer.renderFloat(cMo);
+    Eigen::VectorXf fast;
+    renderer.sample(cMo, points, fast);
+    ASSERT_EQ(fast.size(), static_cast<Eigen::Index>(points.size()));
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const float expected = view.at<float>(static_cast<int>(points[k].y()), static_cast<int>(points[k].x()));
+      ASSERT_EQ(fast[static_cast<Eigen::Index>(k)], expected) << "point " << k;
+    }
+  }
+}
+
+TEST(ViewRenderer, FastPathAgreesWithRenderThenSampleAtSubpixelPoints) {
+  const PinholeCamera cam;
+  const PlanarTarget target = PlanarTarget::builtin();
+  const ViewRenderer renderer(cam, target);
+  Rng rng(11);
+  for (const Pose& cMo : testPoses()) {
+    // Points spread over the target's image, away from its border.
+    const Eigen::Matrix3d H = homographyFromPose(cam, target, cMo);
+    std::vector<Eigen::Vector2d> points;
+    while (points.size() < 400) {
+      const Eigen::Vector2d uv(rng.uniform(20, 490), rng.uniform(20, 490));
+      const Eigen::Vector2d p = (H * uv.homogeneous()).hnormalized();
+      if (cam.contains(p, 2)) points.push_back(p);
+    }
+    const cv::Mat view = renderer.renderFloat(cMo);
+    Eigen::VectorXf fast, rendered;
+    renderer.sample(cMo, points, fast);
+    sampleBilinear(view, points, rendered);
+    // Bilinear interpolation of the rendered pixels differs from the exact
+    // view between pixel centres only by the view's detail near the pixel
+    // scale (strongest in the minified view); the texture's deviation is 45.
+    const double mad = (fast - rendered).cwiseAbs().mean();
+    EXPECT_LT(mad, 4.0) << "pose t=" << cMo.translation().transpose();
+  }
+}
+
+TEST(ViewRenderer, PointsOutsideImageGetOutsideValue) {
+  const PinholeCamera cam;
+  const ViewRenderer renderer(cam, PlanarTarget::builtin());
+  const std::vector<Eigen::Vector2d> points = {{-1, 10}, {10, -0.6}, {640, 10}, {10, 479.6}, {320, 240}};
+  Eigen::VectorXf out;
+  renderer.sample(Pose::fromThetaU({0, 0, 2}, {0, 0, 0}), points, out, -7.0f);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(out[k], -7.0f);
+  EXPECT_NE(out[4], -7.0f);
+}
+
+TEST(ViewRenderer, BackgroundOutsideTargetAndBehindCamera) {
+  const PinholeCamera cam;
+  RenderOptions options;
+  options.background = 77.0f;
+  const ViewRenderer renderer(cam, PlanarTarget::builtin(0.5, 0.5), options);
+  // Target far to the side: the whole view is background.
+  const cv::Mat side = renderer.renderFloat(Pose::fromThetaU({50, 0, 2}, {0, 0, 0}));
+  double lo, hi;
+  cv::minMaxLoc(side, &lo, &hi);
+  EXPECT_EQ(lo, 77.0);
+  EXPECT_EQ(hi, 77.0);
+  // Target behind the camera: never drawn.
+  const cv::Mat behind = renderer.renderFloat(Pose::fromThetaU({0, 0, -2}, {0, 0, 0}));
+  cv::minMaxLoc(behind, &lo, &hi);
+  EXPECT_EQ(lo, 77.0);
+  EXPECT_EQ(hi, 77.0);
+}
+
+TEST(SampleBilinear, InterpolatesAndRejectsOutside) {
+  cv::Mat img = (cv::Mat_<float>(2, 3) << 0, 10, 20, 30, 40, 50);
+  float v = -1;
+  ASSERT_TRUE(sampleBilinear(img, 0.5, 0.5, &v));
+  EXPECT_FLOAT_EQ(v, 20.0f);
+  ASSERT_TRUE(sampleBilinear(img, 2.0, 1.0, &v));  // the last pixel centre is inside
+  EXPECT_FLOAT_EQ(v, 50.0f);
+  ASSERT_TRUE(sampleBilinear(img, 1.25, 0.0, &v));
+  EXPECT_FLOAT_EQ(v, 12.5f);
+  v = -1;
+  EXPECT_FALSE(sampleBilinear(img, 2.01, 0.5, &v));
+  EXPECT_FALSE(sampleBilinear(img, -0.01, 0.5, &v));
+  EXPECT_FALSE(sampleBilinear(img, 0.5, std::nan(""), &v));
+  EXPECT_EQ(v, -1.0f);
+  cv::Mat img8;
+  img.convertTo(img8, CV_8U);
+  ASSERT_TRUE(sampleBilinear(img8, 0.5, 0.5, &v));
+  EXPECT_FLOAT_EQ(v, 20.0f);
+  EXPECT_THROW(sampleBilinear(cv::Mat(2, 2, CV_16U), 0.5, 0.5, &v), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace invjac
