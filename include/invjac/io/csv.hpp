@@ -1,0 +1,32 @@
+#pragma once
+// Minimal CSV for invjac's own files: a header row, then rows of plain
+// fields (no quoting: names and numbers only). Numbers are written in the
+// shortest form that reads back to the same double.
+#include <string>
+#include <vector>
+
+namespace invjac {
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  // Index of a header column; throws std::runtime_error naming it when absent.
+  std::size_t column(const std::string& name) const;
+};
+
+// Parses CSV text; every row must have as many fields as the header.
+// Throws std::runtime_error naming `context` and the line.
+CsvTable parseCsv(const std::string& text, const std::string& context = "CSV");
+CsvTable readCsv(const std::string& path);
+std::string formatCsv(const CsvTable& table);
+void writeCsv(const std::string& path, const CsvTable& table);  // atomic
+
+// Shortest round-trip decimal form of a double ("0.1", "3", "-1.5e-07").
+std::string formatNumber(double value);
+// Strict parse of a whole field as a finite double / integer; throws
+// std::runtime_error naming `what` on anything else.
+double parseNumber(const std::string& field, const std::string& what);
+long long parseInteger(const std::string& field, const std::string& what);
+
+}  // namespace invjac
