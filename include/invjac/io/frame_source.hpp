@@ -1,0 +1,39 @@
+#pragma once
+// Frames for the tracker from any of the sources invjac-track accepts: a
+// video file, an image pattern (frames/%04d.png), a sequence folder
+// (DESIGN.md: SRC/frames/0000.png, ...) or a camera index ("0").
+#include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+
+namespace invjac {
+
+class FrameSource {
+ public:
+  // Throws std::runtime_error naming the source when it cannot be opened or
+  // holds no frame.
+  explicit FrameSource(const std::string& spec);
+
+  // Next frame as 8-bit gray; false at the end.
+  bool read(cv::Mat& gray);
+  // Index of the frame read last (0 for the first).
+  int index() const { return index_; }
+
+  // The sequence folder this source came from ("" otherwise): callers look
+  // there for groundtruth.csv and camera.json.
+  const std::string& sequenceFolder() const { return folder_; }
+  const std::string& description() const { return description_; }
+
+  // True when `path` is a sequence folder (a directory with frames/).
+  static bool isSequenceFolder(const std::string& path);
+
+ private:
+  cv::VideoCapture capture_;
+  cv::Mat first_;       // read ahead at opening to fail early
+  bool first_pending_ = false;
+  int index_ = -1;
+  std::string folder_, description_;
+};
+
+}  // namespace invjac

@@ -1,0 +1,29 @@
+#pragma once
+// Track files (DESIGN.md): CSV `frame,x0,y0,x1,y1,x2,y2,x3,y3,status`, status
+// `ok` or `lost`. The reader also accepts ground-truth files (same columns
+// without status), so both load through readCornerTrack.
+#include <string>
+#include <vector>
+
+#include "invjac/track/homography.hpp"
+
+namespace invjac {
+
+struct TrackRow {
+  int frame = 0;
+  Quad corners;
+  bool ok = true;
+};
+
+// CSV text of a track (full precision, header included).
+std::string formatTrackCsv(const std::vector<TrackRow>& rows);
+
+// Writes atomically (writeTextAtomic): an interrupted write leaves the previous file.
+void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows);
+
+// Reads a track or ground-truth CSV. Throws std::runtime_error naming the
+// file and line for a missing file, a bad header, a wrong column count or a
+// non-number. Rows without status are `ok`.
+std::vector<TrackRow> readCornerTrack(const std::string& path);
+
+}  // namespace invjac

@@ -1,0 +1,46 @@
+#pragma once
+// The tracker's feature vector: gray levels at m points laid on the template
+// (reference coordinates), optionally normalised to zero mean and unit
+// variance so that a gain or bias change of the lighting leaves it unchanged.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace invjac {
+
+enum class SampleLayout {
+  Grid,      // regular grid over the template
+  Gradient,  // the strongest-gradient pixels of the template, spread out
+};
+std::string toString(SampleLayout layout);
+SampleLayout sampleLayoutFromString(const std::string& name);  // throws std::invalid_argument
+
+// About `count` points on a regular grid with the template's aspect ratio,
+// half a cell in from its border. Throws std::invalid_argument for count < 9.
+std::vector<Eigen::Vector2d> gridPoints(double width, double height, int count);
+
+// `count` points of strongest gradient magnitude of `template_image` (the
+// template rectified to reference coordinates, CV_32F or CV_8U), chosen
+// greedily with a minimum spacing so they do not clump on one edge.
+std::vector<Eigen::Vector2d> gradientPoints(const cv::Mat& template_image, int count);
+
+// Samples `image` (CV_8UC1 or CV_32FC1) at H * points (H: reference -> image)
+// into `out`; returns the fraction of points that fell inside the image
+// (outside points take the mean of the inside ones, so they add no contrast).
+double sampleWarped(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
+                    Eigen::VectorXf& out);
+
+// Zero mean, unit variance in place. A constant vector becomes all zeros and
+// the function returns false.
+bool normalizeFeatures(Eigen::VectorXf& x);
+
+// Normalised cross-correlation of two vectors (1 for identical up to gain and
+// bias; 0 when either is constant).
+double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b);
+
+// The template rectified to reference coordinates: a width x height CV_32F
+// image, pixel (u, v) sampled from `image` at H * (u, v).
+cv::Mat rectifyTemplate(const cv::Mat& image, const Eigen::Matrix3d& H, int width, int height);
+
+}  // namespace invjac

@@ -1,0 +1,40 @@
+#pragma once
+// The interface the tracking loop (and invjac-track) drives: the hyperplane
+// tracker and the baselines (Lucas-Kanade on Ceres, OpenCV ECC) all track a
+// quadrilateral from frame to frame.
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "invjac/track/homography.hpp"
+
+namespace invjac {
+
+struct TrackStep {
+  Quad corners;            // the estimate (the last good one when lost)
+  bool ok = true;          // false: the target is considered lost in this frame
+  double correlation = 0;  // NCC of the samples with the template
+  int iterations = 0;      // predictor / optimiser iterations spent
+  std::string reason;      // why the frame is lost ("" when ok)
+};
+
+class FrameTracker {
+ public:
+  virtual ~FrameTracker() = default;
+  virtual std::string method() const = 0;
+  // Prepares on the first frame (learning, template extraction). Throws
+  // std::invalid_argument for unusable corners.
+  virtual void initialize(const cv::Mat& frame, const Quad& corners) = 0;
+  // Tracks the next frame (CV_8UC1), starting from the previous estimate.
+  virtual TrackStep track(const cv::Mat& frame) = 0;
+  // Milliseconds spent in initialize() (learning for the hyperplane tracker).
+  virtual double initializeMs() const = 0;
+};
+
+// Loss test shared by all methods.
+struct LossOptions {
+  double min_correlation = 0.6;  // NCC of samples vs template below this: lost
+  double min_inside = 0.7;       // share of the template's samples inside the frame
+  double min_area_px = 25;       // smaller (or folded) quadrilaterals: lost
+};
+
+}  // namespace invjac

@@ -1,0 +1,51 @@
+#pragma once
+// Plane-to-image homographies described by where they send 4 corners, and the
+// geometric sanity checks the tracker relies on.
+//
+// Corner order everywhere: TL, TR, BR, BL (DESIGN.md). A Quad is 4 points.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace invjac {
+
+using Quad = std::array<Eigen::Vector2d, 4>;
+
+// The homography H (h33 = 1) with H * from[i] ~ to[i] for the 4 corners,
+// solved exactly (8x8 linear system). Throws std::invalid_argument when either
+// quad is degenerate (3 collinear corners).
+Eigen::Matrix3d homographyFromQuads(const Quad& from, const Quad& to);
+
+// Maps a point through H (with the projective division).
+inline Eigen::Vector2d applyHomography(const Eigen::Matrix3d& H, const Eigen::Vector2d& p) {
+  const Eigen::Vector3d q = H * Eigen::Vector3d(p.x(), p.y(), 1.0);
+  return Eigen::Vector2d(q.x() / q.z(), q.y() / q.z());
+}
+Quad applyHomography(const Eigen::Matrix3d& H, const Quad& q);
+
+// Quad <-> 8-vector (x0, y0, ..., x3, y3).
+Eigen::Matrix<double, 8, 1> quadToVector(const Quad& q);
+Quad quadFromVector(const Eigen::Matrix<double, 8, 1>& v);
+
+// The axis-aligned rectangle (0,0), (w,0), (w,h), (0,h): the reference frame
+// in which templates are described.
+Quad rectangleQuad(double width, double height);
+
+// Why a quad is unusable as a warp of a template ("" when it is fine): a
+// non-finite coordinate, collinear corners, a non-convex or self-crossing
+// (twisted) quadrilateral, or an area below min_area.
+std::string quadProblem(const Quad& q, double min_area = 1.0);
+inline bool isValidQuad(const Quad& q, double min_area = 1.0) { return quadProblem(q, min_area).empty(); }
+
+// Signed area (positive for TL,TR,BR,BL in image coordinates, y down).
+double quadArea(const Quad& q);
+
+// RMS over the 4 corners of the distance between a and b (DESIGN.md's corner error).
+double cornerError(const Quad& a, const Quad& b);
+
+// Parses "x0,y0,x1,y1,x2,y2,x3,y3"; throws std::invalid_argument explaining
+// what is wrong (count, non-numbers).
+Quad parseQuad(const std::string& text);
+
+}  // namespace invjac

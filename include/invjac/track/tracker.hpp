@@ -1,0 +1,72 @@
+#pragma once
+// The hyperplane template tracker (Jurie & Dhome, PAMI 2002): a cascade of
+// learned linear predictors J⊕, coarse to fine, each applied a few times.
+//
+// One cascade pass from estimate s: for every level, up to `iterations`
+// times: sample the frame at s.H * points, normalise, dx = x - x_ref,
+// dtheta = J⊕ dx, s = correct(s, dtheta) (warp.hpp); leave the level early when
+// the implied corner motion is below min_update_px.
+//
+// Frame to frame the pass starts from the previous estimate (or a
+// constant-velocity prediction). A frame whose result fails the loss test
+// (NCC with the template, share inside the image, a valid quadrilateral) is
+// retried from the last good estimate and from a few coarse shifts around it;
+// if all fail the frame is reported lost and the last good estimate kept.
+#include <memory>
+#include <optional>
+
+#include "invjac/track/frame_tracker.hpp"
+#include "invjac/track/learning.hpp"
+#include "invjac/track/model.hpp"
+#include "invjac/track/photometric.hpp"
+
+namespace invjac {
+
+struct TrackOptions {
+  int iterations = 4;             // per cascade level
+  double min_update_px = 0.02;    // early exit of a level
+  bool constant_velocity = false;
+  bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
+  int recovery_shifts = 8;        // coarse re-tries around the last good estimate
+  LossOptions loss;
+  PhotometricOptions refinement;
+};
+
+class HyperplaneTracker : public FrameTracker {
+ public:
+  // Learns its model in initialize().
+  HyperplaneTracker(const LearnConfig& learn, const TrackOptions& options = {});
+  // Uses a given (e.g. loaded) model; initialize() only places it.
+  HyperplaneTracker(TrackerModel model, const TrackOptions& options = {});
+
+  std::string method() const override { return "invjac"; }
+  void initialize(const cv::Mat& frame, const Quad& corners) override;
+  TrackStep track(const cv::Mat& frame) override;
+  double initializeMs() const override { return init_ms_; }
+
+  const TrackerModel& model() const;
+  const WarpModel& warp() const { return *warp_; }
+  const WarpState& state() const { return state_; }
+
+  // One cascade pass from `start` on `frame`; returns the final state and
+  // counts iterations (used by tests and the convergence study).
+  WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr) const;
+  // NCC with the template and share of samples inside for state s.
+  double correlation(const cv::Mat& frame, const WarpState& s, double* inside = nullptr) const;
+
+ private:
+  // "" when s is a plausible track on frame, else why not.
+  std::string lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const;
+
+  LearnConfig learn_;
+  TrackOptions options_;
+  std::optional<TrackerModel> model_;
+  std::unique_ptr<WarpModel> warp_;
+  WarpState reference_;
+  WarpState state_, previous_, last_good_;
+  bool have_previous_ = false;
+  std::unique_ptr<PhotometricAligner> refiner_;
+  double init_ms_ = 0;
+};
+
+}  // namespace invjac

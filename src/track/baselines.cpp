@@ -1,0 +1,127 @@
+#include "invjac/track/baselines.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <stdexcept>
+
+#include "invjac/track/features.hpp"
+#include "invjac/track/learning.hpp"
+
+namespace invjac {
+
+Quad TemplateBaseline::corners(const Eigen::Matrix3d& H) const { return applyHomography(H, rectangleQuad(width_, height_)); }
+
+Eigen::Matrix3d TemplateBaseline::homographyFor(const Quad& c) const {
+  return homographyFromQuads(rectangleQuad(width_, height_), c);
+}
+
+void TemplateBaseline::initialize(const cv::Mat& frame, const Quad& c) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (frame.empty() || frame.channels() != 1) throw std::invalid_argument(method() + ": expected a gray first frame");
+  const std::string problem = initialCornersProblem(c, frame.cols, frame.rows);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  const Eigen::Vector2i size = templateSizeFor(c, options_.max_template_side);
+  width_ = size.x();
+  height_ = size.y();
+  H_ = homographyFor(c);
+  template_ = rectifyTemplate(frame, H_, width_, height_);
+  grid_ = gridPoints(width_, height_, 400);
+  sampleWarped(frame, H_, grid_, grid_values_);
+  prepare();
+  init_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TrackStep TemplateBaseline::track(const cv::Mat& frame) {
+  TrackStep step;
+  Eigen::Matrix3d H = H_;
+  std::string reason;
+  try {
+    H = align(frame, H_, &step.iterations);
+  } catch (const std::exception& e) {
+    reason = std::string("alignment failed: ") + e.what();
+  }
+  if (reason.empty()) {
+    const std::string q = quadProblem(corners(H), options_.loss.min_area_px);
+    if (!q.empty()) reason = "degenerate warp: " + q;
+  }
+  if (reason.empty()) {
+    Eigen::VectorXf x;
+    const double inside = sampleWarped(frame, H, grid_, x);
+    step.correlation = normalizedCorrelation(x, grid_values_);
+    if (inside < options_.loss.min_inside)
+      reason = "target out of view";
+    else if (step.correlation < options_.loss.min_correlation)
+      reason = "low correlation with the template";
+  }
+  step.ok = reason.empty();
+  step.reason = reason;
+  if (step.ok) H_ = H;
+  step.corners = corners(H_);
+  return step;
+}
+
+// ---- Lucas-Kanade on Ceres --------------------------------------------------
+
+void LucasKanadeTracker::prepare() {
+  PhotometricOptions o;
+  o.pyramid_levels = options_.pyramid_levels;
+  o.max_iterations = options_.max_iterations;
+  aligner_ = std::make_unique<PhotometricAligner>(template_, o);
+}
+
+Eigen::Matrix3d LucasKanadeTracker::align(const cv::Mat& frame, const Eigen::Matrix3d& H, int* iterations) const {
+  return aligner_->align(frame, H, iterations);
+}
+
+// ---- OpenCV ECC -------------------------------------------------------------
+
+void EccTracker::prepare() {
+  template_pyramid_.assign(1, template_);
+  for (int l = 1; l < options_.pyramid_levels; ++l) {
+    if (template_pyramid_.back().cols < 16 || template_pyramid_.back().rows < 16) break;
+    cv::Mat d;
+    cv::pyrDown(template_pyramid_.back(), d);
+    template_pyramid_.push_back(d);
+  }
+}
+
+Eigen::Matrix3d EccTracker::align(const cv::Mat& frame, const Eigen::Matrix3d& H_in, int* iterations) const {
+  const std::size_t L = template_pyramid_.size();
+  std::vector<cv::Mat> pyr(L);
+  frame.convertTo(pyr[0], CV_32F);
+  for (std::size_t l = 1; l < L; ++l) cv::pyrDown(pyr[l - 1], pyr[l]);
+  // ECC's warp maps template pixels (centres at integers) to image pixels;
+  // template pixel (u, v) is reference point (u + 0.5, v + 0.5).
+  Eigen::Matrix3d H = H_in / H_in(2, 2);
+  int total = 0;
+  for (std::size_t li = L; li-- > 0;) {
+    const double s = std::ldexp(1.0, -static_cast<int>(li));
+    Eigen::Matrix3d A;  // image pixel -> level pixel
+    A << s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1;
+    Eigen::Matrix3d C;  // level template pixel -> full-resolution reference point
+    C << 1 / s, 0, 0.5 / s, 0, 1 / s, 0.5 / s, 0, 0, 1;
+    Eigen::Matrix3d W = A * H * C;
+    W /= W(2, 2);
+    cv::Mat warp(3, 3, CV_32F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) warp.at<float>(r, c) = static_cast<float>(W(r, c));
+    const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations, options_.epsilon);
+    try {
+      cv::findTransformECC(template_pyramid_[li], pyr[li], warp, cv::MOTION_HOMOGRAPHY, crit, cv::noArray(), 1);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("ECC did not converge");
+    }
+    total += options_.max_iterations;  // ECC does not report its iteration count
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) W(r, c) = warp.at<float>(r, c);
+    H = A.inverse() * W * C.inverse();
+    H /= H(2, 2);
+    if (!H.allFinite()) throw std::runtime_error("ECC produced a non-finite warp");
+  }
+  if (iterations) *iterations = total;
+  return H;
+}
+
+}  // namespace invjac

@@ -1,0 +1,203 @@
+#include "invjac/track/model_io.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "invjac/core/atomic_file.hpp"
+
+namespace invjac {
+
+namespace {
+
+constexpr char kMagic[8] = {'I', 'N', 'V', 'J', 'A', 'C', 'T', 'M'};
+constexpr std::uint32_t kVersion = 1;
+
+template <typename T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+void putFloats(std::string& out, const float* data, std::size_t n) {
+  out.append(reinterpret_cast<const char*>(data), n * sizeof(float));
+}
+
+nlohmann::json configJson(const TrackerModel& m) {
+  const LearnConfig& c = m.config;
+  nlohmann::json j;
+  j["warp"] = toString(c.warp);
+  j["layout"] = toString(c.layout);
+  j["points"] = m.points.size();
+  j["normalize"] = c.normalize;
+  j["ranges"] = c.ranges;
+  j["samples_per_level"] = c.samples_per_level;
+  j["relative_ridge"] = c.relative_ridge;
+  j["seed"] = c.seed;
+  j["template_width"] = c.template_width;
+  j["template_height"] = c.template_height;
+  j["parameters"] = m.parameters();
+  j["learn_ms"] = m.learn_ms;
+  if (c.warp == WarpType::Pose) {
+    j["camera"] = {{"fx", c.camera.fx}, {"fy", c.camera.fy}, {"cx", c.camera.cx},
+                   {"cy", c.camera.cy}, {"width", c.camera.width}, {"height", c.camera.height}};
+    j["target_width_m"] = c.target_width_m;
+    j["target_height_m"] = c.target_height_m;
+    const Eigen::Vector3d t = m.reference_pose.translation(), u = m.reference_pose.thetaU();
+    j["reference_pose"] = {{"translation_m", {t.x(), t.y(), t.z()}}, {"thetau_rad", {u.x(), u.y(), u.z()}}};
+  }
+  return j;
+}
+
+std::size_t payloadFloats(std::size_t m, std::size_t n, std::size_t levels) { return 2 * m + 2 * m + levels * n * m; }
+
+}  // namespace
+
+void saveTrackerModel(const std::string& path, const TrackerModel& model) {
+  const std::size_t m = model.points.size(), n = static_cast<std::size_t>(model.parameters());
+  if (m == 0 || model.levels.empty()) throw std::runtime_error("save model " + path + ": the model is empty");
+  nlohmann::json j = configJson(model);
+  j["levels"] = nlohmann::json::array();
+  for (const CascadeLevel& l : model.levels)
+    j["levels"].push_back({{"range", l.range}, {"rank", l.rank}, {"train_residual", l.train_residual}});
+  j["payload_floats"] = payloadFloats(m, n, model.levels.size());
+  const std::string header = j.dump();
+
+  std::string out;
+  out.append(kMagic, 8);
+  put(out, kVersion);
+  put(out, static_cast<std::uint64_t>(header.size()));
+  out += header;
+  for (const auto& p : model.points) {
+    const float xy[2] = {static_cast<float>(p.x()), static_cast<float>(p.y())};
+    putFloats(out, xy, 2);
+  }
+  putFloats(out, model.reference.data(), m);
+  putFloats(out, model.reference_raw.data(), m);
+  for (const CascadeLevel& l : model.levels) {
+    if (static_cast<std::size_t>(l.J.rows()) != n || static_cast<std::size_t>(l.J.cols()) != m)
+      throw std::runtime_error("save model " + path + ": inconsistent J⊕ size");
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J = l.J;
+    putFloats(out, J.data(), n * m);
+  }
+  writeAtomic(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f.write(out.data(), static_cast<std::streamsize>(out.size()));
+    if (!f) throw std::runtime_error("save model: cannot write " + tmp);
+  });
+}
+
+TrackerModel loadTrackerModel(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("load model " + path + ": cannot open the file");
+  const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string err = "load model " + path + ": ";
+  if (data.size() < 20 || std::memcmp(data.data(), kMagic, 8) != 0)
+    throw std::runtime_error(err + "not an invjac tracker model (bad magic)");
+  std::uint32_t version = 0;
+  std::uint64_t hlen = 0;
+  std::memcpy(&version, data.data() + 8, 4);
+  std::memcpy(&hlen, data.data() + 12, 8);
+  if (version != kVersion)
+    throw std::runtime_error(err + "unsupported model version " + std::to_string(version) + " (this build reads " +
+                             std::to_string(kVersion) + ")");
+  if (hlen > data.size() - 20) throw std::runtime_error(err + "truncated file (header)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(data.substr(20, hlen));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(err + "corrupt header: " + e.what());
+  }
+  TrackerModel model;
+  std::size_t m = 0, n = 0;
+  try {
+    LearnConfig& c = model.config;
+    c.warp = warpTypeFromString(j.at("warp").get<std::string>());
+    c.layout = sampleLayoutFromString(j.at("layout").get<std::string>());
+    m = j.at("points").get<std::size_t>();
+    c.points = static_cast<int>(m);
+    c.normalize = j.at("normalize").get<bool>();
+    c.ranges = j.at("ranges").get<std::vector<double>>();
+    c.samples_per_level = j.at("samples_per_level").get<int>();
+    c.relative_ridge = j.at("relative_ridge").get<double>();
+    c.seed = j.at("seed").get<std::uint64_t>();
+    c.template_width = j.at("template_width").get<int>();
+    c.template_height = j.at("template_height").get<int>();
+    n = j.at("parameters").get<std::size_t>();
+    model.learn_ms = j.value("learn_ms", 0.0);
+    if (c.warp == WarpType::Pose) {
+      const auto& cam = j.at("camera");
+      c.camera = PinholeCamera(cam.at("fx").get<double>(), cam.at("fy").get<double>(), cam.at("cx").get<double>(),
+                               cam.at("cy").get<double>(), cam.at("width").get<int>(), cam.at("height").get<int>());
+      c.target_width_m = j.at("target_width_m").get<double>();
+      c.target_height_m = j.at("target_height_m").get<double>();
+      const auto t = j.at("reference_pose").at("translation_m").get<std::vector<double>>();
+      const auto u = j.at("reference_pose").at("thetau_rad").get<std::vector<double>>();
+      if (t.size() != 3 || u.size() != 3) throw std::runtime_error("reference_pose needs 3-vectors");
+      model.reference_pose = Pose::fromThetaU(Eigen::Vector3d(t[0], t[1], t[2]), Eigen::Vector3d(u[0], u[1], u[2]));
+    }
+    for (const auto& l : j.at("levels")) {
+      CascadeLevel lv;
+      lv.range = l.at("range").get<double>();
+      lv.rank = l.at("rank").get<int>();
+      lv.train_residual = l.at("train_residual").get<double>();
+      model.levels.push_back(lv);
+    }
+    if (n != (c.warp == WarpType::Pose ? 6u : 8u)) throw std::runtime_error("parameter count does not match the warp");
+    if (model.levels.size() != c.ranges.size()) throw std::runtime_error("levels do not match ranges");
+    c.validate();
+    if (j.at("payload_floats").get<std::size_t>() != payloadFloats(m, n, model.levels.size()))
+      throw std::runtime_error("payload size does not match the configuration");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(err + "bad header: " + e.what());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(err + "bad header: " + e.what());
+  }
+  const std::size_t expected = 20 + hlen + payloadFloats(m, n, model.levels.size()) * sizeof(float);
+  if (data.size() < expected)
+    throw std::runtime_error(err + "truncated file (" + std::to_string(data.size()) + " of " + std::to_string(expected) +
+                             " bytes)");
+  if (data.size() > expected) throw std::runtime_error(err + "unexpected trailing bytes after the model");
+  const char* p = data.data() + 20 + hlen;
+  auto take = [&p](float* dst, std::size_t count) {
+    std::memcpy(dst, p, count * sizeof(float));
+    p += count * sizeof(float);
+  };
+  model.points.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    float xy[2];
+    take(xy, 2);
+    model.points[k] = Eigen::Vector2d(static_cast<double>(xy[0]), static_cast<double>(xy[1]));
+  }
+  model.reference.resize(static_cast<Eigen::Index>(m));
+  model.reference_raw.resize(static_cast<Eigen::Index>(m));
+  take(model.reference.data(), m);
+  take(model.reference_raw.data(), m);
+  for (CascadeLevel& l : model.levels) {
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, m);
+    take(J.data(), n * m);
+    l.J = J;
+    if (!l.J.allFinite()) throw std::runtime_error(err + "non-finite J⊕ values (corrupt file)");
+  }
+  return model;
+}
+
+std::string modelMismatch(const TrackerModel& model, const LearnConfig& req) {
+  const LearnConfig& c = model.config;
+  if (c.warp != req.warp)
+    return "the model was learned for the " + toString(c.warp) + " warp, not " + toString(req.warp);
+  if (req.warp == WarpType::Pose) {
+    const PinholeCamera &a = c.camera, &b = req.camera;
+    if (std::abs(a.fx - b.fx) > 1e-6 || std::abs(a.fy - b.fy) > 1e-6 || std::abs(a.cx - b.cx) > 1e-6 ||
+        std::abs(a.cy - b.cy) > 1e-6 || a.width != b.width || a.height != b.height)
+      return "the model was learned for a different camera";
+    if (std::abs(c.target_width_m - req.target_width_m) > 1e-9 || std::abs(c.target_height_m - req.target_height_m) > 1e-9)
+      return "the model was learned for a different target size";
+  }
+  return "";
+}
+
+}  // namespace invjac

@@ -1,0 +1,167 @@
+#include "invjac/track/tracker.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace invjac {
+
+HyperplaneTracker::HyperplaneTracker(const LearnConfig& learn, const TrackOptions& options)
+    : learn_(learn), options_(options) {
+  learn_.validate();
+  if (options.iterations < 1) throw std::invalid_argument("tracker: iterations per level must be >= 1");
+  if (options.refine && learn.warp != WarpType::Homography)
+    throw std::invalid_argument("tracker: --refine is available for the homography warp only");
+}
+
+HyperplaneTracker::HyperplaneTracker(TrackerModel model, const TrackOptions& options)
+    : learn_(model.config), options_(options), model_(std::move(model)) {
+  if (options.iterations < 1) throw std::invalid_argument("tracker: iterations per level must be >= 1");
+  if (options.refine && learn_.warp != WarpType::Homography)
+    throw std::invalid_argument("tracker: --refine is available for the homography warp only");
+}
+
+const TrackerModel& HyperplaneTracker::model() const {
+  if (!model_) throw std::logic_error("tracker: no model before initialize()");
+  return *model_;
+}
+
+void HyperplaneTracker::initialize(const cv::Mat& frame, const Quad& corners) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray first frame");
+  const std::string problem = initialCornersProblem(corners, frame.cols, frame.rows);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  if (!model_) model_ = learnTrackerModel(frame, corners, learn_);
+  warp_ = model_->makeWarp();
+  reference_ = model_->referenceState();
+  state_ = warp_->fromCorners(corners);
+  last_good_ = state_;
+  have_previous_ = false;
+  if (options_.refine) {
+    const cv::Mat tmpl = rectifyTemplate(frame, state_.H, model_->config.template_width, model_->config.template_height);
+    refiner_ = std::make_unique<PhotometricAligner>(tmpl, options_.refinement);
+  }
+  init_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations) const {
+  const TrackerModel& m = model();
+  WarpState s = start;
+  Eigen::VectorXf x;
+  int count = 0;
+  for (const CascadeLevel& level : m.levels) {
+    for (int it = 0; it < options_.iterations; ++it) {
+      sampleWarped(frame, s.H, m.points, x);
+      if (m.config.normalize) normalizeFeatures(x);
+      const Eigen::VectorXd dtheta = (level.J * (x - m.reference)).cast<double>();
+      ++count;
+      WarpState next;
+      try {
+        next = warp_->correct(s, reference_, dtheta);
+      } catch (const std::invalid_argument&) {
+        break;  // a folded update: keep the last usable state for this level
+      }
+      if (!next.H.allFinite()) break;
+      s = next;
+      if (warp_->cornerMotion(reference_, dtheta) < options_.min_update_px) break;
+    }
+  }
+  if (iterations) *iterations = count;
+  return s;
+}
+
+double HyperplaneTracker::correlation(const cv::Mat& frame, const WarpState& s, double* inside) const {
+  const TrackerModel& m = model();
+  Eigen::VectorXf x;
+  const double in = sampleWarped(frame, s.H, m.points, x);
+  if (inside) *inside = in;
+  return normalizedCorrelation(x, m.reference_raw);
+}
+
+std::string HyperplaneTracker::lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const {
+  *ncc = 0;
+  if (!s.H.allFinite()) return "non-finite warp";
+  const std::string q = quadProblem(warp_->imageCorners(s), options_.loss.min_area_px);
+  if (!q.empty()) return "degenerate warp: " + q;
+  double inside = 0;
+  *ncc = correlation(frame, s, &inside);
+  if (inside < options_.loss.min_inside) return "target out of view";
+  if (*ncc < options_.loss.min_correlation) return "low correlation with the template";
+  return "";
+}
+
+TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
+  if (!warp_) throw std::logic_error("tracker: track() before initialize()");
+  if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray frame");
+  WarpState start = state_;
+  if (options_.constant_velocity && have_previous_) {
+    try {
+      if (warp_->type() == WarpType::Pose) {
+        start = static_cast<const PoseWarp&>(*warp_).fromPose(state_.cMo * previous_.cMo.inverse() * state_.cMo);
+      } else {
+        const Quad c = warp_->imageCorners(state_), p = warp_->imageCorners(previous_);
+        Quad pred;
+        for (std::size_t i = 0; i < 4; ++i) pred[i] = 2.0 * c[i] - p[i];
+        start = warp_->fromCorners(pred);
+      }
+    } catch (const std::invalid_argument&) {
+      start = state_;
+    }
+  }
+  TrackStep step;
+  int its = 0;
+  WarpState s = align(frame, start, &its);
+  step.iterations = its;
+  if (refiner_ && s.H.allFinite()) s.H = refiner_->align(frame, s.H);
+  std::string reason = lossReason(frame, s, &step.correlation);
+
+  if (!reason.empty()) {
+    // Recovery: the last good estimate, then coarse shifts around it.
+    const TrackerModel& m = model();
+    const double r = m.levels.front().range;
+    std::vector<WarpState> starts = {last_good_};
+    const double W = warp_->width(), H = warp_->height();
+    for (int k = 0; k < options_.recovery_shifts; ++k) {
+      const double a = 6.283185307179586 * k / std::max(1, options_.recovery_shifts);
+      Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
+      T(0, 2) = 1.5 * r * W * std::cos(a);
+      T(1, 2) = 1.5 * r * H * std::sin(a);
+      WarpState w = last_good_;
+      w.H = last_good_.H * T;
+      if (warp_->type() == WarpType::Pose) continue;  // shifts only for the homography warp
+      starts.push_back(w);
+    }
+    double best = -2;
+    for (const WarpState& st : starts) {
+      int k = 0;
+      WarpState cand = align(frame, st, &k);
+      step.iterations += k;
+      if (refiner_ && cand.H.allFinite()) cand.H = refiner_->align(frame, cand.H);
+      double ncc = 0;
+      const std::string why = lossReason(frame, cand, &ncc);
+      if (why.empty() && ncc > best) {
+        best = ncc;
+        s = cand;
+        reason.clear();
+        step.correlation = ncc;
+      }
+    }
+  }
+
+  if (reason.empty()) {
+    previous_ = state_;
+    have_previous_ = true;
+    state_ = s;
+    last_good_ = s;
+    step.ok = true;
+  } else {
+    state_ = last_good_;
+    have_previous_ = false;
+    step.ok = false;
+    step.reason = reason;
+  }
+  step.corners = warp_->imageCorners(state_);
+  return step;
+}
+
+}  // namespace invjac

@@ -1,0 +1,133 @@
+#include "invjac/track/warp.hpp"
+
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <stdexcept>
+#include <vector>
+
+namespace invjac {
+
+std::string toString(WarpType type) { return type == WarpType::Pose ? "pose" : "homography"; }
+
+WarpType warpTypeFromString(const std::string& name) {
+  if (name == "homography") return WarpType::Homography;
+  if (name == "pose") return WarpType::Pose;
+  throw std::invalid_argument("unknown warp \"" + name + "\" (expected homography or pose)");
+}
+
+WarpModel::WarpModel(double width, double height) : width_(width), height_(height) {
+  if (!(width >= 2 && height >= 2 && std::isfinite(width) && std::isfinite(height)))
+    throw std::invalid_argument("warp: template size must be at least 2 x 2 pixels");
+}
+
+// ---- homography -------------------------------------------------------------
+
+Eigen::Matrix3d HomographyWarp::displacementHomography(const Eigen::VectorXd& d) const {
+  if (d.size() != 8) throw std::invalid_argument("homography warp: expected 8 parameters");
+  const Quad ref = referenceCorners();
+  Quad moved = ref;
+  for (std::size_t i = 0; i < 4; ++i) moved[i] += d.segment<2>(static_cast<Eigen::Index>(2 * i));
+  return homographyFromQuads(ref, moved);
+}
+
+WarpState HomographyWarp::fromCorners(const Quad& corners) const {
+  WarpState s;
+  s.H = homographyFromQuads(referenceCorners(), corners);
+  return s;
+}
+
+WarpState HomographyWarp::perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const {
+  WarpState s = reference;
+  s.H = reference.H * displacementHomography(dtheta);
+  return s;
+}
+
+WarpState HomographyWarp::correct(const WarpState& current, const WarpState&, const Eigen::VectorXd& dtheta) const {
+  WarpState s = current;
+  s.H = current.H * displacementHomography(dtheta).inverse();
+  s.H /= s.H(2, 2);
+  return s;
+}
+
+Eigen::VectorXd HomographyWarp::halfRanges(const WarpState&, double fraction) const {
+  Eigen::VectorXd h(8);
+  for (int i = 0; i < 4; ++i) {
+    h(2 * i) = fraction * width_;
+    h(2 * i + 1) = fraction * height_;
+  }
+  return h;
+}
+
+double HomographyWarp::cornerMotion(const WarpState&, const Eigen::VectorXd& dtheta) const {
+  return dtheta.norm() / 2.0;  // RMS over 4 corners of the 2-vectors
+}
+
+// ---- pose -------------------------------------------------------------------
+
+PoseWarp::PoseWarp(double width, double height, const PinholeCamera& camera, double width_m, double height_m)
+    : WarpModel(width, height), camera_(camera), width_m_(width_m), height_m_(height_m) {
+  camera_.validate();
+  if (!(width_m > 0 && height_m > 0 && std::isfinite(width_m) && std::isfinite(height_m)))
+    throw std::invalid_argument("pose warp: target size must be positive (metres)");
+  ref_to_plane_ << width_m / width, 0, -0.5 * width_m, 0, height_m / height, -0.5 * height_m, 0, 0, 1;
+}
+
+WarpState PoseWarp::fromPose(const Pose& cMo) const {
+  WarpState s;
+  s.cMo = cMo;
+  Eigen::Matrix3d Rt;
+  Rt.col(0) = cMo.rotation().col(0);
+  Rt.col(1) = cMo.rotation().col(1);
+  Rt.col(2) = cMo.translation();
+  s.H = camera_.K() * Rt * ref_to_plane_;
+  s.H /= s.H(2, 2);
+  return s;
+}
+
+WarpState PoseWarp::fromCorners(const Quad& corners) const {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  const Quad ref = referenceCorners();
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector3d X = ref_to_plane_ * Eigen::Vector3d(ref[i].x(), ref[i].y(), 1.0);
+    object.emplace_back(X.x(), X.y(), 0.0);
+    image.emplace_back(corners[i].x(), corners[i].y());
+  }
+  const Eigen::Matrix3d K = camera_.K();
+  const cv::Matx33d Kcv(K(0, 0), K(0, 1), K(0, 2), K(1, 0), K(1, 1), K(1, 2), K(2, 0), K(2, 1), K(2, 2));
+  cv::Mat rvec, tvec;
+  if (!cv::solvePnP(object, image, Kcv, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE))
+    throw std::invalid_argument("pose warp: no pose fits the initial corners");
+  const Eigen::Vector3d r(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2));
+  const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  if (!(t.z() > 0)) throw std::invalid_argument("pose warp: the initial corners put the target behind the camera");
+  return fromPose(Pose::fromThetaU(t, r));
+}
+
+WarpState PoseWarp::perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const {
+  if (dtheta.size() != 6) throw std::invalid_argument("pose warp: expected 6 parameters");
+  return fromPose(applyTwist(reference.cMo, Vector6d(dtheta)));
+}
+
+WarpState PoseWarp::correct(const WarpState& current, const WarpState& reference, const Eigen::VectorXd& dtheta) const {
+  if (dtheta.size() != 6) throw std::invalid_argument("pose warp: expected 6 parameters");
+  const Pose& c0 = reference.cMo;
+  return fromPose(current.cMo * c0.inverse() * Pose::exp(Vector6d(dtheta)) * c0);
+}
+
+Eigen::VectorXd PoseWarp::halfRanges(const WarpState& reference, double fraction) const {
+  // Ranges that move the corners by about `fraction` of the target's size:
+  // a lateral camera shift of f*W, a depth change of f*Z, an in-plane turn of f rad
+  // and out-of-plane turns of f*W/Z rad (same image motion as the shifts).
+  const double W = std::max(width_m_, height_m_);
+  const double Z = reference.cMo.translation().norm();
+  Eigen::VectorXd h(6);
+  h << fraction * W, fraction * W, fraction * Z, fraction * W / Z, fraction * W / Z, fraction;
+  return h;
+}
+
+double PoseWarp::cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const {
+  return cornerError(imageCorners(reference), imageCorners(perturb(reference, dtheta)));
+}
+
+}  // namespace invjac
