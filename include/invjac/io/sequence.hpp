@@ -18,10 +18,9 @@
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/pose.hpp"
 #include "invjac/scene/target.hpp"
+#include "invjac/scene/view.hpp"
 
 namespace invjac {
-
-using Corners = std::array<Eigen::Vector2d, 4>;
 
 // Name of frame i inside frames/: "0000.png" (at least 4 digits).
 std::string frameFileName(std::size_t index);

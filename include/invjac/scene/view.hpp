@@ -20,6 +20,9 @@ namespace invjac {
 // H maps texture pixel coordinates to image pixel coordinates for target pose cMo.
 Eigen::Matrix3d homographyFromPose(const PinholeCamera& camera, const PlanarTarget& target, const Pose& cMo);
 
+// Image points of the 4 corners of a target or template, in corner order.
+using Corners = std::array<Eigen::Vector2d, 4>;
+
 // Image projections of the target's 4 corners (TL, TR, BR, BL).
 std::array<Eigen::Vector2d, 4> projectCorners(const PinholeCamera& camera, const PlanarTarget& target, const Pose& cMo);
 
