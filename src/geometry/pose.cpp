@@ -34,8 +34,11 @@ Eigen::Vector3d rotationLog(const Eigen::Matrix3d& R) {
   if (theta < 1e-8) return 0.5 * s;  // sin(theta)/theta ~ 1
   if (theta < M_PI - 1e-4) return (theta / (2.0 * std::sin(theta))) * s;
   // Near pi the antisymmetric part vanishes: recover the axis from the
-  // symmetric part R = I + 2 sin^2(theta/2)... i.e. (R + I)/2 ~ u u^T.
-  const Eigen::Matrix3d B = 0.5 * (R + Eigen::Matrix3d::Identity());
+  // symmetric part, (R + R^T)/2 = cos(theta) I + (1 - cos(theta)) u u^T.
+  // (Only the symmetric part: the antisymmetric one would bias u by
+  // O(pi - theta).)
+  const double c = std::cos(theta);
+  const Eigen::Matrix3d B = (0.5 * (R + R.transpose()) - c * Eigen::Matrix3d::Identity()) / (1.0 - c);
   int k = 0;
   B.diagonal().maxCoeff(&k);
   Eigen::Vector3d u = B.col(k) / std::sqrt(std::max(B(k, k), 1e-300));

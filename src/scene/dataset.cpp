@@ -56,6 +56,8 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
     throw std::invalid_argument("generateDataset: noise sigma must be in [0, 100]");
   if (!std::isfinite(opt.target_width_m) || opt.target_width_m <= 0)
     throw std::invalid_argument("generateDataset: target width must be positive");
+  if (opt.write_frames < 0 || opt.write_frames > opt.frames)
+    throw std::invalid_argument("generateDataset: write_frames must be in [0, frames]");
   opt.camera.validate();
 
   const cv::Mat texture = opt.texture_path.empty() ? PlanarTarget::builtin().texture()
@@ -78,9 +80,11 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
 
   const SequenceWriter writer(opt.out_dir, opt.camera, target);
   const ViewRenderer renderer(opt.camera, target);
-  Progress progress("rendering " + std::to_string(n) + " frames", static_cast<std::size_t>(n), opt.progress);
+  const int written = opt.write_frames > 0 ? opt.write_frames : n;
+  Progress progress("rendering " + std::to_string(written) + " frames", static_cast<std::size_t>(written),
+                    opt.progress);
   parallelFor(
-      static_cast<std::size_t>(n),
+      static_cast<std::size_t>(written),
       [&](std::size_t i) {
         const int k = static_cast<int>(i);
         cv::Mat view = renderer.renderFloat(poses[i]);
@@ -149,7 +153,9 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   meta["frames_target_outside"] = sum.frames_outside;
   if (first_out >= 0) meta["target_outside_frames"] = {first_out, last_out};
   sum.meta_json = meta.dump(2);
-  writer.finish(corners, poses, sum.meta_json);
+  const auto end = static_cast<std::ptrdiff_t>(written);
+  writer.finish(std::vector<Corners>(corners.begin(), corners.begin() + end),
+                std::vector<Pose>(poses.begin(), poses.begin() + end), sum.meta_json);
   return sum;
 }
 

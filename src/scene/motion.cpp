@@ -130,29 +130,30 @@ std::vector<Pose> generateTrajectory(const PinholeCamera& camera, const PlanarTa
     const double speed_omega = 2 * M_PI * rng.uniform(1.0, 2.0) / frames;
     const double speed_phase = rng.uniform(0, 2 * M_PI);
 
-    // Re-time the path: walk it in small steps, accumulating corner motion,
-    // and place frame k where the accumulated motion reaches its goal.
+    // Re-time the path: from each frame, walk the path in small steps until
+    // the corners have moved by that frame's speed (chord, not arc length,
+    // so the measured motion is the wanted one even where the path turns).
     auto cornersAt = [&](double t) { return projectCorners(camera, target, path.at(t, 0)); };
     const double dt = 5e-4;
-    double t = 0, travelled = 0, goal = 0;
-    Corners cur = cornersAt(0);
+    double t = 0;
     std::vector<double> times{0.0};
     long steps = 0;
     bool stuck = false;
     for (int k = 1; k < frames && !stuck; ++k) {
-      goal += spec.min_px_per_frame + (spec.max_px_per_frame - spec.min_px_per_frame) *
-                                          (0.5 + 0.5 * std::sin(speed_omega * k + speed_phase));
+      const double goal = spec.min_px_per_frame + (spec.max_px_per_frame - spec.min_px_per_frame) *
+                                                      (0.5 + 0.5 * std::sin(speed_omega * k + speed_phase));
+      const Corners from = cornersAt(t);
+      double before = 0;
       while (true) {
-        const Corners next = cornersAt(t + dt);
-        const double d = cornerDistance(cur, next);
-        if (travelled + d >= goal && d > 0) {
-          times.push_back(t + dt * (goal - travelled) / d);
+        const double d = cornerDistance(from, cornersAt(t + dt));
+        if (d >= goal) {
+          t += dt * (goal - before) / (d - before);
+          times.push_back(t);
           break;
         }
         t += dt;
-        travelled += d;
-        cur = next;
-        if (++steps > 50000000L) {
+        before = d;
+        if (++steps > 20000000L) {
           stuck = true;
           break;
         }

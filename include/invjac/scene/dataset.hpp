@@ -25,6 +25,9 @@ struct DatasetOptions {
   bool blur = false;         // motion blur along the target's image motion
   bool occluder = false;     // a striped patch crossing the target
   double noise_sigma = 0;    // Gaussian noise, gray levels
+  int write_frames = 0;      // > 0: write only the first write_frames frames (and
+                             // CSV rows) of the full sequence, e.g. to check a
+                             // committed dataset quickly; 0: all
   int threads = 0;           // 0: all hardware threads
   bool progress = true;      // progress on stderr
 };
