@@ -1,0 +1,234 @@
+// invjac-servo: 6-DOF visual servoing of a simulated free-flying camera on the
+// paper's scenarios (or a scenario file) with learned inverse Jacobians J⊕ on
+// intensities and points, classic IBVS and photometric servoing; and a
+// Monte-Carlo convergence-domain study (--study).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "invjac/core/atomic_file.hpp"
+#include "invjac/core/progress.hpp"
+#include "invjac/io/csv.hpp"
+#include "invjac/io/plot.hpp"
+#include "invjac/io/scenario.hpp"
+#include "invjac/scene/view.hpp"
+#include "invjac/servo/law.hpp"
+#include "invjac/servo/loop.hpp"
+#include "invjac/servo/matrix_cache.hpp"
+#include "invjac/servo/study.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace invjac;
+
+namespace {
+
+void ensureDirectory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create output directory '" + dir + "'");
+}
+
+void writeTrajectory(const std::string& path, const ServoResult& r) {
+  CsvTable t;
+  t.header = {"iteration", "translation_error_m", "rotation_error_deg", "feature_error", "u0", "v0", "u1", "v1",
+              "u2", "v2", "u3", "v3", "vx", "vy", "vz", "wx", "wy", "wz"};
+  for (const ServoStep& s : r.steps) {
+    std::vector<std::string> row = {std::to_string(s.iteration), formatNumber(s.translation_error_m),
+                                    formatNumber(s.rotation_error_rad * 180.0 / M_PI), formatNumber(s.feature_error)};
+    for (const auto& c : s.corners_px) row.push_back(formatNumber(c.x())), row.push_back(formatNumber(c.y()));
+    for (int i = 0; i < 6; ++i) row.push_back(formatNumber(s.twist(i)));
+    t.rows.push_back(row);
+  }
+  writeCsv(path, t);
+}
+
+void writeFigures(const std::string& dir, const ServoResult& r, const Scenario& sc) {
+  std::vector<std::array<Eigen::Vector2d, 4>> corners;
+  for (const auto& s : r.steps) corners.push_back(s.corners_px);
+  const auto goal = projectCorners(sc.camera, *sc.target, sc.desired_cMo);
+  saveImage(dir + "/image_trajectories.png",
+            drawImageTrajectories(corners, goal, sc.camera.width, sc.camera.height, sc.name + ": " + r.method));
+  LinePlot p;
+  p.title = sc.name + ": " + r.method + " pose error";
+  p.x_label = "iteration";
+  p.y_label = "error (log scale)";
+  p.log_y = true;
+  PlotSeries t{"translation (m)", {}, {}}, rot{"rotation (deg)", {}, {}};
+  for (const auto& s : r.steps) {
+    t.x.push_back(s.iteration), t.y.push_back(s.translation_error_m);
+    rot.x.push_back(s.iteration), rot.y.push_back(s.rotation_error_rad * 180.0 / M_PI);
+  }
+  p.series = {t, rot};
+  try {
+    saveLinePlot(dir + "/errors.png", p);
+  } catch (const std::invalid_argument&) {
+    // Zero error from the first iteration: nothing to draw on a log axis.
+    p.log_y = false;
+    saveLinePlot(dir + "/errors.png", p);
+  }
+}
+
+void writeViews(const std::string& dir, const ServoResult& r) {
+  const std::string vdir = dir + "/views";
+  ensureDirectory(vdir);
+  for (std::size_t i = 0; i < r.views.size(); ++i) {
+    cv::Mat bgr;
+    cv::cvtColor(r.views[i], bgr, cv::COLOR_GRAY2BGR);
+    const auto& c = r.steps[i].corners_px;
+    for (int k = 0; k < 4; ++k) {
+      const auto a = c[static_cast<std::size_t>(k)], b = c[static_cast<std::size_t>((k + 1) % 4)];
+      cv::line(bgr, cv::Point2d(a.x(), a.y()), cv::Point2d(b.x(), b.y()), cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "/%04zu.png", i);
+    saveImage(vdir + name, bgr);
+  }
+}
+
+json summaryOf(const ServoResult& r) {
+  return {{"converged", r.converged},
+          {"iterations", r.iterations},
+          {"final_translation_error_m", r.final_translation_error_m},
+          {"final_rotation_error_deg", r.final_rotation_error_deg},
+          {"points_left_image", r.points_left_image},
+          {"stop_reason", r.stop_reason},
+          {"learn_ms", r.learn_ms},
+          {"ms_per_iteration", r.ms_per_iteration},
+          {"render_ms", r.render_ms},
+          {"feature_ms", r.feature_ms},
+          {"control_ms", r.control_ms}};
+}
+
+int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
+                const std::string& cache, bool video, bool json_out) {
+  ensureDirectory(out);
+  const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
+  json summary = {{"scenario", sc.name}, {"methods", json::object()}};
+  std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s\n", "method", "converged", "iters", "final_t_m", "final_r_deg",
+              "left", "learn_ms", "ms/iter");
+  for (const std::string& m : methods) {
+    std::unique_ptr<ServoLaw> law = makeLaw(m, ctx);
+    ServoOptions so;
+    so.max_iterations = sc.max_iterations;
+    so.keep_views = video;
+    const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
+    const std::string dir = out + "/" + m;
+    ensureDirectory(dir);
+    writeTrajectory(dir + "/trajectory.csv", r);
+    writeFigures(dir, r, sc);
+    if (video) writeViews(dir, r);
+    summary["methods"][m] = summaryOf(r);
+    std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.3f\n", m.c_str(), r.converged ? "yes" : "no",
+                r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
+                r.points_left_image ? "yes" : "no", r.learn_ms, r.ms_per_iteration);
+    std::fflush(stdout);
+  }
+  writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n");
+  if (json_out) std::cout << summary.dump(2) << std::endl;
+  return 0;
+}
+
+int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
+                    const std::string& cache, int trials, const std::string& levels, int max_iterations, bool json_out) {
+  ensureDirectory(out);
+  const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
+  std::vector<std::unique_ptr<ServoLaw>> owned;
+  std::vector<const ServoLaw*> laws;
+  for (const auto& m : methods) owned.push_back(makeLaw(m, ctx)), laws.push_back(owned.back().get());
+  StudyOptions so;
+  so.trials = trials;
+  if (!levels.empty()) so.levels = parseStudyLevels(levels);
+  so.servo.max_iterations = max_iterations;
+  so.servo.max_translation_error_m = 3.0;
+  so.progress = Progress::enabled();
+  const StudyResult res = runStudy(sc, laws, so);
+
+  CsvTable t;
+  t.header = {"level", "kind", "rotation_deg", "translation_m", "method", "successes", "trials", "rate",
+              "mean_iterations"};
+  json j = {{"scenario", sc.name}, {"trials", trials}, {"seconds", res.seconds}, {"levels", json::array()}};
+  std::printf("%-20s", "level");
+  for (const auto& m : res.methods) std::printf(" %16s", m.c_str());
+  std::printf("\n");
+  for (std::size_t l = 0; l < res.levels.size(); ++l) {
+    const StudyLevel& lv = res.levels[l];
+    json jl = {{"label", lv.label()}, {"kind", lv.kind == StudyLevel::Kind::Tilt ? "tilt" : "roll"},
+               {"rotation_deg", lv.rotation_deg}, {"translation_m", lv.translation_m}, {"success_rate", json::object()}};
+    std::printf("%-20s", lv.label().c_str());
+    for (std::size_t m = 0; m < res.methods.size(); ++m) {
+      const StudyCell& c = res.cells[l][m];
+      t.rows.push_back({std::to_string(l), jl["kind"].get<std::string>(), formatNumber(lv.rotation_deg),
+                        formatNumber(lv.translation_m), res.methods[m], std::to_string(c.successes),
+                        std::to_string(c.trials), formatNumber(c.rate()), formatNumber(c.mean_iterations)});
+      jl["success_rate"][res.methods[m]] = c.rate();
+      std::printf(" %15.0f%%", 100.0 * c.rate());
+    }
+    std::printf("\n");
+    j["levels"].push_back(jl);
+  }
+  std::printf("study: %zu levels x %d trials x %zu methods in %.1f s\n", res.levels.size(), trials,
+              res.methods.size(), res.seconds);
+  writeCsv(out + "/study.csv", t);
+  // One success-rate plot per level kind, rate against rotation.
+  for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
+    LinePlot p;
+    const bool tilt = kind == StudyLevel::Kind::Tilt;
+    p.title = sc.name + (tilt ? ": random-axis rotations (with translation)" : ": rotations about the optical axis");
+    p.x_label = "initial rotation (deg)";
+    p.y_label = "success rate (%)";
+    p.y_min = 0, p.y_max = 100;
+    for (std::size_t m = 0; m < res.methods.size(); ++m) {
+      PlotSeries s{res.methods[m], {}, {}};
+      s.markers = true;
+      for (std::size_t l = 0; l < res.levels.size(); ++l)
+        if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
+      if (!s.x.empty()) p.series.push_back(s);
+    }
+    if (!p.series.empty()) saveLinePlot(out + (tilt ? "/success_tilt.png" : "/success_roll.png"), p);
+  }
+  writeTextAtomic(out + "/study.json", j.dump(2) + "\n");
+  if (json_out) std::cout << j.dump(2) << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
+               "intensities and on points) against classic IBVS and photometric servoing."};
+  std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
+  bool json_out = false, video = false, study = false, no_cache = false, quiet = false;
+  int trials = 100, study_iterations = 300;
+  app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json");
+  app.add_option("--method", methods,
+                 "comma-separated list of jplus-intensity, jplus-points, ibvs-current, ibvs-desired, ibvs-mean, "
+                 "photometric, or all");
+  app.add_option("--out", out, "output directory")->required();
+  app.add_flag("--json", json_out, "print the summary as JSON, last on stdout");
+  app.add_flag("--video", video, "also write the rendered views with corners as DIR/M/views/NNNN.png");
+  app.add_option("--cache", cache, "directory of learned J⊕ (default $XDG_CACHE_HOME/invjac or ~/.cache/invjac)");
+  app.add_flag("--no-cache", no_cache, "always learn, never read or write the cache");
+  app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
+  app.add_option("--trials", trials, "study: trials per level")->check(CLI::Range(1, 100000));
+  app.add_option("--levels", levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: 10 levels)");
+  app.add_option("--study-iterations", study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+  if (quiet) Progress::setEnabled(false);
+  try {
+    const Scenario sc = loadScenario(scenario);
+    const std::vector<std::string> list = parseMethodList(methods);
+    if (no_cache) cache.clear();
+    else if (cache.empty()) cache = defaultCacheDirectory();
+    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, study_iterations, json_out);
+    return runScenario(sc, list, out, cache, video, json_out);
+  } catch (const std::exception& e) {
+    std::cerr << "invjac-servo: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,41 @@
+#pragma once
+// Figures drawn with OpenCV and written as PNG (atomically): line plots with
+// axes, ticks, labels and a legend, and image-plane trajectory figures like
+// the paper's figures 2-5.
+#include <Eigen/Core>
+#include <array>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace invjac {
+
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x, y;
+  cv::Scalar color{0, 0, 0};  // BGR; black picks from the default palette
+  bool markers = false;
+};
+
+struct LinePlot {
+  std::string title, x_label, y_label;
+  std::vector<PlotSeries> series;
+  bool log_y = false;                  // log10 axis; non-positive values are dropped
+  double y_min = NAN, y_max = NAN;     // NaN: from the data
+  int width = 800, height = 500;
+};
+
+// Renders the plot (CV_8UC3). Throws std::invalid_argument when it has no
+// finite point at all.
+cv::Mat drawLinePlot(const LinePlot& plot);
+void saveLinePlot(const std::string& path, const LinePlot& plot);
+
+// The image plane (image_width x image_height) with, for each of the 4
+// corners, its path, start (circle) and goal (cross); the start and goal
+// quadrilaterals are outlined.
+cv::Mat drawImageTrajectories(const std::vector<std::array<Eigen::Vector2d, 4>>& corners,
+                              const std::array<Eigen::Vector2d, 4>& goal, int image_width, int image_height,
+                              const std::string& title);
+void saveImage(const std::string& path, const cv::Mat& image);  // atomic PNG (or any imwrite format)
+
+}  // namespace invjac

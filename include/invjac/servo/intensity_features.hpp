@@ -1,0 +1,61 @@
+#pragma once
+// Gray levels at a fixed set of pixels of a smoothed view: the features of
+// the intensity laws (J⊕ on intensities and photometric servoing).
+//
+// The pixels form a grid over the target's region in the desired view, so
+// at the goal every sample sees texture. Views are rendered by a
+// reduced-resolution copy of the scenario's camera (learning renders
+// thousands of them) and smoothed by a Gaussian before sampling: smoothing
+// widens the basin in which intensities vary smoothly with the pose.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "invjac/geometry/camera.hpp"
+#include "invjac/geometry/pose.hpp"
+#include "invjac/scene/target.hpp"
+
+namespace invjac {
+
+// The scenario camera seen at 1/downscale resolution (same field of view).
+PinholeCamera downscaledCamera(const PinholeCamera& camera, int downscale);
+
+struct IntensityLayout {
+  int grid = 24;                 // grid x grid samples
+  double region_scale = 0.9;     // share of the target's half-size the grid spans
+  bool disc = false;             // keep only samples inside the inscribed disc (roll-invariant support)
+  double blur_sigma_px = 2.0;    // Gaussian sigma in working-view pixels (0: none)
+  bool normalize = false;        // zero mean, unit deviation (times 64) against gain and bias
+  std::string describe() const;  // canonical text, for cache keys
+};
+
+class IntensityFeatures {
+ public:
+  // Samples laid out over the target's projection at desired_cMo seen by
+  // `camera` (the working camera). Throws std::invalid_argument for a
+  // layout with fewer than 2x2 samples, a negative blur, or a target not in view.
+  IntensityFeatures(const PinholeCamera& camera, const PlanarTarget& target, const Pose& desired_cMo,
+                    const IntensityLayout& layout);
+
+  const PinholeCamera& camera() const { return camera_; }
+  const IntensityLayout& layout() const { return layout_; }
+  const std::vector<Eigen::Vector2d>& points() const { return points_; }
+  int size() const { return static_cast<int>(points_.size()); }
+
+  // The smoothed view (CV_32F) the samples are read from.
+  cv::Mat smooth(const cv::Mat& view) const;
+  // Features of a smoothed view, sampling the grid rotated by `roll` rad
+  // about the optical axis (in normalized coordinates): the features the
+  // camera rolled by `roll` about its optical axis would measure.
+  Eigen::VectorXd sample(const cv::Mat& smoothed, double roll = 0.0) const;
+  Eigen::VectorXd extract(const cv::Mat& view) const { return sample(smooth(view)); }
+
+ private:
+  PinholeCamera camera_;
+  IntensityLayout layout_;
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<Eigen::Vector2d> normalized_;
+};
+
+}  // namespace invjac

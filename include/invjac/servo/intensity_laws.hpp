@@ -1,0 +1,101 @@
+#pragma once
+// Control laws on gray levels: J⊕ on intensities (learned) and photometric
+// servoing (Collewet, Marchand, Chaumette ICRA 2008).
+//
+// Both are a coarse-to-fine cascade of constant linear maps C_k on the
+// features of stage k (gray levels of a smoothed view at fixed pixels):
+//   d_k = C_k (x_k - x_k*)       estimate of the displacement log(cdMc)
+// Stage k+1 takes over when d_k lies well inside its range, so coarse stages
+// (strong smoothing, large range) bring the camera into the basin of the
+// fine ones (little smoothing, small range, precise). The twist is
+// -lambda d of the finest stage reached. For J⊕, C_k is learned from
+// rendered views; for photometric servoing C_k = (H + mu diag H)⁻¹ L_Iᵀ with
+// L_I from the desired view's gradients, so it gets exactly the same
+// smoothing. An optional roll search first tries the grid rotated about the
+// optical axis (the features of the camera rolled by that angle) and keeps
+// the best match, which extends J⊕ to the paper's 160° and 180° rolls.
+#include <memory>
+#include <vector>
+
+#include "invjac/servo/displacement.hpp"
+#include "invjac/servo/intensity_features.hpp"
+#include "invjac/servo/law.hpp"
+
+namespace invjac {
+
+struct IntensityStageSpec {
+  IntensityLayout layout;
+  // Learning perturbations (J⊕) and the range used to switch stages.
+  double max_rotation_deg = 10;
+  double max_translation_m = 0.1;
+  double max_roll_deg = 0;
+  int samples = 2000;
+  // Tikhonov term relative to the mean squared feature difference (J⊕).
+  double ridge = 1e-3;
+};
+
+struct IntensityLawOptions {
+  int downscale = 2;                        // working camera = scenario camera / downscale
+  std::vector<IntensityStageSpec> stages;   // coarse to fine
+  int roll_hypotheses = 24;                 // grid rotations tried (<= 1: no roll search)
+  double switch_margin = 0.5;               // next stage when |d| < margin * its range
+  double mu = 0.01;                         // photometric: Levenberg-Marquardt damping
+  DisplacementDistribution::Shape shape = DisplacementDistribution::Shape::Ball;
+  DisplacementDistribution::Centre centre = DisplacementDistribution::Centre::Target;
+  std::string describe() const;
+};
+
+// The cascade docs/servo.md measured (3 stages on a 320x240 working view).
+IntensityLawOptions defaultIntensityOptions();
+
+class IntensityCascadeLaw : public ServoLaw {
+ public:
+  struct Stage {
+    std::shared_ptr<const IntensityFeatures> features;
+    std::shared_ptr<const Eigen::MatrixXd> C;  // 6 x m
+    Eigen::VectorXd x_star;
+    double max_rotation_rad = 0, max_translation_m = 0;
+  };
+  IntensityCascadeLaw(std::string name, const ServoContext& context, const IntensityLawOptions& options,
+                      std::vector<Stage> stages, double learn_ms);
+
+  std::string name() const override { return name_; }
+  const PinholeCamera* viewCamera() const override { return &camera_; }
+  Eigen::VectorXd features(const Observation& obs) override;
+  Vector6d control(const Eigen::VectorXd& x, const Observation& obs) override;
+  double featureError() const override { return error_; }
+  std::unique_ptr<ServoLaw> clone() const override { return std::make_unique<IntensityCascadeLaw>(*this); }
+  double learnMilliseconds() const override { return learn_ms_; }
+
+  const std::vector<Stage>& stages() const { return stages_; }
+  int lastStage() const { return last_stage_; }   // stage used by the last control()
+  double lastRoll() const { return roll_; }       // roll hypothesis of the last features()
+
+ private:
+  std::string name_;
+  PinholeCamera camera_;
+  double lambda_, margin_, depth_;
+  int roll_hypotheses_;
+  std::vector<Stage> stages_;
+  double learn_ms_;
+  double roll_ = 0, error_ = 0;
+  int last_stage_ = 0;
+};
+
+// J⊕ on intensities: learns (or loads from context.cache_dir) one J⊕ per stage.
+std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& context,
+                                                           const IntensityLawOptions& options);
+// Photometric servoing with the same stages (roll search off unless options ask for it).
+std::unique_ptr<IntensityCascadeLaw> makePhotometricLaw(const ServoContext& context,
+                                                        const IntensityLawOptions& options);
+
+// m x 6 luminance interaction matrix of features f at the desired pose, from
+// the gradients of the smoothed desired view (depths from the target plane).
+Eigen::MatrixXd luminanceInteractionMatrix(const IntensityFeatures& f, const cv::Mat& smoothed_desired,
+                                           const Pose& desired_cMo);
+
+// Rotation angle and orbit translation of a displacement cdMc, in the terms
+// of DisplacementDistribution::Centre::Target with centre depth `depth`.
+void displacementSize(const Pose& cdMc, double depth, double* rotation_rad, double* translation_m);
+
+}  // namespace invjac

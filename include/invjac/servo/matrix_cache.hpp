@@ -1,0 +1,46 @@
+#pragma once
+// On-disk cache of learned matrices, so a second run of a scenario does not
+// relearn. The key is a hash of a canonical text of everything that affects
+// the result (camera, target texture and size, desired pose, layout,
+// perturbation distribution, sample count, seed, format version).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "invjac/geometry/camera.hpp"
+#include "invjac/geometry/pose.hpp"
+#include "invjac/scene/target.hpp"
+
+namespace invjac {
+
+// 64-bit FNV-1a, stable across platforms and runs.
+std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t seed = 14695981039346656037ull);
+std::uint64_t fnv1a64(const std::string& text);
+
+// Canonical text of a camera, a target (texture hashed) and a pose.
+std::string describe(const PinholeCamera& camera);
+std::string describe(const PlanarTarget& target);
+std::string describe(const Pose& pose);
+
+// The default cache directory: $XDG_CACHE_HOME/invjac, else
+// $HOME/.cache/invjac, else ./.invjac-cache.
+std::string defaultCacheDirectory();
+
+class MatrixCache {
+ public:
+  // Empty directory: a disabled cache (load misses, store does nothing).
+  explicit MatrixCache(std::string directory);
+  bool enabled() const { return !dir_.empty(); }
+  // File of a key: DIR/<name>-<16 hex digits of the hash>.bin
+  std::string path(const std::string& name, const std::string& key) const;
+  // A missing, truncated or mismatching file is a miss (never an error).
+  std::optional<Eigen::MatrixXd> load(const std::string& name, const std::string& key) const;
+  // Writes atomically, creating the directory; throws std::runtime_error on failure.
+  void store(const std::string& name, const std::string& key, const Eigen::MatrixXd& M) const;
+
+ private:
+  std::string dir_;
+};
+
+}  // namespace invjac

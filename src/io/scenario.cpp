@@ -1,0 +1,135 @@
+#include "invjac/io/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "invjac/core/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace invjac {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+void checkKeys(const json& j, const std::string& where, const std::set<std::string>& allowed) {
+  if (!j.is_object()) throw std::invalid_argument("scenario: '" + where + "' must be an object");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!allowed.count(it.key()))
+      throw std::invalid_argument("scenario: unknown field '" + (where.empty() ? "" : where + ".") + it.key() + "'");
+}
+
+double number(const json& j, const std::string& what) {
+  if (!j.is_number()) throw std::invalid_argument("scenario: '" + what + "' must be a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) throw std::invalid_argument("scenario: '" + what + "' is not finite");
+  return v;
+}
+
+int integer(const json& j, const std::string& what) {
+  if (!j.is_number_integer()) throw std::invalid_argument("scenario: '" + what + "' must be an integer");
+  const auto v = j.get<long long>();
+  if (v < -1000000000LL || v > 1000000000LL) throw std::invalid_argument("scenario: '" + what + "' is out of range");
+  return static_cast<int>(v);
+}
+
+Eigen::Vector3d vector3(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw std::invalid_argument("scenario: '" + what + "' must be an array of 3 numbers");
+  return {number(j[0], what + "[0]"), number(j[1], what + "[1]"), number(j[2], what + "[2]")};
+}
+
+Pose pose(const json& j, const std::string& where, const Pose& fallback) {
+  checkKeys(j, where, {"translation_m", "rotation_thetau_deg"});
+  Eigen::Vector3d t = fallback.translation(), r = fallback.thetaU();
+  if (j.contains("translation_m")) t = vector3(j["translation_m"], where + ".translation_m");
+  if (j.contains("rotation_thetau_deg")) r = vector3(j["rotation_thetau_deg"], where + ".rotation_thetau_deg") * kDeg;
+  return Pose::fromThetaU(t, r);
+}
+
+}  // namespace
+
+Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, const std::string& name) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error("scenario '" + name + "': malformed JSON: " + e.what());
+  }
+  Scenario s;
+  s.name = name;
+  checkKeys(j, "", {"camera", "target", "desired_cMo", "initial_displacement", "lambda", "max_iterations", "learning"});
+  if (j.contains("camera")) {
+    // Same fields as camera.json (DESIGN.md).
+    const json& c = j["camera"];
+    checkKeys(c, "camera", {"fx", "fy", "cx", "cy", "width", "height"});
+    if (c.contains("fx")) s.camera.fx = number(c["fx"], "camera.fx");
+    if (c.contains("fy")) s.camera.fy = number(c["fy"], "camera.fy");
+    if (c.contains("width")) s.camera.width = integer(c["width"], "camera.width");
+    if (c.contains("height")) s.camera.height = integer(c["height"], "camera.height");
+    // Principal point defaults to the centre of the (possibly resized) image.
+    s.camera.cx = c.contains("cx") ? number(c["cx"], "camera.cx") : 0.5 * s.camera.width - 0.5;
+    s.camera.cy = c.contains("cy") ? number(c["cy"], "camera.cy") : 0.5 * s.camera.height - 0.5;
+    try {
+      s.camera.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("scenario: camera: ") + e.what());
+    }
+  }
+  double width_m = 1.0, height_m = 1.0;
+  if (j.contains("target")) {
+    const json& t = j["target"];
+    checkKeys(t, "target", {"texture", "width_m", "height_m"});
+    if (t.contains("texture")) {
+      if (!t["texture"].is_string()) throw std::invalid_argument("scenario: 'target.texture' must be a string");
+      s.texture = t["texture"].get<std::string>();
+    }
+    if (t.contains("width_m")) width_m = number(t["width_m"], "target.width_m");
+    if (t.contains("height_m")) height_m = number(t["height_m"], "target.height_m");
+    if (!(width_m > 0)) throw std::invalid_argument("scenario: 'target.width_m' must be positive");
+    if (!(height_m > 0)) throw std::invalid_argument("scenario: 'target.height_m' must be positive");
+  }
+  if (s.texture == "builtin") {
+    s.target = std::make_shared<const PlanarTarget>(PlanarTarget::builtin(width_m, height_m));
+  } else {
+    const fs::path p = fs::path(s.texture).is_absolute() ? fs::path(s.texture) : fs::path(base_dir) / s.texture;
+    s.target = std::make_shared<const PlanarTarget>(PlanarTarget::fromImageFile(p.string(), width_m, height_m));
+  }
+  if (j.contains("desired_cMo")) s.desired_cMo = pose(j["desired_cMo"], "desired_cMo", s.desired_cMo);
+  if (j.contains("initial_displacement"))
+    s.initial_displacement = pose(j["initial_displacement"], "initial_displacement", Pose());
+  if (j.contains("lambda")) s.lambda = number(j["lambda"], "lambda");
+  if (j.contains("max_iterations")) s.max_iterations = integer(j["max_iterations"], "max_iterations");
+  if (j.contains("learning")) {
+    const json& l = j["learning"];
+    checkKeys(l, "learning", {"samples", "max_rotation_deg", "max_translation_m", "seed"});
+    if (l.contains("samples")) s.samples = integer(l["samples"], "learning.samples");
+    if (l.contains("max_rotation_deg")) s.max_rotation_deg = number(l["max_rotation_deg"], "learning.max_rotation_deg");
+    if (l.contains("max_translation_m")) s.max_translation_m = number(l["max_translation_m"], "learning.max_translation_m");
+    if (l.contains("seed")) {
+      const int seed = integer(l["seed"], "learning.seed");
+      if (seed < 0) throw std::invalid_argument("scenario: 'learning.seed' must be non-negative");
+      s.seed = static_cast<std::uint64_t>(seed);
+    }
+  }
+  s.validate();
+  return s;
+}
+
+Scenario loadScenarioFile(const std::string& path) {
+  const std::string text = readText(path);
+  const fs::path p(path);
+  return scenarioFromJson(text, p.parent_path().string(), p.stem().string());
+}
+
+Scenario loadScenario(const std::string& name_or_path) {
+  for (const auto& n : paperScenarioNames())
+    if (n == name_or_path) return paperScenario(n);
+  if (fs::path(name_or_path).extension() != ".json" && !fs::exists(name_or_path))
+    return paperScenario(name_or_path);  // unknown name: the error lists the known ones
+  return loadScenarioFile(name_or_path);
+}
+
+}  // namespace invjac

@@ -1,0 +1,263 @@
+#include "invjac/servo/intensity_laws.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "invjac/core/progress.hpp"
+#include "invjac/learn/learner.hpp"
+#include "invjac/scene/view.hpp"
+#include "invjac/servo/interaction.hpp"
+#include "invjac/servo/matrix_cache.hpp"
+
+namespace invjac {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double millisecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void checkOptions(const IntensityLawOptions& o) {
+  if (o.stages.empty()) throw std::invalid_argument("intensity law: no stages");
+  if (o.downscale < 1) throw std::invalid_argument("intensity law: downscale must be at least 1");
+  if (!(o.switch_margin > 0) || !(o.mu >= 0)) throw std::invalid_argument("intensity law: bad switch margin or mu");
+  for (const auto& s : o.stages)
+    if (s.samples < 7 || !(s.max_rotation_deg >= 0) || !(s.max_translation_m >= 0) || !(s.ridge >= 0))
+      throw std::invalid_argument("intensity law: a stage needs >= 7 samples and non-negative ranges and ridge");
+}
+
+DisplacementDistribution stageDistribution(const IntensityLawOptions& o, const IntensityStageSpec& s, double depth) {
+  DisplacementDistribution d;
+  d.shape = o.shape;
+  d.centre = o.centre;
+  d.max_rotation_rad = s.max_rotation_deg * kDeg;
+  d.max_translation_m = s.max_translation_m;
+  d.max_roll_rad = s.max_roll_deg * kDeg;
+  d.target_depth_m = depth;
+  return d;
+}
+
+}  // namespace
+
+std::string IntensityLawOptions::describe() const {
+  std::ostringstream s;
+  s.precision(17);
+  s << "downscale=" << downscale << ";shape=" << static_cast<int>(shape) << ";centre=" << static_cast<int>(centre);
+  for (const auto& st : stages)
+    s << ";stage(" << st.layout.describe() << ",rot=" << st.max_rotation_deg << ",trans=" << st.max_translation_m
+      << ",roll=" << st.max_roll_deg << ",N=" << st.samples << ",ridge=" << st.ridge << ")";
+  return s.str();
+}
+
+IntensityLawOptions defaultIntensityOptions() {
+  IntensityLawOptions o;
+  o.downscale = 2;
+  IntensityStageSpec coarse;
+  coarse.layout.grid = 16;
+  coarse.layout.blur_sigma_px = 8;
+  coarse.max_rotation_deg = 40;
+  coarse.max_translation_m = 0.4;
+  coarse.samples = 2500;
+  IntensityStageSpec middle;
+  middle.layout.grid = 20;
+  middle.layout.blur_sigma_px = 4;
+  middle.max_rotation_deg = 15;
+  middle.max_translation_m = 0.15;
+  middle.samples = 2000;
+  IntensityStageSpec fine;
+  fine.layout.grid = 24;
+  fine.layout.blur_sigma_px = 2;
+  fine.max_rotation_deg = 5;
+  fine.max_translation_m = 0.05;
+  fine.samples = 1500;
+  o.stages = {coarse, middle, fine};
+  return o;
+}
+
+void displacementSize(const Pose& cdMc, double depth, double* rotation_rad, double* translation_m) {
+  const Eigen::Vector3d p(0, 0, depth);
+  *rotation_rad = rotationAngle(cdMc.rotation());
+  *translation_m = (cdMc.translation() - (p - cdMc.rotation() * p)).norm();
+}
+
+IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& context,
+                                         const IntensityLawOptions& options, std::vector<Stage> stages,
+                                         double learn_ms)
+    : name_(std::move(name)),
+      camera_(downscaledCamera(context.camera, options.downscale)),
+      lambda_(context.lambda),
+      margin_(options.switch_margin),
+      depth_(planeDepth(context.desired_cMo, 0, 0)),
+      roll_hypotheses_(options.roll_hypotheses),
+      stages_(std::move(stages)),
+      learn_ms_(learn_ms) {}
+
+Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
+  // One smoothed view per stage; the roll hypothesis is chosen on the
+  // coarsest stage, whose smoothing tolerates the residual half-step.
+  std::vector<cv::Mat> smoothed(stages_.size());
+  for (std::size_t k = 0; k < stages_.size(); ++k) smoothed[k] = stages_[k].features->smooth(obs.view);
+  roll_ = 0;
+  if (roll_hypotheses_ > 1) {
+    double best = (stages_[0].features->sample(smoothed[0]) - stages_[0].x_star).squaredNorm();
+    for (int h = 1; h < roll_hypotheses_; ++h) {
+      const double roll = 2.0 * M_PI * h / roll_hypotheses_;
+      const double e = (stages_[0].features->sample(smoothed[0], roll) - stages_[0].x_star).squaredNorm();
+      if (e < best) best = e, roll_ = roll;
+    }
+  }
+  Eigen::Index total = 0;
+  for (const auto& s : stages_) total += s.x_star.size();
+  Eigen::VectorXd x(total);
+  Eigen::Index at = 0;
+  for (std::size_t k = 0; k < stages_.size(); ++k) {
+    const Eigen::VectorXd xk = stages_[k].features->sample(smoothed[k], roll_);
+    x.segment(at, xk.size()) = xk;
+    at += xk.size();
+  }
+  return x;
+}
+
+Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observation&) {
+  Eigen::Index at = 0;
+  Vector6d d = Vector6d::Zero();
+  for (std::size_t k = 0; k < stages_.size(); ++k) {
+    const Stage& s = stages_[k];
+    const Eigen::Index m = s.x_star.size();
+    const Eigen::VectorXd e = x.segment(at, m) - s.x_star;
+    at += m;
+    d = *s.C * e;
+    last_stage_ = static_cast<int>(k);
+    error_ = std::sqrt(e.squaredNorm() / static_cast<double>(m));
+    if (k + 1 == stages_.size()) break;
+    double rot = 0, trans = 0;
+    displacementSize(Pose::exp(d), depth_, &rot, &trans);
+    const Stage& next = stages_[k + 1];
+    if (!(rot < margin_ * next.max_rotation_rad && trans < margin_ * next.max_translation_m)) break;
+  }
+  // Features were sampled as the camera rolled by roll_ would see them, so
+  // the estimate is of that virtual camera: cdMc = exp(d) * Rz(roll)^-1.
+  if (roll_ == 0) return -lambda_ * d;
+  const Pose cdMc = Pose::exp(d) * Pose(rotationExp(Eigen::Vector3d(0, 0, -roll_)), Eigen::Vector3d::Zero());
+  return -lambda_ * cdMc.log();
+}
+
+Eigen::MatrixXd luminanceInteractionMatrix(const IntensityFeatures& f, const cv::Mat& smoothed, const Pose& cdMo) {
+  cv::Mat gx, gy;
+  // Central differences, gray levels per working pixel.
+  cv::Sobel(smoothed, gx, CV_32F, 1, 0, 1, 0.5, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(smoothed, gy, CV_32F, 0, 1, 1, 0.5, 0, cv::BORDER_REPLICATE);
+  Eigen::VectorXf ix, iy;
+  sampleBilinear(gx, f.points(), ix, 0.0f);
+  sampleBilinear(gy, f.points(), iy, 0.0f);
+  const PinholeCamera& cam = f.camera();
+  Eigen::MatrixXd L(f.size(), 6);
+  for (int k = 0; k < f.size(); ++k) {
+    const Eigen::Vector2d q = cam.pixelToNormalized(f.points()[static_cast<std::size_t>(k)]);
+    const double Z = planeDepth(cdMo, q.x(), q.y());
+    // d(pixel)/d(normalized) = focal length.
+    L.row(k) = luminanceInteractionRow(q.x(), q.y(), Z, double(ix(k)) * cam.fx, double(iy(k)) * cam.fy).transpose();
+  }
+  return L;
+}
+
+namespace {
+
+struct Prepared {
+  PinholeCamera camera;
+  std::shared_ptr<ViewRenderer> renderer;
+  double depth;
+};
+
+Prepared prepare(const ServoContext& context, const IntensityLawOptions& options) {
+  checkOptions(options);
+  if (!context.target) throw std::invalid_argument("intensity law: no target");
+  Prepared p;
+  p.camera = downscaledCamera(context.camera, options.downscale);
+  p.renderer = std::make_shared<ViewRenderer>(p.camera, *context.target);
+  p.depth = planeDepth(context.desired_cMo, 0, 0);
+  return p;
+}
+
+}  // namespace
+
+std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& context,
+                                                           const IntensityLawOptions& options) {
+  const Prepared p = prepare(context, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  const MatrixCache cache(context.cache_dir);
+  const Pose cdMo = context.desired_cMo;
+  const cv::Mat desired_view = p.renderer->renderFloat(cdMo);
+  std::vector<IntensityCascadeLaw::Stage> stages;
+  bool learned = false;
+  for (std::size_t k = 0; k < options.stages.size(); ++k) {
+    const IntensityStageSpec& spec = options.stages[k];
+    IntensityCascadeLaw::Stage stage;
+    auto features = std::make_shared<const IntensityFeatures>(p.camera, *context.target, cdMo, spec.layout);
+    stage.features = features;
+    stage.x_star = features->extract(desired_view);
+    stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDeg;
+    stage.max_translation_m = spec.max_translation_m;
+    const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
+    const std::uint64_t seed = context.seed * 1000003ull + k;
+    const std::string key = "jplus-intensity-v1;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
+                            describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
+                            spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
+                            ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(seed);
+    if (auto cached = cache.load("jplus-intensity", key); cached && cached->rows() == 6 && cached->cols() == stage.x_star.size()) {
+      stage.C = std::make_shared<const Eigen::MatrixXd>(std::move(*cached));
+    } else {
+      const FunctionSampler sampler = displacementSampler(dist);
+      const Eigen::MatrixXd dTheta = sampler.draw(spec.samples, seed);
+      const std::shared_ptr<ViewRenderer> renderer = p.renderer;
+      const VectorFunction f = [renderer, features, cdMo](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
+        return features->extract(renderer->renderFloat(applyTwist(cdMo, theta)));
+      };
+      const Eigen::MatrixXd dX =
+          featureDifferences(f, Eigen::VectorXd::Zero(6), stage.x_star, dTheta, context.threads, context.progress,
+                             "learning J⊕ intensities, stage " + std::to_string(k + 1) + "/" +
+                                 std::to_string(options.stages.size()));
+      // Ridge relative to the mean squared feature difference per sample.
+      const double rho = spec.ridge * dX.squaredNorm() / static_cast<double>(dX.rows());
+      Eigen::MatrixXd C = solveInverseJacobian(dTheta, dX, rho);
+      cache.store("jplus-intensity", key, C);
+      stage.C = std::make_shared<const Eigen::MatrixXd>(std::move(C));
+      learned = true;
+    }
+    stages.push_back(std::move(stage));
+  }
+  const double ms = learned ? millisecondsSince(t0) : 0.0;
+  return std::make_unique<IntensityCascadeLaw>("jplus-intensity", context, options, std::move(stages), ms);
+}
+
+std::unique_ptr<IntensityCascadeLaw> makePhotometricLaw(const ServoContext& context,
+                                                        const IntensityLawOptions& options) {
+  const Prepared p = prepare(context, options);
+  const cv::Mat desired_view = p.renderer->renderFloat(context.desired_cMo);
+  std::vector<IntensityCascadeLaw::Stage> stages;
+  for (const IntensityStageSpec& spec : options.stages) {
+    IntensityLayout layout = spec.layout;
+    layout.normalize = false;  // the luminance model is on raw gray levels
+    IntensityCascadeLaw::Stage stage;
+    auto features = std::make_shared<const IntensityFeatures>(p.camera, *context.target, context.desired_cMo, layout);
+    const cv::Mat smoothed = features->smooth(desired_view);
+    stage.features = features;
+    stage.x_star = features->sample(smoothed);
+    const Eigen::MatrixXd L = luminanceInteractionMatrix(*features, smoothed, context.desired_cMo);
+    Eigen::MatrixXd H = L.transpose() * L;
+    H.diagonal() *= 1.0 + options.mu;
+    // The Levenberg-Marquardt step (H + mu diag H)⁻¹ L_Iᵀ e estimates the
+    // displacement; the twist is -lambda times it, as for J⊕.
+    stage.C = std::make_shared<const Eigen::MatrixXd>(H.ldlt().solve(L.transpose()));
+    stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDeg;
+    stage.max_translation_m = spec.max_translation_m;
+    stages.push_back(std::move(stage));
+  }
+  return std::make_unique<IntensityCascadeLaw>("photometric", context, options, std::move(stages), 0.0);
+}
+
+}  // namespace invjac

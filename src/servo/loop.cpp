@@ -1,0 +1,91 @@
+#include "invjac/servo/loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "invjac/scene/view.hpp"
+
+namespace invjac {
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+}  // namespace
+
+ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTarget& target, const Pose& desired_cMo,
+                     const Pose& initial_cMo, const ServoOptions& options) {
+  ServoResult r;
+  r.method = law.name();
+  r.learn_ms = law.learnMilliseconds();
+  law.reset();
+  std::unique_ptr<ViewRenderer> renderer;
+  if (const PinholeCamera* vc = law.viewCamera()) renderer = std::make_unique<ViewRenderer>(*vc, target);
+  std::unique_ptr<ViewRenderer> full_renderer;
+  if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target);
+  const double rot_tol = options.converged_rotation_deg * M_PI / 180.0;
+  Pose cMo = initial_cMo;
+  for (int it = 0;; ++it) {
+    ServoStep step;
+    step.iteration = it;
+    const PoseError err = poseError(desired_cMo, cMo);
+    step.translation_error_m = err.translation_m;
+    step.rotation_error_rad = err.rotation_rad;
+    const auto corners = target.corners();
+    Observation obs;
+    bool behind = false;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Eigen::Vector3d Xc = cMo * corners[k];
+      obs.depths[k] = Xc.z();
+      behind = behind || Xc.z() < options.min_depth_m;
+      obs.corners_px[k] = camera.project(Xc);
+      if (!camera.contains(obs.corners_px[k])) r.points_left_image = true;
+    }
+    step.corners_px = obs.corners_px;
+    r.final_translation_error_m = err.translation_m;
+    r.final_rotation_error_deg = err.rotation_rad * 180.0 / M_PI;
+    const bool done = err.translation_m < options.converged_translation_m && err.rotation_rad < rot_tol;
+    if (behind) r.stop_reason = "behind_camera";
+    else if (!std::isfinite(err.translation_m) || err.translation_m > options.max_translation_error_m)
+      r.stop_reason = "diverged";
+    else if (done && options.stop_when_converged) r.stop_reason = "converged";
+    else if (it >= options.max_iterations) r.stop_reason = done ? "converged" : "max_iterations";
+    if (!r.stop_reason.empty()) {
+      r.converged = r.stop_reason == "converged";
+      r.steps.push_back(step);
+      break;
+    }
+    const auto t0 = Clock::now();
+    if (renderer) obs.view = renderer->renderFloat(cMo);
+    const auto t1 = Clock::now();
+    const Eigen::VectorXd x = law.features(obs);
+    const auto t2 = Clock::now();
+    const Vector6d xi = law.control(x, obs);
+    const auto t3 = Clock::now();
+    step.render_ms = ms(t0, t1);
+    step.feature_ms = ms(t1, t2);
+    step.control_ms = ms(t2, t3);
+    step.feature_error = law.featureError();
+    step.twist = xi;
+    if (full_renderer) r.views.push_back(full_renderer->render(cMo));
+    r.steps.push_back(step);
+    if (!xi.allFinite()) {
+      r.stop_reason = "diverged";
+      break;
+    }
+    cMo = applyTwist(cMo, xi);
+    r.iterations = it + 1;
+  }
+  double rs = 0, fs = 0, cs = 0;
+  int n = 0;
+  for (const auto& s : r.steps)
+    if (s.iteration < r.iterations) rs += s.render_ms, fs += s.feature_ms, cs += s.control_ms, ++n;
+  if (n > 0) {
+    r.render_ms = rs / n;
+    r.feature_ms = fs / n;
+    r.control_ms = cs / n;
+    r.ms_per_iteration = r.render_ms + r.feature_ms + r.control_ms;
+  }
+  return r;
+}
+
+}  // namespace invjac
