@@ -43,6 +43,13 @@ inline float bilinearClamped(const cv::Mat& img, double x, double y) {
   return top + fy * (bottom - top);
 }
 
+// Mip-map level offset: a box-filtered level plus bilinear lookup blurs more
+// than a pixel's footprint; half a level finer brings views closest to the
+// area average over each pixel (what a camera integrates; measured against
+// supersampled ray casting in tests/scene/test_fidelity.cpp).
+const double kLodBias = -0.5;
+const int kMaxTaps = 8;
+
 // Everything one view needs per point, computed once per pose.
 struct ViewMap {
   double g[9];  // inverse homography, image pixels -> texture pixels (row-major)
@@ -70,10 +77,29 @@ struct ViewMap {
     // Texture footprint of one image pixel: the columns of d(u, v)/d(x, y).
     const double dudx = (g[0] - u * g[6]) * inv, dvdx = (g[3] - v * g[6]) * inv;
     const double dudy = (g[1] - u * g[7]) * inv, dvdy = (g[4] - v * g[7]) * inv;
-    const double rho2 = std::max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy);
-    if (rho2 <= 1.0) return bilinearClamped(lv[0], u, v);  // magnified: no filtering needed
-    const double top = static_cast<double>(lv.size() - 1);
-    const double lambda = std::min(0.5 * std::log2(rho2), top);
+    const double lx2 = dudx * dudx + dvdx * dvdx, ly2 = dudy * dudy + dvdy * dvdy;
+    const double major2 = std::max(lx2, ly2);
+    if (major2 <= 1.0) return bilinearClamped(lv[0], u, v);  // magnified: no filtering needed
+    // Anisotropic: up to kMaxTaps trilinear taps along the footprint's major
+    // axis, each filtering a square of the minor axis' size.
+    const double minor2 = std::max(std::min(lx2, ly2), 1e-300);
+    const int taps = std::min(kMaxTaps, static_cast<int>(std::ceil(std::sqrt(major2 / minor2) - 1e-9)));
+    const double tap2 = major2 / (static_cast<double>(taps) * taps);
+    const double lambda = 0.5 * std::log2(tap2) + kLodBias;
+    if (taps == 1) return trilinear(lambda, u, v);
+    const double au = lx2 >= ly2 ? dudx : dudy, av = lx2 >= ly2 ? dvdx : dvdy;
+    float acc = 0;
+    for (int i = 0; i < taps; ++i) {
+      const double s = (i + 0.5) / taps - 0.5;
+      acc += trilinear(lambda, u + s * au, v + s * av);
+    }
+    return acc / static_cast<float>(taps);
+  }
+
+  float trilinear(double lambda, double u, double v) const {
+    const std::vector<cv::Mat>& lv = *levels;
+    if (lambda <= 0) return bilinearClamped(lv[0], u, v);
+    lambda = std::min(lambda, static_cast<double>(lv.size() - 1));
     const int l0 = static_cast<int>(lambda);
     const auto f = static_cast<float>(lambda - l0);
     const float s0 = sampleLevel(l0, u, v);

@@ -4,8 +4,9 @@
 // chosen image points without rendering the whole view.
 //
 // Both go through the same per-point lookup (image point -> inverse
-// homography -> texture, bilinear, on a mip-map level chosen by the local
-// minification), so rendering then sampling and sampling directly agree.
+// homography -> texture; bilinear when magnified; when minified, trilinear
+// mip-map taps along the pixel footprint's major axis, level chosen by its
+// minor axis), so a rendered pixel and a sample at its centre are equal.
 #include <Eigen/Core>
 #include <array>
 #include <opencv2/core.hpp>
@@ -29,7 +30,7 @@ std::array<Eigen::Vector2d, 4> projectCorners(const PinholeCamera& camera, const
 struct RenderOptions {
   float background = 128.0f;   // uniform background gray level
   cv::Mat background_image;    // if set (8-bit gray, camera size): used instead
-  bool antialias = true;       // mip-mapped (trilinear) lookup when minified
+  bool antialias = true;       // filtered (anisotropic trilinear) lookup when minified
 };
 
 // A renderer for one target: owns the texture's mip-map pyramid so many views
