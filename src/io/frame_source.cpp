@@ -2,12 +2,50 @@
 
 #include <cctype>
 #include <filesystem>
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 #include <stdexcept>
 
 namespace invjac {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// Expands the single %d / %0Nd of an image pattern (parsed here rather than
+// handed to printf: the pattern comes from the command line).
+std::string formatPattern(const std::string& pattern, int number) {
+  const std::size_t pc = pattern.find('%');
+  std::size_t end = pc + 1;
+  bool zero = false;
+  if (end < pattern.size() && pattern[end] == '0') {
+    zero = true;
+    ++end;
+  }
+  int width = 0;
+  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end])))
+    width = width * 10 + (pattern[end++] - '0');
+  if (pc == std::string::npos || end >= pattern.size() || pattern[end] != 'd' ||
+      pattern.find('%', end + 1) != std::string::npos)
+    throw std::runtime_error("frame source: image pattern " + pattern + " must contain one %d or %0Nd");
+  std::string digits = std::to_string(number);
+  if (static_cast<int>(digits.size()) < width) digits.insert(0, static_cast<std::size_t>(width) - digits.size(), zero ? '0' : ' ');
+  return pattern.substr(0, pc) + digits + pattern.substr(end + 1);
+}
+
+}  // namespace
+
+bool FrameSource::nextImage(cv::Mat& frame) {
+  const std::string path = formatPattern(pattern_, next_number_);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return false;
+  frame = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (frame.empty()) throw std::runtime_error("frame source: cannot read image " + path);
+  ++next_number_;
+  return true;
+}
 
 bool FrameSource::isSequenceFolder(const std::string& path) {
   std::error_code ec;
@@ -26,9 +64,13 @@ FrameSource::FrameSource(const std::string& spec) : description_(spec) {
     const fs::path pattern = fs::path(spec) / "frames" / "%04d.png";
     if (!fs::exists(fs::path(spec) / "frames" / "0000.png", ec))
       throw std::runtime_error("frame source: sequence folder " + spec + " has no frames/0000.png");
-    capture_.open(pattern.string(), cv::CAP_IMAGES);
+    pattern_ = pattern.string();
   } else if (spec.find('%') != std::string::npos) {
-    capture_.open(spec, cv::CAP_IMAGES);
+    pattern_ = spec;
+    // Numbering starts at 0 or 1.
+    if (!fs::exists(formatPattern(pattern_, 0), ec)) next_number_ = 1;
+    if (!fs::exists(formatPattern(pattern_, next_number_), ec))
+      throw std::runtime_error("frame source: no image matches " + spec + " (tried numbers 0 and 1)");
   } else {
     if (!fs::exists(spec, ec)) throw std::runtime_error("frame source: " + spec + " does not exist");
     if (fs::is_directory(spec, ec))
@@ -37,9 +79,9 @@ FrameSource::FrameSource(const std::string& spec) : description_(spec) {
                                "use an image pattern such as DIR/%04d.png");
     capture_.open(spec);
   }
-  if (!capture_.isOpened()) throw std::runtime_error("frame source: cannot open " + description_);
+  if (pattern_.empty() && !capture_.isOpened()) throw std::runtime_error("frame source: cannot open " + description_);
   cv::Mat frame;
-  if (!capture_.read(frame) || frame.empty()) throw std::runtime_error("frame source: " + description_ + " holds no frame");
+  if (!(pattern_.empty() ? capture_.read(frame) : nextImage(frame)) || frame.empty()) throw std::runtime_error("frame source: " + description_ + " holds no frame");
   if (frame.channels() == 3)
     cv::cvtColor(frame, first_, cv::COLOR_BGR2GRAY);
   else if (frame.channels() == 4)
@@ -59,7 +101,7 @@ bool FrameSource::read(cv::Mat& gray) {
     return true;
   }
   cv::Mat frame;
-  if (!capture_.read(frame) || frame.empty()) return false;
+  if (!(pattern_.empty() ? capture_.read(frame) : nextImage(frame)) || frame.empty()) return false;
   if (frame.channels() == 3)
     cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
   else if (frame.channels() == 4)

@@ -42,7 +42,9 @@ std::vector<Eigen::Vector2d> gradientPoints(const cv::Mat& template_image, int c
     int x, y;
   };
   std::vector<Cand> cands;
-  const int border = 2;
+  // Keep away from the template's outline: the strongest gradients are often
+  // the target's edge against a background that does not move with it.
+  const int border = std::max(2, static_cast<int>(0.06 * std::min(mag.rows, mag.cols)));
   for (int y = border; y < mag.rows - border; ++y)
     for (int x = border; x < mag.cols - border; ++x) cands.push_back({mag.at<float>(y, x), x, y});
   std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.g > b.g; });

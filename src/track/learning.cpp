@@ -83,14 +83,14 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Quad& corners, const 
   const int N = cfg.samples_per_level > 0 ? cfg.samples_per_level : 3 * m;
 
   for (std::size_t level = 0; level < cfg.ranges.size(); ++level) {
-    const Eigen::VectorXd half = warp->halfRanges(ref, cfg.ranges[level]);
-    // Uniform in the box, redrawn while the perturbed template would fold
-    // (the tracker would never be in such a state).
+    // Redrawn while the perturbed template would fold (the tracker would
+    // never be in such a state).
     const WarpModel* w = warp.get();
-    FunctionSampler sampler(n, [half, w, ref, n](Rng& rng) {
-      Eigen::VectorXd d(n);
+    const double fraction = cfg.ranges[level];
+    FunctionSampler sampler(n, [w, ref, fraction](Rng& rng) {
+      Eigen::VectorXd d;
       for (int attempt = 0;; ++attempt) {
-        for (int i = 0; i < n; ++i) d(i) = rng.uniform(-half(i), half(i));
+        d = w->drawPerturbation(ref, fraction, rng);
         if (attempt >= 100 || isValidQuad(w->imageCorners(w->perturb(ref, d)), 1.0)) break;
       }
       return d;

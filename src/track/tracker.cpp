@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace invjac {
@@ -49,11 +50,25 @@ WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start,
   WarpState s = start;
   Eigen::VectorXf x;
   int count = 0;
+  // Every iteration samples the frame anyway, so the pass can keep the state
+  // that matched the template best: a coarse level that overshoots on a
+  // frame it was not needed for cannot throw the estimate away.
+  WarpState best = start;
+  float best_err = std::numeric_limits<float>::infinity();
+  auto residual = [&](const WarpState& st) {
+    sampleWarped(frame, st.H, m.points, x);
+    if (m.config.normalize) normalizeFeatures(x);
+    x -= m.reference;
+    const float e = x.squaredNorm();
+    if (e < best_err) {
+      best_err = e;
+      best = st;
+    }
+  };
   for (const CascadeLevel& level : m.levels) {
     for (int it = 0; it < options_.iterations; ++it) {
-      sampleWarped(frame, s.H, m.points, x);
-      if (m.config.normalize) normalizeFeatures(x);
-      const Eigen::VectorXd dtheta = (level.J * (x - m.reference)).cast<double>();
+      residual(s);
+      const Eigen::VectorXd dtheta = (level.J * x).cast<double>();
       ++count;
       WarpState next;
       try {
@@ -66,8 +81,9 @@ WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start,
       if (warp_->cornerMotion(reference_, dtheta) < options_.min_update_px) break;
     }
   }
+  residual(s);
   if (iterations) *iterations = count;
-  return s;
+  return best;
 }
 
 double HyperplaneTracker::correlation(const cv::Mat& frame, const WarpState& s, double* inside) const {

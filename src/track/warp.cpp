@@ -49,13 +49,13 @@ WarpState HomographyWarp::correct(const WarpState& current, const WarpState&, co
   return s;
 }
 
-Eigen::VectorXd HomographyWarp::halfRanges(const WarpState&, double fraction) const {
-  Eigen::VectorXd h(8);
+Eigen::VectorXd HomographyWarp::drawPerturbation(const WarpState&, double fraction, Rng& rng) const {
+  Eigen::VectorXd d(8);
   for (int i = 0; i < 4; ++i) {
-    h(2 * i) = fraction * width_;
-    h(2 * i + 1) = fraction * height_;
+    d(2 * i) = rng.uniform(-fraction * width_, fraction * width_);
+    d(2 * i + 1) = rng.uniform(-fraction * height_, fraction * height_);
   }
-  return h;
+  return d;
 }
 
 double HomographyWarp::cornerMotion(const WarpState&, const Eigen::VectorXd& dtheta) const {
@@ -115,15 +115,18 @@ WarpState PoseWarp::correct(const WarpState& current, const WarpState& reference
   return fromPose(current.cMo * c0.inverse() * Pose::exp(Vector6d(dtheta)) * c0);
 }
 
-Eigen::VectorXd PoseWarp::halfRanges(const WarpState& reference, double fraction) const {
-  // Ranges that move the corners by about `fraction` of the target's size:
-  // a lateral camera shift of f*W, a depth change of f*Z, an in-plane turn of f rad
-  // and out-of-plane turns of f*W/Z rad (same image motion as the shifts).
+Eigen::VectorXd PoseWarp::drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const {
   const double W = std::max(width_m_, height_m_);
-  const double Z = reference.cMo.translation().norm();
-  Eigen::VectorXd h(6);
-  h << fraction * W, fraction * W, fraction * Z, fraction * W / Z, fraction * W / Z, fraction;
-  return h;
+  const Eigen::Vector3d centre = reference.cMo.translation();  // target centre in the camera frame
+  const double Z = centre.norm();
+  const Eigen::Vector3d v_centre(rng.uniform(-fraction * W, fraction * W), rng.uniform(-fraction * W, fraction * W),
+                                 rng.uniform(-fraction * Z, fraction * Z));
+  const Eigen::Vector3d w(rng.uniform(-0.5 * fraction, 0.5 * fraction), rng.uniform(-0.5 * fraction, 0.5 * fraction),
+                          rng.uniform(-fraction, fraction));
+  // Velocity of the camera origin for a motion whose rotation is about the centre.
+  Eigen::VectorXd d(6);
+  d << v_centre - w.cross(centre), w;
+  return d;
 }
 
 double PoseWarp::cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const {

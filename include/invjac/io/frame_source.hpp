@@ -29,7 +29,11 @@ class FrameSource {
   static bool isSequenceFolder(const std::string& path);
 
  private:
+  bool nextImage(cv::Mat& frame);  // image pattern: the next numbered file, false when missing
+
   cv::VideoCapture capture_;
+  std::string pattern_;  // printf-style pattern of numbered image files ("" for videos and cameras)
+  int next_number_ = 0;
   cv::Mat first_;       // read ahead at opening to fail early
   bool first_pending_ = false;
   int index_ = -1;

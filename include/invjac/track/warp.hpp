@@ -24,6 +24,7 @@
 #include <memory>
 #include <string>
 
+#include "invjac/core/random.hpp"
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/pose.hpp"
 #include "invjac/track/homography.hpp"
@@ -51,9 +52,9 @@ class WarpModel {
   virtual WarpState perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const = 0;
   virtual WarpState correct(const WarpState& current, const WarpState& reference,
                             const Eigen::VectorXd& dtheta) const = 0;
-  // Per-parameter learning half-ranges for a cascade level whose corner
-  // displacements reach about `fraction` of the template size.
-  virtual Eigen::VectorXd halfRanges(const WarpState& reference, double fraction) const = 0;
+  // One learning perturbation for a cascade level whose corner displacements
+  // reach about `fraction` of the template size.
+  virtual Eigen::VectorXd drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const = 0;
   // Parameter change -> approximate RMS corner motion in pixels (early exit).
   virtual double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const = 0;
 
@@ -76,7 +77,8 @@ class HomographyWarp : public WarpModel {
   WarpState fromCorners(const Quad& corners) const override;
   WarpState perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   WarpState correct(const WarpState& current, const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
-  Eigen::VectorXd halfRanges(const WarpState& reference, double fraction) const override;
+  // Each corner coordinate uniform in +-fraction of the template width / height.
+  Eigen::VectorXd drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const override;
   double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
 
   // W(d): reference corners c -> c + d.
@@ -97,7 +99,11 @@ class PoseWarp : public WarpModel {
   WarpState fromPose(const Pose& cMo) const;
   WarpState perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   WarpState correct(const WarpState& current, const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
-  Eigen::VectorXd halfRanges(const WarpState& reference, double fraction) const override;
+  // A motion of the camera about the target's centre (so rotations do not
+  // sweep the target across the image), returned as the equivalent camera
+  // twist: shifts up to fraction * W across and fraction * Z in depth, tilts
+  // up to fraction / 2 rad and roll up to fraction rad.
+  Eigen::VectorXd drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const override;
   double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
 
   const PinholeCamera& camera() const { return camera_; }

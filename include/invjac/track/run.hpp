@@ -1,0 +1,52 @@
+#pragma once
+// The tracking loop behind invjac-track and the dataset regression tests:
+// frames from a FrameSource through a FrameTracker, per-frame timing of the
+// tracking alone, optional comparison with ground truth, the track file kept
+// valid on disk while running, and the summary statistics.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "invjac/io/frame_source.hpp"
+#include "invjac/io/track_file.hpp"
+#include "invjac/track/frame_tracker.hpp"
+
+namespace invjac {
+
+struct TrackRunOptions {
+  std::string output;             // track CSV ("" : not written)
+  int checkpoint_every = 100;     // rewrite the CSV (atomically) every this many frames
+  int max_frames = 0;             // 0: all
+  bool progress = true;
+  // Called for every frame after tracking (e.g. overlay): frame, row, gt row or null.
+  std::function<void(const cv::Mat&, const TrackRow&, const TrackRow*)> on_frame;
+};
+
+struct TrackSummary {
+  std::string method;
+  int frames = 0;
+  int lost_frames = 0;
+  int first_lost_frame = -1;  // -1: none
+  double learn_ms = 0;
+  double ms_per_frame_mean = 0, ms_per_frame_median = 0;  // tracking alone, frames 1..
+  bool has_gt = false;
+  int gt_frames = 0;          // frames compared with ground truth
+  double corner_error_mean_px = 0, corner_error_median_px = 0, corner_error_max_px = 0;
+  double share_under_5px = 0;  // 0..1
+  std::vector<double> errors;  // per compared frame
+};
+
+// Tracks every frame of `source`: frame 0 initialises the tracker at `init`
+// (reported `ok` with these corners), the others go through track(). With a
+// ground truth (rows matched by frame number), computes the corner errors;
+// lost frames count with the corners they report. Throws what the tracker
+// or the source throws.
+TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
+                         const std::vector<TrackRow>* ground_truth, const TrackRunOptions& options,
+                         std::vector<TrackRow>* rows_out = nullptr);
+
+// Median of a copy (0 for empty).
+double median(std::vector<double> values);
+
+}  // namespace invjac

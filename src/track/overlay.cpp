@@ -1,0 +1,79 @@
+#include "invjac/track/overlay.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "invjac/core/atomic_file.hpp"
+
+namespace invjac {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+void drawQuad(cv::Mat& img, const Quad& q, const cv::Scalar& colour, int thickness) {
+  // Fixed-point coordinates (4 fractional bits) keep sub-pixel positions visible.
+  constexpr int shift = 4;
+  auto pt = [](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(std::lround(p.x() * (1 << shift))), static_cast<int>(std::lround(p.y() * (1 << shift))));
+  };
+  for (std::size_t i = 0; i < 4; ++i)
+    cv::line(img, pt(q[i]), pt(q[(i + 1) % 4]), colour, i == 0 ? thickness + 1 : thickness, cv::LINE_AA, shift);
+}
+
+}  // namespace
+
+OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(target), fps_(fps) {
+  const std::string e = lowerExtension(target);
+  video_ = e == ".mp4" || e == ".avi" || e == ".mkv" || e == ".mov";
+  if (!video_) {
+    std::error_code ec;
+    fs::create_directories(target, ec);
+    if (ec || !fs::is_directory(target))
+      throw std::runtime_error("overlay: cannot create directory " + target + (ec ? ": " + ec.message() : ""));
+  }
+}
+
+cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt) {
+  cv::Mat bgr;
+  cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+  if (gt) drawQuad(bgr, gt->corners, cv::Scalar(255, 80, 0), 1);
+  drawQuad(bgr, row.corners, row.ok ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 0, 255), 1);
+  cv::putText(bgr, std::to_string(row.frame) + (row.ok ? "" : " lost"), cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+              row.ok ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+  return bgr;
+}
+
+void OverlayWriter::write(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt) {
+  const cv::Mat img = draw(gray, row, gt);
+  if (video_) {
+    if (!writer_.isOpened()) {
+      const std::string e = lowerExtension(target_);
+      const int fourcc = e == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+      writer_.open(target_, fourcc, fps_, img.size(), true);
+      if (!writer_.isOpened())
+        throw std::runtime_error("overlay: cannot open video writer for " + target_ +
+                                 " (codec unavailable?); give a directory to write PNG frames instead");
+    }
+    writer_.write(img);
+    return;
+  }
+  char name[32];
+  std::snprintf(name, sizeof name, "%04d.png", row.frame);
+  const std::string path = (fs::path(target_) / name).string();
+  writeAtomic(path, [&](const std::string& tmp) {
+    if (!cv::imwrite(tmp, img)) throw std::runtime_error("overlay: cannot write " + tmp);
+  });
+}
+
+}  // namespace invjac

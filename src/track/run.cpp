@@ -1,0 +1,85 @@
+#include "invjac/track/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <numeric>
+
+#include "invjac/core/progress.hpp"
+
+namespace invjac {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  const double hi = v[mid];
+  if (v.size() % 2) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+}
+
+TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
+                         const std::vector<TrackRow>* gt, const TrackRunOptions& options,
+                         std::vector<TrackRow>* rows_out) {
+  std::map<int, const TrackRow*> gt_by_frame;
+  if (gt)
+    for (const TrackRow& r : *gt) gt_by_frame[r.frame] = &r;
+
+  TrackSummary s;
+  s.method = tracker.method();
+  s.has_gt = gt != nullptr;
+  std::vector<TrackRow> rows;
+  std::vector<double> ms;
+  cv::Mat frame;
+  // The frame count is unknown for videos and cameras: show frames done.
+  Progress progress("tracking (" + tracker.method() + ")", gt ? gt->size() : 0, options.progress);
+  while ((options.max_frames <= 0 || static_cast<int>(rows.size()) < options.max_frames) && source.read(frame)) {
+    TrackRow row;
+    row.frame = source.index();
+    if (rows.empty()) {
+      tracker.initialize(frame, init);
+      s.learn_ms = tracker.initializeMs();
+      row.corners = init;
+      row.ok = true;
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      const TrackStep step = tracker.track(frame);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      row.corners = step.corners;
+      row.ok = step.ok;
+    }
+    if (!row.ok) {
+      ++s.lost_frames;
+      if (s.first_lost_frame < 0) s.first_lost_frame = row.frame;
+    }
+    const auto g = gt_by_frame.find(row.frame);
+    const TrackRow* grow = g == gt_by_frame.end() ? nullptr : g->second;
+    if (grow) s.errors.push_back(cornerError(row.corners, grow->corners));
+    rows.push_back(row);
+    if (options.on_frame) options.on_frame(frame, row, grow);
+    if (!options.output.empty() && options.checkpoint_every > 0 &&
+        static_cast<int>(rows.size()) % options.checkpoint_every == 0)
+      writeTrackCsv(options.output, rows);
+    progress.tick();
+  }
+  progress.finish();
+  if (!options.output.empty()) writeTrackCsv(options.output, rows);
+
+  s.frames = static_cast<int>(rows.size());
+  if (!ms.empty()) {
+    s.ms_per_frame_mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+    s.ms_per_frame_median = median(ms);
+  }
+  s.gt_frames = static_cast<int>(s.errors.size());
+  if (!s.errors.empty()) {
+    s.corner_error_mean_px = std::accumulate(s.errors.begin(), s.errors.end(), 0.0) / static_cast<double>(s.errors.size());
+    s.corner_error_median_px = median(s.errors);
+    s.corner_error_max_px = *std::max_element(s.errors.begin(), s.errors.end());
+    s.share_under_5px = static_cast<double>(std::count_if(s.errors.begin(), s.errors.end(), [](double e) { return e < 5.0; })) /
+                        static_cast<double>(s.errors.size());
+  }
+  if (rows_out) *rows_out = std::move(rows);
+  return s;
+}
+
+}  // namespace invjac
