@@ -11,26 +11,23 @@ namespace {
 
 const double kDeg = M_PI / 180.0;
 
-// A smooth, non-periodic signal in [-1, 1]: three sines of incommensurate
-// random frequencies (about one, two and four cycles per unit of path).
+// A smooth, non-periodic signal in [-1, 1]: two sines of incommensurate
+// random frequencies. Only low harmonics: the target must stay in view, so a
+// fast sequence turns often, and higher harmonics would make it jerk.
 struct SmoothSignal {
-  double weight[3], omega[3], phase[3];
+  double weight[2], omega[2], phase[2];
 
   static SmoothSignal random(Rng& rng) {
     SmoothSignal s{};
-    const double lo[3] = {0.7, 1.5, 3.0}, hi[3] = {1.3, 2.5, 4.0}, w[3] = {1.0, 0.5, 0.25};
-    for (int j = 0; j < 3; ++j) {
-      s.weight[j] = w[j] / 1.75;
+    const double lo[2] = {0.7, 1.3}, hi[2] = {1.2, 1.9}, w[2] = {1.0, 0.4};
+    for (int j = 0; j < 2; ++j) {
+      s.weight[j] = w[j] / 1.4;
       s.omega[j] = 2 * M_PI * rng.uniform(lo[j], hi[j]) / 4.0;
       s.phase[j] = rng.uniform(0, 2 * M_PI);
     }
     return s;
   }
-  double operator()(double t) const {
-    double v = 0;
-    for (int j = 0; j < 3; ++j) v += weight[j] * std::sin(omega[j] * t + phase[j]);
-    return v;
-  }
+  double operator()(double t) const { return weight[0] * std::sin(omega[0] * t + phase[0]) + weight[1] * std::sin(omega[1] * t + phase[1]); }
 };
 
 // The random path: pose as a function of the path parameter t.
