@@ -82,3 +82,14 @@ if(INVJAC_BUILD_BENCH)
   find_package(benchmark QUIET)
   add_subdirectory(bench)
 endif()
+
+# Side-by-side comparison with ViSP: built only when ViSP is installed
+# (scripts/compare-visp.sh installs it); everything else builds without it.
+option(INVJAC_WITH_VISP "Build the ViSP comparison tool when ViSP is found" ON)
+if(INVJAC_WITH_VISP AND INVJAC_BUILD_APPS)
+  find_package(VISP QUIET)
+  if(VISP_FOUND)
+    message(STATUS "invjac: ViSP ${VISP_VERSION} found, building the comparison tool")
+    add_subdirectory(compare)
+  endif()
+endif()
