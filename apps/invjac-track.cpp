@@ -49,7 +49,7 @@ int run(int argc, char** argv) {
   bool refine = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
   int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4;
   std::uint64_t seed = 1;
-  double min_correlation = 0.6;
+  double min_correlation = 0.75;
   app.add_option("--input", input, "video file, image pattern (frames/%04d.png), sequence folder or camera index")->required();
   app.add_option("--init", init, "corners of frame 0: x0,y0,x1,y1,x2,y2,x3,y3 (TL,TR,BR,BL); default: the sequence's ground truth");
   app.add_option("--output", output, "track CSV to write")->required();

@@ -28,7 +28,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 std::string formatTrackCsv(const std::vector<TrackRow>& rows) {
   std::ostringstream os;
-  os << "frame,x0,y0,x1,y1,x2,y2,x3,y3,status\n" << std::setprecision(10);
+  os << "frame,x0,y0,x1,y1,x2,y2,x3,y3,status\n" << std::setprecision(12);
   for (const TrackRow& r : rows) {
     os << r.frame;
     for (const auto& c : r.corners) os << ',' << c.x() << ',' << c.y();

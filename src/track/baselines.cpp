@@ -49,9 +49,12 @@ TrackStep TemplateBaseline::track(const cv::Mat& frame) {
   if (reason.empty()) {
     Eigen::VectorXf x;
     const double inside = sampleWarped(frame, H, grid_, x);
-    step.correlation = normalizedCorrelation(x, grid_values_);
+    double inliers = 0;
+    step.correlation = robustCorrelation(x, grid_values_, &inliers);
     if (inside < options_.loss.min_inside)
       reason = "target out of view";
+    else if (inliers < options_.loss.min_inliers)
+      reason = "too few samples agree with the template";
     else if (step.correlation < options_.loss.min_correlation)
       reason = "low correlation with the template";
   }
@@ -110,7 +113,7 @@ Eigen::Matrix3d EccTracker::align(const cv::Mat& frame, const Eigen::Matrix3d& H
     const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations, options_.epsilon);
     try {
       cv::findTransformECC(template_pyramid_[li], pyr[li], warp, cv::MOTION_HOMOGRAPHY, crit, cv::noArray(), 1);
-    } catch (const cv::Exception& e) {
+    } catch (const cv::Exception&) {
       throw std::runtime_error("ECC did not converge");
     }
     total += options_.max_iterations;  // ECC does not report its iteration count

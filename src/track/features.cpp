@@ -157,6 +157,27 @@ double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b)
   return (da * db).sum() / (na * nb);
 }
 
+double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share) {
+  if (inlier_share) *inlier_share = 0;
+  if (a.size() != b.size() || a.size() < 16) return normalizedCorrelation(a, b);
+  Eigen::VectorXf na = a, nb = b;
+  if (!normalizeFeatures(na) || !normalizeFeatures(nb)) return 0.0;
+  const Eigen::ArrayXf r = (na - nb).array().abs();
+  std::vector<float> sorted(r.data(), r.data() + r.size());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const float limit = std::max(0.3f, 3.0f * 1.4826f * sorted[sorted.size() / 2]);
+  Eigen::VectorXf ia(a.size()), ib(b.size());
+  Eigen::Index n = 0;
+  for (Eigen::Index k = 0; k < a.size(); ++k)
+    if (r(k) <= limit) {
+      ia(n) = a(k);
+      ib(n) = b(k);
+      ++n;
+    }
+  if (inlier_share) *inlier_share = static_cast<double>(n) / static_cast<double>(a.size());
+  return normalizedCorrelation(ia.head(n), ib.head(n));
+}
+
 cv::Mat rectifyTemplate(const cv::Mat& image, const Eigen::Matrix3d& H, int width, int height) {
   if (width < 2 || height < 2) throw std::invalid_argument("rectifyTemplate: template must be at least 2 x 2");
   std::vector<Eigen::Vector2d> pts;

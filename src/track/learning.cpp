@@ -109,6 +109,23 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Quad& corners, const 
          << " parameters at cascade level " << level + 1;
       throw std::runtime_error(os.str());
     }
+    // Rank alone misses templates that only constrain some motions (a
+    // single edge: interpolation keeps dX numerically full rank). Each
+    // parameter must be predicted far better than by guessing zero (less so
+    // for the pose, whose tilts and sideways shifts look alike in a narrow
+    // field of view).
+    const double min_explained = cfg.warp == WarpType::Homography ? 0.5 : 0.1;
+    const Eigen::MatrixXd E = J * dX - dTheta;
+    for (int i = 0; i < n; ++i) {
+      const double explained = 1.0 - E.row(i).squaredNorm() / dTheta.row(i).squaredNorm();
+      if (!(explained > min_explained)) {
+        std::ostringstream os;
+        os << "tracker: the template has too little texture: parameter " << i << " of the " << toString(cfg.warp)
+           << " warp is not observable (the learned predictor explains " << std::lround(100 * std::max(0.0, explained))
+           << " % of it at cascade level " << level + 1 << "; dX is effectively rank-deficient)";
+        throw std::runtime_error(os.str());
+      }
+    }
     CascadeLevel lv;
     lv.range = cfg.ranges[level];
     lv.J = J.cast<float>();

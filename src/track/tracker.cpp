@@ -1,6 +1,7 @@
 #include "invjac/track/tracker.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -45,7 +46,25 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Quad& corners) {
   init_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations) const {
+namespace {
+
+// Occlusions and specularities show up as a few samples with residuals far
+// above the rest; zeroing them (beyond 3 robust standard deviations, MAD)
+// keeps them from dragging the linear prediction.
+void suppressOutliers(Eigen::VectorXf& dx, std::vector<float>& scratch) {
+  const std::size_t m = static_cast<std::size_t>(dx.size());
+  if (m < 16) return;
+  scratch.resize(m);
+  for (std::size_t k = 0; k < m; ++k) scratch[k] = std::abs(dx(static_cast<Eigen::Index>(k)));
+  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(m / 2), scratch.end());
+  const float limit = std::max(0.3f, 3.0f * 1.4826f * scratch[m / 2]);
+  for (Eigen::Index k = 0; k < dx.size(); ++k)
+    if (std::abs(dx(k)) > limit) dx(k) = 0.0f;
+}
+
+}  // namespace
+
+WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations, bool robust) const {
   const TrackerModel& m = model();
   WarpState s = start;
   Eigen::VectorXf x;
@@ -53,6 +72,7 @@ WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start,
   // Every iteration samples the frame anyway, so the pass can keep the state
   // that matched the template best: a coarse level that overshoots on a
   // frame it was not needed for cannot throw the estimate away.
+  std::vector<float> scratch;
   WarpState best = start;
   float best_err = std::numeric_limits<float>::infinity();
   auto residual = [&](const WarpState& st) {
@@ -68,6 +88,7 @@ WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start,
   for (const CascadeLevel& level : m.levels) {
     for (int it = 0; it < options_.iterations; ++it) {
       residual(s);
+      if (robust) suppressOutliers(x, scratch);
       const Eigen::VectorXd dtheta = (level.J * x).cast<double>();
       ++count;
       WarpState next;
@@ -86,12 +107,12 @@ WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start,
   return best;
 }
 
-double HyperplaneTracker::correlation(const cv::Mat& frame, const WarpState& s, double* inside) const {
+double HyperplaneTracker::correlation(const cv::Mat& frame, const WarpState& s, double* inside, double* inliers) const {
   const TrackerModel& m = model();
   Eigen::VectorXf x;
   const double in = sampleWarped(frame, s.H, m.points, x);
   if (inside) *inside = in;
-  return normalizedCorrelation(x, m.reference_raw);
+  return robustCorrelation(x, m.reference_raw, inliers);
 }
 
 std::string HyperplaneTracker::lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const {
@@ -99,9 +120,10 @@ std::string HyperplaneTracker::lossReason(const cv::Mat& frame, const WarpState&
   if (!s.H.allFinite()) return "non-finite warp";
   const std::string q = quadProblem(warp_->imageCorners(s), options_.loss.min_area_px);
   if (!q.empty()) return "degenerate warp: " + q;
-  double inside = 0;
-  *ncc = correlation(frame, s, &inside);
+  double inside = 0, inliers = 0;
+  *ncc = correlation(frame, s, &inside, &inliers);
   if (inside < options_.loss.min_inside) return "target out of view";
+  if (inliers < options_.loss.min_inliers) return "too few samples agree with the template";
   if (*ncc < options_.loss.min_correlation) return "low correlation with the template";
   return "";
 }
@@ -128,6 +150,18 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   int its = 0;
   WarpState s = align(frame, start, &its);
   step.iterations = its;
+  if (options_.robust_below > 0 && correlation(frame, s) < options_.robust_below) {
+    // Something covers part of the target (or the pass went astray): a
+    // second pass that ignores outlying samples, kept if it matches better.
+    int k = 0;
+    WarpState r = align(frame, start, &k, true);
+    int k2 = 0;
+    const WarpState r2 = align(frame, s, &k2, true);
+    k += k2;
+    if (correlation(frame, r2) > correlation(frame, r)) r = r2;
+    step.iterations += k;
+    if (correlation(frame, r) > correlation(frame, s)) s = r;
+  }
   if (refiner_ && s.H.allFinite()) s.H = refiner_->align(frame, s.H);
   std::string reason = lossReason(frame, s, &step.correlation);
 
@@ -150,7 +184,7 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
     double best = -2;
     for (const WarpState& st : starts) {
       int k = 0;
-      WarpState cand = align(frame, st, &k);
+      WarpState cand = align(frame, st, &k, options_.robust_below > 0);
       step.iterations += k;
       if (refiner_ && cand.H.allFinite()) cand.H = refiner_->align(frame, cand.H);
       double ncc = 0;

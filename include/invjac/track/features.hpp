@@ -39,6 +39,13 @@ bool normalizeFeatures(Eigen::VectorXf& x);
 // bias; 0 when either is constant).
 double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b);
 
+// NCC over the samples that agree: after normalising both vectors, samples
+// whose difference exceeds 3 robust standard deviations (MAD) are left out
+// (an occluder, a highlight). *inlier_share receives the share kept. For a
+// wrong alignment the differences are large everywhere, so few are left
+// out and the correlation stays low.
+double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share = nullptr);
+
 // The template rectified to reference coordinates: a width x height CV_32F
 // image, pixel (u, v) sampled from `image` at H * (u, v).
 cv::Mat rectifyTemplate(const cv::Mat& image, const Eigen::Matrix3d& H, int width, int height);

@@ -32,7 +32,10 @@ class FrameTracker {
 
 // Loss test shared by all methods.
 struct LossOptions {
-  double min_correlation = 0.6;  // NCC of samples vs template below this: lost
+  // NCC of the agreeing samples vs the template (robustCorrelation) below
+  // this, or fewer than min_inliers of the samples agreeing: lost.
+  double min_correlation = 0.75;
+  double min_inliers = 0.6;
   double min_inside = 0.7;       // share of the template's samples inside the frame
   double min_area_px = 25;       // smaller (or folded) quadrilaterals: lost
 };

@@ -26,6 +26,10 @@ struct TrackOptions {
   int iterations = 4;             // per cascade level
   double min_update_px = 0.02;    // early exit of a level
   bool constant_velocity = false;
+  // When a pass ends with NCC below this, run a second pass that zeroes
+  // sample residuals beyond 3 robust sigmas (occlusions) and keep the better
+  // one; recovery passes are robust too. 0: never.
+  double robust_below = 0.9;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
   LossOptions loss;
@@ -48,11 +52,13 @@ class HyperplaneTracker : public FrameTracker {
   const WarpModel& warp() const { return *warp_; }
   const WarpState& state() const { return state_; }
 
-  // One cascade pass from `start` on `frame`; returns the final state and
-  // counts iterations (used by tests and the convergence study).
-  WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr) const;
-  // NCC with the template and share of samples inside for state s.
-  double correlation(const cv::Mat& frame, const WarpState& s, double* inside = nullptr) const;
+  // One cascade pass from `start` on `frame`; returns the state that matched
+  // the template best and counts iterations (used by tests and the
+  // convergence study). robust: zero outlying sample residuals.
+  WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr, bool robust = false) const;
+  // Robust NCC with the template (features.hpp) for state s, with the share
+  // of samples inside the frame and the share of agreeing samples.
+  double correlation(const cv::Mat& frame, const WarpState& s, double* inside = nullptr, double* inliers = nullptr) const;
 
  private:
   // "" when s is a plausible track on frame, else why not.

@@ -1,0 +1,158 @@
+// Track files, frame sources and model files: round trips and clear errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "invjac/core/atomic_file.hpp"
+#include "invjac/io/frame_source.hpp"
+#include "invjac/io/track_file.hpp"
+#include "invjac/track/model_io.hpp"
+#include "invjac/track/tracker.hpp"
+#include "synthetic.hpp"
+
+namespace fs = std::filesystem;
+
+namespace invjac {
+namespace {
+
+std::string tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("invjac_track_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+template <typename F>
+std::string errorOf(F f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrackFile, RoundTripsAndReadsGroundTruth) {
+  const std::string dir = tempDir("csv");
+  std::vector<TrackRow> rows(3);
+  for (int i = 0; i < 3; ++i) {
+    rows[i].frame = i;
+    rows[i].corners = testing::defaultQuad();
+    rows[i].corners[2].x() += 0.123456789 * i;
+    rows[i].ok = i != 1;
+  }
+  writeTrackCsv(dir + "/t.csv", rows);
+  const auto back = readCornerTrack(dir + "/t.csv");
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_FALSE(back[1].ok);
+  EXPECT_NEAR(back[2].corners[2].x(), rows[2].corners[2].x(), 1e-8);
+  writeTextAtomic(dir + "/gt.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,8\n");
+  const auto gt = readCornerTrack(dir + "/gt.csv");
+  ASSERT_EQ(gt.size(), 1u);
+  EXPECT_TRUE(gt[0].ok);
+  writeTextAtomic(dir + "/bad.csv", "frame,x0\n0,1\n");
+  EXPECT_NE(errorOf([&] { readCornerTrack(dir + "/bad.csv"); }).find("header"), std::string::npos);
+  writeTextAtomic(dir + "/bad2.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,zz\n");
+  EXPECT_NE(errorOf([&] { readCornerTrack(dir + "/bad2.csv"); }).find(":2:"), std::string::npos);
+  EXPECT_FALSE(errorOf([&] { readCornerTrack(dir + "/missing.csv"); }).empty());
+  fs::remove_all(dir);
+}
+
+TEST(FrameSourceTest, ReadsPatternsAndSequenceFoldersAndExplainsFailures) {
+  const std::string dir = tempDir("frames");
+  fs::create_directories(dir + "/seq/frames");
+  for (int i = 0; i < 3; ++i) {
+    const cv::Mat f(20, 30, CV_8UC1, cv::Scalar(10 * i));
+    char name[64];
+    std::snprintf(name, sizeof name, "%s/seq/frames/%04d.png", dir.c_str(), i);
+    ASSERT_TRUE(cv::imwrite(name, f));
+  }
+  FrameSource seq(dir + "/seq");
+  EXPECT_EQ(seq.sequenceFolder(), dir + "/seq");
+  cv::Mat f;
+  int n = 0;
+  while (seq.read(f)) {
+    EXPECT_EQ(f.type(), CV_8UC1);
+    EXPECT_EQ(f.at<unsigned char>(0, 0), 10 * n);
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+  FrameSource pat(dir + "/seq/frames/%04d.png");
+  n = 0;
+  while (pat.read(f)) ++n;
+  EXPECT_EQ(n, 3);
+  EXPECT_NE(errorOf([&] { FrameSource s(dir + "/nothing.mp4"); }).find("does not exist"), std::string::npos);
+  EXPECT_NE(errorOf([&] { FrameSource s(dir); }).find("not a sequence folder"), std::string::npos);
+  EXPECT_NE(errorOf([&] { FrameSource s(dir + "/seq/frames/%s.png"); }).find("%d"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+class ModelFiles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    LearnConfig c;
+    c.points = 100;
+    c.samples_per_level = 300;
+    c.threads = 2;
+    frame_ = new cv::Mat(testing::frameWithTexture(testing::defaultQuad()));
+    model_ = new TrackerModel(learnTrackerModel(*frame_, testing::defaultQuad(), c));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete frame_;
+  }
+  static cv::Mat* frame_;
+  static TrackerModel* model_;
+};
+cv::Mat* ModelFiles::frame_ = nullptr;
+TrackerModel* ModelFiles::model_ = nullptr;
+
+TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
+  const std::string dir = tempDir("model");
+  saveTrackerModel(dir + "/m.bin", *model_);
+  const TrackerModel back = loadTrackerModel(dir + "/m.bin");
+  ASSERT_EQ(back.levels.size(), model_->levels.size());
+  EXPECT_EQ(back.points.size(), model_->points.size());
+  EXPECT_EQ(back.config.template_width, model_->config.template_width);
+  for (std::size_t l = 0; l < back.levels.size(); ++l) EXPECT_EQ((back.levels[l].J - model_->levels[l].J).norm(), 0.0f);
+  EXPECT_EQ((back.reference - model_->reference).norm(), 0.0f);
+  EXPECT_TRUE(modelMismatch(back, model_->config).empty());
+
+  Eigen::Matrix<double, 8, 1> d;
+  d << 9, -4, 6, 3, -5, 8, 7, -6;
+  const cv::Mat moved = testing::frameWithTexture(testing::offsetQuad(testing::defaultQuad(), d));
+  HyperplaneTracker a(*model_), b(back);
+  a.initialize(*frame_, testing::defaultQuad());
+  b.initialize(*frame_, testing::defaultQuad());
+  const TrackStep sa = a.track(moved), sb = b.track(moved);
+  EXPECT_TRUE(sa.ok);
+  EXPECT_LT(cornerError(sa.corners, sb.corners), 1e-9);
+  fs::remove_all(dir);
+}
+
+TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
+  const std::string dir = tempDir("model_bad");
+  const std::string path = dir + "/m.bin";
+  saveTrackerModel(path, *model_);
+  const std::string bytes = readText(path);
+  writeTextAtomic(dir + "/cut.bin", bytes.substr(0, bytes.size() - 100));
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/cut.bin"); }).find("truncated"), std::string::npos);
+  writeTextAtomic(dir + "/head.bin", bytes.substr(0, 30));
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/head.bin"); }).find("truncated"), std::string::npos);
+  writeTextAtomic(dir + "/junk.bin", "hello world, not a model at all");
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/junk.bin"); }).find("not an invjac tracker model"), std::string::npos);
+  std::string v2 = bytes;
+  v2[8] = 2;
+  writeTextAtomic(dir + "/v2.bin", v2);
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/v2.bin"); }).find("version"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/none.bin"); }).find("cannot open"), std::string::npos);
+  LearnConfig pose;
+  pose.warp = WarpType::Pose;
+  EXPECT_NE(modelMismatch(*model_, pose).find("homography"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace invjac

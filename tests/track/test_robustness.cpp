@@ -1,0 +1,176 @@
+// Bad inputs give clear errors, never crashes; a target that leaves the view
+// is reported lost; baselines and refinement behave.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "invjac/io/frame_source.hpp"
+#include "invjac/io/track_file.hpp"
+#include "invjac/scene/dataset.hpp"
+#include "invjac/scene/view.hpp"
+#include "invjac/track/baselines.hpp"
+#include "invjac/track/run.hpp"
+#include "invjac/track/tracker.hpp"
+#include "synthetic.hpp"
+
+namespace fs = std::filesystem;
+
+namespace invjac {
+namespace {
+
+template <typename E, typename F>
+std::string errorOf(F f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
+}
+
+LearnConfig small() {
+  LearnConfig c;
+  c.threads = 2;
+  return c;
+}
+
+TEST(BadInput, CornersOutsideTheImageOrCollinear) {
+  const cv::Mat frame = testing::frameWithTexture(testing::defaultQuad());
+  HyperplaneTracker t(small());
+  Quad outside = testing::defaultQuad();
+  outside[1].x() = 700;
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, outside); }).find("outside"), std::string::npos);
+  const Quad line = {Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(300, 100), Eigen::Vector2d(100, 300)};
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, line); }).find("collinear"), std::string::npos);
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(cv::Mat(), testing::defaultQuad()); }).find("gray"),
+            std::string::npos);
+  LearnConfig bad = small();
+  bad.ranges = {0.3, 1.5};
+  EXPECT_THROW(HyperplaneTracker b(bad), std::invalid_argument);
+  LearnConfig pose = small();
+  pose.warp = WarpType::Pose;
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { HyperplaneTracker p(pose); }).find("target size"), std::string::npos);
+}
+
+TEST(BadInput, TexturelessTemplateIsRefused) {
+  const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(128));
+  HyperplaneTracker t(small());
+  EXPECT_NE(errorOf<std::runtime_error>([&] { t.initialize(flat, testing::defaultQuad()); }).find("textureless"),
+            std::string::npos);
+  // A single vertical edge: intensities change only along x, so dX cannot
+  // tell most corner motions apart (rank-deficient) — learning refuses it.
+  cv::Mat edge(480, 640, CV_8UC1, cv::Scalar(60));
+  edge.colRange(320, 640).setTo(200);
+  LearnConfig raw = small();
+  raw.normalize = false;
+  HyperplaneTracker e(raw);
+  const std::string msg = errorOf<std::runtime_error>([&] { e.initialize(edge, testing::defaultQuad()); });
+  EXPECT_NE(msg.find("not observable"), std::string::npos) << msg;
+}
+
+TEST(Loss, TargetLeavingTheViewIsReportedLost) {
+  const fs::path dir = fs::temp_directory_path() / ("invjac_track_leave_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  DatasetOptions o;
+  o.out_dir = dir.string();
+  o.motion = MotionModel::LeaveView;
+  o.frames = testing::sanitized() ? 40 : 80;
+  o.seed = 2;
+  o.progress = false;
+  o.threads = 2;
+  const DatasetSummary made = generateDataset(o);
+  ASSERT_GT(made.frames_outside, 0);
+
+  FrameSource src(dir.string());
+  const auto gt = readCornerTrack((dir / "groundtruth.csv").string());
+  HyperplaneTracker tracker(small());
+  TrackRunOptions ro;
+  ro.progress = false;
+  std::vector<TrackRow> rows;
+  const TrackSummary s = runTracking(src, tracker, gt.front().corners, &gt, ro, &rows);
+  ASSERT_EQ(s.frames, made.frames);
+  EXPECT_GT(s.lost_frames, 0);
+  EXPECT_GE(s.first_lost_frame, 1);
+  // Every frame whose target is entirely outside the image is lost.
+  const PinholeCamera cam(500, 500, 319.5, 239.5, 640, 480);
+  int outside = 0;
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    bool any_in = false;
+    for (const auto& c : gt[i].corners) any_in = any_in || cam.contains(c);
+    // Corners all outside does not mean the target is: require a margin.
+    bool all_far = true;
+    for (const auto& c : gt[i].corners) all_far = all_far && (c.x() < -50 || c.x() > 690 || c.y() < -50 || c.y() > 530);
+    if (!any_in && all_far) {
+      ++outside;
+      EXPECT_FALSE(rows[i].ok) << "frame " << i;
+    }
+  }
+  EXPECT_GT(outside, 0);
+  // While the target is fully inside, the first frames are tracked.
+  EXPECT_TRUE(rows[1].ok);
+  fs::remove_all(dir);
+}
+
+TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {
+  const Quad q0 = testing::defaultQuad();
+  Eigen::Matrix<double, 8, 1> d;
+  d << 6, 4, 5, 3, 7, 5, 6, 2;
+  const Quad truth = testing::offsetQuad(q0, d);
+  const cv::Mat f0 = testing::frameWithTexture(q0), f1 = testing::frameWithTexture(truth);
+  EccTracker ecc;
+  ecc.initialize(f0, q0);
+  const TrackStep e = ecc.track(f1);
+  EXPECT_TRUE(e.ok) << e.reason;
+  EXPECT_LT(cornerError(e.corners, truth), 0.2);
+  LucasKanadeTracker lk;
+  lk.initialize(f0, q0);
+  const TrackStep l = lk.track(f1);
+  EXPECT_TRUE(l.ok) << l.reason;
+  EXPECT_LT(cornerError(l.corners, truth), 0.2);
+}
+
+TEST(Refinement, CeresRefinementTightensTheCascade) {
+  const Quad q0 = testing::defaultQuad();
+  Eigen::Matrix<double, 8, 1> d;
+  d << 11, -7, 9, -4, 12, -6, 10, -8;
+  const Quad truth = testing::offsetQuad(q0, d);
+  const cv::Mat f0 = testing::frameWithTexture(q0), f1 = testing::frameWithTexture(truth);
+  HyperplaneTracker plain(small());
+  plain.initialize(f0, q0);
+  TrackOptions ro;
+  ro.refine = true;
+  HyperplaneTracker refined(small(), ro);
+  refined.initialize(f0, q0);
+  const double e_plain = cornerError(plain.track(f1).corners, truth);
+  const double e_refined = cornerError(refined.track(f1).corners, truth);
+  EXPECT_LT(e_refined, 0.05);
+  EXPECT_LT(e_refined, e_plain);
+}
+
+TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
+  const PinholeCamera cam(500, 500, 319.5, 239.5, 640, 480);
+  const PlanarTarget target = PlanarTarget::builtin(1.0, 1.0);
+  const ViewRenderer renderer(cam, target);
+  const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(0.05, -0.03, 2.2), Eigen::Vector3d(0.15, -0.1, 0.05));
+  const Quad q0 = projectCorners(cam, target, c0);
+  LearnConfig c = small();
+  c.warp = WarpType::Pose;
+  c.camera = cam;
+  c.target_width_m = 1.0;
+  c.target_height_m = 1.0;
+  HyperplaneTracker t(c);
+  t.initialize(renderer.render(c0), q0);
+  Vector6d xi;
+  xi << 0.03, -0.02, 0.05, 0.01, -0.015, 0.04;  // a few pixels to ~10 px of corner motion
+  const Pose c1 = applyTwist(c0, xi);
+  const Quad truth = projectCorners(cam, target, c1);
+  ASSERT_GT(cornerError(q0, truth), 4.0);
+  const TrackStep s = t.track(renderer.render(c1));
+  EXPECT_TRUE(s.ok) << s.reason;
+  EXPECT_LT(cornerError(s.corners, truth), 1.0);
+  // Depth is the least observable direction: 4 cm is under 2 % of it.
+  EXPECT_LT(poseError(t.state().cMo, c1).translation_m, 0.04);
+}
+
+}  // namespace
+}  // namespace invjac
