@@ -195,6 +195,33 @@ TEST(Datasets, LeaveViewSequenceLosesAndRegainsTheTarget) {
   }
 }
 
+TEST(Datasets, OutputDoesNotDependOnThreadCount) {
+  TempDir a("threads1"), b("threads2");
+  DatasetOptions opt;
+  opt.motion = MotionModel::Fast;
+  opt.frames = 6;
+  opt.seed = 21;
+  opt.photometric = opt.blur = opt.occluder = true;
+  opt.noise_sigma = 2;
+  opt.progress = false;
+  opt.out_dir = a.path.string();
+  opt.threads = 1;
+  const DatasetSummary s1 = generateDataset(opt);
+  opt.out_dir = b.path.string();
+  opt.threads = 3;
+  const DatasetSummary s2 = generateDataset(opt);
+  EXPECT_EQ(s1.meta_json, s2.meta_json);
+  for (const char* f : {"groundtruth.csv", "poses.csv"})
+    EXPECT_EQ(readText((a.path / f).string()), readText((b.path / f).string()));
+  for (std::size_t k = 0; k < 6; ++k) {
+    const std::string f = "frames/" + frameFileName(k);
+    const cv::Mat x = cv::imread((a.path / f).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat y = cv::imread((b.path / f).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(x.empty());
+    EXPECT_EQ(cv::norm(x, y, cv::NORM_INF), 0.0) << f;
+  }
+}
+
 TEST(Datasets, BadOptionsAreRejected) {
   DatasetOptions opt;
   opt.out_dir = (fs::temp_directory_path() / "invjac_ds_bad").string();
