@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
                "intensities and on points) against classic IBVS and photometric servoing."};
   std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
   bool json_out = false, video = false, study = false, no_cache = false, quiet = false;
-  int trials = 100, study_iterations = 300;
+  int trials = 100, study_iterations = 1000;
   app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json");
   app.add_option("--method", methods,
                  "comma-separated list of jplus-intensity, jplus-points, ibvs-current, ibvs-desired, ibvs-mean, "

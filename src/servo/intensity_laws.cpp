@@ -93,6 +93,7 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
       margin_(options.switch_margin),
       depth_(planeDepth(context.desired_cMo, 0, 0)),
       roll_hypotheses_(options.roll_hypotheses),
+      roll_preference_(options.roll_preference),
       stages_(std::move(stages)),
       learn_ms_(learn_ms) {}
 
@@ -103,7 +104,8 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   for (std::size_t k = 0; k < stages_.size(); ++k) smoothed[k] = stages_[k].features->smooth(obs.view);
   roll_ = 0;
   if (roll_hypotheses_ > 1) {
-    double best = (stages_[0].features->sample(smoothed[0]) - stages_[0].x_star).squaredNorm();
+    const double unrolled = (stages_[0].features->sample(smoothed[0]) - stages_[0].x_star).squaredNorm();
+    double best = roll_preference_ * unrolled;
     for (int h = 1; h < roll_hypotheses_; ++h) {
       const double roll = 2.0 * M_PI * h / roll_hypotheses_;
       const double e = (stages_[0].features->sample(smoothed[0], roll) - stages_[0].x_star).squaredNorm();

@@ -24,6 +24,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
   if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target);
   const double rot_tol = options.converged_rotation_deg * M_PI / 180.0;
   Pose cMo = initial_cMo;
+  int still = 0;
   for (int it = 0;; ++it) {
     ServoStep step;
     step.iteration = it;
@@ -48,6 +49,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
     else if (!std::isfinite(err.translation_m) || err.translation_m > options.max_translation_error_m)
       r.stop_reason = "diverged";
     else if (done && options.stop_when_converged) r.stop_reason = "converged";
+    else if (still >= options.stall_iterations) r.stop_reason = "stalled";
     else if (it >= options.max_iterations) r.stop_reason = done ? "converged" : "max_iterations";
     if (!r.stop_reason.empty()) {
       r.converged = r.stop_reason == "converged";
@@ -72,6 +74,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
       r.stop_reason = "diverged";
       break;
     }
+    still = xi.norm() < options.stall_twist ? still + 1 : 0;
     cMo = applyTwist(cMo, xi);
     r.iterations = it + 1;
   }

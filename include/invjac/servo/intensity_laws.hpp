@@ -38,8 +38,13 @@ struct IntensityLawOptions {
   int downscale = 2;                        // working camera = scenario camera / downscale
   std::vector<IntensityStageSpec> stages;   // coarse to fine
   int roll_hypotheses = 24;                 // grid rotations tried (<= 1: no roll search)
+  // A rolled hypothesis replaces the unrolled grid only when its squared
+  // residual is below this share of the unrolled one: under large tilts a
+  // wrong roll can match slightly better, and the J⊕ stages handle moderate
+  // rolls themselves.
+  double roll_preference = 0.3;
   double switch_margin = 0.5;               // next stage when |d| < margin * its range
-  double mu = 0.01;                         // photometric: Levenberg-Marquardt damping
+  double mu = 1e-4;                         // photometric: Levenberg-Marquardt damping
   DisplacementDistribution::Shape shape = DisplacementDistribution::Shape::Ball;
   DisplacementDistribution::Centre centre = DisplacementDistribution::Centre::Target;
   std::string describe() const;
@@ -76,6 +81,7 @@ class IntensityCascadeLaw : public ServoLaw {
   PinholeCamera camera_;
   double lambda_, margin_, depth_;
   int roll_hypotheses_;
+  double roll_preference_;
   std::vector<Stage> stages_;
   double learn_ms_;
   double roll_ = 0, error_ = 0;

@@ -20,7 +20,11 @@ struct ServoOptions {
   // the camera plane or the camera drifts this far from the goal.
   double min_depth_m = 0.05;
   double max_translation_error_m = 100.0;
-  bool keep_views = false;  // keep each iteration's view (for --video)
+  // Stalled (given up, not converged): the twist stayed below stall_twist
+  // (norm of (v, w)) for stall_iterations iterations, e.g. with the target out of view.
+  int stall_iterations = 50;
+  double stall_twist = 1e-7;
+  bool keep_views = false;  // keep each iteration's full-resolution view (for --video)
 };
 
 struct ServoStep {
@@ -41,7 +45,7 @@ struct ServoResult {
   double final_translation_error_m = 0;
   double final_rotation_error_deg = 0;
   bool points_left_image = false;     // some corner left the image at some iteration
-  std::string stop_reason;            // converged, max_iterations, behind_camera, diverged
+  std::string stop_reason;            // converged, max_iterations, behind_camera, diverged, stalled
   double learn_ms = 0;
   double render_ms = 0, feature_ms = 0, control_ms = 0;  // means per iteration
   double ms_per_iteration = 0;
