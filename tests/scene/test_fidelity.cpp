@@ -117,6 +117,8 @@ std::vector<Case> cases() {
       {"oblique 65deg", Pose::fromThetaU({0.0, 0.1, 1.8}, {5 * kDeg, 65 * kDeg, 20 * kDeg})},
       {"minified 4x", Pose::fromThetaU({0.2, 0.1, 7.8}, {10 * kDeg, -15 * kDeg, 30 * kDeg})},
       {"magnified", Pose::fromThetaU({0.1, 0.1, 0.7}, {-5 * kDeg, 5 * kDeg, 0})},
+      {"rot-oblique", Pose(rotationExp({0, 0, 45 * kDeg}) * rotationExp({0, 70 * kDeg, 0}), {0, 0, 2.5})},
+      {"rot-oblique-far", Pose(rotationExp({0, 0, 40 * kDeg}) * rotationExp({65 * kDeg, 0, 0}), {0, 0, 5})},
   };
 }
 
