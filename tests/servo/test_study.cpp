@@ -1,0 +1,106 @@
+// Displacement distributions, study poses and the convergence study itself.
+#include <gtest/gtest.h>
+
+#include "invjac/io/plot.hpp"
+#include "invjac/servo/displacement.hpp"
+#include "invjac/servo/interaction.hpp"
+#include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/study.hpp"
+
+namespace invjac {
+namespace {
+
+TEST(Displacement, BallDrawsStayInsideTheirRanges) {
+  DisplacementDistribution d;
+  d.max_rotation_rad = 0.5;
+  d.max_translation_m = 0.2;
+  d.centre = DisplacementDistribution::Centre::Camera;
+  Rng rng(3);
+  double max_rot = 0, max_t = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Pose p = drawDisplacement(d, rng);
+    max_rot = std::max(max_rot, rotationAngle(p.rotation()));
+    max_t = std::max(max_t, p.translation().norm());
+  }
+  EXPECT_LE(max_rot, 0.5 + 1e-12);
+  EXPECT_GT(max_rot, 0.45);  // uniform in volume reaches the edge
+  EXPECT_LE(max_t, 0.2 + 1e-12);
+  EXPECT_GT(max_t, 0.18);
+}
+
+TEST(Displacement, OrbitKeepsTheTargetCentreOnTheOpticalAxis) {
+  const Pose cdMc = orbitDisplacement(rotationExp(Eigen::Vector3d(0.4, -0.3, 0.2)), Eigen::Vector3d::Zero(), 3.0);
+  const Pose cdMo = Pose::fromThetaU(Eigen::Vector3d(0, 0, 3), Eigen::Vector3d::Zero());
+  const Eigen::Vector3d centre = (cdMc.inverse() * cdMo).translation();
+  EXPECT_NEAR(centre.x(), 0, 1e-12);
+  EXPECT_NEAR(centre.y(), 0, 1e-12);
+  EXPECT_NEAR(centre.z(), 3, 1e-12);
+}
+
+TEST(Displacement, RejectsBadRanges) {
+  DisplacementDistribution d;
+  EXPECT_THROW(d.validate(), std::invalid_argument);  // all zero
+  d.max_rotation_rad = -1;
+  EXPECT_THROW(d.validate(), std::invalid_argument);
+}
+
+TEST(Study, DisplacementsHaveTheLevelsSizeAndAreReproducible) {
+  const StudyLevel tilt{StudyLevel::Kind::Tilt, 30, 0.2}, roll{StudyLevel::Kind::Roll, 180, 0.1};
+  const Pose a = studyDisplacement(tilt, 3, 7, 2, 11), b = studyDisplacement(tilt, 3, 7, 2, 11);
+  EXPECT_EQ(a.matrix(), b.matrix());
+  EXPECT_NEAR(rotationAngle(a.rotation()) * 180 / M_PI, 30, 1e-9);
+  double rot = 0, trans = 0;
+  displacementSize(a, 3, &rot, &trans);
+  EXPECT_NEAR(trans, 0.2, 1e-9);
+  const Pose r = studyDisplacement(roll, 3, 7, 0, 0);
+  EXPECT_NEAR(std::abs(r.rotation()(2, 2)), 1.0, 1e-12);  // about the optical axis
+  EXPECT_NE(studyDisplacement(tilt, 3, 7, 2, 12).matrix(), a.matrix());
+}
+
+TEST(Study, ParsesLevelsAndRejectsBadOnes) {
+  const auto l = parseStudyLevels("tilt:30:0.2,roll:180:0.1");
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[1].kind, StudyLevel::Kind::Roll);
+  EXPECT_DOUBLE_EQ(l[0].translation_m, 0.2);
+  for (const char* bad : {"", "spin:30:0.1", "tilt:30", "tilt:x:0.1", "tilt:200:0.1", "tilt:30:-1"})
+    EXPECT_THROW(parseStudyLevels(bad), std::invalid_argument) << bad;
+}
+
+TEST(Study, SameResultWhateverTheThreadCount) {
+  const Scenario sc = paperScenario("paper-rot50");
+  auto current = makeLaw("ibvs-current", sc.context());
+  auto desired = makeLaw("ibvs-desired", sc.context());
+  StudyOptions o;
+  o.trials = 6;
+  o.levels = parseStudyLevels("tilt:20:0.1,roll:170:0.1");
+  o.progress = false;
+  o.servo.max_iterations = 200;
+  o.threads = 1;
+  const StudyResult one = runStudy(sc, {current.get(), desired.get()}, o);
+  o.threads = 2;
+  const StudyResult two = runStudy(sc, {current.get(), desired.get()}, o);
+  for (std::size_t l = 0; l < 2; ++l)
+    for (std::size_t m = 0; m < 2; ++m) {
+      EXPECT_EQ(one.cells[l][m].successes, two.cells[l][m].successes);
+      EXPECT_EQ(one.cells[l][m].mean_iterations, two.cells[l][m].mean_iterations);
+    }
+  EXPECT_EQ(one.cells[0][0].successes, 6);  // small tilts: IBVS always converges
+  EXPECT_EQ(one.cells[1][1].successes, 0);  // J⁺ at the goal fails near 180°
+}
+
+TEST(Plot, DrawsSeriesAndRejectsEmptyPlots) {
+  LinePlot p;
+  p.title = "t";
+  p.series.push_back({"a", {0, 1, 2}, {1, 3, 2}});
+  const cv::Mat img = drawLinePlot(p);
+  ASSERT_EQ(img.type(), CV_8UC3);
+  // Some pixels carry the first palette colour.
+  cv::Mat mask;
+  cv::inRange(img, cv::Scalar(170, 110, 20), cv::Scalar(190, 130, 40), mask);
+  EXPECT_GT(cv::countNonZero(mask), 50);
+  LinePlot empty;
+  EXPECT_THROW(drawLinePlot(empty), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace invjac
