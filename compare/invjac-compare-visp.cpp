@@ -1,0 +1,168 @@
+// invjac-compare-visp: invjac against ViSP on the same frames and scenes, in
+// one process so the timing ratios hold on a noisy machine.
+//  - tracking: invjac's hyperplane tracker vs ViSP's template trackers (SSD
+//    inverse compositional, SSD ESM, ZNCC inverse compositional) on every
+//    sequence folder and on ViSP's real mire-2 sequence; the
+//    convergence-frequency experiment;
+//  - servoing: invjac's laws vs vpServo on points (current / desired / mean
+//    interaction matrix) and ViSP's photometric servoing, on the paper's
+//    scenarios and ViSP's photometric example scene; the convergence-domain study.
+// Writes DIR/compare.json (the summary; also printed with --json), CSV tables,
+// tracks and trajectories, and figures in DIR/img/.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <visp3/core/vpConfig.h>
+
+#include "invjac/core/atomic_file.hpp"
+#include "invjac/core/progress.hpp"
+#include "invjac/servo/matrix_cache.hpp"
+#include "servo_compare.hpp"
+#include "tracking_compare.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace invjac;
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<double> parseList(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  for (const std::string& s : splitList(text)) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || !std::isfinite(v) || v <= 0)
+      throw std::invalid_argument(what + ": '" + s + "' is not a positive number");
+    out.push_back(v);
+  }
+  if (out.empty()) throw std::invalid_argument(what + ": empty list");
+  return out;
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"invjac against ViSP (template trackers, vpServo, photometric servoing) on the same frames and scenes."};
+  std::string out, datasets_dir = "datasets", datasets_list, visp_images, sections = "track,converge,servo,study";
+  std::string real_init = "70,170,235,165,240,265,75,272", scenarios = "paper-rot50,paper-rot160,paper-rot180,paper-complex,visp-klimt";
+  std::string sigmas = "2,5,10,15,20,25,30,35,40", cache, study_levels, convergence_dataset = "slow";
+  int frames = 0, trials = 100, study_trials = 20, study_iterations = 300;
+  bool json_out = false, quiet = false, no_cache = false;
+  app.add_option("--out", out, "output directory")->required();
+  app.add_option("--datasets", datasets_dir, "folder of sequence folders (default: ./datasets)");
+  app.add_option("--sequences", datasets_list, "comma-separated sequence names inside --datasets (default: all)");
+  app.add_option("--visp-images", visp_images,
+                 "ViSP-images folder (default: $VISP_INPUT_IMAGE_PATH/ViSP-images or /usr/share/visp-images-data/ViSP-images)");
+  app.add_option("--sections", sections, "comma-separated subset of track,converge,servo,study");
+  app.add_option("--real-init", real_init, "corners of mire-2's first frame, x0,y0,...,x3,y3 (TL,TR,BR,BL)");
+  app.add_option("--frames", frames, "at most this many frames per sequence (0: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--trials", trials, "convergence frequency: trials per sigma")->check(CLI::Range(1, 100000));
+  app.add_option("--sigmas", sigmas, "convergence frequency: corner noise sigmas in px");
+  app.add_option("--convergence-sequence", convergence_dataset, "convergence frequency: template = frame 0 of this sequence");
+  app.add_option("--scenarios", scenarios, "servo scenarios (paper names and/or visp-klimt)");
+  app.add_option("--study-trials", study_trials, "study: trials per level")->check(CLI::Range(1, 100000));
+  app.add_option("--study-iterations", study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
+  app.add_option("--study-levels", study_levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: invjac's)");
+  app.add_option("--cache", cache, "directory of learned J⊕ (default: invjac's cache directory)");
+  app.add_flag("--no-cache", no_cache, "always learn");
+  app.add_flag("--json", json_out, "print the summary as JSON, last on stdout");
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+  if (quiet) Progress::setEnabled(false);
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::set<std::string> todo;
+    for (const std::string& s : splitList(sections)) {
+      if (s != "track" && s != "converge" && s != "servo" && s != "study")
+        throw std::invalid_argument("--sections: unknown section '" + s + "' (track, converge, servo, study)");
+      todo.insert(s);
+    }
+    if (visp_images.empty()) {
+      const char* env = std::getenv("VISP_INPUT_IMAGE_PATH");
+      visp_images = env && *env ? std::string(env) + "/ViSP-images" : "/usr/share/visp-images-data/ViSP-images";
+    }
+    if (no_cache) cache.clear();
+    else if (cache.empty()) cache = defaultCacheDirectory();
+    fs::create_directories(out + "/img");
+
+    json summary = {{"tool", "invjac-compare-visp"},
+                    {"visp_version", std::to_string(VISP_VERSION_MAJOR) + "." + std::to_string(VISP_VERSION_MINOR) + "." + std::to_string(VISP_VERSION_PATCH)},
+                    {"date_utc", utcNow()},
+                    {"hardware_threads", std::thread::hardware_concurrency()}};
+
+    if (todo.count("track") || todo.count("converge")) {
+      TrackingCompareOptions to;
+      to.out_dir = out;
+      to.max_frames = frames;
+      if (todo.count("track")) {
+        if (!fs::is_directory(datasets_dir)) throw std::runtime_error("--datasets: no folder '" + datasets_dir + "'");
+        std::vector<std::string> names = splitList(datasets_list);
+        if (names.empty())
+          for (const auto& e : fs::directory_iterator(datasets_dir))
+            if (fs::is_directory(e.path() / "frames")) names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        for (const std::string& n : names) to.datasets.push_back((fs::path(datasets_dir) / n).string());
+        const std::string mire = visp_images + "/mire-2/image.%04d.pgm";
+        if (fs::exists(visp_images + "/mire-2/image.0001.pgm")) {
+          to.real_pattern = mire;
+          to.real_init = parseQuad(real_init);
+        } else {
+          std::cerr << "invjac-compare-visp: no mire-2 sequence under " << visp_images << ", skipping it\n";
+        }
+      }
+      if (todo.count("converge")) {
+        to.convergence_dataset = (fs::path(datasets_dir) / convergence_dataset).string();
+        to.sigmas = parseList(sigmas, "--sigmas");
+        to.trials = trials;
+      }
+      summary["tracking"] = runTrackingComparison(to);
+    }
+    if (todo.count("servo") || todo.count("study")) {
+      ServoCompareOptions so;
+      so.out_dir = out;
+      so.cache_dir = cache;
+      if (todo.count("servo")) so.scenarios = splitList(scenarios);
+      so.klimt_texture = visp_images + "/Klimt/Klimt.pgm";
+      so.study = todo.count("study") > 0;
+      so.study_trials = study_trials;
+      so.study_iterations = study_iterations;
+      so.study_levels = study_levels;
+      summary["servo"] = runServoComparison(so);
+    }
+    summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    writeTextAtomic(out + "/compare.json", summary.dump(2) + "\n");
+    if (json_out) std::cout << summary.dump(2) << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "invjac-compare-visp: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,212 @@
+#include "servo_compare.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "figures.hpp"
+#include "invjac/core/progress.hpp"
+#include "invjac/io/csv.hpp"
+#include "invjac/io/plot.hpp"
+#include "invjac/scene/view.hpp"
+#include "invjac/servo/loop.hpp"
+#include "invjac/servo/study.hpp"
+#include "visp_servo.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace invjac {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+const std::vector<VispServoKind> kVispKinds = {VispServoKind::Current, VispServoKind::Desired, VispServoKind::Mean,
+                                               VispServoKind::Luminance};
+
+void ensureDir(const std::string& d) {
+  std::error_code ec;
+  fs::create_directories(d, ec);
+  if (!fs::is_directory(d)) throw std::runtime_error("cannot create directory '" + d + "'");
+}
+
+std::unique_ptr<ServoLaw> makeAnyLaw(const std::string& m, const ServoContext& ctx) {
+  for (VispServoKind k : kVispKinds)
+    if (toString(k) == m) return makeVispLaw(k, ctx);
+  return makeLaw(m, ctx);
+}
+
+json summaryOf(const ServoResult& r) {
+  return {{"converged", r.converged},
+          {"iterations", r.iterations},
+          {"final_translation_error_m", r.final_translation_error_m},
+          {"final_rotation_error_deg", r.final_rotation_error_deg},
+          {"points_left_image", r.points_left_image},
+          {"stop_reason", r.stop_reason},
+          {"learn_ms", r.learn_ms},
+          {"ms_per_iteration", r.ms_per_iteration}};
+}
+
+void writeTrajectory(const std::string& path, const ServoResult& r) {
+  CsvTable t;
+  t.header = {"iteration", "translation_error_m", "rotation_error_deg", "feature_error",
+              "u0", "v0", "u1", "v1", "u2", "v2", "u3", "v3"};
+  for (const ServoStep& s : r.steps) {
+    std::vector<std::string> row = {std::to_string(s.iteration), formatNumber(s.translation_error_m),
+                                    formatNumber(s.rotation_error_rad / kDeg), formatNumber(s.feature_error)};
+    for (const auto& c : s.corners_px) row.push_back(formatNumber(c.x())), row.push_back(formatNumber(c.y()));
+    t.rows.push_back(row);
+  }
+  writeCsv(path, t);
+}
+
+// Error-versus-iteration curves of every method on one axis (log scale).
+void saveErrorPlot(const std::string& path, const std::string& title, const std::vector<ServoResult>& results,
+                   bool rotation) {
+  LinePlot p;
+  p.title = title;
+  p.x_label = "iteration";
+  p.y_label = rotation ? "rotation error (deg, log)" : "translation error (m, log)";
+  p.log_y = true;
+  std::size_t i = 0;
+  for (const ServoResult& r : results) {
+    PlotSeries s{r.method, {}, {}, methodColor(i++), false};
+    for (const ServoStep& st : r.steps) {
+      const double v = rotation ? st.rotation_error_rad / kDeg : st.translation_error_m;
+      if (v > 0 && std::isfinite(v)) s.x.push_back(st.iteration), s.y.push_back(v);
+    }
+    if (!s.x.empty()) p.series.push_back(s);
+  }
+  if (!p.series.empty()) saveLinePlot(path, p);
+}
+
+json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::string>& methods) {
+  const Scenario sc = paperScenario(o.study_scenario);
+  const ServoContext ctx = sc.context(o.cache_dir, 0, Progress::enabled());
+  std::vector<std::unique_ptr<ServoLaw>> owned;
+  std::vector<const ServoLaw*> laws;
+  for (const std::string& m : methods) owned.push_back(makeAnyLaw(m, ctx)), laws.push_back(owned.back().get());
+  StudyOptions so;
+  so.trials = o.study_trials;
+  if (!o.study_levels.empty()) so.levels = parseStudyLevels(o.study_levels);
+  so.servo.max_iterations = o.study_iterations;
+  so.servo.max_translation_error_m = 3.0;  // as invjac-servo --study
+  so.progress = Progress::enabled();
+  const StudyResult res = runStudy(sc, laws, so);
+
+  CsvTable t;
+  t.header = {"level", "kind", "rotation_deg", "translation_m", "method", "successes", "trials", "rate",
+              "mean_iterations"};
+  json j = {{"scenario", sc.name},      {"trials", o.study_trials}, {"max_iterations", o.study_iterations},
+            {"seconds", res.seconds},   {"methods", res.methods},   {"levels", json::array()}};
+  for (std::size_t l = 0; l < res.levels.size(); ++l) {
+    const StudyLevel& lv = res.levels[l];
+    const bool tilt = lv.kind == StudyLevel::Kind::Tilt;
+    json jl = {{"label", lv.label()},        {"kind", tilt ? "tilt" : "roll"},
+               {"rotation_deg", lv.rotation_deg}, {"translation_m", lv.translation_m},
+               {"success_rate", json::object()},  {"mean_iterations", json::object()}};
+    for (std::size_t m = 0; m < res.methods.size(); ++m) {
+      const StudyCell& c = res.cells[l][m];
+      t.rows.push_back({std::to_string(l), tilt ? "tilt" : "roll", formatNumber(lv.rotation_deg),
+                        formatNumber(lv.translation_m), res.methods[m], std::to_string(c.successes),
+                        std::to_string(c.trials), formatNumber(c.rate()), formatNumber(c.mean_iterations)});
+      jl["success_rate"][res.methods[m]] = c.rate();
+      jl["mean_iterations"][res.methods[m]] = c.mean_iterations;
+    }
+    j["levels"].push_back(jl);
+  }
+  writeCsv(o.out_dir + "/study.csv", t);
+  for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
+    const bool tilt = kind == StudyLevel::Kind::Tilt;
+    LinePlot p;
+    p.title = sc.name + (tilt ? ": random-axis rotations with translation" : ": rotations about the optical axis") +
+              " (" + std::to_string(o.study_trials) + " trials per level)";
+    p.x_label = "initial rotation (deg)";
+    p.y_label = "converged (%)";
+    p.y_min = 0, p.y_max = 100;
+    for (std::size_t m = 0; m < res.methods.size(); ++m) {
+      PlotSeries s{res.methods[m], {}, {}, methodColor(m), true};
+      for (std::size_t l = 0; l < res.levels.size(); ++l)
+        if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
+      if (!s.x.empty()) p.series.push_back(s);
+    }
+    if (!p.series.empty()) saveLinePlot(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), p);
+  }
+  return j;
+}
+
+}  // namespace
+
+Scenario vispKlimtScenario(const std::string& texture_path) {
+  Scenario sc;
+  sc.name = "visp-klimt";
+  sc.camera = PinholeCamera(870, 870, 160, 120, 320, 240);
+  sc.texture = texture_path;
+  sc.target = std::make_shared<PlanarTarget>(PlanarTarget::fromImageFile(texture_path, 0.6, 0.43));
+  sc.desired_cMo = Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 1.0));
+  const Pose initial = Pose::fromThetaU(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(15, -5, 20) * kDeg);
+  sc.initial_displacement = sc.desired_cMo * initial.inverse();  // cdMc, so initialCMo() == initial
+  sc.max_rotation_deg = 30;
+  sc.max_translation_m = 0.3;
+  sc.validate();
+  return sc;
+}
+
+std::vector<std::string> servoMethodNames() {
+  std::vector<std::string> names = methodNames();
+  for (VispServoKind k : kVispKinds) names.push_back(toString(k));
+  return names;
+}
+
+json runServoComparison(const ServoCompareOptions& o) {
+  ensureDir(o.out_dir + "/img");
+  const std::vector<std::string> methods = servoMethodNames();
+  json j = {{"methods", methods}, {"scenarios", json::object()}};
+  CsvTable table;
+  table.header = {"scenario", "method", "converged", "iterations", "final_translation_error_m",
+                  "final_rotation_error_deg", "points_left_image", "stop_reason", "learn_ms", "ms_per_iteration"};
+  for (const std::string& name : o.scenarios) {
+    const Scenario sc = name == "visp-klimt" ? vispKlimtScenario(o.klimt_texture) : paperScenario(name);
+    const ServoContext ctx = sc.context(o.cache_dir, 0, Progress::enabled());
+    ServoOptions so;
+    so.max_iterations = sc.max_iterations;
+    std::vector<ServoResult> results;
+    std::vector<cv::Mat> panels;
+    const auto goal = projectCorners(sc.camera, *sc.target, sc.desired_cMo);
+    json js = json::object();
+    for (const std::string& m : methods) {
+      std::unique_ptr<ServoLaw> law = makeAnyLaw(m, ctx);
+      ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
+      r.method = m;
+      const std::string dir = o.out_dir + "/servo/" + name + "/" + m;
+      ensureDir(dir);
+      writeTrajectory(dir + "/trajectory.csv", r);
+      std::vector<std::array<Eigen::Vector2d, 4>> corners;
+      for (const ServoStep& s : r.steps) corners.push_back(s.corners_px);
+      panels.push_back(drawImageTrajectories(corners, goal, sc.camera.width, sc.camera.height,
+                                             m + (r.converged ? " (converged)" : " (" + r.stop_reason + ")")));
+      js[m] = summaryOf(r);
+      table.rows.push_back({name, m, r.converged ? "yes" : "no", std::to_string(r.iterations),
+                            formatNumber(r.final_translation_error_m), formatNumber(r.final_rotation_error_deg),
+                            r.points_left_image ? "yes" : "no", r.stop_reason, formatNumber(r.learn_ms),
+                            formatNumber(r.ms_per_iteration)});
+      std::fprintf(stderr, "  %-14s %-18s %-3s %5d it  t %.3g m  r %.3g deg  %.3f ms/it\n", name.c_str(), m.c_str(),
+                   r.converged ? "yes" : "no", r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
+                   r.ms_per_iteration);
+      r.steps.shrink_to_fit();
+      results.push_back(std::move(r));
+    }
+    j["scenarios"][name] = js;
+    const int pw = 320, ph = pw * sc.camera.height / sc.camera.width;
+    saveImage(o.out_dir + "/img/servo_" + name + "_trajectories.png", montage(panels, 5, pw, ph));
+    saveErrorPlot(o.out_dir + "/img/servo_" + name + "_translation.png", name + ": translation error", results, false);
+    saveErrorPlot(o.out_dir + "/img/servo_" + name + "_rotation.png", name + ": rotation error", results, true);
+  }
+  writeCsv(o.out_dir + "/servo.csv", table);
+  if (o.study) j["study"] = runStudyComparison(o, methods);
+  return j;
+}
+
+}  // namespace invjac
