@@ -1,7 +1,6 @@
 // J⊕ on intensities (cascade with roll search) and photometric servoing.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 
 #include "invjac/scene/view.hpp"
@@ -12,15 +11,10 @@
 namespace invjac {
 namespace {
 
-bool sanitized() { return std::getenv("INVJAC_SANITIZED") != nullptr; }
-
-// Under sanitizers learning is ~10x slower: fewer perturbations per stage.
-IntensityLawOptions options() {
-  IntensityLawOptions o = defaultIntensityOptions();
-  if (sanitized())
-    for (auto& s : o.stages) s.samples /= 2;
-  return o;
-}
+// The measured default cascade. It is not shrunk under sanitizers
+// (INVJAC_SANITIZED): halving its perturbations or rendering quarter-size
+// views already loses paper scenarios, so the assertions would change.
+IntensityLawOptions options() { return defaultIntensityOptions(); }
 
 const IntensityCascadeLaw& learnedLaw() {
   static const std::unique_ptr<IntensityCascadeLaw> law = [] {
