@@ -1,6 +1,7 @@
 // Views of the planar target: homography, rendering and the fast sampling path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -135,6 +136,40 @@ TEST(ViewRenderer, BackgroundOutsideTargetAndBehindCamera) {
   cv::minMaxLoc(behind, &lo, &hi);
   EXPECT_EQ(lo, 77.0);
   EXPECT_EQ(hi, 77.0);
+}
+
+TEST(ViewRenderer, BackgroundImage) {
+  const PinholeCamera cam(300, 300, 79.5, 59.5, 160, 120);
+  RenderOptions options;
+  options.background_image = cv::Mat(120, 160, CV_8U);
+  cv::randu(options.background_image, 0, 255);
+  const cv::Mat bg = options.background_image.clone();
+  const ViewRenderer renderer(cam, PlanarTarget::builtin(0.5, 0.5), options);
+  const Pose cMo = Pose::fromThetaU({0, 0, 3}, {0, 0, 0.3});
+  const cv::Mat view = renderer.render(cMo);
+  const auto corners = projectCorners(cam, renderer.target(), cMo);
+  int off = 0;
+  for (int y = 0; y < view.rows; ++y)
+    for (int x = 0; x < view.cols; ++x) {
+      // Pixels well outside the target's bounding box show the background image.
+      double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+      for (const auto& c : corners) {
+        xmin = std::min(xmin, c.x()), xmax = std::max(xmax, c.x());
+        ymin = std::min(ymin, c.y()), ymax = std::max(ymax, c.y());
+      }
+      if (x < xmin - 1 || x > xmax + 1 || y < ymin - 1 || y > ymax + 1) {
+        ASSERT_EQ(view.at<unsigned char>(y, x), bg.at<unsigned char>(y, x));
+        ++off;
+      }
+    }
+  EXPECT_GT(off, 1000);
+  // The fast path agrees, including between pixels of the background.
+  Eigen::VectorXf v;
+  renderer.sample(cMo, {{2.5, 3.0}}, v);
+  EXPECT_NEAR(v[0], 0.5f * (bg.at<unsigned char>(3, 2) + bg.at<unsigned char>(3, 3)), 1e-4);
+  RenderOptions wrong;
+  wrong.background_image = cv::Mat(10, 10, CV_8U, cv::Scalar(0));
+  EXPECT_THROW(ViewRenderer(cam, PlanarTarget::builtin(), wrong), std::invalid_argument);
 }
 
 TEST(SampleBilinear, InterpolatesAndRejectsOutside) {
