@@ -109,8 +109,8 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
   ensureDirectory(out);
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   json summary = {{"scenario", sc.name}, {"methods", json::object()}};
-  std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s\n", "method", "converged", "iters", "final_t_m", "final_r_deg",
-              "left", "learn_ms", "ms/iter");
+  std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
+              "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
   for (const std::string& m : methods) {
     std::unique_ptr<ServoLaw> law = makeLaw(m, ctx);
     ServoOptions so;
@@ -123,9 +123,9 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
     writeFigures(dir, r, sc);
     if (video) writeViews(dir, r);
     summary["methods"][m] = summaryOf(r);
-    std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.3f\n", m.c_str(), r.converged ? "yes" : "no",
+    std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.4f %11.2f\n", m.c_str(), r.converged ? "yes" : "no",
                 r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
-                r.points_left_image ? "yes" : "no", r.learn_ms, r.ms_per_iteration);
+                r.points_left_image ? "yes" : "no", r.learn_ms, r.ms_per_iteration, 1000.0 * r.control_ms);
     std::fflush(stdout);
   }
   writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n");

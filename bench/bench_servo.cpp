@@ -8,6 +8,7 @@
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/loop.hpp"
+#include "invjac/servo/matrix_cache.hpp"
 #include "invjac/servo/point_laws.hpp"
 #include "invjac/servo/scenario.hpp"
 
@@ -18,6 +19,9 @@ const Scenario& scenario() {
   static const Scenario sc = paperScenario("paper-rot50");
   return sc;
 }
+
+// Learned J⊕ come from the usual cache (learning once takes ~10 s).
+std::string cacheDirectory() { return defaultCacheDirectory(); }
 
 Observation pointObservation(const Pose& cMo) {
   Observation obs;
@@ -32,7 +36,7 @@ Observation pointObservation(const Pose& cMo) {
 
 void controlLoop(benchmark::State& state, const std::string& method) {
   Progress::setEnabled(false);
-  auto law = makeLaw(method, scenario().context(defaultCacheDirectory()));
+  auto law = makeLaw(method, scenario().context(cacheDirectory()));
   Observation obs = pointObservation(scenario().initialCMo());
   if (const PinholeCamera* cam = law->viewCamera())
     obs.view = ViewRenderer(*cam, *scenario().target).renderFloat(scenario().initialCMo());
@@ -48,7 +52,7 @@ void BM_Control_Photometric(benchmark::State& s) { controlLoop(s, "photometric")
 
 void BM_Features_JPlusIntensity(benchmark::State& state) {
   Progress::setEnabled(false);
-  auto law = makeLaw("jplus-intensity", scenario().context(defaultCacheDirectory()));
+  auto law = makeLaw("jplus-intensity", scenario().context(cacheDirectory()));
   Observation obs;
   obs.view = ViewRenderer(*law->viewCamera(), *scenario().target).renderFloat(scenario().initialCMo());
   for (auto _ : state) benchmark::DoNotOptimize(law->features(obs));
