@@ -91,9 +91,13 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model) {
 }
 
 TrackerModel loadTrackerModel(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) throw std::runtime_error("load model " + path + ": cannot open the file");
-  const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::streamoff size = f.tellg();
+  if (size < 0) throw std::runtime_error("load model " + path + ": cannot read the file");
+  std::string data(static_cast<std::size_t>(size), '\0');
+  f.seekg(0);
+  if (!f.read(data.data(), size)) throw std::runtime_error("load model " + path + ": cannot read the file");
   const std::string err = "load model " + path + ": ";
   if (data.size() < 20 || std::memcmp(data.data(), kMagic, 8) != 0)
     throw std::runtime_error(err + "not an invjac tracker model (bad magic)");

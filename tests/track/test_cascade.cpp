@@ -107,3 +107,26 @@ TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
 
 }  // namespace
 }  // namespace invjac
+
+namespace invjac {
+namespace {
+
+TEST(Cascade, LearningDoesNotDependOnTheThreadCount) {
+  const Quad q0 = testing::defaultQuad();
+  const cv::Mat f = testing::frameWithTexture(q0);
+  LearnConfig c;
+  c.points = 100;
+  c.samples_per_level = 300;
+  c.threads = 1;
+  const TrackerModel a = learnTrackerModel(f, q0, c);
+  c.threads = 2;
+  const TrackerModel b = learnTrackerModel(f, q0, c);
+  ASSERT_EQ(a.levels.size(), b.levels.size());
+  for (std::size_t l = 0; l < a.levels.size(); ++l) EXPECT_EQ((a.levels[l].J - b.levels[l].J).norm(), 0.0f);
+  c.seed = 2;
+  const TrackerModel other = learnTrackerModel(f, q0, c);
+  EXPECT_GT((other.levels[0].J - a.levels[0].J).norm(), 0.0f);  // the seed matters
+}
+
+}  // namespace
+}  // namespace invjac

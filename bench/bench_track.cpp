@@ -1,0 +1,60 @@
+// Micro-benchmarks of the hyperplane tracker: learning with default settings
+// (goal < 2 s on 2 cores), one frame of tracking with a 400-point template
+// (goal < 0.1 ms), and the same alignment by the baselines (ECC, LK-Ceres).
+#include <benchmark/benchmark.h>
+
+#include "invjac/track/baselines.hpp"
+#include "invjac/track/tracker.hpp"
+#include "track_scene.hpp"
+
+namespace invjac {
+namespace {
+
+const Quad& movedQuad() {
+  static const Quad q = [] {
+    Quad m = bench::benchQuad();
+    const double d[8] = {3, 2, 4, 1, 2, 3, 3, 2};  // ~3 px: a typical frame-to-frame motion
+    for (std::size_t i = 0; i < 4; ++i) m[i] += Eigen::Vector2d(d[2 * i], d[2 * i + 1]);
+    return m;
+  }();
+  return q;
+}
+
+void BM_LearnDefault(benchmark::State& state) {
+  const cv::Mat f = bench::benchFrame(bench::benchQuad());
+  LearnConfig c;
+  c.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(learnTrackerModel(f, bench::benchQuad(), c));
+  state.SetLabel("400 points, 4 levels x 1200 samples");
+}
+BENCHMARK(BM_LearnDefault)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_TrackFrameInvjac(benchmark::State& state) {
+  const cv::Mat f0 = bench::benchFrame(bench::benchQuad()), f1 = bench::benchFrame(movedQuad());
+  LearnConfig c;
+  c.points = static_cast<int>(state.range(0));
+  HyperplaneTracker t(c);
+  t.initialize(f0, bench::benchQuad());
+  const WarpState start = t.warp().fromCorners(bench::benchQuad());
+  for (auto _ : state) benchmark::DoNotOptimize(t.align(f1, start));
+}
+BENCHMARK(BM_TrackFrameInvjac)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
+
+template <typename Tracker>
+void BM_TrackFrameBaseline(benchmark::State& state) {
+  const cv::Mat f0 = bench::benchFrame(bench::benchQuad()), f1 = bench::benchFrame(movedQuad());
+  Tracker t;
+  t.initialize(f0, bench::benchQuad());
+  const Eigen::Matrix3d H = t.homographyFor(bench::benchQuad());
+  for (auto _ : state) {
+    int its = 0;
+    benchmark::DoNotOptimize(t.align(f1, H, &its));
+  }
+}
+BENCHMARK_TEMPLATE(BM_TrackFrameBaseline, EccTracker)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_TrackFrameBaseline, LucasKanadeTracker)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace invjac
+
+BENCHMARK_MAIN();
