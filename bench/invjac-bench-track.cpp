@@ -69,10 +69,10 @@ nlohmann::json speed(const std::string& input, int max_frames, bool quiet) {
 }
 
 nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::uint64_t seed, const std::string& csv,
-                           const std::vector<std::string>& methods, bool quiet) {
+                           const std::vector<std::string>& methods, const LearnConfig& learn, bool quiet) {
   const Quad q0 = bench::benchQuad();
   const cv::Mat frame = bench::benchFrame(q0);
-  HyperplaneTracker inv{LearnConfig{}};
+  HyperplaneTracker inv{learn};
   inv.initialize(frame, q0);
   EccTracker ecc;
   ecc.initialize(frame, q0);
@@ -150,6 +150,8 @@ int run(int argc, char** argv) {
   app.add_option("--methods", methods_text, "comma-separated methods for --convergence");
   app.add_option("--csv", csv, "CSV file for the convergence table");
   app.add_option("--seed", seed, "seed of the perturbations");
+  std::vector<double> ranges;
+  app.add_option("--ranges", ranges, "invjac cascade ranges (fractions of the template size), coarse to fine")->delimiter(',');
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -160,7 +162,10 @@ int run(int argc, char** argv) {
     if (m != "invjac" && m != "ecc" && m != "lk-ceres") throw std::invalid_argument("unknown method " + m);
     methods.push_back(m);
   }
-  const nlohmann::json result = conv ? convergence(sigmas, trials, seed, csv, methods, quiet) : speed(input, max_frames, quiet);
+  LearnConfig learn;
+  if (!ranges.empty()) learn.ranges = ranges;
+  const nlohmann::json result =
+      conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet) : speed(input, max_frames, quiet);
   if (json) std::printf("%s\n", result.dump(2).c_str());
   return 0;
 }

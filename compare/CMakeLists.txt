@@ -1,3 +1,12 @@
+# VISPConfig.cmake (found by the top-level find_package(VISP)) appends
+# -fopenmp to CMAKE_CXX_FLAGS of the top directory, which would compile the
+# invjac library itself with OpenMP (Eigen then threads its products, and
+# apps that do not link libgomp fail to link). Undo it for the parent
+# directory; the comparison tools below keep ViSP's flags and link its libraries.
+set(INVJAC_FLAGS_WITHOUT_VISP "${CMAKE_CXX_FLAGS}")
+string(REPLACE "-fopenmp" "" INVJAC_FLAGS_WITHOUT_VISP "${INVJAC_FLAGS_WITHOUT_VISP}")
+set(CMAKE_CXX_FLAGS "${INVJAC_FLAGS_WITHOUT_VISP}" PARENT_SCOPE)
+
 # compare/invjac-compare-*.cpp: tools that run ViSP and invjac on the same
 # frames and scenes in one process (built only when ViSP is found).
 file(GLOB INVJAC_COMPARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -11,3 +20,17 @@ foreach(src ${INVJAC_COMPARE_MAINS})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_link_libraries(${name} PRIVATE invjac::invjac ${VISP_LIBRARIES} CLI11::CLI11 nlohmann_json::nlohmann_json)
 endforeach()
+
+# test_compare: the ViSP adapters (built with the tools, so only with ViSP).
+if(INVJAC_BUILD_TESTS AND TARGET GTest::gtest)
+  include(GoogleTest)
+  file(GLOB INVJAC_COMPARE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(test_compare ${INVJAC_COMPARE_TESTS} ${INVJAC_COMPARE_SOURCES})
+  target_include_directories(test_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(test_compare SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_compile_options(test_compare PRIVATE -Wall -Wextra)
+  target_link_libraries(test_compare PRIVATE invjac::invjac ${VISP_LIBRARIES} GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_compare PRIVATE INVJAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_compare WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

@@ -1,7 +1,12 @@
 #include "figures.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "invjac/core/atomic_file.hpp"
 
 namespace invjac {
 
@@ -38,10 +43,13 @@ cv::Mat drawOverlayStrip(const std::vector<cv::Mat>& frames, const std::vector<i
       cv::cvtColor(small, bgr, cv::COLOR_GRAY2BGR);
     else
       bgr = small;
-    for (const QuadLayer& l : layers) {
+    // Earlier layers are drawn thicker so coinciding quadrilaterals stay visible.
+    for (std::size_t li = 0; li < layers.size(); ++li) {
+      const QuadLayer& l = layers[li];
       if (f >= l.quads.size()) continue;
       const bool ok = f < l.ok.size() ? l.ok[f] : true;
-      drawQuad(bgr, l.quads[f], scale, l.color, ok ? 2 : 1);
+      const int thickness = std::max(1, 4 - static_cast<int>(li));
+      drawQuad(bgr, l.quads[f], scale, l.color, ok ? thickness : 1);
     }
     cv::putText(bgr, "frame " + std::to_string(frame_numbers[f]), cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
@@ -68,6 +76,17 @@ cv::Mat drawOverlayStrip(const std::vector<cv::Mat>& frames, const std::vector<i
     x += 30 + cv::getTextSize(l.label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline).width + 20;
   }
   return out;
+}
+
+void savePng(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9}))
+    throw std::runtime_error("cannot encode PNG for " + path);
+  writeAtomic(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+  });
 }
 
 cv::Mat montage(const std::vector<cv::Mat>& panels, int columns, int panel_width, int panel_height) {

@@ -24,6 +24,9 @@ cv::Scalar methodColor(std::size_t i);
 cv::Mat drawOverlayStrip(const std::vector<cv::Mat>& frames, const std::vector<int>& frame_numbers,
                          const std::vector<QuadLayer>& layers, int panel_width, const std::string& title);
 
+// Writes a PNG atomically with zlib's strongest compression (figures go into docs/).
+void savePng(const std::string& path, const cv::Mat& image);
+
 // Panels (BGR or gray) resized to panel_width x panel_height, `columns` per row,
 // white padding.
 cv::Mat montage(const std::vector<cv::Mat>& panels, int columns, int panel_width, int panel_height);

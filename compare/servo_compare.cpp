@@ -70,16 +70,18 @@ void saveErrorPlot(const std::string& path, const std::string& title, const std:
   p.x_label = "iteration";
   p.y_label = rotation ? "rotation error (deg, log)" : "translation error (m, log)";
   p.log_y = true;
+  const double floor = rotation ? 1e-4 : 1e-6;
   std::size_t i = 0;
   for (const ServoResult& r : results) {
     PlotSeries s{r.method, {}, {}, methodColor(i++), false};
     for (const ServoStep& st : r.steps) {
       const double v = rotation ? st.rotation_error_rad / kDeg : st.translation_error_m;
-      if (v > 0 && std::isfinite(v)) s.x.push_back(st.iteration), s.y.push_back(v);
+      // Below the floor the error is numerically zero (an exact goal): not drawn.
+      if (v > floor && std::isfinite(v)) s.x.push_back(st.iteration), s.y.push_back(v);
     }
     if (!s.x.empty()) p.series.push_back(s);
   }
-  if (!p.series.empty()) saveLinePlot(path, p);
+  if (!p.series.empty()) savePng(path, drawLinePlot(p));
 }
 
 json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::string>& methods) {
@@ -132,7 +134,7 @@ json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::str
         if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
       if (!s.x.empty()) p.series.push_back(s);
     }
-    if (!p.series.empty()) saveLinePlot(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), p);
+    if (!p.series.empty()) savePng(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), drawLinePlot(p));
   }
   return j;
 }
@@ -200,7 +202,11 @@ json runServoComparison(const ServoCompareOptions& o) {
     }
     j["scenarios"][name] = js;
     const int pw = 320, ph = pw * sc.camera.height / sc.camera.width;
-    saveImage(o.out_dir + "/img/servo_" + name + "_trajectories.png", montage(panels, 5, pw, ph));
+    // ViSP's photometric scene fills the view: its corners stay outside the
+    // image (522 x 374 px target in a 320 x 240 image at the goal), so there
+    // are no image trajectories to draw.
+    if (name != "visp-klimt")
+      savePng(o.out_dir + "/img/servo_" + name + "_trajectories.png", montage(panels, 5, pw, ph));
     saveErrorPlot(o.out_dir + "/img/servo_" + name + "_translation.png", name + ": translation error", results, false);
     saveErrorPlot(o.out_dir + "/img/servo_" + name + "_rotation.png", name + ": rotation error", results, true);
   }

@@ -137,7 +137,7 @@ void writeOverlay(const std::string& path, const std::string& title, const Seque
     }
     layers.push_back(l);
   }
-  saveImage(path, drawOverlayStrip(run.overlay_frames, run.overlay_numbers, layers, 320, title));
+  savePng(path, drawOverlayStrip(run.overlay_frames, run.overlay_numbers, layers, 320, title));
 }
 
 Quad perturbQuad(const Quad& q, double sigma, Rng& rng) {
@@ -215,7 +215,7 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
     j["methods"][m] = {{"rate", rates}, {"ms_per_alignment", ms}};
   }
   writeCsv(o.out_dir + "/convergence_frequency.csv", table);
-  saveLinePlot(o.out_dir + "/img/convergence_frequency.png", plot);
+  savePng(o.out_dir + "/img/convergence_frequency.png", drawLinePlot(plot));
   return j;
 }
 

@@ -7,15 +7,18 @@
 # sections say so and invjac's own study and figures stand in.
 #   OUT=DIR           raw outputs (default out/report; docs/ gets the figures)
 #   BUILD_DIR=DIR     build directory (default build)
-#   STUDY_TRIALS=N    convergence-domain trials per level (default 20)
+#   STUDY_TRIALS=N    convergence-domain trials per level (default 10)
+#   STUDY_ITERATIONS=N  iterations per study trial (default 200)
 #   CONV_TRIALS=N     convergence-frequency trials per sigma (default 100)
 #   FRAMES=N          frames per sequence in the comparison (default 0: all)
+#   REPORT_ONLY=1     rewrite RESULTS.md and docs/img from the outputs already in OUT (no runs)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 work=${OUT:-$root/out/report}
 jobs=${JOBS:-$(nproc)}
-study_trials=${STUDY_TRIALS:-20}
+study_trials=${STUDY_TRIALS:-10}
+study_iterations=${STUDY_ITERATIONS:-200}
 conv_trials=${CONV_TRIALS:-100}
 frames=${FRAMES:-0}
 img=$root/docs/img
@@ -39,10 +42,12 @@ servo=$build/apps/invjac-servo
 bench=$build/bench/invjac-bench-track
 compare=$build/compare/invjac-compare-visp
 
-rm -rf "$work" "$img"
+report_only=${REPORT_ONLY:-0}
+[ "$report_only" = 1 ] || rm -rf "$work"
+rm -rf "$img"
 mkdir -p "$work" "$img"
 cmdlog=$work/commands.txt
-: >"$cmdlog"
+[ "$report_only" = 1 ] || : >"$cmdlog"
 # Runs a command, recording it (paths relative to the repository) for the report.
 run() {
   local shown="$*"
@@ -54,17 +59,14 @@ run() {
   "$@"
 }
 json_tail() { sed -n '/^{/,$p'; }  # the --json summary printed last on stdout
-# Keeps docs/img small: figures are PNG, re-encoded with the best compression.
-put_img() {
-  mkdir -p "$(dirname "$2")"
-  if command -v convert >/dev/null; then convert "$1" -strip -define png:compression-level=9 "$2"; else cp "$1" "$2"; fi
-}
+put_img() { mkdir -p "$(dirname "$2")" && cp "$1" "$2"; }
 
 datasets=()
 for d in datasets/*/; do [ -d "$d/frames" ] && datasets+=("$(basename "$d")"); done
 scenarios=(paper-rot50 paper-rot160 paper-rot180 paper-complex)
 
 # ---- invjac apps ------------------------------------------------------------
+if [ "$report_only" = 0 ]; then
 mkdir -p "$work/track"
 for n in "${datasets[@]}"; do
   run "$track" --input "datasets/$n" --gt "datasets/$n/groundtruth.csv" --output "$work/track/$n.csv" \
@@ -80,11 +82,14 @@ for s in "${scenarios[@]}"; do
 done
 if [ $have_visp = 1 ]; then
   run "$compare" --out "$work/visp" --datasets datasets --trials "$conv_trials" --study-trials "$study_trials" \
-    --frames "$frames" --quiet >"$work/visp.txt"
+    --study-iterations "$study_iterations" --frames "$frames" --quiet >"$work/visp.txt"
 else
-  run "$servo" --study --scenario paper-rot50 --method all --trials "$study_trials" --study-iterations 300 \
+  run "$servo" --study --scenario paper-rot50 --method all --trials "$study_trials" --study-iterations "$study_iterations" \
     --out "$work/study" --quiet >"$work/study.txt"
 fi
+echo "$(( $(date +%s) - start )) $started_utc" >"$work/run.txt"
+fi  # report_only
+read -r run_seconds started_utc <"$work/run.txt"
 
 # ---- figures ----------------------------------------------------------------
 if [ $have_visp = 1 ]; then
@@ -135,7 +140,7 @@ visp_section() {
   echo
   echo "| sequence | method | lost | first lost | error mean (px) | error median (px) | under 5 px | init (ms) | ms/frame |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  jq -r "$J"'.tracking.sequences | to_entries[] | .key as $s | .value | to_entries[] | "| \($s) | \(.key) | \(.value.lost_frames) | \(if .value.first_lost_frame < 0 then "–" else .value.first_lost_frame end) | \(.value.corner_error_mean_px | r(2)) | \(.value.corner_error_median_px | r(2)) | \(.value.share_under_5px | pct) | \(.value.learn_ms | r(0)) | \(.value.ms_per_frame_mean | r(2)) |"' "$c"
+  jq -r "$J"'.tracking.methods as $ms | .tracking.sequences | to_entries[] | .key as $s | .value as $v | $ms[] | {key: ., value: $v[.]} | "| \($s) | \(.key) | \(.value.lost_frames) | \(if .value.first_lost_frame < 0 then "–" else .value.first_lost_frame end) | \(.value.corner_error_mean_px | r(2)) | \(.value.corner_error_median_px | r(2)) | \(.value.share_under_5px | pct) | \(.value.learn_ms | r(0)) | \(.value.ms_per_frame_mean | r(2)) |"' "$c"
   echo
   echo "Overlays (white: ground truth; a thin line marks a frame reported lost):"
   echo
@@ -149,7 +154,7 @@ visp_section() {
     echo
     echo "| method | lost | first lost | ms/frame | agreement frames | agreement mean (px) | agreement median (px) | agreement under 5 px |"
     echo "|---|---|---|---|---|---|---|---|"
-    jq -r "$J"'.tracking.real.methods | to_entries[] | "| \(.key) | \(.value.lost_frames) | \(if .value.first_lost_frame < 0 then "–" else .value.first_lost_frame end) | \(.value.ms_per_frame_mean | r(2)) | \(.value.agreement_frames | num) | \(.value.agreement_mean_px | r(2)) | \(.value.agreement_median_px | r(2)) | \(.value.agreement_share_under_5px | pct) |"' "$c"
+    jq -r "$J"'.tracking.methods as $ms | .tracking.real.methods as $v | $ms[] | {key: ., value: $v[.]} | "| \(.key) | \(.value.lost_frames) | \(if .value.first_lost_frame < 0 then "–" else .value.first_lost_frame end) | \(.value.ms_per_frame_mean | r(2)) | \(.value.agreement_frames | num) | \(.value.agreement_mean_px | r(2)) | \(.value.agreement_median_px | r(2)) | \(.value.agreement_share_under_5px | pct) |"' "$c"
     echo
     echo "![tracking mire-2](img/track_mire-2.png)"
     echo
@@ -164,7 +169,7 @@ visp_section() {
     echo
     echo "| method | $(jq -r '.tracking.convergence.sigmas_px | map("σ=\(.)") | join(" | ")' "$c") | ms/alignment (mean over σ) |"
     echo "|---|$(jq -r '.tracking.convergence.sigmas_px | map("---") | join("|")' "$c")|---|"
-    jq -r "$J"'.tracking.convergence.methods | to_entries[] | "| \(.key) | \(.value.rate | map(pct) | join(" | ")) | \((.value.ms_per_alignment | add / length) | r(2)) |"' "$c"
+    jq -r "$J"'.tracking.methods as $ms | .tracking.convergence.methods as $v | $ms[] | {key: ., value: $v[.]} | "| \(.key) | \(.value.rate | map(pct) | join(" | ")) | \((.value.ms_per_alignment | add / length) | r(2)) |"' "$c"
     echo
     echo "![convergence frequency](img/convergence_frequency.png)"
     echo
@@ -181,9 +186,13 @@ visp_section() {
       echo
       echo "| method | converged | iterations | final t (m) | final r (deg) | points left image | stop | learn (ms) | ms/iteration |"
       echo "|---|---|---|---|---|---|---|---|---|"
-      jq -r --arg s "$s" "$J"'.servo.scenarios[$s] | to_entries[] | "| \(.key) | \(.value.converged | yn) | \(.value.iterations) | \(.value.final_translation_error_m | g) | \(.value.final_rotation_error_deg | g) | \(.value.points_left_image | yn) | \(.value.stop_reason) | \(.value.learn_ms | r(0)) | \(.value.ms_per_iteration | r(3)) |"' "$c"
+      jq -r --arg s "$s" "$J"'.servo.methods as $ms | .servo.scenarios[$s] as $v | $ms[] | {key: ., value: $v[.]} | "| \(.key) | \(.value.converged | yn) | \(.value.iterations) | \(.value.final_translation_error_m | g) | \(.value.final_rotation_error_deg | g) | \(.value.points_left_image | yn) | \(.value.stop_reason) | \(.value.learn_ms | r(0)) | \(.value.ms_per_iteration | g) |"' "$c"
       echo
-      echo "![$s image trajectories](img/servo_${s}_trajectories.png)"
+      if [ -f "$img/servo_${s}_trajectories.png" ]; then
+        echo "![$s image trajectories](img/servo_${s}_trajectories.png)"
+      else
+        echo "No image trajectories: in this scene the target fills the view and its corners stay outside the image."
+      fi
       echo
       echo "![$s translation error](img/servo_${s}_translation.png) ![$s rotation error](img/servo_${s}_rotation.png)"
       echo
@@ -207,18 +216,17 @@ visp_section() {
 }
 J='def num: if . == null then "–" else . end;
    def r(n): if . == null then "–" else (. * pow(10; n) | round / pow(10; n) | tostring) end;
-   def g: if . == null then "–" elif . == 0 then "0"
-          elif ((if . < 0 then -. else . end) < 0.01) then
-            (. as $x | ($x | if . < 0 then -. else . end | log10 | floor) as $e
-             | ($x / pow(10; $e) * 10 | round / 10 | tostring) + "e" + ($e | tostring))
-          else r(3) end;
+   def absv: if . < 0 then -. else . end;
+   def sci: (absv | log10 | floor) as $e | (. / pow(10; $e) * 10 | round / 10) as $m
+            | if ($m | absv) >= 10 then "\($m / 10)e\($e + 1)" else "\($m)e\($e)" end;
+   def g: if . == null then "–" elif . == 0 then "0" elif (absv < 0.01) then sci
+          elif (absv < 1) then r(4) else r(3) end;
    def pct: if . == null then "–" else (. * 100 | round | tostring) + " %" end;
    def yn: if . then "yes" else "no" end;'
-elapsed=$(( $(date +%s) - start ))
 {
   echo "# Results"
   echo
-  echo "Generated by \`scripts/make-report.sh\` on $started_utc in ${elapsed} s. Every number below comes from that run;"
+  echo "Generated by \`scripts/make-report.sh\` on $started_utc; the runs took ${run_seconds} s. Every number below comes from that run;"
   echo "rerun the script to regenerate this file and \`docs/img/\`."
   echo
   echo "## Machine"
@@ -284,7 +292,7 @@ elapsed=$(( $(date +%s) - start ))
     echo
     echo "| method | converged | iterations | final t (m) | final r (deg) | points left image | stop | learn (ms) | ms/iteration |"
     echo "|---|---|---|---|---|---|---|---|---|"
-    jq -r "$J"'.methods | to_entries[] | "| \(.key) | \(.value.converged | yn) | \(.value.iterations) | \(.value.final_translation_error_m | g) | \(.value.final_rotation_error_deg | g) | \(.value.points_left_image | yn) | \(.value.stop_reason // "–") | \(.value.learn_ms | r(0)) | \(.value.ms_per_iteration | r(3)) |"' "$work/servo/$s/summary.json"
+    jq -r "$J"'.methods | to_entries[] | "| \(.key) | \(.value.converged | yn) | \(.value.iterations) | \(.value.final_translation_error_m | g) | \(.value.final_rotation_error_deg | g) | \(.value.points_left_image | yn) | \(.value.stop_reason // "–") | \(.value.learn_ms | r(0)) | \(.value.ms_per_iteration | g) |"' "$work/servo/$s/summary.json"
     echo
     if [ $have_visp = 0 ]; then
       for m in $(jq -r '.methods | keys_unsorted[]' "$work/servo/$s/summary.json"); do
@@ -294,7 +302,7 @@ elapsed=$(( $(date +%s) - start ))
     fi
   done
   if [ $have_visp = 0 ]; then
-    echo "## Convergence-domain study (invjac-servo --study, $study_trials trials per level, 300 iterations)"
+    echo "## Convergence-domain study (invjac-servo --study, $study_trials trials per level, $study_iterations iterations)"
     echo
     echo '```'
     cat "$work/study.txt"

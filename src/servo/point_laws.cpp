@@ -84,6 +84,7 @@ IbvsLaw::IbvsLaw(const ServoContext& context, Matrix which)
   x_star_ = cornerFeatures(*context.target, context.desired_cMo);
   const auto z = cornerDepths(*context.target, context.desired_cMo);
   L_star_ = pointsInteractionMatrix(x_star_, std::vector<double>(z.begin(), z.end()));
+  L_star_pinv_ = pseudoInverse(L_star_);
 }
 
 std::string IbvsLaw::name() const {
@@ -100,17 +101,13 @@ Eigen::VectorXd IbvsLaw::features(const Observation& obs) { return observedCorne
 Vector6d IbvsLaw::control(const Eigen::VectorXd& x, const Observation& obs) {
   const Eigen::VectorXd e = x - x_star_;
   error_ = e.norm();
-  Eigen::MatrixXd L;
-  if (which_ == Matrix::Desired) {
-    L = L_star_;
-  } else {
-    // J_i uses the true current depths (a simulation oracle); a corner
-    // behind the camera gives no usable matrix, so the law stops.
-    for (double z : obs.depths)
-      if (!(z > 0)) return Vector6d::Zero();
-    const Eigen::MatrixXd Lc = pointsInteractionMatrix(x, std::vector<double>(obs.depths.begin(), obs.depths.end()));
-    L = which_ == Matrix::Current ? Lc : Eigen::MatrixXd(0.5 * (Lc + L_star_));
-  }
+  if (which_ == Matrix::Desired) return -lambda_ * (L_star_pinv_ * e);
+  // J_i uses the true current depths (a simulation oracle); a corner
+  // behind the camera gives no usable matrix, so the law stops.
+  for (double z : obs.depths)
+    if (!(z > 0)) return Vector6d::Zero();
+  const Eigen::MatrixXd Lc = pointsInteractionMatrix(x, std::vector<double>(obs.depths.begin(), obs.depths.end()));
+  const Eigen::MatrixXd L = which_ == Matrix::Current ? Lc : Eigen::MatrixXd(0.5 * (Lc + L_star_));
   return -lambda_ * (pseudoInverse(L) * e);
 }
 

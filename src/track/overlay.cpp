@@ -36,7 +36,12 @@ void drawQuad(cv::Mat& img, const Quad& q, const cv::Scalar& colour, int thickne
 OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(target), fps_(fps) {
   const std::string e = lowerExtension(target);
   video_ = e == ".mp4" || e == ".avi" || e == ".mkv" || e == ".mov";
-  if (!video_) {
+  if (video_) {
+    const fs::path parent = fs::path(target).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw std::runtime_error("overlay: the directory of " + target + " does not exist");
+  } else {
     std::error_code ec;
     fs::create_directories(target, ec);
     if (ec || !fs::is_directory(target))

@@ -64,6 +64,7 @@ class IbvsLaw : public ServoLaw {
   Matrix which_;
   Eigen::VectorXd x_star_;
   Eigen::MatrixXd L_star_;
+  Eigen::MatrixXd L_star_pinv_;  // J⁺ is constant: computed once
   double error_ = 0;
 };
 
