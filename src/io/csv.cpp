@@ -41,6 +41,11 @@ CsvTable parseCsv(const std::string& text, const std::string& context) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
+    // No quoting is supported: a stray CR or other control byte would not
+    // survive a write-read round trip, so it is an error, not data.
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+        throw std::runtime_error(context + ": line " + std::to_string(line_no) + " holds a control character");
     std::vector<std::string> fields = splitFields(line);
     if (!have_header) {
       table.header = std::move(fields);
@@ -62,7 +67,12 @@ CsvTable readCsv(const std::string& path) { return parseCsv(readText(path), path
 std::string formatCsv(const CsvTable& table) {
   std::string out;
   auto line = [&out](const std::vector<std::string>& fields) {
+    if (fields.size() == 1 && fields[0].empty())
+      throw std::invalid_argument("formatCsv: a row with one empty field would read back as a blank line");
     for (std::size_t i = 0; i < fields.size(); ++i) {
+      for (const char c : fields[i])
+        if (c == ',' || (static_cast<unsigned char>(c) < 0x20 && c != '\t'))
+          throw std::invalid_argument("formatCsv: field '" + fields[i] + "' holds a comma or a control character");
       if (i) out += ',';
       out += fields[i];
     }

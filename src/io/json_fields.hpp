@@ -1,6 +1,8 @@
 #pragma once
 // Private helpers for strict JSON objects: parse with a context, reject
-// unknown fields, typed field access with errors that name the field.
+// unknown fields, typed access with errors that name the field. Every
+// failure is a std::runtime_error whose message starts with the context.
+#include <cmath>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -8,23 +10,31 @@
 
 namespace invjac::detail {
 
-inline nlohmann::json parseJsonObject(const std::string& text, const std::string& context) {
-  nlohmann::json j;
+// Any nlohmann exception (syntax errors, but also out_of_range for numbers
+// such as 1e999) becomes a runtime_error naming the file.
+inline nlohmann::json parseJson(const std::string& text, const std::string& context) {
   try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(context + ": malformed JSON: " + e.what());
   }
+}
+
+inline nlohmann::json parseJsonObject(const std::string& text, const std::string& context) {
+  nlohmann::json j = parseJson(text, context);
   if (!j.is_object()) throw std::runtime_error(context + ": expected a JSON object");
   return j;
 }
 
+// `where` is the dotted path of the object inside the file ("" at the top).
 inline void rejectUnknownFields(const nlohmann::json& j, std::initializer_list<const char*> known,
-                                const std::string& context) {
+                                const std::string& context, const std::string& where = "") {
+  if (!j.is_object())
+    throw std::runtime_error(context + ": '" + (where.empty() ? "top level" : where) + "' must be an object");
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok) throw std::runtime_error(context + ": unknown field '" + it.key() + "'");
+    if (!ok) throw std::runtime_error(context + ": unknown field '" + (where.empty() ? "" : where + ".") + it.key() + "'");
   }
 }
 
@@ -34,25 +44,39 @@ inline const nlohmann::json& requireField(const nlohmann::json& j, const char* n
   return *it;
 }
 
-inline double numberField(const nlohmann::json& j, const char* name, const std::string& context) {
-  const nlohmann::json& v = requireField(j, name, context);
-  if (!v.is_number()) throw std::runtime_error(context + ": field '" + name + "' must be a number");
-  return v.get<double>();
+// A finite number; `what` names the field in the message.
+inline double asNumber(const nlohmann::json& v, const std::string& what, const std::string& context) {
+  if (!v.is_number()) throw std::runtime_error(context + ": field '" + what + "' must be a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) throw std::runtime_error(context + ": field '" + what + "' is not finite");
+  return x;
 }
 
-inline int integerField(const nlohmann::json& j, const char* name, const std::string& context) {
-  const nlohmann::json& v = requireField(j, name, context);
-  if (!v.is_number_integer()) throw std::runtime_error(context + ": field '" + name + "' must be an integer");
+inline int asInteger(const nlohmann::json& v, const std::string& what, const std::string& context) {
+  if (!v.is_number_integer()) throw std::runtime_error(context + ": field '" + what + "' must be an integer");
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > 1000000000ULL)
+    throw std::runtime_error(context + ": field '" + what + "' is out of range");
   const auto x = v.get<long long>();
   if (x < -1000000000LL || x > 1000000000LL)
-    throw std::runtime_error(context + ": field '" + name + "' is out of range");
+    throw std::runtime_error(context + ": field '" + what + "' is out of range");
   return static_cast<int>(x);
 }
 
-inline std::string stringField(const nlohmann::json& j, const char* name, const std::string& context) {
-  const nlohmann::json& v = requireField(j, name, context);
-  if (!v.is_string()) throw std::runtime_error(context + ": field '" + name + "' must be a string");
+inline std::string asString(const nlohmann::json& v, const std::string& what, const std::string& context) {
+  if (!v.is_string()) throw std::runtime_error(context + ": field '" + what + "' must be a string");
   return v.get<std::string>();
+}
+
+inline double numberField(const nlohmann::json& j, const char* name, const std::string& context) {
+  return asNumber(requireField(j, name, context), name, context);
+}
+
+inline int integerField(const nlohmann::json& j, const char* name, const std::string& context) {
+  return asInteger(requireField(j, name, context), name, context);
+}
+
+inline std::string stringField(const nlohmann::json& j, const char* name, const std::string& context) {
+  return asString(requireField(j, name, context), name, context);
 }
 
 }  // namespace invjac::detail

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "json_fields.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -15,26 +15,16 @@ namespace invjac {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 
-void checkKeys(const json& j, const std::string& where, const std::set<std::string>& allowed) {
-  if (!j.is_object()) throw std::invalid_argument("scenario: '" + where + "' must be an object");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (!allowed.count(it.key()))
-      throw std::invalid_argument("scenario: unknown field '" + (where.empty() ? "" : where + ".") + it.key() + "'");
+// Scenario files report errors as "scenario: ..." (DESIGN.md's strict JSON).
+const std::string kContext = "scenario";
+
+void checkKeys(const json& j, const std::string& where, std::initializer_list<const char*> allowed) {
+  detail::rejectUnknownFields(j, allowed, kContext, where);
 }
 
-double number(const json& j, const std::string& what) {
-  if (!j.is_number()) throw std::invalid_argument("scenario: '" + what + "' must be a number");
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) throw std::invalid_argument("scenario: '" + what + "' is not finite");
-  return v;
-}
+double number(const json& j, const std::string& what) { return detail::asNumber(j, what, kContext); }
 
-int integer(const json& j, const std::string& what) {
-  if (!j.is_number_integer()) throw std::invalid_argument("scenario: '" + what + "' must be an integer");
-  const auto v = j.get<long long>();
-  if (v < -1000000000LL || v > 1000000000LL) throw std::invalid_argument("scenario: '" + what + "' is out of range");
-  return static_cast<int>(v);
-}
+int integer(const json& j, const std::string& what) { return detail::asInteger(j, what, kContext); }
 
 Eigen::Vector3d vector3(const json& j, const std::string& what) {
   if (!j.is_array() || j.size() != 3) throw std::invalid_argument("scenario: '" + what + "' must be an array of 3 numbers");
@@ -52,12 +42,7 @@ Pose pose(const json& j, const std::string& where, const Pose& fallback) {
 }  // namespace
 
 Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, const std::string& name) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error("scenario '" + name + "': malformed JSON: " + e.what());
-  }
+  const json j = detail::parseJson(text, "scenario '" + name + "'");
   Scenario s;
   s.name = name;
   checkKeys(j, "", {"camera", "target", "desired_cMo", "initial_displacement", "lambda", "max_iterations", "learning"});
@@ -83,8 +68,7 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
     const json& t = j["target"];
     checkKeys(t, "target", {"texture", "width_m", "height_m"});
     if (t.contains("texture")) {
-      if (!t["texture"].is_string()) throw std::invalid_argument("scenario: 'target.texture' must be a string");
-      s.texture = t["texture"].get<std::string>();
+      s.texture = detail::asString(t["texture"], "target.texture", kContext);
     }
     if (t.contains("width_m")) width_m = number(t["width_m"], "target.width_m");
     if (t.contains("height_m")) height_m = number(t["height_m"], "target.height_m");

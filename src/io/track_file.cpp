@@ -1,40 +1,42 @@
 #include "invjac/io/track_file.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
+#include <limits>
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/io/csv.hpp"
 
 namespace invjac {
-
 namespace {
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    while (!item.empty() && (item.back() == '\r' || item.back() == ' ')) item.pop_back();
-    while (!item.empty() && item.front() == ' ') item.erase(0, 1);
-    out.push_back(item);
-  }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
+const std::vector<std::string> kCornerColumns = {"frame", "x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3"};
+
+bool allFinite(const Quad& q) {
+  for (const auto& p : q)
+    if (!p.allFinite()) return false;
+  return true;
 }
 
 }  // namespace
 
 std::string formatTrackCsv(const std::vector<TrackRow>& rows) {
-  std::ostringstream os;
-  os << "frame,x0,y0,x1,y1,x2,y2,x3,y3,status\n" << std::setprecision(12);
+  CsvTable t{kCornerColumns, {}};
+  t.header.push_back("status");
   for (const TrackRow& r : rows) {
-    os << r.frame;
-    for (const auto& c : r.corners) os << ',' << c.x() << ',' << c.y();
-    os << ',' << (r.ok ? "ok" : "lost") << '\n';
+    std::vector<std::string> row{std::to_string(r.frame)};
+    // A lost frame without a usable estimate is written with empty corners.
+    const bool known = allFinite(r.corners);
+    if (r.ok && !known) throw std::invalid_argument("track: frame " + std::to_string(r.frame) + " is ok but not finite");
+    for (const auto& c : r.corners) {
+      row.push_back(known ? formatNumber(c.x()) : "");
+      row.push_back(known ? formatNumber(c.y()) : "");
+    }
+    row.push_back(r.ok ? "ok" : "lost");
+    t.rows.push_back(std::move(row));
   }
-  return os.str();
+  return formatCsv(t);
 }
 
 void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows) {
@@ -42,43 +44,33 @@ void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows) {
 }
 
 std::vector<TrackRow> readCornerTrack(const std::string& path) {
-  const std::string text = readText(path);
-  std::stringstream ss(text);
-  std::string line;
-  if (!std::getline(ss, line)) throw std::runtime_error(path + ": empty file (expected a header)");
-  const auto header = splitCsv(line);
-  const std::vector<std::string> expected = {"frame", "x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3"};
-  const bool has_status = header.size() == 10 && header[9] == "status";
-  if (!(header.size() == 9 || has_status) || !std::equal(expected.begin(), expected.end(), header.begin()))
-    throw std::runtime_error(path + ": header must be frame,x0,y0,x1,y1,x2,y2,x3,y3[,status], got \"" + line + "\"");
+  const CsvTable t = parseCsv(readText(path), path);
+  const bool has_status = t.header.size() == 10 && t.header[9] == "status";
+  if (!(t.header.size() == 9 || has_status) || !std::equal(kCornerColumns.begin(), kCornerColumns.end(), t.header.begin()))
+    throw std::runtime_error(path + ": header must be frame,x0,y0,x1,y1,x2,y2,x3,y3[,status]");
   std::vector<TrackRow> rows;
-  int lineno = 1;
-  while (std::getline(ss, line)) {
-    ++lineno;
-    if (line.empty() || line == "\r") continue;
-    const auto f = splitCsv(line);
-    const std::string where = path + ":" + std::to_string(lineno) + ": ";
-    if (f.size() != header.size())
-      throw std::runtime_error(where + "expected " + std::to_string(header.size()) + " columns, got " +
-                               std::to_string(f.size()));
+  rows.reserve(t.rows.size());
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const std::vector<std::string>& f = t.rows[i];
+    const std::string where = path + " row " + std::to_string(i + 1);
     TrackRow r;
-    try {
-      std::size_t used = 0;
-      r.frame = std::stoi(f[0], &used);
-      if (used != f[0].size()) throw std::invalid_argument("frame");
-      for (std::size_t i = 0; i < 4; ++i) {
-        const double x = std::stod(f[1 + 2 * i], &used);
-        if (used != f[1 + 2 * i].size()) throw std::invalid_argument("x");
-        const double y = std::stod(f[2 + 2 * i], &used);
-        if (used != f[2 + 2 * i].size()) throw std::invalid_argument("y");
-        r.corners[i] = Eigen::Vector2d(x, y);
-      }
-    } catch (const std::exception&) {
-      throw std::runtime_error(where + "non-numeric value in \"" + line + "\"");
-    }
+    const long long frame = parseInteger(f[0], where + " frame");
+    if (frame < 0 || frame > std::numeric_limits<int>::max())
+      throw std::runtime_error(where + ": frame " + f[0] + " is out of range");
+    r.frame = static_cast<int>(frame);
     if (has_status) {
-      if (f[9] != "ok" && f[9] != "lost") throw std::runtime_error(where + "status must be ok or lost, got " + f[9]);
+      if (f[9] != "ok" && f[9] != "lost") throw std::runtime_error(where + ": status must be ok or lost, got '" + f[9] + "'");
       r.ok = f[9] == "ok";
+    }
+    bool empty = true;
+    for (std::size_t c = 1; c < 9; ++c) empty = empty && f[c].empty();
+    if (empty && !r.ok) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      r.corners.fill(Eigen::Vector2d(nan, nan));
+    } else {
+      for (std::size_t k = 0; k < 4; ++k)
+        r.corners[k] = Eigen::Vector2d(parseNumber(f[1 + 2 * k], where + " " + t.header[1 + 2 * k]),
+                                       parseNumber(f[2 + 2 * k], where + " " + t.header[2 + 2 * k]));
     }
     rows.push_back(r);
   }

@@ -19,7 +19,7 @@ Eigen::Matrix3d homographyFromPose(const PinholeCamera& camera, const PlanarTarg
   return camera.K() * P * target.textureToPlane();
 }
 
-std::array<Eigen::Vector2d, 4> projectCorners(const PinholeCamera& camera, const PlanarTarget& target,
+Corners projectCorners(const PinholeCamera& camera, const PlanarTarget& target,
                                               const Pose& cMo) {
   const auto corners = target.corners();
   std::array<Eigen::Vector2d, 4> out;

@@ -137,5 +137,20 @@ TEST(Csv, ParsesAndRejectsRaggedRows) {
   EXPECT_THROW(parseCsv(""), std::runtime_error);
 }
 
+// Found by fuzzing: a stray CR survived parsing and changed on the way back.
+TEST(Csv, WhatCannotRoundTripIsAnError) {
+  EXPECT_TRUE(contains(errorOf([] { parseCsv("a,b\n1\r\r,2\n", "x.csv"); }), "x.csv: line 2 holds a control character"));
+  EXPECT_THROW(formatCsv(CsvTable{{"a", "b"}, {{"1,5", "2"}}}), std::invalid_argument);
+  EXPECT_THROW(formatCsv(CsvTable{{"a"}, {{""}}}), std::invalid_argument);
+  const CsvTable tabs = parseCsv("a\tb,c\n");
+  EXPECT_EQ(parseCsv(formatCsv(tabs)).header, tabs.header);
+}
+
+// Found by fuzzing: nlohmann reports 1e999 as out_of_range, not parse_error.
+TEST(CameraJson, HugeNumbersAreMalformedJsonNotACrash) {
+  const std::string e = errorOf([] { parseCameraJson(R"({"fx": 10e2679})", "cam.json"); });
+  EXPECT_TRUE(contains(e, "cam.json: malformed JSON")) << e;
+}
+
 }  // namespace
 }  // namespace invjac

@@ -1,6 +1,8 @@
 // Track files, frame sources and model files: round trips and clear errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -55,8 +57,18 @@ TEST(TrackFile, RoundTripsAndReadsGroundTruth) {
   writeTextAtomic(dir + "/bad.csv", "frame,x0\n0,1\n");
   EXPECT_NE(errorOf([&] { readCornerTrack(dir + "/bad.csv"); }).find("header"), std::string::npos);
   writeTextAtomic(dir + "/bad2.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,zz\n");
-  EXPECT_NE(errorOf([&] { readCornerTrack(dir + "/bad2.csv"); }).find(":2:"), std::string::npos);
+  EXPECT_NE(errorOf([&] { readCornerTrack(dir + "/bad2.csv"); }).find("row 1"), std::string::npos);
   EXPECT_FALSE(errorOf([&] { readCornerTrack(dir + "/missing.csv"); }).empty());
+  // Non-finite corners are not numbers; a lost frame may have none at all.
+  writeTextAtomic(dir + "/inf.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,inf\n");
+  EXPECT_NE(errorOf([&] { readCornerTrack(dir + "/inf.csv"); }).find("not a finite number"), std::string::npos);
+  writeTextAtomic(dir + "/lost.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3,status\n7,,,,,,,,,lost\n");
+  const auto lost = readCornerTrack(dir + "/lost.csv");
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].frame, 7);
+  EXPECT_FALSE(lost[0].ok);
+  EXPECT_TRUE(std::isnan(lost[0].corners[0].x()));
+  EXPECT_NE(formatTrackCsv(lost).find("7,,,,,,,,,lost"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -15,10 +15,13 @@ struct CsvTable {
   std::size_t column(const std::string& name) const;
 };
 
-// Parses CSV text; every row must have as many fields as the header.
-// Throws std::runtime_error naming `context` and the line.
+// Parses CSV text (LF or CRLF line ends; blank lines skipped); every row
+// must have as many fields as the header. Throws std::runtime_error naming
+// `context` and the line, also for control characters inside a line.
 CsvTable parseCsv(const std::string& text, const std::string& context = "CSV");
 CsvTable readCsv(const std::string& path);
+// Throws std::invalid_argument for what would not read back the same: a
+// field holding a comma or a control character, a row of one empty field.
 std::string formatCsv(const CsvTable& table);
 void writeCsv(const std::string& path, const CsvTable& table);  // atomic
 

@@ -15,15 +15,17 @@ struct TrackRow {
   bool ok = true;
 };
 
-// CSV text of a track (full precision, header included).
+// CSV text of a track (shortest round-trip numbers, header included); a lost
+// row with non-finite corners is written with empty corner fields.
 std::string formatTrackCsv(const std::vector<TrackRow>& rows);
 
 // Writes atomically (writeTextAtomic): an interrupted write leaves the previous file.
 void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows);
 
 // Reads a track or ground-truth CSV. Throws std::runtime_error naming the
-// file and line for a missing file, a bad header, a wrong column count or a
-// non-number. Rows without status are `ok`.
+// file and row for a missing file, a bad header, a wrong column count or a
+// value that is not a finite number. Rows without status are `ok`; a lost
+// row may have empty corners, read back as NaN (no estimate).
 std::vector<TrackRow> readCornerTrack(const std::string& path);
 
 }  // namespace invjac

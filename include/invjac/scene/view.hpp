@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "invjac/geometry/camera.hpp"
+#include "invjac/geometry/corners.hpp"
 #include "invjac/geometry/pose.hpp"
 #include "invjac/scene/target.hpp"
 
@@ -21,11 +22,8 @@ namespace invjac {
 // H maps texture pixel coordinates to image pixel coordinates for target pose cMo.
 Eigen::Matrix3d homographyFromPose(const PinholeCamera& camera, const PlanarTarget& target, const Pose& cMo);
 
-// Image points of the 4 corners of a target or template, in corner order.
-using Corners = std::array<Eigen::Vector2d, 4>;
-
 // Image projections of the target's 4 corners (TL, TR, BR, BL).
-std::array<Eigen::Vector2d, 4> projectCorners(const PinholeCamera& camera, const PlanarTarget& target, const Pose& cMo);
+Corners projectCorners(const PinholeCamera& camera, const PlanarTarget& target, const Pose& cMo);
 
 struct RenderOptions {
   float background = 128.0f;   // uniform background gray level

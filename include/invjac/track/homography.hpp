@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "invjac/geometry/corners.hpp"
+
 namespace invjac {
 
-using Quad = std::array<Eigen::Vector2d, 4>;
+using Quad = Corners;  // the tracker's name for a warped template outline
 
 // The homography H (h33 = 1) with H * from[i] ~ to[i] for the 4 corners,
 // solved exactly (8x8 linear system). Throws std::invalid_argument when either

@@ -1,0 +1,12 @@
+#pragma once
+// Four image points in DESIGN.md's corner order: top-left, top-right,
+// bottom-right, bottom-left. The scene projects a target to Corners, the
+// tracker's warps are quadrilaterals of the same type.
+#include <Eigen/Core>
+#include <array>
+
+namespace invjac {
+
+using Corners = std::array<Eigen::Vector2d, 4>;
+
+}  // namespace invjac
