@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -43,7 +44,8 @@ void putText(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv:
 }  // namespace
 
 cv::Mat drawLinePlot(const LinePlot& plot) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double x0 = inf, x1 = -inf, y0 = inf, y1 = -inf;
   const auto ty = [&](double y) { return plot.log_y ? std::log10(y) : y; };
   for (const auto& s : plot.series)
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {

@@ -118,7 +118,7 @@ Eigen::Matrix3d EccTracker::align(const cv::Mat& frame, const Eigen::Matrix3d& H
     }
     total += options_.max_iterations;  // ECC does not report its iteration count
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) W(r, c) = warp.at<float>(r, c);
+      for (int c = 0; c < 3; ++c) W(r, c) = static_cast<double>(warp.at<float>(r, c));
     H = A.inverse() * W * C.inverse();
     H /= H(2, 2);
     if (!H.allFinite()) throw std::runtime_error("ECC produced a non-finite warp");

@@ -4,6 +4,7 @@
 // the paper's figures 2-5.
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -21,7 +22,8 @@ struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
   bool log_y = false;                  // log10 axis; non-positive values are dropped
-  double y_min = NAN, y_max = NAN;     // NaN: from the data
+  double y_min = std::numeric_limits<double>::quiet_NaN();  // NaN: from the data
+  double y_max = std::numeric_limits<double>::quiet_NaN();
   int width = 800, height = 500;
 };
 
