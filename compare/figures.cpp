@@ -10,13 +10,6 @@
 
 namespace invjac {
 
-cv::Scalar methodColor(std::size_t i) {
-  static const cv::Scalar palette[] = {{0, 170, 0},   {0, 0, 230},   {230, 120, 0}, {200, 0, 200},
-                                       {0, 160, 230}, {120, 70, 20}, {90, 90, 90},  {0, 110, 110},
-                                       {180, 180, 0}, {60, 20, 160}};
-  return palette[i % (sizeof palette / sizeof palette[0])];
-}
-
 namespace {
 
 cv::Point toPoint(const Eigen::Vector2d& p, double scale) {
@@ -30,52 +23,119 @@ void drawQuad(cv::Mat& img, const Quad& q, double scale, const cv::Scalar& color
   }
 }
 
+void label(cv::Mat& img, const std::string& s, cv::Point at, double scale, const cv::Scalar& color) {
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
+}
+
+void dashedQuad(cv::Mat& img, const Quad& q, double scale, const cv::Scalar& color, int thickness) {
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = q[k] * scale, d = q[(k + 1) % 4] * scale - a;
+    const double len = d.norm();
+    for (double t = 0; t < len; t += 9) {
+      const Eigen::Vector2d p = a + d * (t / len), e = a + d * (std::min(len, t + 5) / len);
+      cv::line(img, cv::Point(cvRound(p.x()), cvRound(p.y())), cv::Point(cvRound(e.x()), cvRound(e.y())), color,
+               thickness, cv::LINE_AA);
+    }
+  }
+}
+
+cv::Mat titled(const cv::Mat& body, const std::string& title, const std::string& footer) {
+  const int title_h = title.empty() ? 0 : 28, footer_h = footer.empty() ? 0 : 24;
+  cv::Mat out(body.rows + title_h + footer_h, body.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  body.copyTo(out(cv::Rect(0, title_h, body.cols, body.rows)));
+  if (!title.empty())
+    cv::putText(out, title, cv::Point(8, 19), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  if (!footer.empty())
+    cv::putText(out, footer, cv::Point(8, title_h + body.rows + 17), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  return out;
+}
+
 }  // namespace
 
-cv::Mat drawOverlayStrip(const std::vector<cv::Mat>& frames, const std::vector<int>& frame_numbers,
-                         const std::vector<QuadLayer>& layers, int panel_width, const std::string& title) {
-  std::vector<cv::Mat> panels;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    const double scale = static_cast<double>(panel_width) / frames[f].cols;
-    cv::Mat small, bgr;
-    cv::resize(frames[f], small, cv::Size(), scale, scale, cv::INTER_AREA);
-    if (small.channels() == 1)
-      cv::cvtColor(small, bgr, cv::COLOR_GRAY2BGR);
-    else
-      bgr = small;
-    // Earlier layers are drawn thicker so coinciding quadrilaterals stay visible.
-    for (std::size_t li = 0; li < layers.size(); ++li) {
-      const QuadLayer& l = layers[li];
-      if (f >= l.quads.size()) continue;
+cv::Mat drawOverlayGrid(const std::vector<cv::Mat>& frames, const std::vector<int>& frame_numbers,
+                        const std::vector<QuadLayer>& layers, const QuadLayer* reference, int panel_width,
+                        const std::string& title) {
+  if (frames.empty() || layers.empty()) throw std::invalid_argument("overlay grid: no frames or no methods");
+  const double scale = static_cast<double>(panel_width) / frames[0].cols;
+  const int panel_h = static_cast<int>(std::lround(frames[0].rows * scale)), gap = 3;
+  const int cols = static_cast<int>(frames.size()), rows = static_cast<int>(layers.size());
+  cv::Mat body(rows * (panel_h + gap), cols * (panel_width + gap), CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int r = 0; r < rows; ++r) {
+    const QuadLayer& l = layers[static_cast<std::size_t>(r)];
+    for (int c = 0; c < cols; ++c) {
+      const auto f = static_cast<std::size_t>(c);
+      cv::Mat small, bgr;
+      cv::resize(frames[f], small, cv::Size(panel_width, panel_h), 0, 0, cv::INTER_AREA);
+      if (small.channels() == 1)
+        cv::cvtColor(small, bgr, cv::COLOR_GRAY2BGR);
+      else
+        bgr = small;
+      if (reference && f < reference->quads.size()) drawQuad(bgr, reference->quads[f], scale, reference->color, 1);
       const bool ok = f < l.ok.size() ? l.ok[f] : true;
-      const int thickness = std::max(1, 4 - static_cast<int>(li));
-      drawQuad(bgr, l.quads[f], scale, l.color, ok ? thickness : 1);
+      if (f < l.quads.size()) {
+        if (ok)
+          drawQuad(bgr, l.quads[f], scale, l.color, 2);
+        else
+          dashedQuad(bgr, l.quads[f], scale, l.color, 2);
+      }
+      label(bgr, l.label, cv::Point(5, 15), 0.45, cv::Scalar(255, 255, 255));
+      label(bgr, "frame " + std::to_string(frame_numbers[f]) + (ok ? "" : " LOST"),
+            cv::Point(5, panel_h - 7), 0.42, ok ? cv::Scalar(255, 255, 255) : cv::Scalar(80, 80, 255));
+      bgr.copyTo(body(cv::Rect(c * (panel_width + gap), r * (panel_h + gap), panel_width, panel_h)));
     }
-    cv::putText(bgr, "frame " + std::to_string(frame_numbers[f]), cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-    cv::putText(bgr, "frame " + std::to_string(frame_numbers[f]), cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    panels.push_back(bgr);
   }
-  const int h = panels.empty() ? 100 : panels[0].rows;
-  cv::Mat strip(h, panel_width * static_cast<int>(std::max<std::size_t>(1, panels.size())), CV_8UC3,
-                cv::Scalar(255, 255, 255));
-  for (std::size_t i = 0; i < panels.size(); ++i)
-    panels[i].copyTo(strip(cv::Rect(static_cast<int>(i) * panel_width, 0, panels[i].cols, std::min(h, panels[i].rows))));
-  // Title above, legend below.
-  const int title_h = 26, legend_h = 26;
-  cv::Mat out(strip.rows + title_h + legend_h, strip.cols, CV_8UC3, cv::Scalar(255, 255, 255));
-  strip.copyTo(out(cv::Rect(0, title_h, strip.cols, strip.rows)));
-  cv::putText(out, title, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  int x = 8;
-  const int y = title_h + strip.rows + 18;
-  for (const QuadLayer& l : layers) {
-    cv::line(out, cv::Point(x, y - 5), cv::Point(x + 24, y - 5), l.color, 3, cv::LINE_AA);
-    cv::putText(out, l.label, cv::Point(x + 30, y), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    int baseline = 0;
-    x += 30 + cv::getTextSize(l.label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline).width + 20;
+  const std::string footer =
+      std::string(reference ? "white: ground truth | " : "") + "thick edge: target top | dashed: frame lost";
+  return titled(body, title, footer);
+}
+
+cv::Mat drawTrajectoryPanel(const std::vector<std::array<Eigen::Vector2d, 4>>& corners,
+                            const std::array<Eigen::Vector2d, 4>& goal, int image_width, int image_height,
+                            const std::string& title, int panel_width) {
+  // The image rectangle takes 76 % of the panel width; the rest is margin.
+  const double s = 0.76 * panel_width / image_width;
+  const int mx = (panel_width - static_cast<int>(std::lround(image_width * s))) / 2, top = 24;
+  const int panel_h = top + static_cast<int>(std::lround(image_height * s)) + 2 * mx;
+  cv::Mat img(panel_h, panel_width, CV_8UC3, cv::Scalar(243, 243, 243));
+  const cv::Rect image_rect(mx, top + mx, static_cast<int>(std::lround(image_width * s)),
+                            static_cast<int>(std::lround(image_height * s)));
+  cv::rectangle(img, image_rect, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, image_rect, cv::Scalar(40, 40, 40), 1);
+  const auto P = [&](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(std::lround((mx + (p.x() + 0.5) * s) * 16)),
+                     static_cast<int>(std::lround((top + mx + (p.y() + 0.5) * s) * 16)));
+  };
+  const auto finite = [](const Eigen::Vector2d& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() < 1e6; };
+  const auto outline = [&](const std::array<Eigen::Vector2d, 4>& q, const cv::Scalar& color) {
+    for (std::size_t k = 0; k < 4; ++k)
+      if (finite(q[k]) && finite(q[(k + 1) % 4])) cv::line(img, P(q[k]), P(q[(k + 1) % 4]), color, 1, cv::LINE_AA, 4);
+  };
+  // Corner colours (BGR): TL blue, TR orange, BR green, BL red.
+  const cv::Scalar colors[4] = {{200, 110, 0}, {0, 140, 255}, {0, 150, 0}, {40, 40, 220}};
+  const char* names[4] = {"TL", "TR", "BR", "BL"};
+  if (!corners.empty()) outline(corners.front(), cv::Scalar(150, 150, 150));
+  outline(goal, cv::Scalar(0, 0, 0));
+  for (std::size_t k = 0; k < 4; ++k) {
+    std::vector<cv::Point> path;
+    for (const auto& c : corners)
+      if (finite(c[k])) path.push_back(P(c[k]));
+    if (path.size() > 1) cv::polylines(img, path, false, colors[k], 2, cv::LINE_AA, 4);
+    if (!path.empty()) cv::circle(img, path.front(), 5 * 16, colors[k], 2, cv::LINE_AA, 4);
+    const cv::Point g = P(goal[k]);
+    cv::drawMarker(img, cv::Point(g.x / 16, g.y / 16), cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 12, 2, cv::LINE_AA);
+    cv::putText(img, names[k], cv::Point(g.x / 16 + 6, g.y / 16 - 6), cv::FONT_HERSHEY_SIMPLEX, 0.4, colors[k], 1,
+                cv::LINE_AA);
   }
-  return out;
+  // Paths beyond the margin are cut at the panel's edge; the title stays clear.
+  cv::rectangle(img, cv::Rect(0, 0, panel_width, top), cv::Scalar(243, 243, 243), cv::FILLED);
+  int base = 0;
+  const cv::Size ts = cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, 0.48, 1, &base);
+  cv::putText(img, title, cv::Point(std::max(2, (panel_width - ts.width) / 2), 17), cv::FONT_HERSHEY_SIMPLEX, 0.48,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::rectangle(img, cv::Rect(0, 0, panel_width, panel_h), cv::Scalar(200, 200, 200), 1);
+  return img;
 }
 
 void savePng(const std::string& path, const cv::Mat& image) {
@@ -89,21 +149,22 @@ void savePng(const std::string& path, const cv::Mat& image) {
   });
 }
 
-cv::Mat montage(const std::vector<cv::Mat>& panels, int columns, int panel_width, int panel_height) {
-  const int n = static_cast<int>(panels.size());
-  const int rows = std::max(1, (n + columns - 1) / columns);
-  cv::Mat out(rows * panel_height, columns * panel_width, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (int i = 0; i < n; ++i) {
-    cv::Mat p = panels[static_cast<std::size_t>(i)], bgr;
-    if (p.channels() == 1)
-      cv::cvtColor(p, bgr, cv::COLOR_GRAY2BGR);
+cv::Mat placeCells(const std::vector<Cell>& cells, const std::string& title) {
+  if (cells.empty()) throw std::invalid_argument("placeCells: no panels");
+  const int w = cells[0].panel.cols, h = cells[0].panel.rows, gap = 4;
+  int rows = 0, cols = 0;
+  for (const Cell& c : cells) rows = std::max(rows, c.row + 1), cols = std::max(cols, c.column + 1);
+  cv::Mat body(rows * (h + gap), cols * (w + gap), CV_8UC3, cv::Scalar(255, 255, 255));
+  for (const Cell& c : cells) {
+    cv::Mat bgr;
+    if (c.panel.channels() == 1)
+      cv::cvtColor(c.panel, bgr, cv::COLOR_GRAY2BGR);
     else
-      bgr = p;
-    cv::Mat resized;
-    cv::resize(bgr, resized, cv::Size(panel_width, panel_height), 0, 0, cv::INTER_AREA);
-    resized.copyTo(out(cv::Rect((i % columns) * panel_width, (i / columns) * panel_height, panel_width, panel_height)));
+      bgr = c.panel;
+    if (bgr.cols != w || bgr.rows != h) cv::resize(bgr, bgr, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+    bgr.copyTo(body(cv::Rect(c.column * (w + gap), c.row * (h + gap), w, h)));
   }
-  return out;
+  return titled(body, title, "");
 }
 
 }  // namespace invjac

@@ -1,15 +1,16 @@
 #include "servo_compare.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
 
+#include "compare_plot.hpp"
 #include "figures.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/io/csv.hpp"
-#include "invjac/io/plot.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/study.hpp"
@@ -65,23 +66,33 @@ void writeTrajectory(const std::string& path, const ServoResult& r) {
 // Error-versus-iteration curves of every method on one axis (log scale).
 void saveErrorPlot(const std::string& path, const std::string& title, const std::vector<ServoResult>& results,
                    bool rotation) {
-  LinePlot p;
+  ComparePlot p;
   p.title = title;
   p.x_label = "iteration";
   p.y_label = rotation ? "rotation error (deg, log)" : "translation error (m, log)";
   p.log_y = true;
   const double floor = rotation ? 1e-4 : 1e-6;
-  std::size_t i = 0;
   for (const ServoResult& r : results) {
-    PlotSeries s{r.method, {}, {}, methodColor(i++), false};
-    for (const ServoStep& st : r.steps) {
-      const double v = rotation ? st.rotation_error_rad / kDeg : st.translation_error_m;
+    const MethodStyle st = methodStyle(r.method);
+    StyledSeries s{r.method, {}, {}, st.color, st.dashed, Marker::None, 2};
+    for (const ServoStep& step : r.steps) {
+      const double v = rotation ? step.rotation_error_rad / kDeg : step.translation_error_m;
       // Below the floor the error is numerically zero (an exact goal): not drawn.
-      if (v > floor && std::isfinite(v)) s.x.push_back(st.iteration), s.y.push_back(v);
+      if (v > floor && std::isfinite(v)) s.x.push_back(step.iteration), s.y.push_back(v);
     }
     if (!s.x.empty()) p.series.push_back(s);
   }
-  if (!p.series.empty()) savePng(path, drawLinePlot(p));
+  if (!p.series.empty()) savePng(path, drawComparePlot(p));
+}
+
+// Grid cell of a method's trajectory panel: invjac's laws on the first row,
+// each ViSP law under invjac's law of the same name.
+Cell cellOf(const std::string& method, const std::vector<std::string>& invjac_methods, cv::Mat panel) {
+  const bool visp = method.rfind("visp-", 0) == 0;
+  const std::string base = visp ? method.substr(5) : method;
+  const auto it = std::find(invjac_methods.begin(), invjac_methods.end(), base);
+  const int column = it == invjac_methods.end() ? 0 : static_cast<int>(it - invjac_methods.begin());
+  return {visp ? 1 : 0, column, std::move(panel)};
 }
 
 json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::string>& methods) {
@@ -122,19 +133,21 @@ json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::str
   writeCsv(o.out_dir + "/study.csv", t);
   for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
     const bool tilt = kind == StudyLevel::Kind::Tilt;
-    LinePlot p;
+    ComparePlot p;
     p.title = sc.name + (tilt ? ": random-axis rotations with translation" : ": rotations about the optical axis") +
               " (" + std::to_string(o.study_trials) + " trials per level)";
     p.x_label = "initial rotation (deg)";
     p.y_label = "converged (%)";
     p.y_min = 0, p.y_max = 100;
     for (std::size_t m = 0; m < res.methods.size(); ++m) {
-      PlotSeries s{res.methods[m], {}, {}, methodColor(m), true};
+      const MethodStyle st = methodStyle(res.methods[m]);
+      StyledSeries s{res.methods[m], {}, {}, st.color, st.dashed, st.marker, 2};
       for (std::size_t l = 0; l < res.levels.size(); ++l)
         if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
       if (!s.x.empty()) p.series.push_back(s);
     }
-    if (!p.series.empty()) savePng(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), drawLinePlot(p));
+    if (!p.series.empty())
+      savePng(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), drawComparePlot(p));
   }
   return j;
 }
@@ -175,7 +188,7 @@ json runServoComparison(const ServoCompareOptions& o) {
     ServoOptions so;
     so.max_iterations = sc.max_iterations;
     std::vector<ServoResult> results;
-    std::vector<cv::Mat> panels;
+    std::vector<Cell> cells;
     const auto goal = projectCorners(sc.camera, *sc.target, sc.desired_cMo);
     json js = json::object();
     for (const std::string& m : methods) {
@@ -187,8 +200,10 @@ json runServoComparison(const ServoCompareOptions& o) {
       writeTrajectory(dir + "/trajectory.csv", r);
       std::vector<std::array<Eigen::Vector2d, 4>> corners;
       for (const ServoStep& s : r.steps) corners.push_back(s.corners_px);
-      panels.push_back(drawImageTrajectories(corners, goal, sc.camera.width, sc.camera.height,
-                                             m + (r.converged ? " (converged)" : " (" + r.stop_reason + ")")));
+      const std::string status = r.converged ? "converged, " + std::to_string(r.iterations) + " it" : r.stop_reason;
+      cells.push_back(cellOf(m, methodNames(),
+                             drawTrajectoryPanel(corners, goal, sc.camera.width, sc.camera.height,
+                                                 m + " (" + status + ")", 330)));
       js[m] = summaryOf(r);
       table.rows.push_back({name, m, r.converged ? "yes" : "no", std::to_string(r.iterations),
                             formatNumber(r.final_translation_error_m), formatNumber(r.final_rotation_error_deg),
@@ -201,12 +216,13 @@ json runServoComparison(const ServoCompareOptions& o) {
       results.push_back(std::move(r));
     }
     j["scenarios"][name] = js;
-    const int pw = 320, ph = pw * sc.camera.height / sc.camera.width;
     // ViSP's photometric scene fills the view: its corners stay outside the
     // image (522 x 374 px target in a 320 x 240 image at the goal), so there
     // are no image trajectories to draw.
     if (name != "visp-klimt")
-      savePng(o.out_dir + "/img/servo_" + name + "_trajectories.png", montage(panels, 5, pw, ph));
+      savePng(o.out_dir + "/img/servo_" + name + "_trajectories.png",
+              placeCells(cells, name + ": image trajectories of the 4 corners (top: invjac's laws; below: ViSP's "
+                                "law of the same kind; circle = start, cross = goal)"));
     saveErrorPlot(o.out_dir + "/img/servo_" + name + "_translation.png", name + ": translation error", results, false);
     saveErrorPlot(o.out_dir + "/img/servo_" + name + "_rotation.png", name + ": rotation error", results, true);
   }

@@ -1,19 +1,21 @@
 #include "tracking_compare.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <stdexcept>
 
+#include "compare_plot.hpp"
 #include "figures.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/plot.hpp"
 #include "invjac/io/sequence.hpp"
 #include "invjac/io/track_file.hpp"
+#include "invjac/track/baselines.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"
 #include "visp_tracker.hpp"
@@ -26,8 +28,15 @@ namespace invjac {
 std::vector<std::string> trackingMethodNames() {
   std::vector<std::string> names = {"invjac"};
   for (VispTrackerKind k : allVispTrackerKinds()) names.push_back(toString(k));
+  names.push_back("ecc");  // invjac's own baselines, so the ratios of the tracker issue hold in this run too
+  names.push_back("lk-ceres");
   return names;
 }
+
+namespace {
+// Methods drawn in the overlays (the baselines are in the tables only, to keep the figures small).
+bool inOverlay(const std::string& m) { return m != "ecc" && m != "lk-ceres"; }
+}  // namespace
 
 namespace {
 
@@ -36,6 +45,8 @@ std::unique_ptr<FrameTracker> makeTracker(const std::string& method) {
   if (method == "invjac") return std::make_unique<HyperplaneTracker>(LearnConfig{}, TrackOptions{});
   for (VispTrackerKind k : allVispTrackerKinds())
     if (toString(k) == method) return std::make_unique<VispTemplateTracker>(k);
+  if (method == "ecc") return std::make_unique<EccTracker>();
+  if (method == "lk-ceres") return std::make_unique<LucasKanadeTracker>();
   throw std::invalid_argument("unknown tracking method '" + method + "'");
 }
 
@@ -119,16 +130,14 @@ SequenceRun runSequence(const std::string& name, const std::string& spec, const 
 }
 
 void writeOverlay(const std::string& path, const std::string& title, const SequenceRun& run,
-                  const std::vector<TrackRow>* gt) {
-  std::vector<QuadLayer> layers;
-  if (gt) {
-    QuadLayer g{"ground truth", cv::Scalar(255, 255, 255), {}, {}};
+                  const std::vector<TrackRow>* gt, int panel_width) {
+  QuadLayer g{"ground truth", cv::Scalar(255, 255, 255), {}, {}};
+  if (gt)
     for (int f : run.overlay_numbers) g.quads.push_back((*gt)[static_cast<std::size_t>(f)].corners), g.ok.push_back(true);
-    layers.push_back(g);
-  }
-  std::size_t i = 0;
+  std::vector<QuadLayer> layers;
   for (const std::string& m : trackingMethodNames()) {
-    QuadLayer l{m, methodColor(i++), {}, {}};
+    if (!inOverlay(m)) continue;
+    QuadLayer l{m, methodStyle(m).color, {}, {}};
     const auto& rows = run.rows.at(m);
     for (int f : run.overlay_numbers) {
       const TrackRow& r = rows.at(static_cast<std::size_t>(f));
@@ -137,7 +146,7 @@ void writeOverlay(const std::string& path, const std::string& title, const Seque
     }
     layers.push_back(l);
   }
-  savePng(path, drawOverlayStrip(run.overlay_frames, run.overlay_numbers, layers, 320, title));
+  savePng(path, drawOverlayGrid(run.overlay_frames, run.overlay_numbers, layers, gt ? &g : nullptr, panel_width, title));
 }
 
 Quad perturbQuad(const Quad& q, double sigma, Rng& rng) {
@@ -159,30 +168,33 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
             {"trials", o.trials},
             {"success_px", o.success_px},
             {"methods", json::object()}};
-  LinePlot plot;
+  ComparePlot plot;
   plot.title = "Convergence frequency (" + j["dataset"].get<std::string>() + " frame 0, " +
                std::to_string(o.trials) + " trials per sigma)";
   plot.x_label = "corner perturbation sigma (px)";
   plot.y_label = "aligned within 1 px (%)";
   plot.y_min = 0, plot.y_max = 100;
   CsvTable table;
-  table.header = {"method", "sigma_px", "successes", "trials", "rate", "ms_per_alignment", "mean_iterations"};
-  std::size_t mi = 0;
+  table.header = {"method", "sigma_px", "successes", "trials", "rate", "ms_per_alignment", "mean_iterations", "errors"};
   for (const std::string& m : methods) {
     std::unique_ptr<FrameTracker> tracker = makeTracker(m);
     tracker->initialize(frame, truth);
     auto* hyper = dynamic_cast<HyperplaneTracker*>(tracker.get());
     auto* visp = dynamic_cast<VispTemplateTracker*>(tracker.get());
+    auto* baseline = dynamic_cast<TemplateBaseline*>(tracker.get());
     std::vector<double> rates, ms;
-    PlotSeries series{m, {}, {}, methodColor(mi++), true};
+    std::vector<int> errors_per_sigma;
+    const MethodStyle style = methodStyle(m);
+    StyledSeries series{m, {}, {}, style.color, style.dashed, style.marker, 2};
     Progress progress("convergence (" + m + ")", o.sigmas.size() * static_cast<std::size_t>(o.trials),
                       Progress::enabled());
     for (std::size_t si = 0; si < o.sigmas.size(); ++si) {
-      int successes = 0;
+      int successes = 0, errors = 0;
       double total_ms = 0, total_it = 0;
       for (int t = 0; t < o.trials; ++t) {
         // Same start for every method: a pure function of (seed, sigma, trial).
-        Rng rng = Rng::stream(o.seed, si * 100000 + static_cast<std::uint64_t>(t));
+        const auto sigma_key = static_cast<std::uint64_t>(std::llround(o.sigmas[si] * 1000));
+        Rng rng = Rng::stream(o.seed, sigma_key * 1000000 + static_cast<std::uint64_t>(t));
         const Quad start = perturbQuad(truth, o.sigmas[si], rng);
         Quad result = start;
         int it = 0;
@@ -191,11 +203,15 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
           if (hyper) {
             const WarpState s = hyper->align(frame, hyper->warp().fromCorners(start), &it);
             result = hyper->warp().imageCorners(s);
-          } else {
+          } else if (visp) {
             result = visp->alignCorners(frame, start, &it);
+          } else {
+            result = baseline->corners(baseline->align(frame, baseline->homographyFor(start), &it));
           }
-        } catch (const std::exception&) {
+        } catch (const std::exception& e) {
           result = start;  // a failed alignment counts as not converged
+          if (errors++ == 0 && Progress::enabled())
+            std::fprintf(stderr, "\n  %s, sigma %g: alignment failed: %s\n", m.c_str(), o.sigmas[si], e.what());
         }
         total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         total_it += it;
@@ -205,17 +221,20 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
       const double rate = static_cast<double>(successes) / o.trials;
       rates.push_back(rate);
       ms.push_back(total_ms / o.trials);
+      errors_per_sigma.push_back(errors);
       series.x.push_back(o.sigmas[si]);
       series.y.push_back(100 * rate);
       table.rows.push_back({m, formatNumber(o.sigmas[si]), std::to_string(successes), std::to_string(o.trials),
-                            formatNumber(rate), formatNumber(total_ms / o.trials), formatNumber(total_it / o.trials)});
+                            formatNumber(rate), formatNumber(total_ms / o.trials), formatNumber(total_it / o.trials),
+                            std::to_string(errors)});
     }
     progress.finish();
     plot.series.push_back(series);
-    j["methods"][m] = {{"rate", rates}, {"ms_per_alignment", ms}};
+    // errors: alignments that threw (e.g. no ViSP warp parameters reach the start).
+    j["methods"][m] = {{"rate", rates}, {"ms_per_alignment", ms}, {"errors", errors_per_sigma}};
   }
   writeCsv(o.out_dir + "/convergence_frequency.csv", table);
-  savePng(o.out_dir + "/img/convergence_frequency.png", drawLinePlot(plot));
+  savePng(o.out_dir + "/img/convergence_frequency.png", drawComparePlot(plot));
   return j;
 }
 
@@ -241,34 +260,64 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
                             formatNumber(s.ms_per_frame_mean), formatNumber(s.learn_ms)});
     }
     j["sequences"][name] = js;
-    writeOverlay(o.out_dir + "/img/track_" + name + ".png", name + ": ground truth (white) and trackers", run, &gt);
+    writeOverlay(o.out_dir + "/img/track_" + name + ".png", name + ": every tracker on the same frames", run, &gt, 200);
   }
   writeCsv(o.out_dir + "/tracking.csv", table);
 
   if (!o.real_pattern.empty()) {
-    const SequenceRun run = runSequence(o.real_name, o.real_pattern, o.real_init, nullptr, o, true);
+    SequenceRun run = runSequence(o.real_name, o.real_pattern, o.real_init, nullptr, o, true);
     json jr = {{"pattern", o.real_pattern}, {"init", quadToVector(o.real_init)}, {"methods", json::object()}};
-    const auto& ref = run.rows.at("invjac");
+    // No ground truth: agreement with ECC (the most accurate method on the
+    // synthetic sequences) on frames both report tracked.
+    const std::string ref_name = "ecc";
+    jr["agreement_reference"] = ref_name;
+    const auto& ref = run.rows.at(ref_name);
     for (const auto& [m, s] : run.summaries) {
       json jm = summaryJson(s);
-      if (m != "invjac") {  // agreement with invjac on frames both report ok
+      if (m != ref_name) {
         std::vector<double> d;
+        int silent = 0;  // reported ok but over 5 px from the reference
         const auto& rows = run.rows.at(m);
         for (std::size_t i = 0; i < std::min(rows.size(), ref.size()); ++i)
-          if (rows[i].ok && ref[i].ok) d.push_back(cornerError(rows[i].corners, ref[i].corners));
+          if (rows[i].ok && ref[i].ok) {
+            d.push_back(cornerError(rows[i].corners, ref[i].corners));
+            silent += d.back() >= 5.0;
+          }
         double mean = 0;
         int under = 0;
         for (double v : d) mean += v, under += v < 5.0;
         jm["agreement_frames"] = d.size();
         jm["agreement_mean_px"] = d.empty() ? 0.0 : mean / static_cast<double>(d.size());
         jm["agreement_median_px"] = median(d);
+        jm["agreement_max_px"] = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
         jm["agreement_share_under_5px"] = d.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(d.size());
+        jm["ok_but_over_5px"] = silent;
       }
       jr["methods"][m] = jm;
     }
     j["real"] = jr;
-    writeOverlay(o.out_dir + "/img/track_" + o.real_name + ".png", o.real_name + " (real sequence): trackers", run,
-                 nullptr);
+    // Overlay panels: the first frame, the frame where a method is farthest
+    // from the reference (where a failure shows), and the last frame.
+    int worst = 0, last = static_cast<int>(ref.size()) - 1;
+    double worst_d = -1;
+    for (const auto& [m, rows] : run.rows)
+      for (std::size_t i = 0; i < std::min(rows.size(), ref.size()); ++i) {
+        const double d = cornerError(rows[i].corners, ref[i].corners);
+        if (std::isfinite(d) && d > worst_d) worst_d = d, worst = static_cast<int>(i);
+      }
+    run.overlay_numbers.clear();
+    for (int f : {0, worst, last})
+      if (f >= 0 && (run.overlay_numbers.empty() || f > run.overlay_numbers.back())) run.overlay_numbers.push_back(f);
+    run.overlay_frames.clear();
+    FrameSource again(o.real_pattern);
+    cv::Mat frame;
+    for (int i = 0; i <= run.overlay_numbers.back() && again.read(frame); ++i)
+      if (std::find(run.overlay_numbers.begin(), run.overlay_numbers.end(), i) != run.overlay_numbers.end())
+        run.overlay_frames.push_back(frame.clone());
+    run.overlay_numbers.resize(run.overlay_frames.size());
+    j["real"]["overlay_frames"] = run.overlay_numbers;
+    writeOverlay(o.out_dir + "/img/track_" + o.real_name + ".png",
+                 o.real_name + " (real sequence, no ground truth): every tracker on the same frames", run, nullptr, 192);
   }
   if (!o.convergence_dataset.empty()) j["convergence"] = convergenceExperiment(o);
   return j;

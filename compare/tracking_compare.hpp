@@ -18,7 +18,7 @@ struct TrackingCompareOptions {
   std::string real_name = "mire-2";
   Quad real_init{};                    // corners of the real sequence's first frame
   int max_frames = 0;                  // 0: all
-  std::vector<int> overlay_frames = {0, 33, 66, 99};  // per sequence (real: scaled to its length)
+  std::vector<int> overlay_frames = {0, 50, 99};  // per sequence (real: scaled to its length)
   // Convergence frequency: template = frame 0 of convergence_dataset at its ground truth.
   std::string convergence_dataset;
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
