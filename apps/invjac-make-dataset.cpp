@@ -7,10 +7,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/scene/dataset.hpp"
 
 int main(int argc, char** argv) {
+  invjac::installInterruptHandler();
   CLI::App app{"Writes a synthetic sequence folder: frames/NNNN.png, groundtruth.csv, poses.csv, camera.json, "
                "target.json + texture.png and meta.json (DESIGN.md). Camera 640x480, f = 500 px; target about "
                "250 px wide in the image."};
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
                                      "of corner motion per frame; leave-view slides the target out and back")
       ->check(CLI::IsMember({"slow", "medium", "fast", "very-fast", "leave-view"}));
   app.add_option("--frames", opt.frames, "number of frames")->check(CLI::Range(2, 100000));
-  app.add_option("--seed", opt.seed, "seed of every random draw");
+  app.add_option("--seed", opt.seed, "seed of every random draw")->check(CLI::NonNegativeNumber);
   app.add_flag("--photometric", opt.photometric, "smooth gain (0.6-1.4) and bias (+-30) changes");
   app.add_flag("--blur", opt.blur, "motion blur along the target's image motion");
   app.add_flag("--occluder", opt.occluder, "a moving striped patch that crosses the target");
@@ -49,6 +51,9 @@ int main(int argc, char** argv) {
       j["out"] = opt.out_dir;
       std::printf("%s\n", j.dump().c_str());
     }
+  } catch (const invjac::Interrupted& e) {
+    std::cerr << "invjac-make-dataset: " << e.what() << "\n";
+    return invjac::interruptExitCode();
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::cerr << "invjac-make-dataset: error: " << e.what() << "\n";

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   app.add_option("--probes", rs.probes, "Rosenbrock: number p of probe points")->check(CLI::Range(1, 100000));
   app.add_option("--perturbations", rs.perturbations, "Rosenbrock: number q of learning perturbations")
       ->check(CLI::Range(1, 100000));
-  app.add_option("--seed", seed, "seed of every random draw");
+  app.add_option("--seed", seed, "seed of every random draw")->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print a machine-readable summary as the last thing on stdout");
   CLI11_PARSE(app, argc, argv);
   qs.seed = rs.seed = seed;

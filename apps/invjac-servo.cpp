@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/plot.hpp"
@@ -112,6 +113,7 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
   std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
               "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
   for (const std::string& m : methods) {
+    if (interrupted()) break;
     std::unique_ptr<ServoLaw> law = makeLaw(m, ctx);
     ServoOptions so;
     so.max_iterations = sc.max_iterations;
@@ -128,21 +130,28 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
                 r.points_left_image ? "yes" : "no", r.learn_ms, r.ms_per_iteration, 1000.0 * r.control_ms);
     std::fflush(stdout);
   }
+  // Interrupted: the summary lists the methods run so far (the last one with
+  // stop_reason "interrupted"), every file written is complete.
+  if (interrupted()) summary["interrupted"] = true;
   writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n");
   if (json_out) std::cout << summary.dump(2) << std::endl;
+  if (interrupted()) {
+    std::cerr << "invjac-servo: interrupted; " << out << "/summary.json lists the methods run so far\n";
+    return interruptExitCode();
+  }
   return 0;
 }
 
 int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                     const std::string& cache, int trials, const std::string& levels, int max_iterations, bool json_out) {
+  StudyOptions so;
+  if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
   ensureDirectory(out);
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   std::vector<std::unique_ptr<ServoLaw>> owned;
   std::vector<const ServoLaw*> laws;
   for (const auto& m : methods) owned.push_back(makeLaw(m, ctx)), laws.push_back(owned.back().get());
-  StudyOptions so;
   so.trials = trials;
-  if (!levels.empty()) so.levels = parseStudyLevels(levels);
   so.servo.max_iterations = max_iterations;
   so.servo.max_translation_error_m = 3.0;
   so.progress = Progress::enabled();
@@ -199,6 +208,7 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
 }  // namespace
 
 int main(int argc, char** argv) {
+  installInterruptHandler();
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
   std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
@@ -227,6 +237,9 @@ int main(int argc, char** argv) {
     else if (cache.empty()) cache = defaultCacheDirectory();
     if (study) return runStudyCommand(sc, list, out, cache, trials, levels, study_iterations, json_out);
     return runScenario(sc, list, out, cache, video, json_out);
+  } catch (const Interrupted& e) {
+    std::cerr << "invjac-servo: " << e.what() << "\n";
+    return interruptExitCode();
   } catch (const std::exception& e) {
     std::cerr << "invjac-servo: error: " << e.what() << "\n";
     return 1;

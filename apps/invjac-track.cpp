@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/io/camera_json.hpp"
 #include "invjac/io/frame_source.hpp"
@@ -71,13 +72,24 @@ int run(int argc, char** argv) {
   app.add_option("--iterations", iterations, "predictor iterations per cascade level");
   app.add_option("--min-correlation", min_correlation, "NCC below which a frame is lost");
   app.add_flag("--constant-velocity", constant_velocity, "start each frame from a constant-velocity prediction");
-  app.add_option("--seed", seed, "learning seed");
-  app.add_option("--threads", threads, "learning threads (0: all cores)");
-  app.add_option("--max-frames", max_frames, "stop after this many frames (0: all)");
+  app.add_option("--seed", seed, "learning seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "learning threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--max-frames", max_frames, "stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
+  // CLI11's range checks let NaN through.
+  if (!(min_correlation >= -1 && min_correlation <= 1))
+    throw std::invalid_argument("--min-correlation must be in [-1, 1]");
+  // Fail before learning rather than when the track is written.
+  {
+    const fs::path dir = fs::path(output).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+      throw std::invalid_argument("--output " + output + ": directory '" + dir.string() + "' does not exist");
+    if (fs::is_directory(output, ec)) throw std::invalid_argument("--output " + output + " is a directory");
+  }
 
   FrameSource source(input);
   const std::string folder = source.sequenceFolder();
@@ -137,7 +149,14 @@ int run(int argc, char** argv) {
     std::unique_ptr<HyperplaneTracker> h;
     if (!model_path.empty()) {
       TrackerModel model = loadTrackerModel(model_path);
-      const std::string mismatch = modelMismatch(model, learn);
+      ExplicitLearnOptions given;
+      given.points = app.count("--points") > 0;
+      given.layout = app.count("--layout") > 0;
+      given.normalize = app.count("--no-normalize") > 0;
+      given.ranges = app.count("--ranges") > 0;
+      given.samples = app.count("--samples") > 0;
+      given.seed = app.count("--seed") > 0;
+      const std::string mismatch = modelMismatch(model, learn, given);
       if (!mismatch.empty()) throw std::invalid_argument("--model " + model_path + ": " + mismatch);
       h = std::make_unique<HyperplaneTracker>(std::move(model), topts);
     } else {
@@ -154,8 +173,9 @@ int run(int argc, char** argv) {
       tracker = std::make_unique<LucasKanadeTracker>(b);
   }
 
+  // Opened at the first tracked frame, so a run that fails at initialisation
+  // (bad corners, textureless template) leaves no overlay behind.
   std::unique_ptr<OverlayWriter> overlay_writer;
-  if (!overlay.empty()) overlay_writer = std::make_unique<OverlayWriter>(overlay);
   TrackRunOptions ropts;
   ropts.output = output;
   ropts.max_frames = max_frames;
@@ -166,12 +186,14 @@ int run(int argc, char** argv) {
       saveTrackerModel(save_model, hyper->model());
       saved = true;
     }
+    if (!overlay.empty() && !overlay_writer) overlay_writer = std::make_unique<OverlayWriter>(overlay);
     if (overlay_writer) overlay_writer->write(frame, row, g);
   };
   const TrackSummary s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts);
 
   std::printf("method %s: %d frames, %d lost", s.method.c_str(), s.frames, s.lost_frames);
   if (s.first_lost_frame >= 0) std::printf(" (first at frame %d)", s.first_lost_frame);
+  if (s.unreadable_frames > 0) std::printf(", %d unreadable", s.unreadable_frames);
   std::printf("\nlearning %.1f ms; tracking %.4f ms/frame mean, %.4f median\n", s.learn_ms, s.ms_per_frame_mean,
               s.ms_per_frame_median);
   if (s.has_gt)
@@ -184,6 +206,8 @@ int run(int argc, char** argv) {
     j["method"] = s.method;
     j["frames"] = s.frames;
     j["lost_frames"] = s.lost_frames;
+    j["unreadable_frames"] = s.unreadable_frames;
+    j["interrupted"] = s.interrupted;
     j["first_lost_frame"] = s.first_lost_frame >= 0 ? nlohmann::json(s.first_lost_frame) : nlohmann::json(nullptr);
     j["learn_ms"] = s.learn_ms;
     j["ms_per_frame_mean"] = s.ms_per_frame_mean;
@@ -198,12 +222,17 @@ int run(int argc, char** argv) {
     j["refine"] = refine;
     std::cout << j.dump(2) << std::endl;
   }
+  if (s.interrupted) {
+    std::fprintf(stderr, "invjac-track: interrupted after %d frames; %s holds them\n", s.frames, output.c_str());
+    return interruptExitCode();
+  }
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  installInterruptHandler();
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {

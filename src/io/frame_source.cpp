@@ -37,14 +37,32 @@ std::string formatPattern(const std::string& pattern, int number) {
 
 }  // namespace
 
-bool FrameSource::nextImage(cv::Mat& frame) {
+FrameSource::Status FrameSource::nextImage(cv::Mat& frame) {
   const std::string path = formatPattern(pattern_, next_number_);
   std::error_code ec;
-  if (!fs::exists(path, ec)) return false;
-  frame = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (frame.empty()) throw std::runtime_error("frame source: cannot read image " + path);
+  if (!fs::exists(path, ec)) return Status::End;
   ++next_number_;
-  return true;
+  frame = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (frame.empty()) {
+    unreadable_ = "frame source: cannot read image " + path + " (corrupt, truncated or not an image)";
+    return Status::Unreadable;
+  }
+  return Status::Frame;
+}
+
+FrameSource::Status FrameSource::nextRaw(cv::Mat& frame) {
+  if (!pattern_.empty()) return nextImage(frame);
+  return capture_.read(frame) && !frame.empty() ? Status::Frame : Status::End;
+}
+
+void FrameSource::toGray(const cv::Mat& frame, cv::Mat& gray) const {
+  if (frame.channels() == 3)
+    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+  else if (frame.channels() == 4)
+    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+  else
+    gray = frame.clone();
+  if (gray.depth() != CV_8U) gray.convertTo(gray, CV_8U);
 }
 
 bool FrameSource::isSequenceFolder(const std::string& path) {
@@ -81,36 +99,43 @@ FrameSource::FrameSource(const std::string& spec) : description_(spec) {
   }
   if (pattern_.empty() && !capture_.isOpened()) throw std::runtime_error("frame source: cannot open " + description_);
   cv::Mat frame;
-  if (!(pattern_.empty() ? capture_.read(frame) : nextImage(frame)) || frame.empty()) throw std::runtime_error("frame source: " + description_ + " holds no frame");
-  if (frame.channels() == 3)
-    cv::cvtColor(frame, first_, cv::COLOR_BGR2GRAY);
-  else if (frame.channels() == 4)
-    cv::cvtColor(frame, first_, cv::COLOR_BGRA2GRAY);
-  else
-    first_ = frame;
-  if (first_.depth() != CV_8U) first_.convertTo(first_, CV_8U);
+  const Status st = nextRaw(frame);
+  // The first frame fixes the geometry: without it there is nothing to track.
+  if (st == Status::Unreadable) throw std::runtime_error(unreadable_);
+  if (st == Status::End) throw std::runtime_error("frame source: " + description_ + " holds no frame");
+  toGray(frame, first_);
+  size_ = first_.size();
   first_pending_ = true;
 }
 
-bool FrameSource::read(cv::Mat& gray) {
+FrameSource::Status FrameSource::next(cv::Mat& gray) {
   if (first_pending_) {
     gray = first_;
     first_pending_ = false;
     first_.release();
     ++index_;
-    return true;
+    return Status::Frame;
   }
   cv::Mat frame;
-  if (!(pattern_.empty() ? capture_.read(frame) : nextImage(frame)) || frame.empty()) return false;
-  if (frame.channels() == 3)
-    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
-  else if (frame.channels() == 4)
-    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
-  else
-    gray = frame.clone();
-  if (gray.depth() != CV_8U) gray.convertTo(gray, CV_8U);
+  const Status st = nextRaw(frame);
+  if (st == Status::End) return st;
   ++index_;
-  return true;
+  if (st == Status::Unreadable) {
+    gray.release();
+    return st;
+  }
+  if (frame.size() != size_)
+    throw std::runtime_error("frame source: frame " + std::to_string(index_) + " of " + description_ + " is " +
+                             std::to_string(frame.cols) + "x" + std::to_string(frame.rows) + ", the first frame is " +
+                             std::to_string(size_.width) + "x" + std::to_string(size_.height));
+  toGray(frame, gray);
+  return Status::Frame;
+}
+
+bool FrameSource::read(cv::Mat& gray) {
+  const Status st = next(gray);
+  if (st == Status::Unreadable) throw std::runtime_error(unreadable_);
+  return st == Status::Frame;
 }
 
 }  // namespace invjac

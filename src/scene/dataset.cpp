@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
@@ -46,6 +48,20 @@ struct OccluderPath {
 
 Eigen::Vector2d centreOf(const Corners& c) { return 0.25 * (c[0] + c[1] + c[2] + c[3]); }
 
+// Regenerating into an existing sequence folder: its ground truth, poses and
+// meta.json (written last, they mark the folder complete) and frames beyond
+// the new count would describe the old sequence, so they go first; an
+// interrupted or failed run then leaves no stale mixture.
+void removeStaleSequenceFiles(const std::string& dir, int frames) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* f : {"meta.json", "groundtruth.csv", "poses.csv"}) fs::remove(fs::path(dir) / f, ec);
+  for (int i = frames;; ++i) {
+    const fs::path p = fs::path(dir) / "frames" / frameFileName(static_cast<std::size_t>(i));
+    if (!fs::remove(p, ec)) break;
+  }
+}
+
 }  // namespace
 
 DatasetSummary generateDataset(const DatasetOptions& opt) {
@@ -79,6 +95,7 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
                          static_cast<float>(occ_rng.uniform(40, 90))};
 
   const SequenceWriter writer(opt.out_dir, opt.camera, target);
+  removeStaleSequenceFiles(opt.out_dir, opt.write_frames > 0 ? opt.write_frames : n);
   const ViewRenderer renderer(opt.camera, target);
   const int written = opt.write_frames > 0 ? opt.write_frames : n;
   Progress progress("rendering " + std::to_string(written) + " frames", static_cast<std::size_t>(written),
@@ -86,6 +103,7 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   parallelFor(
       static_cast<std::size_t>(written),
       [&](std::size_t i) {
+        if (interrupted()) return;  // stop rendering; reported below
         const int k = static_cast<int>(i);
         cv::Mat view = renderer.renderFloat(poses[i]);
         if (opt.occluder) drawOccluder(view, occ.at(k, n, opt.camera));
@@ -109,6 +127,11 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
       },
       opt.threads);
   progress.finish();
+  // Every frame file is complete (atomic writes) but the folder is not a
+  // sequence: the ground truth and meta.json that mark it done are not written.
+  if (interrupted())
+    throw Interrupted("interrupted: sequence folder '" + opt.out_dir +
+                      "' is incomplete (some frames, no groundtruth.csv, poses.csv or meta.json)");
 
   DatasetSummary sum;
   sum.frames = n;

@@ -11,6 +11,10 @@ namespace invjac {
 PlanarTarget::PlanarTarget(const cv::Mat& texture, double width_m, double height_m)
     : width_m_(width_m), height_m_(height_m) {
   if (texture.empty()) throw std::invalid_argument("target: texture is empty");
+  // A few pixels cannot texture a target (nothing to track or servo on).
+  if (texture.cols < 8 || texture.rows < 8)
+    throw std::invalid_argument("target: texture is " + std::to_string(texture.cols) + "x" +
+                                std::to_string(texture.rows) + " pixels, at least 8x8 needed");
   if (!std::isfinite(width_m) || width_m <= 0)
     throw std::invalid_argument("target: width_m must be a positive finite number, got " + std::to_string(width_m));
   if (!std::isfinite(height_m) || height_m <= 0)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/scene/view.hpp"
 
 namespace invjac {
@@ -51,6 +52,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
     else if (done && options.stop_when_converged) r.stop_reason = "converged";
     else if (still >= options.stall_iterations) r.stop_reason = "stalled";
     else if (it >= options.max_iterations) r.stop_reason = done ? "converged" : "max_iterations";
+    else if (interrupted()) r.stop_reason = "interrupted";
     if (!r.stop_reason.empty()) {
       r.converged = r.stop_reason == "converged";
       r.steps.push_back(step);

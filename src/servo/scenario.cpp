@@ -25,9 +25,13 @@ void Scenario::validate() const {
   camera.validate();
   if (!target) throw std::invalid_argument("scenario: no target");
   checkPositive(lambda, "lambda");
-  if (max_iterations < 1) throw std::invalid_argument("scenario: max_iterations must be at least 1");
-  if (samples < 7) throw std::invalid_argument("scenario: learning.samples must be at least 7");
+  // Upper bounds catch absurd values that would run for hours or exhaust
+  // memory (each learning sample renders a view and stores its features).
+  if (max_iterations < 1 || max_iterations > 1000000)
+    throw std::invalid_argument("scenario: max_iterations must be in [1, 1000000]");
+  if (samples < 7 || samples > 100000) throw std::invalid_argument("scenario: learning.samples must be in [7, 100000]");
   checkNonNegative(max_rotation_deg, "learning.max_rotation_deg");
+  if (max_rotation_deg > 360) throw std::invalid_argument("scenario: learning.max_rotation_deg must be at most 360");
   checkNonNegative(max_translation_m, "learning.max_translation_m");
   checkPose(desired_cMo, "desired_cMo");
   checkPose(initial_displacement, "initial_displacement");

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
@@ -88,6 +89,7 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
   parallelFor(
       L * T,
       [&](std::size_t job) {
+        if (interrupted()) return;  // the study is abandoned below
         const std::size_t l = job / T, t = job % T;
         const Pose cdMc =
             studyDisplacement(options.levels[l], depth, options.seed, static_cast<int>(l), static_cast<int>(t));
@@ -102,6 +104,8 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
       },
       options.threads);
   progress.finish();
+  // Rates over a partial set of trials would be biased: no result at all.
+  if (interrupted()) throw Interrupted("convergence study interrupted; nothing written");
   result.cells.assign(L, std::vector<StudyCell>(M));
   for (std::size_t l = 0; l < L; ++l)
     for (std::size_t m = 0; m < M; ++m) {

@@ -1,6 +1,7 @@
 #include "invjac/track/model.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace invjac {
@@ -11,6 +12,16 @@ void LearnConfig::validate() const {
   for (double r : ranges)
     if (!(r > 0 && r < 1)) throw std::invalid_argument("tracker: cascade ranges must lie in (0, 1) of the template size");
   if (samples_per_level < 0) throw std::invalid_argument("tracker: samples_per_level must be >= 0");
+  // Learning holds a points x samples matrix of doubles: refuse sizes that
+  // would exhaust memory instead of dying in the allocator.
+  const double samples = samples_per_level > 0 ? samples_per_level : 3.0 * points;
+  const double gb = 8.0 * points * samples / 1e9;
+  if (gb > 2.0) {
+    std::ostringstream os;
+    os << "tracker: " << points << " points x " << samples << " samples per level would need " << gb
+       << " GB to learn (limit 2 GB); lower --points or --samples";
+    throw std::invalid_argument(os.str());
+  }
   if (!(relative_ridge >= 0 && std::isfinite(relative_ridge)))
     throw std::invalid_argument("tracker: relative_ridge must be finite and >= 0");
   if (template_width < 0 || template_height < 0) throw std::invalid_argument("tracker: negative template size");

@@ -1,5 +1,6 @@
 #include "invjac/track/model_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/track/features.hpp"
 
 namespace invjac {
 
@@ -189,8 +191,38 @@ TrackerModel loadTrackerModel(const std::string& path) {
   return model;
 }
 
-std::string modelMismatch(const TrackerModel& model, const LearnConfig& req) {
+std::string modelMismatch(const TrackerModel& model, const LearnConfig& req, const ExplicitLearnOptions& given) {
   const LearnConfig& c = model.config;
+  std::ostringstream os;
+  if (given.layout && c.layout != req.layout)
+    return "the model was learned with the " + toString(c.layout) + " sample layout, not " + toString(req.layout);
+  if (given.points) {
+    // A grid rounds the count to its rows and columns: compare with what
+    // the request would have given on the model's template.
+    const std::size_t want = req.layout == SampleLayout::Grid && req.points >= 9
+                                 ? gridPoints(c.template_width, c.template_height, req.points).size()
+                                 : static_cast<std::size_t>(std::max(0, req.points));
+    if (want != model.points.size()) {
+      os << "the model was learned with " << model.points.size() << " sample points, not " << req.points;
+      return os.str();
+    }
+  }
+  if (given.normalize && c.normalize != req.normalize)
+    return std::string("the model was learned ") + (c.normalize ? "with" : "without") +
+           " normalised intensities (--no-normalize)";
+  if (given.ranges && c.ranges != req.ranges) {
+    os << "the model was learned with cascade ranges ";
+    for (std::size_t i = 0; i < c.ranges.size(); ++i) os << (i ? "," : "") << c.ranges[i];
+    return os.str() + ", not the ones asked for (--ranges)";
+  }
+  if (given.samples && c.samples_per_level != req.samples_per_level) {
+    os << "the model was learned with " << c.samples_per_level << " samples per level, not " << req.samples_per_level;
+    return os.str();
+  }
+  if (given.seed && c.seed != req.seed) {
+    os << "the model was learned with seed " << c.seed << ", not " << req.seed;
+    return os.str();
+  }
   if (c.warp != req.warp)
     return "the model was learned for the " + toString(c.warp) + " warp, not " + toString(req.warp);
   if (req.warp == WarpType::Pose) {

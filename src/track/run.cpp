@@ -4,7 +4,9 @@
 #include <chrono>
 #include <map>
 #include <numeric>
+#include <stdexcept>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 
 namespace invjac {
@@ -33,10 +35,23 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad&
   cv::Mat frame;
   // The frame count is unknown for videos and cameras: show frames done.
   Progress progress("tracking (" + tracker.method() + ")", gt ? gt->size() : 0, options.progress);
-  while ((options.max_frames <= 0 || static_cast<int>(rows.size()) < options.max_frames) && source.read(frame)) {
+  while (options.max_frames <= 0 || static_cast<int>(rows.size()) < options.max_frames) {
+    if (interrupted()) {
+      s.interrupted = true;
+      break;
+    }
+    const FrameSource::Status status = source.next(frame);
+    if (status == FrameSource::Status::End) break;
     TrackRow row;
     row.frame = source.index();
-    if (rows.empty()) {
+    if (status == FrameSource::Status::Unreadable) {
+      // Keep the previous estimate; the tracker state is untouched. (The
+      // first frame is never unreadable: FrameSource reads it at opening.)
+      if (rows.empty()) throw std::runtime_error(source.unreadableReason());
+      ++s.unreadable_frames;
+      row.corners = rows.back().corners;
+      row.ok = false;
+    } else if (rows.empty()) {
       tracker.initialize(frame, init);
       s.learn_ms = tracker.initializeMs();
       row.corners = init;
@@ -56,14 +71,15 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad&
     const TrackRow* grow = g == gt_by_frame.end() ? nullptr : g->second;
     if (grow) s.errors.push_back(cornerError(row.corners, grow->corners));
     rows.push_back(row);
-    if (options.on_frame) options.on_frame(frame, row, grow);
+    if (options.on_frame && status == FrameSource::Status::Frame) options.on_frame(frame, row, grow);
     if (!options.output.empty() && options.checkpoint_every > 0 &&
         static_cast<int>(rows.size()) % options.checkpoint_every == 0)
       writeTrackCsv(options.output, rows);
     progress.tick();
   }
   progress.finish();
-  if (!options.output.empty()) writeTrackCsv(options.output, rows);
+  // Interrupted before the first frame: no file rather than an empty track.
+  if (!options.output.empty() && !rows.empty()) writeTrackCsv(options.output, rows);
 
   s.frames = static_cast<int>(rows.size());
   if (!ms.empty()) {

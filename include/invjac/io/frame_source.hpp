@@ -15,7 +15,17 @@ class FrameSource {
   // holds no frame.
   explicit FrameSource(const std::string& spec);
 
-  // Next frame as 8-bit gray; false at the end.
+  enum class Status { Frame, Unreadable, End };
+  // Next frame as 8-bit gray. Unreadable: a numbered image exists but cannot
+  // be decoded (corrupt or truncated file); `gray` is emptied, the index
+  // advances past it and unreadableReason() says why, so a tracker can report
+  // the frame lost and go on. End: no more frames (for videos and cameras
+  // this includes a stream that stops delivering or cannot decode further).
+  // Throws std::runtime_error for a frame whose size differs from the first.
+  Status next(cv::Mat& gray);
+  const std::string& unreadableReason() const { return unreadable_; }
+  // Next frame as 8-bit gray; false at the end. Throws std::runtime_error
+  // for an unreadable frame (strict readers: dataset checks, benchmarks).
   bool read(cv::Mat& gray);
   // Index of the frame read last (0 for the first).
   int index() const { return index_; }
@@ -29,7 +39,9 @@ class FrameSource {
   static bool isSequenceFolder(const std::string& path);
 
  private:
-  bool nextImage(cv::Mat& frame);  // image pattern: the next numbered file, false when missing
+  Status nextImage(cv::Mat& frame);  // image pattern: the next numbered file, End when missing
+  Status nextRaw(cv::Mat& frame);
+  void toGray(const cv::Mat& frame, cv::Mat& gray) const;
 
   cv::VideoCapture capture_;
   std::string pattern_;  // printf-style pattern of numbered image files ("" for videos and cameras)
@@ -37,7 +49,8 @@ class FrameSource {
   cv::Mat first_;       // read ahead at opening to fail early
   bool first_pending_ = false;
   int index_ = -1;
-  std::string folder_, description_;
+  cv::Size size_;       // of the first frame; later frames must match
+  std::string folder_, description_, unreadable_;
 };
 
 }  // namespace invjac

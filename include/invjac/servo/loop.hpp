@@ -45,7 +45,8 @@ struct ServoResult {
   double final_translation_error_m = 0;
   double final_rotation_error_deg = 0;
   bool points_left_image = false;     // some corner left the image at some iteration
-  std::string stop_reason;            // converged, max_iterations, behind_camera, diverged, stalled
+  std::string stop_reason;            // converged, max_iterations, behind_camera, diverged, stalled,
+                                      // interrupted (SIGINT/SIGTERM, core/interrupt.hpp)
   double learn_ms = 0;
   double render_ms = 0, feature_ms = 0, control_ms = 0;  // means per iteration
   double ms_per_iteration = 0;

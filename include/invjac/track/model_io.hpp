@@ -22,9 +22,17 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model);
 // not a model, unsupported version, truncated or inconsistent contents.
 TrackerModel loadTrackerModel(const std::string& path);
 
+// The learning options a caller set explicitly (e.g. on the command line):
+// with a loaded model, those must agree with how it was learned; the others
+// simply take the model's values.
+struct ExplicitLearnOptions {
+  bool points = false, layout = false, normalize = false, ranges = false, samples = false, seed = false;
+};
+
 // Why `model` cannot be used with what the caller asked for ("" when it
-// can): a different warp, or for the pose warp a different camera or target
-// size. Only fields that `requested` sets are compared (points < 0 skips).
-std::string modelMismatch(const TrackerModel& model, const LearnConfig& requested);
+// can): a different warp, for the pose warp a different camera or target
+// size, and any option marked in `given` that differs from the model's.
+std::string modelMismatch(const TrackerModel& model, const LearnConfig& requested,
+                          const ExplicitLearnOptions& given = {});
 
 }  // namespace invjac

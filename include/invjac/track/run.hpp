@@ -19,7 +19,8 @@ struct TrackRunOptions {
   int checkpoint_every = 100;     // rewrite the CSV (atomically) every this many frames
   int max_frames = 0;             // 0: all
   bool progress = true;
-  // Called for every frame after tracking (e.g. overlay): frame, row, gt row or null.
+  // Called for every frame after tracking (e.g. overlay): frame, row, gt row
+  // or null. Not called for unreadable frames (there is no image to show).
   std::function<void(const cv::Mat&, const TrackRow&, const TrackRow*)> on_frame;
 };
 
@@ -28,6 +29,8 @@ struct TrackSummary {
   int frames = 0;
   int lost_frames = 0;
   int first_lost_frame = -1;  // -1: none
+  int unreadable_frames = 0;  // corrupt images in the sequence, reported lost
+  bool interrupted = false;   // stopped early by SIGINT/SIGTERM (core/interrupt.hpp)
   double learn_ms = 0;
   double ms_per_frame_mean = 0, ms_per_frame_median = 0;  // tracking alone, frames 1..
   bool has_gt = false;
@@ -40,8 +43,12 @@ struct TrackSummary {
 // Tracks every frame of `source`: frame 0 initialises the tracker at `init`
 // (reported `ok` with these corners), the others go through track(). With a
 // ground truth (rows matched by frame number), computes the corner errors;
-// lost frames count with the corners they report. Throws what the tracker
-// or the source throws.
+// lost frames count with the corners they report. An unreadable frame in
+// the middle (FrameSource::Status::Unreadable) is reported lost with the
+// previous corners and tracking goes on with the next one. Stops early,
+// writing the rows so far, when interrupted() turns true. Throws what the
+// tracker or the source throws (the output then keeps its last checkpoint,
+// if any: never a half-written file).
 TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
                          const std::vector<TrackRow>* ground_truth, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out = nullptr);

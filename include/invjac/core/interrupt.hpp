@@ -1,0 +1,37 @@
+#pragma once
+// Clean stops on Ctrl-C: a SIGINT/SIGTERM handler that only sets a flag.
+// Long loops (tracking, servoing, dataset rendering, studies) poll it, stop
+// at the next step and write what they have atomically, so an interrupted
+// app leaves complete files behind or none. A second signal of the same kind
+// takes the default action (terminates at once; atomic writes still leave no
+// half-written file).
+#include <stdexcept>
+#include <string>
+
+namespace invjac {
+
+// Thrown by work that cannot stop halfway with a meaningful partial result
+// (a convergence study, a dataset): the caller writes nothing more.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Installs the handlers (idempotent). Apps call it first thing in main.
+void installInterruptHandler();
+
+// True once SIGINT or SIGTERM has arrived (or requestInterrupt was called).
+bool interrupted();
+
+// The signal that arrived (SIGINT, SIGTERM), 0 if none; exit status 128 + it
+// is the shell's convention for a process stopped by a signal.
+int interruptSignal();
+
+// Exit status for an interrupted app: 128 + the signal (130 for SIGINT).
+int interruptExitCode();
+
+// For tests and embedding code: raise or clear the flag by hand.
+void requestInterrupt(int signal_number);
+void clearInterrupt();
+
+}  // namespace invjac

@@ -1,0 +1,452 @@
+// The table of bad inputs (issue 7, docs/hardening.md): every app run as a
+// user runs it, against missing, unreadable, corrupt and truncated files,
+// malformed or hostile JSON/CSV/model files and absurd option values. Each
+// case must exit with a non-zero status (not a signal, not a hang), say what
+// is wrong on stderr, and leave its output path absent or, when it existed
+// before, unchanged.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "../io/temp_dir.hpp"
+#include "child_process.hpp"
+
+namespace fs = std::filesystem;
+
+namespace invjac {
+namespace {
+
+const fs::path kSlow = fs::path(INVJAC_SOURCE_DIR) / "datasets" / "slow";
+// Frame 0 of datasets/slow (its ground truth, rounded).
+const std::string kInit = "213.27,124.74,479.67,127.96,490.27,395.01,214.12,406.93";
+const std::string kPrevious = "previous content, must survive a failed run\n";
+
+struct BadInput {
+  std::string name;
+  std::string app;
+  std::vector<std::string> args;  // "@" stands for the case's scratch folder
+  std::string expect;             // substring of stderr
+  std::string output;             // must stay absent (or unchanged when `existing`)
+  bool existing = false;          // output exists beforehand with kPrevious
+  bool needs_model = false;       // a model file @/model.bin learned on @/seq (144 points)
+  bool needs_non_root = false;    // permissions do not stop root
+};
+
+std::string bytesOf(const fs::path& p) { return testing::slurp(p.string()); }
+
+void writeFile(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// A 5-frame copy of datasets/slow with its ground truth, camera and target.
+void makeSequence(const fs::path& dir) {
+  fs::create_directories(dir / "frames");
+  for (int i = 0; i < 5; ++i) {
+    const std::string f = "000" + std::to_string(i) + ".png";
+    fs::copy_file(kSlow / "frames" / f, dir / "frames" / f);
+  }
+  std::istringstream gt(bytesOf(kSlow / "groundtruth.csv"));
+  std::string line, head;
+  for (int i = 0; i < 6 && std::getline(gt, line); ++i) head += line + "\n";
+  writeFile(dir / "groundtruth.csv", head);
+  for (const char* f : {"camera.json", "target.json", "texture.png"}) fs::copy_file(kSlow / f, dir / f);
+}
+
+std::string noiseBytes() {
+  std::string noise(3000, '\0');
+  for (std::size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<char>((i * 2654435761u) >> 13);
+  return noise;
+}
+
+void writeImage(const fs::path& p, const cv::Mat& m) {
+  fs::create_directories(p.parent_path());
+  ASSERT_TRUE(cv::imwrite(p.string(), m)) << p;
+}
+
+// The bad inputs, each made on demand (only those a case names), keyed by
+// their first path component under the scratch folder.
+using Builder = std::function<void(const fs::path& path)>;
+const std::map<std::string, Builder>& builders() {
+  static const std::string png = bytesOf(kSlow / "frames" / "0000.png");
+  static const std::string gt = bytesOf(kSlow / "groundtruth.csv");
+  static const std::string camera = bytesOf(kSlow / "camera.json");
+  auto text = [](std::string t) { return [t](const fs::path& p) { writeFile(p, t); }; };
+  static const std::map<std::string, Builder> b = {
+      {"seq", makeSequence},
+      {"notseq", [](const fs::path& p) { fs::create_directories(p); }},
+      {"empty_seq", [](const fs::path& p) { fs::create_directories(p / "frames"); }},
+      {"corrupt_seq", [](const fs::path& p) { writeFile(p / "frames" / "0000.png", "\x89PNG but not really an image\n"); }},
+      {"truncated_seq", [](const fs::path& p) { writeFile(p / "frames" / "0000.png", png.substr(0, png.size() / 3)); }},
+      {"flat_seq",
+       [](const fs::path& p) {
+         for (const char* f : {"0000.png", "0001.png"}) writeImage(p / "frames" / f, cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
+         fs::copy_file(kSlow / "groundtruth.csv", p / "groundtruth.csv");
+       }},
+      // Frames of changing size: the third one is half as large.
+      {"sizes",
+       [](const fs::path& p) {
+         fs::create_directories(p);
+         fs::copy_file(kSlow / "frames" / "0000.png", p / "0000.png");
+         fs::copy_file(kSlow / "frames" / "0001.png", p / "0001.png");
+         writeImage(p / "0002.png", cv::Mat(240, 320, CV_8U, cv::Scalar(100)));
+       }},
+      // Videos: random bytes, empty, and a real one cut in half.
+      {"corrupt.mp4", text(noiseBytes())},
+      {"empty.mp4", text("")},
+      {"truncated.mp4",
+       [](const fs::path& p) {
+         const fs::path full = p.parent_path() / "full.mp4";
+         {
+           cv::VideoWriter w(full.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25, cv::Size(640, 480), false);
+           ASSERT_TRUE(w.isOpened()) << "no mp4v writer";
+           for (int i = 0; i < 5; ++i)
+             w.write(cv::imread((kSlow / "frames" / ("000" + std::to_string(i) + ".png")).string(), cv::IMREAD_GRAYSCALE));
+         }
+         writeFile(p, bytesOf(full).substr(0, fs::file_size(full) / 2));
+       }},
+      // Ground-truth CSVs.
+      {"gt_header.csv", text("frame,x,y\n0,1,2\n")},
+      {"gt_truncated.csv", text(gt.substr(0, gt.find('\n', gt.find('\n') + 1) + 20))},
+      {"gt_type.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,213,124,479,127,490,395,zero,406\n")},
+      {"gt_nan.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,213,124,479,127,490,395,nan,406\n")},
+      {"unreadable.csv",
+       [](const fs::path& p) {
+         writeFile(p, gt);
+         ::chmod(p.c_str(), 0);
+       }},
+      // Camera JSON.
+      {"cam_malformed.json", text("{\"fx\": 500, \"fy\": 500,")},
+      {"cam_truncated.json", text(camera.substr(0, camera.size() / 2))},
+      {"cam_unknown.json", text(R"({"fx":500,"fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480,"fz":1})")},
+      {"cam_type.json", text(R"({"fx":"500","fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480})")},
+      {"cam_zero_focal.json", text(R"({"fx":0,"fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480})")},
+      {"cam_negative_size.json", text(R"({"fx":500,"fy":500,"cx":319.5,"cy":239.5,"width":-640,"height":480})")},
+      {"cam_overflow.json", text(R"({"fx":1e999,"fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480})")},
+      // A sequence whose target.json has a field nobody knows.
+      {"badtarget_seq",
+       [](const fs::path& p) {
+         makeSequence(p);
+         writeFile(p / "target.json", R"({"texture":"texture.png","width_m":1,"height_m":1,"depth_m":2})");
+       }},
+      {"model_garbage.bin", text(noiseBytes())},
+      // Scenario files and textures.
+      {"sc_malformed.json", text(R"({"lambda": 0.2,)")},
+      {"sc_truncated.json", text(R"({"camera": {"fx": 500, "fy": 5)")},
+      {"sc_array.json", text("[1, 2, 3]")},
+      {"sc_unknown.json", text(R"({"lamda": 0.2})")},
+      {"sc_unknown_nested.json", text(R"({"camera": {"fx": 500, "fz": 1}})")},
+      {"sc_type.json", text(R"({"lambda": "fast"})")},
+      {"sc_integer_type.json", text(R"({"camera": {"width": 640.5}})")},
+      {"sc_nan.json", text(R"({"lambda": NaN})")},
+      {"sc_overflow.json", text(R"({"lambda": 1e999})")},
+      {"sc_negative_size.json", text(R"({"camera": {"width": -640}})")},
+      {"sc_zero_focal.json", text(R"({"camera": {"fx": 0}})")},
+      {"sc_behind.json", text(R"({"desired_cMo": {"translation_m": [0, 0, -3]}})")},
+      {"sc_initial_behind.json", text(R"({"initial_displacement": {"translation_m": [0, 0, 5]}})")},
+      {"sc_negative_target.json", text(R"({"target": {"width_m": -1}})")},
+      {"sc_lambda.json", text(R"({"lambda": -0.2})")},
+      {"sc_iterations.json", text(R"({"max_iterations": 0})")},
+      {"sc_samples.json", text(R"({"learning": {"samples": 1000000000}})")},
+      {"sc_vector.json", text(R"({"desired_cMo": {"rotation_thetau_deg": [0, 0]}})")},
+      {"sc_texture_missing.json", text(R"({"target": {"texture": "missing.png"}})")},
+      {"sc_texture_corrupt.json",
+       [](const fs::path& p) {
+         writeFile(p, R"({"target": {"texture": "corrupt.png"}})");
+         writeFile(p.parent_path() / "corrupt.png", noiseBytes());
+       }},
+      {"sc_texture_tiny.json",
+       [](const fs::path& p) {
+         writeFile(p, R"({"target": {"texture": "tiny.png"}})");
+         writeImage(p.parent_path() / "tiny.png", cv::Mat(1, 1, CV_8U, cv::Scalar(7)));
+       }},
+      {"corrupt.png", text(noiseBytes())},
+      {"tiny.png", [](const fs::path& p) { writeImage(p, cv::Mat(1, 1, CV_8U, cv::Scalar(7))); }},
+      {"afile", text(kPrevious)},
+  };
+  return b;
+}
+
+// Makes every input that `args` names as "@/NAME...".
+void makeInputs(const fs::path& d, const std::vector<std::string>& args) {
+  for (const std::string& a : args) {
+    const std::size_t at = a.find("@/");
+    if (at == std::string::npos) continue;
+    const std::string rest = a.substr(at + 2);
+    const std::string name = rest.substr(0, rest.find('/'));
+    const auto it = builders().find(name);
+    if (it != builders().end() && !fs::exists(d / name)) it->second(d / name);
+  }
+}
+
+const char* T = "invjac-track";
+const char* S = "invjac-servo";
+const char* D = "invjac-make-dataset";
+const char* P = "invjac-paper";
+
+std::vector<std::string> track(std::vector<std::string> extra, const std::string& input = "@/seq") {
+  std::vector<std::string> a = {"--input", input, "--output", "@/out.csv", "--quiet", "--threads", "1"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+std::vector<std::string> pose(std::vector<std::string> extra, const std::string& camera) {
+  extra.insert(extra.end(), {"--warp", "pose", "--camera", camera, "--target-size", "0.5,0.5"});
+  return track(extra);
+}
+std::vector<std::string> servo(const std::string& scenario, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {"--scenario", scenario, "--out", "@/servo", "--quiet", "--no-cache", "--method",
+                                "jplus-points"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+std::vector<std::string> dataset(std::vector<std::string> extra) {
+  std::vector<std::string> a = {"--out", "@/ds", "--quiet", "--frames", "3"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+const std::vector<BadInput>& table() {
+  static const std::vector<BadInput> t = {
+      // invjac-track: sources.
+      {"track_missing_input", T, track({}, "@/nope.mp4"), "does not exist", "@/out.csv"},
+      {"track_directory_not_a_sequence", T, track({}, "@/notseq"), "not a sequence folder", "@/out.csv"},
+      {"track_empty_sequence_folder", T, track({}, "@/empty_seq"), "has no frames/0000.png", "@/out.csv"},
+      {"track_pattern_matching_nothing", T, track({"--init", kInit}, "@/notseq/%04d.png"), "no image matches", "@/out.csv"},
+      {"track_corrupt_first_frame", T, track({"--init", kInit}, "@/corrupt_seq"), "cannot read image", "@/out.csv"},
+      {"track_truncated_first_frame", T, track({"--init", kInit}, "@/truncated_seq"), "cannot read image", "@/out.csv", true},
+      {"track_corrupt_video", T, track({"--init", kInit}, "@/corrupt.mp4"), "cannot open", "@/out.csv"},
+      {"track_empty_video", T, track({"--init", kInit}, "@/empty.mp4"), "cannot open", "@/out.csv"},
+      {"track_truncated_video", T, track({"--init", kInit}, "@/truncated.mp4"), "cannot open", "@/out.csv"},
+      {"track_frames_of_changing_size", T, track({"--init", kInit, "--points", "144"}, "@/sizes/%04d.png"),
+       "frame 2 of", "@/out.csv", true},
+      {"track_textureless_first_frame", T, track({}, "@/flat_seq"), "textureless", "@/out.csv"},
+      // invjac-track: ground truth.
+      {"track_gt_is_a_directory", T, track({"--gt", "@/seq"}), "is a directory", "@/out.csv"},
+      {"track_gt_missing", T, track({"--gt", "@/nope.csv"}), "file not found", "@/out.csv"},
+      {"track_gt_unreadable", T, track({"--gt", "@/unreadable.csv"}), "cannot read", "@/out.csv", false, false, true},
+      {"track_gt_bad_header", T, track({"--gt", "@/gt_header.csv"}), "header must be", "@/out.csv"},
+      {"track_gt_truncated_row", T, track({"--gt", "@/gt_truncated.csv"}), "line 3 has", "@/out.csv"},
+      {"track_gt_wrong_type", T, track({"--gt", "@/gt_type.csv"}), "'zero' is not a finite number", "@/out.csv", true},
+      {"track_gt_nan", T, track({"--gt", "@/gt_nan.csv"}), "'nan' is not a finite number", "@/out.csv"},
+      // invjac-track: initial corners.
+      {"track_init_seven_numbers", T, track({"--init", "1,2,3,4,5,6,7"}), "expected 8", "@/out.csv"},
+      {"track_init_not_a_number", T, track({"--init", "a,2,3,4,5,6,7,8"}), "\"a\" is not a number", "@/out.csv"},
+      {"track_init_nan", T, track({"--init", "nan,124,479,127,490,395,214,406"}), "non-finite", "@/out.csv"},
+      {"track_init_outside_the_image", T, track({"--init", "213,124,700,127,490,395,214,406"}), "outside the 640 x 480",
+       "@/out.csv", true},
+      {"track_init_collinear", T, track({"--init", "100,100,200,100,300,100,100,300"}), "collinear", "@/out.csv"},
+      {"track_init_mirrored", T, track({"--init", "479,127,213,124,214,406,490,395"}), "mirrored", "@/out.csv"},
+      {"track_init_tiny", T, track({"--init", "100,100,105,100,105,105,100,105"}), "area 25 px^2", "@/out.csv"},
+      // invjac-track: absurd options.
+      {"track_points_too_few", T, track({"--points", "4"}), "points must be at least 9", "@/out.csv"},
+      {"track_points_absurd", T, track({"--points", "100000000"}), "GB to learn", "@/out.csv"},
+      {"track_samples_negative", T, track({"--samples", "-1"}), "samples_per_level must be >= 0", "@/out.csv"},
+      {"track_ranges_nan", T, track({"--ranges", "nan"}), "cascade ranges must lie in (0, 1)", "@/out.csv"},
+      {"track_ranges_above_one", T, track({"--ranges", "0.3,1.5"}), "cascade ranges must lie in (0, 1)", "@/out.csv"},
+      {"track_iterations_zero", T, track({"--iterations", "0"}), "iterations per level must be >= 1", "@/out.csv"},
+      {"track_min_correlation_nan", T, track({"--min-correlation", "nan"}), "--min-correlation must be in", "@/out.csv"},
+      {"track_threads_negative", T, track({"--threads", "-2"}, "@/seq"), "--threads", "@/out.csv"},
+      {"track_max_frames_negative", T, track({"--max-frames", "-1"}), "--max-frames", "@/out.csv"},
+      {"track_seed_negative", T, track({"--seed", "-1"}), "--seed", "@/out.csv"},
+      {"track_unknown_option", T, track({"--frobnicate"}), "frobnicate", "@/out.csv"},
+      {"track_output_directory_missing", T, {"--input", "@/seq", "--output", "@/nodir/out.csv", "--quiet"},
+       "directory '", "@/nodir"},
+      {"track_output_is_a_directory", T, {"--input", "@/seq", "--output", "@/notseq", "--quiet"}, "is a directory",
+       "@/notseq/.tmp"},
+      {"track_overlay_directory_missing", T, track({"--points", "144", "--overlay", "@/nodir/o.mp4"}),
+       "the directory of", "@/out.csv", true},
+      // invjac-track: camera and target files of the pose warp.
+      {"track_camera_malformed", T, pose({}, "@/cam_malformed.json"), "malformed JSON", "@/out.csv"},
+      {"track_camera_truncated", T, pose({}, "@/cam_truncated.json"), "malformed JSON", "@/out.csv"},
+      {"track_camera_unknown_field", T, pose({}, "@/cam_unknown.json"), "unknown field 'fz'", "@/out.csv"},
+      {"track_camera_wrong_type", T, pose({}, "@/cam_type.json"), "field 'fx' must be a number", "@/out.csv"},
+      {"track_camera_zero_focal", T, pose({}, "@/cam_zero_focal.json"), "fx must be a positive", "@/out.csv"},
+      {"track_camera_negative_size", T, pose({}, "@/cam_negative_size.json"), "width and height must be positive",
+       "@/out.csv"},
+      {"track_camera_overflow", T, pose({}, "@/cam_overflow.json"), "number overflow", "@/out.csv"},
+      {"track_target_size_negative", T,
+       track({"--warp", "pose", "--camera", "@/seq/camera.json", "--target-size", "-1,0.5"}), "target size",
+       "@/out.csv"},
+      {"track_target_size_nan", T,
+       track({"--warp", "pose", "--camera", "@/seq/camera.json", "--target-size", "nan,0.5"}), "target size",
+       "@/out.csv"},
+      {"track_target_size_one_number", T,
+       track({"--warp", "pose", "--camera", "@/seq/camera.json", "--target-size", "0.5"}), "expects W_M,H_M",
+       "@/out.csv"},
+      {"track_target_json_unknown_field", T, track({"--warp", "pose"}, "@/badtarget_seq"), "unknown field 'depth_m'",
+       "@/out.csv"},
+      // invjac-track: model files.
+      {"track_model_missing", T, track({"--model", "@/nope.bin"}), "cannot open the file", "@/out.csv"},
+      {"track_model_truncated", T, track({"--model", "@/model_truncated.bin"}), "truncated file", "@/out.csv", false,
+       true},
+      {"track_model_garbage", T, track({"--model", "@/model_garbage.bin"}), "bad magic", "@/out.csv"},
+      {"track_model_other_points", T, track({"--model", "@/model.bin", "--points", "400"}),
+       "learned with 144 sample points, not 400", "@/out.csv", true, true},
+      {"track_model_other_ranges", T, track({"--model", "@/model.bin", "--ranges", "0.2,0.1"}),
+       "learned with cascade ranges 0.25,0.12,0.06,0.03", "@/out.csv", false, true},
+      {"track_model_other_normalization", T, track({"--model", "@/model.bin", "--no-normalize"}),
+       "with normalised intensities", "@/out.csv", false, true},
+      {"track_model_other_warp", T, pose({"--model", "@/model.bin"}, "@/seq/camera.json"), "homography warp, not pose",
+       "@/out.csv", false, true},
+      {"track_model_with_a_baseline", T, track({"--model", "@/model.bin", "--method", "ecc"}),
+       "apply to --method invjac only", "@/out.csv", false, true},
+
+      // invjac-servo: scenario files and options.
+      {"servo_missing_scenario_file", S, servo("@/nope.json"), "file not found", "@/servo"},
+      {"servo_unknown_scenario_name", S, servo("paper-rot51"), "unknown scenario 'paper-rot51'", "@/servo"},
+      {"servo_malformed_json", S, servo("@/sc_malformed.json"), "malformed JSON", "@/servo"},
+      {"servo_truncated_json", S, servo("@/sc_truncated.json"), "malformed JSON", "@/servo"},
+      {"servo_not_an_object", S, servo("@/sc_array.json"), "must be an object", "@/servo"},
+      {"servo_unknown_field", S, servo("@/sc_unknown.json"), "unknown field 'lamda'", "@/servo"},
+      {"servo_unknown_nested_field", S, servo("@/sc_unknown_nested.json"), "unknown field 'camera.fz'", "@/servo"},
+      {"servo_wrong_type", S, servo("@/sc_type.json"), "field 'lambda' must be a number", "@/servo"},
+      {"servo_wrong_integer_type", S, servo("@/sc_integer_type.json"), "'camera.width' must be an integer", "@/servo"},
+      {"servo_nan_literal", S, servo("@/sc_nan.json"), "malformed JSON", "@/servo"},
+      {"servo_number_overflow", S, servo("@/sc_overflow.json"), "number overflow", "@/servo"},
+      {"servo_negative_image_size", S, servo("@/sc_negative_size.json"), "width and height must be positive", "@/servo"},
+      {"servo_zero_focal_length", S, servo("@/sc_zero_focal.json"), "fx must be a positive", "@/servo"},
+      {"servo_target_behind_the_camera", S, servo("@/sc_behind.json"), "behind the camera at the desired pose",
+       "@/servo"},
+      {"servo_initial_pose_behind_the_target", S, servo("@/sc_initial_behind.json"),
+       "behind the camera at the initial pose", "@/servo"},
+      {"servo_negative_target_size", S, servo("@/sc_negative_target.json"), "'target.width_m' must be positive",
+       "@/servo"},
+      {"servo_negative_lambda", S, servo("@/sc_lambda.json"), "lambda must be positive", "@/servo"},
+      {"servo_zero_iterations", S, servo("@/sc_iterations.json"), "max_iterations must be in", "@/servo"},
+      {"servo_absurd_samples", S, servo("@/sc_samples.json"), "learning.samples must be in", "@/servo"},
+      {"servo_short_vector", S, servo("@/sc_vector.json"), "must be an array of 3 numbers", "@/servo"},
+      {"servo_texture_missing", S, servo("@/sc_texture_missing.json"), "cannot read texture image", "@/servo"},
+      {"servo_texture_corrupt", S, servo("@/sc_texture_corrupt.json"), "cannot read texture image", "@/servo"},
+      {"servo_texture_one_pixel", S, servo("@/sc_texture_tiny.json"), "at least 8x8", "@/servo"},
+      {"servo_unknown_method", S, {"--scenario", "paper-rot50", "--out", "@/servo", "--method", "jplus-magic"},
+       "unknown servo method 'jplus-magic'", "@/servo"},
+      {"servo_output_is_a_file", S, {"--scenario", "paper-rot50", "--out", "@/afile", "--method", "jplus-points"},
+       "cannot create output directory", "@/afile", true},
+      {"servo_study_bad_levels", S, servo("paper-rot50", {"--study", "--levels", "tilt:abc"}), "study level",
+       "@/servo"},
+      {"servo_study_zero_trials", S, servo("paper-rot50", {"--study", "--trials", "0"}), "--trials", "@/servo"},
+      {"servo_unknown_option", S, servo("paper-rot50", {"--frobnicate"}), "frobnicate", "@/servo"},
+
+      // invjac-make-dataset.
+      {"dataset_texture_missing", D, dataset({"--texture", "@/nope.png"}), "File does not exist", "@/ds"},
+      {"dataset_texture_corrupt", D, dataset({"--texture", "@/corrupt.png"}), "cannot read texture image", "@/ds"},
+      {"dataset_texture_one_pixel", D, dataset({"--texture", "@/tiny.png"}), "at least 8x8", "@/ds"},
+      {"dataset_one_frame", D, {"--out", "@/ds", "--frames", "1"}, "--frames", "@/ds"},
+      {"dataset_negative_frames", D, {"--out", "@/ds", "--frames", "-5"}, "--frames", "@/ds"},
+      {"dataset_noise_nan", D, dataset({"--noise", "nan"}), "noise sigma must be in", "@/ds"},
+      {"dataset_noise_inf", D, dataset({"--noise", "inf"}), "--noise", "@/ds"},
+      {"dataset_unknown_motion", D, dataset({"--motion", "teleport"}), "--motion", "@/ds"},
+      {"dataset_seed_not_a_number", D, dataset({"--seed", "abc"}), "--seed", "@/ds"},
+      {"dataset_seed_negative", D, dataset({"--seed", "-1"}), "--seed", "@/ds"},
+      {"dataset_out_below_a_file", D, {"--out", "@/afile/ds", "--quiet", "--frames", "3"},
+       "cannot create sequence folder", "@/afile", true},
+      {"dataset_unknown_option", D, dataset({"--frobnicate"}), "frobnicate", "@/ds"},
+
+      // invjac-paper (writes no file).
+      {"paper_half_range_nan", P, {"--half-range", "nan"}, "--half-range must be finite", ""},
+      {"paper_half_range_inf", P, {"--half-range", "inf"}, "--half-range", ""},
+      {"paper_half_range_negative", P, {"--half-range", "-1"}, "--half-range", ""},
+      {"paper_zero_features", P, {"--features", "0"}, "--features", ""},
+      {"paper_probes_not_a_number", P, {"--probes", "abc"}, "--probes", ""},
+      {"paper_seed_negative", P, {"--seed", "-1"}, "--seed", ""},
+      {"paper_unknown_option", P, {"--frobnicate"}, "frobnicate", ""},
+  };
+  return t;
+}
+
+std::string expand(const std::string& s, const std::string& dir) {
+  std::string out;
+  for (char c : s) out += c == '@' ? dir : std::string(1, c);
+  return out;
+}
+
+class AppBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(AppBadInput, FailsClearlyAndWritesNothing) {
+  const BadInput& c = GetParam();
+  if (c.needs_non_root && ::geteuid() == 0) GTEST_SKIP() << "file permissions do not stop root";
+  const testing::TempDir tmp("apps_" + c.name);
+  const std::string dir = tmp.str();
+  std::vector<std::string> named = c.args;
+  named.push_back(c.output);
+  if (c.needs_model) named.push_back("@/seq");
+  makeInputs(dir, named);
+  if (c.needs_model) {
+    const testing::AppResult m = testing::runApp(T,
+                                                 {"--input", dir + "/seq", "--output", dir + "/learn.csv", "--quiet",
+                                                  "--threads", "1", "--points", "144", "--save-model", dir + "/model.bin"},
+                                                 dir, 60);
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    const std::string model = bytesOf(dir + "/model.bin");
+    writeFile(dir + "/model_truncated.bin", model.substr(0, model.size() * 2 / 3));
+  }
+  const std::string output = expand(c.output, dir);
+  if (c.existing) writeFile(output, kPrevious);
+  const bool existed = !output.empty() && fs::exists(output);
+  std::vector<std::string> args;
+  for (const auto& a : c.args) args.push_back(expand(a, dir));
+
+  const testing::AppResult r = testing::runApp(c.app, args, dir, 60);
+  std::string cmd = c.app;
+  for (const auto& a : args) cmd += " " + a;
+  SCOPED_TRACE(cmd);
+  EXPECT_FALSE(r.timed_out) << "hung for " << r.seconds << " s";
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "\n" << r.err;
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr:\n" << r.err;
+  if (!output.empty()) {
+    if (c.existing) {
+      ASSERT_TRUE(fs::exists(output));
+      if (fs::is_regular_file(output)) {
+        EXPECT_EQ(bytesOf(output), kPrevious);
+      }
+    } else {
+      EXPECT_EQ(fs::exists(output), existed) << output << " was created";
+    }
+  }
+  // No temporary file of an atomic write left behind anywhere.
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, AppBadInput, ::testing::ValuesIn(table()),
+                         [](const ::testing::TestParamInfo<BadInput>& i) { return i.param.name; });
+
+// The same harness on good inputs: every app succeeds and writes its outputs,
+// so the failures above are the inputs' doing.
+TEST(AppGoodInput, EveryAppSucceedsOnValidInput) {
+  const testing::TempDir tmp("apps_good");
+  const std::string d = tmp.str();
+  makeInputs(d, {"@/seq"});
+  struct Run {
+    const char* app;
+    std::vector<std::string> args;
+    std::string output;
+  };
+  const std::vector<Run> runs = {
+      {T, {"--input", d + "/seq", "--output", d + "/out.csv", "--quiet", "--threads", "1", "--points", "144"},
+       d + "/out.csv"},
+      {S, {"--scenario", "paper-rot50", "--out", d + "/servo", "--quiet", "--no-cache", "--method", "jplus-points"},
+       d + "/servo/summary.json"},
+      {D, {"--out", d + "/ds", "--quiet", "--frames", "3", "--threads", "1"}, d + "/ds/meta.json"},
+      {P, {"--json"}, ""},
+  };
+  for (const Run& run : runs) {
+    const testing::AppResult r = testing::runApp(run.app, run.args, d, 60);
+    EXPECT_TRUE(r.exited && r.exit_code == 0) << run.app << ": " << r.err;
+    if (!run.output.empty()) {
+      EXPECT_TRUE(fs::exists(run.output)) << run.output;
+    }
+  }
+  EXPECT_EQ(testing::slurp(d + "/out.csv").find("frame,x0"), 0u);
+}
+
+}  // namespace
+}  // namespace invjac
