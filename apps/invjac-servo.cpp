@@ -114,7 +114,12 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
               "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
   for (const std::string& m : methods) {
     if (interrupted()) break;
-    std::unique_ptr<ServoLaw> law = makeLaw(m, ctx);
+    std::unique_ptr<ServoLaw> law;
+    try {
+      law = makeLaw(m, ctx);  // learning stops at Ctrl-C
+    } catch (const Interrupted&) {
+      break;
+    }
     ServoOptions so;
     so.max_iterations = sc.max_iterations;
     so.keep_views = video;

@@ -235,6 +235,9 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   try {
     return run(argc, argv);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
+    return interruptExitCode();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "invjac-track: error: %s\n", e.what());
     return 1;

@@ -1,5 +1,7 @@
 #include "invjac/core/parallel.hpp"
 
+#include "invjac/core/interrupt.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -19,7 +21,10 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t)>& body, in
   if (n == 0) return;
   const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(resolveThreads(threads)), n);
   if (workers <= 1) {
-    for (std::size_t i = 0; i < n; ++i) body(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (interrupted()) throw Interrupted("interrupted");
+      body(i);
+    }
     return;
   }
   // Dynamic chunks balance uneven bodies; determinism is kept because each
@@ -29,8 +34,13 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t)>& body, in
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex error_mutex;
+  std::atomic<bool> stopped{false};
   auto run = [&] {
     while (!failed.load(std::memory_order_relaxed)) {
+      if (interrupted()) {
+        stopped = true;
+        break;
+      }
       const std::size_t begin = next.fetch_add(chunk);
       if (begin >= n) break;
       const std::size_t end = std::min(n, begin + chunk);
@@ -49,6 +59,7 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t)>& body, in
   run();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+  if (stopped) throw Interrupted("interrupted");
 }
 
 }  // namespace invjac

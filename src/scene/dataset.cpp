@@ -100,32 +100,36 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   const int written = opt.write_frames > 0 ? opt.write_frames : n;
   Progress progress("rendering " + std::to_string(written) + " frames", static_cast<std::size_t>(written),
                     opt.progress);
-  parallelFor(
-      static_cast<std::size_t>(written),
-      [&](std::size_t i) {
-        if (interrupted()) return;  // stop rendering; reported below
-        const int k = static_cast<int>(i);
-        cv::Mat view = renderer.renderFloat(poses[i]);
-        if (opt.occluder) drawOccluder(view, occ.at(k, n, opt.camera));
-        if (opt.blur) {
-          // Exposure of 60% of the frame interval, along the centre's motion.
-          const Eigen::Vector2d a = centreOf(corners[i == 0 ? 0 : i - 1]);
-          const Eigen::Vector2d b = centreOf(corners[std::min<std::size_t>(i + 1, corners.size() - 1)]);
-          const Eigen::Vector2d v = (b - a) / ((i == 0 || i + 1 == corners.size()) ? 1.0 : 2.0);
-          const double length = std::max(2.0, 0.6 * v.norm());
-          view = motionBlur(view, length, v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0);
-        }
-        if (opt.photometric) applyGainBias(view, photo.gain(k), photo.bias(k));
-        if (opt.noise_sigma > 0) {
-          Rng noise = Rng::stream(opt.seed, kNoise + i);
-          addGaussianNoise(view, opt.noise_sigma, noise);
-        }
-        cv::Mat frame;
-        view.convertTo(frame, CV_8U);
-        writer.writeFrame(i, frame);
-        progress.tick();
-      },
-      opt.threads);
+  try {
+    parallelFor(
+        static_cast<std::size_t>(written),
+        [&](std::size_t i) {
+          if (interrupted()) return;  // stop within the chunk too; reported below
+          const int k = static_cast<int>(i);
+          cv::Mat view = renderer.renderFloat(poses[i]);
+          if (opt.occluder) drawOccluder(view, occ.at(k, n, opt.camera));
+          if (opt.blur) {
+            // Exposure of 60% of the frame interval, along the centre's motion.
+            const Eigen::Vector2d a = centreOf(corners[i == 0 ? 0 : i - 1]);
+            const Eigen::Vector2d b = centreOf(corners[std::min<std::size_t>(i + 1, corners.size() - 1)]);
+            const Eigen::Vector2d v = (b - a) / ((i == 0 || i + 1 == corners.size()) ? 1.0 : 2.0);
+            const double length = std::max(2.0, 0.6 * v.norm());
+            view = motionBlur(view, length, v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0);
+          }
+          if (opt.photometric) applyGainBias(view, photo.gain(k), photo.bias(k));
+          if (opt.noise_sigma > 0) {
+            Rng noise = Rng::stream(opt.seed, kNoise + i);
+            addGaussianNoise(view, opt.noise_sigma, noise);
+          }
+          cv::Mat frame;
+          view.convertTo(frame, CV_8U);
+          writer.writeFrame(i, frame);
+          progress.tick();
+        },
+        opt.threads);
+  } catch (const Interrupted&) {
+    // reported below with what is left on disk
+  }
   progress.finish();
   // Every frame file is complete (atomic writes) but the folder is not a
   // sequence: the ground truth and meta.json that mark it done are not written.

@@ -86,23 +86,27 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
   std::vector<int> outcome(L * T * M, -1);
   const double depth = planeDepth(scenario.desired_cMo, 0, 0);
   Progress progress("convergence study", L * T, options.progress);
-  parallelFor(
-      L * T,
-      [&](std::size_t job) {
-        if (interrupted()) return;  // the study is abandoned below
-        const std::size_t l = job / T, t = job % T;
-        const Pose cdMc =
-            studyDisplacement(options.levels[l], depth, options.seed, static_cast<int>(l), static_cast<int>(t));
-        const Pose initial = cdMc.inverse() * scenario.desired_cMo;
-        for (std::size_t m = 0; m < M; ++m) {
-          std::unique_ptr<ServoLaw> law = laws[m]->clone();
-          const ServoResult r =
-              runServo(*law, scenario.camera, *scenario.target, scenario.desired_cMo, initial, options.servo);
-          outcome[job * M + m] = r.converged ? r.iterations : -1;
-        }
-        progress.tick();
-      },
-      options.threads);
+  try {
+    parallelFor(
+        L * T,
+        [&](std::size_t job) {
+          if (interrupted()) return;  // the study is abandoned below
+          const std::size_t l = job / T, t = job % T;
+          const Pose cdMc =
+              studyDisplacement(options.levels[l], depth, options.seed, static_cast<int>(l), static_cast<int>(t));
+          const Pose initial = cdMc.inverse() * scenario.desired_cMo;
+          for (std::size_t m = 0; m < M; ++m) {
+            std::unique_ptr<ServoLaw> law = laws[m]->clone();
+            const ServoResult r =
+                runServo(*law, scenario.camera, *scenario.target, scenario.desired_cMo, initial, options.servo);
+            outcome[job * M + m] = r.converged ? r.iterations : -1;
+          }
+          progress.tick();
+        },
+        options.threads);
+  } catch (const Interrupted&) {
+    // reported below
+  }
   progress.finish();
   // Rates over a partial set of trials would be biased: no result at all.
   if (interrupted()) throw Interrupted("convergence study interrupted; nothing written");

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -72,22 +73,27 @@ class ChildProcess {
   ChildProcess& operator=(const ChildProcess&) = delete;
 
   std::string stderrSoFar() const { return slurp(err_path_); }
+  std::string stdoutSoFar() const { return slurp(out_path_); }
 
-  // Polls until stderr contains `marker` (true) or the child ends or the
-  // deadline passes (false).
-  bool waitForStderr(const std::string& marker, double timeout_s) {
+  // Polls `ready` until it holds (true), or the child ends or the deadline
+  // passes (false, unless `ready` holds at the end).
+  bool waitUntil(const std::function<bool()>& ready, double timeout_s) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     while (std::chrono::steady_clock::now() < end) {
-      if (stderrSoFar().find(marker) != std::string::npos) return true;
+      if (ready()) return true;
       int st = 0;
       if (!reaped_ && ::waitpid(pid_, &st, WNOHANG) == pid_) {
         reaped_ = true, status_ = st;
-        return stderrSoFar().find(marker) != std::string::npos;
+        return ready();
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     return false;
   }
+  bool waitForStderr(const std::string& marker, double timeout_s) {
+    return waitUntil([&] { return stderrSoFar().find(marker) != std::string::npos; }, timeout_s);
+  }
+  bool running() const { return !reaped_; }
 
   void signal(int sig) {
     if (!reaped_) ::kill(pid_, sig);

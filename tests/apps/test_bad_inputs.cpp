@@ -367,18 +367,19 @@ std::string expand(const std::string& s, const std::string& dir) {
   return out;
 }
 
-class AppBadInput : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(AppBadInput, FailsClearlyAndWritesNothing) {
-  const BadInput& c = GetParam();
-  if (c.needs_non_root && ::geteuid() == 0) GTEST_SKIP() << "file permissions do not stop root";
-  const testing::TempDir tmp("apps_" + c.name);
-  const std::string dir = tmp.str();
+// Runs one case in `dir` (shared by the cases of one app: inputs are made on
+// first use and only read; the case's output is removed afterwards).
+void runCase(const BadInput& c, const std::string& dir) {
+  SCOPED_TRACE(c.name);
+  if (c.needs_non_root && ::geteuid() == 0) {
+    std::printf("[ skipped  ] %s: file permissions do not stop root\n", c.name.c_str());
+    return;
+  }
   std::vector<std::string> named = c.args;
   named.push_back(c.output);
   if (c.needs_model) named.push_back("@/seq");
   makeInputs(dir, named);
-  if (c.needs_model) {
+  if (c.needs_model && !fs::exists(dir + "/model.bin")) {
     const testing::AppResult m = testing::runApp(T,
                                                  {"--input", dir + "/seq", "--output", dir + "/learn.csv", "--quiet",
                                                   "--threads", "1", "--points", "144", "--save-model", dir + "/model.bin"},
@@ -397,6 +398,7 @@ TEST_P(AppBadInput, FailsClearlyAndWritesNothing) {
   std::string cmd = c.app;
   for (const auto& a : args) cmd += " " + a;
   SCOPED_TRACE(cmd);
+  std::printf("[ row      ] %-40s exit %3d in %.2f s\n", c.name.c_str(), r.exit_code, r.seconds);
   EXPECT_FALSE(r.timed_out) << "hung for " << r.seconds << " s";
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "\n" << r.err;
   EXPECT_NE(r.exit_code, 0) << r.out;
@@ -414,10 +416,41 @@ TEST_P(AppBadInput, FailsClearlyAndWritesNothing) {
   // No temporary file of an atomic write left behind anywhere.
   for (const auto& e : fs::recursive_directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  std::error_code ec;
+  if (!output.empty()) fs::remove_all(output, ec);
 }
 
-INSTANTIATE_TEST_SUITE_P(Table, AppBadInput, ::testing::ValuesIn(table()),
-                         [](const ::testing::TestParamInfo<BadInput>& i) { return i.param.name; });
+// One test per app (a process each under ctest, not one per row: app and
+// test start-up dominate the cost; the tracker's rows are split in two to
+// balance the cores); a failing row names itself.
+void runTable(const std::string& label, const std::function<bool(const BadInput&)>& selected) {
+  const testing::TempDir tmp("apps_" + label);
+  int rows = 0;
+  for (const BadInput& c : table()) {
+    if (!selected(c)) continue;
+    runCase(c, tmp.str());
+    ++rows;
+  }
+  EXPECT_GT(rows, 5);
+}
+void runTable(const std::string& app) {
+  runTable(app, [&](const BadInput& c) { return c.app == app; });
+}
+bool trackFileCase(const BadInput& c) {
+  for (const char* prefix : {"track_model_", "track_camera_", "track_target_"})
+    if (c.name.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+TEST(AppBadInputs, TrackSourcesCornersAndOptions) {
+  runTable("track", [](const BadInput& c) { return c.app == T && !trackFileCase(c); });
+}
+TEST(AppBadInputs, TrackCameraTargetAndModelFiles) {
+  runTable("track_files", [](const BadInput& c) { return c.app == T && trackFileCase(c); });
+}
+TEST(AppBadInputs, Servo) { runTable(S); }
+TEST(AppBadInputs, MakeDataset) { runTable(D); }
+TEST(AppBadInputs, Paper) { runTable(P); }
 
 // The same harness on good inputs: every app succeeds and writes its outputs,
 // so the failures above are the inputs' doing.

@@ -4,6 +4,9 @@
 // Work is split into contiguous chunks; each index is processed exactly once,
 // so a body that writes only to slot i gives results independent of the
 // thread count. The first exception thrown by any body is rethrown.
+// Long loops (learning, rendering, studies) stop at the next chunk once
+// interrupted() (core/interrupt.hpp) is set and throw invjac::Interrupted,
+// so Ctrl-C never waits for a whole learning stage nor yields partial results.
 #include <cstddef>
 #include <functional>
 
