@@ -7,6 +7,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
+
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/scene/dataset.hpp"
@@ -26,7 +28,7 @@ int main(int argc, char** argv) {
                                      "of corner motion per frame; leave-view slides the target out and back")
       ->check(CLI::IsMember({"slow", "medium", "fast", "very-fast", "leave-view"}));
   app.add_option("--frames", opt.frames, "number of frames")->check(CLI::Range(2, 100000));
-  app.add_option("--seed", opt.seed, "seed of every random draw")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", opt.seed, "seed of every random draw")->check(invjac::cli::nonNegativeInteger());
   app.add_flag("--photometric", opt.photometric, "smooth gain (0.6-1.4) and bias (+-30) changes");
   app.add_flag("--blur", opt.blur, "motion blur along the target's image motion");
   app.add_flag("--occluder", opt.occluder, "a moving striped patch that crosses the target");

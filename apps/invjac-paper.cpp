@@ -6,6 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
+
 #include "invjac/paper/section2.hpp"
 
 namespace {
@@ -43,11 +45,11 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 2004;
   app.add_option("--features", qs.features, "quadratic example: number p of features")->check(CLI::Range(1, 100000));
   app.add_option("--half-range", qs.half_range, "quadratic example: perturbations uniform in [-h, h]^2")
-      ->check(CLI::PositiveNumber);
+      ->check(invjac::cli::positiveFinite());
   app.add_option("--probes", rs.probes, "Rosenbrock: number p of probe points")->check(CLI::Range(1, 100000));
   app.add_option("--perturbations", rs.perturbations, "Rosenbrock: number q of learning perturbations")
       ->check(CLI::Range(1, 100000));
-  app.add_option("--seed", seed, "seed of every random draw")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "seed of every random draw")->check(invjac::cli::nonNegativeInteger());
   app.add_flag("--json", json, "print a machine-readable summary as the last thing on stdout");
   CLI11_PARSE(app, argc, argv);
   qs.seed = rs.seed = seed;

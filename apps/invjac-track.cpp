@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+
+#include "cli_checks.hpp"
 #include <sstream>
 
 #include "invjac/core/interrupt.hpp"
@@ -72,9 +74,9 @@ int run(int argc, char** argv) {
   app.add_option("--iterations", iterations, "predictor iterations per cascade level");
   app.add_option("--min-correlation", min_correlation, "NCC below which a frame is lost");
   app.add_flag("--constant-velocity", constant_velocity, "start each frame from a constant-velocity prediction");
-  app.add_option("--seed", seed, "learning seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "learning seed")->check(invjac::cli::nonNegativeInteger());
   app.add_option("--threads", threads, "learning threads (0: all cores)")->check(CLI::Range(0, 1024));
-  app.add_option("--max-frames", max_frames, "stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--max-frames", max_frames, "stop after this many frames (0: all)")->check(CLI::Range(0, 1000000000));
   app.add_flag("--json", json, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);

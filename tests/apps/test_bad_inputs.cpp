@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -254,7 +255,7 @@ const std::vector<BadInput>& table() {
       {"track_min_correlation_nan", T, track({"--min-correlation", "nan"}), "--min-correlation must be in", "@/out.csv"},
       {"track_threads_negative", T, track({"--threads", "-2"}, "@/seq"), "--threads", "@/out.csv"},
       {"track_max_frames_negative", T, track({"--max-frames", "-1"}), "--max-frames", "@/out.csv"},
-      {"track_seed_negative", T, track({"--seed", "-1"}), "--seed", "@/out.csv"},
+      {"track_seed_negative", T, track({"--seed", "-1"}), "'-1' is not a non-negative integer", "@/out.csv"},
       {"track_unknown_option", T, track({"--frobnicate"}), "frobnicate", "@/out.csv"},
       {"track_output_directory_missing", T, {"--input", "@/seq", "--output", "@/nodir/out.csv", "--quiet"},
        "directory '", "@/nodir"},
@@ -344,18 +345,18 @@ const std::vector<BadInput>& table() {
       {"dataset_noise_inf", D, dataset({"--noise", "inf"}), "--noise", "@/ds"},
       {"dataset_unknown_motion", D, dataset({"--motion", "teleport"}), "--motion", "@/ds"},
       {"dataset_seed_not_a_number", D, dataset({"--seed", "abc"}), "--seed", "@/ds"},
-      {"dataset_seed_negative", D, dataset({"--seed", "-1"}), "--seed", "@/ds"},
+      {"dataset_seed_negative", D, dataset({"--seed", "-1"}), "'-1' is not a non-negative integer", "@/ds"},
       {"dataset_out_below_a_file", D, {"--out", "@/afile/ds", "--quiet", "--frames", "3"},
        "cannot create sequence folder", "@/afile", true},
       {"dataset_unknown_option", D, dataset({"--frobnicate"}), "frobnicate", "@/ds"},
 
       // invjac-paper (writes no file).
-      {"paper_half_range_nan", P, {"--half-range", "nan"}, "--half-range must be finite", ""},
-      {"paper_half_range_inf", P, {"--half-range", "inf"}, "--half-range", ""},
-      {"paper_half_range_negative", P, {"--half-range", "-1"}, "--half-range", ""},
+      {"paper_half_range_nan", P, {"--half-range", "nan"}, "'nan' must be a positive finite number", ""},
+      {"paper_half_range_inf", P, {"--half-range", "inf"}, "'inf' must be a positive finite number", ""},
+      {"paper_half_range_negative", P, {"--half-range", "-1"}, "'-1' must be a positive finite number", ""},
       {"paper_zero_features", P, {"--features", "0"}, "--features", ""},
       {"paper_probes_not_a_number", P, {"--probes", "abc"}, "--probes", ""},
-      {"paper_seed_negative", P, {"--seed", "-1"}, "--seed", ""},
+      {"paper_seed_negative", P, {"--seed", "-1"}, "'-1' is not a non-negative integer", ""},
       {"paper_unknown_option", P, {"--frobnicate"}, "frobnicate", ""},
   };
   return t;
@@ -398,7 +399,14 @@ void runCase(const BadInput& c, const std::string& dir) {
   std::string cmd = c.app;
   for (const auto& a : args) cmd += " " + a;
   SCOPED_TRACE(cmd);
-  std::printf("[ row      ] %-40s exit %3d in %.2f s\n", c.name.c_str(), r.exit_code, r.seconds);
+  // The line that says what is wrong (logged: docs/hardening.md's table comes from it).
+  std::string said;
+  {
+    std::istringstream lines(r.err);
+    for (std::string l; std::getline(lines, l);)
+      if (l.find(c.expect) != std::string::npos) said = l;
+  }
+  std::printf("[ row      ] %-40s exit %3d in %.2f s: %s\n", c.name.c_str(), r.exit_code, r.seconds, said.c_str());
   EXPECT_FALSE(r.timed_out) << "hung for " << r.seconds << " s";
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "\n" << r.err;
   EXPECT_NE(r.exit_code, 0) << r.out;

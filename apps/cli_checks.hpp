@@ -1,0 +1,40 @@
+#pragma once
+// CLI11 validators with plain messages (CLI11's own ranges print the whole
+// double range and let NaN through).
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace invjac::cli {
+
+// A seed or count that fits an unsigned 64-bit integer: digits only.
+inline CLI::Validator nonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 20)
+          return "'" + s + "' is not a non-negative integer";
+        return "";
+      },
+      "UINT");
+}
+
+// A finite number > 0.
+inline CLI::Validator positiveFinite() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        double v = 0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(s, &used);
+          if (used != s.size()) return "'" + s + "' is not a number";
+        } catch (const std::exception&) {
+          return "'" + s + "' is not a number";
+        }
+        if (!std::isfinite(v) || !(v > 0)) return "'" + s + "' must be a positive finite number";
+        return "";
+      },
+      "POSITIVE");
+}
+
+}  // namespace invjac::cli
