@@ -215,7 +215,10 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
         }
         total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         total_it += it;
-        if (cornerError(result, truth) < o.success_px) ++successes;
+        const bool success = cornerError(result, truth) < o.success_px;
+        successes += success;
+        // Trials are independent: a diverged ViSP alignment must not bias the next (untimed).
+        if (visp && !success) visp->rebuild();
         progress.tick();
       }
       const double rate = static_cast<double>(successes) / o.trials;
@@ -317,7 +320,7 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
     run.overlay_numbers.resize(run.overlay_frames.size());
     j["real"]["overlay_frames"] = run.overlay_numbers;
     writeOverlay(o.out_dir + "/img/track_" + o.real_name + ".png",
-                 o.real_name + " (real sequence, no ground truth): every tracker on the same frames", run, nullptr, 192);
+                 o.real_name + " (real, no ground truth): every tracker", run, nullptr, 192);
   }
   if (!o.convergence_dataset.empty()) j["convergence"] = convergenceExperiment(o);
   return j;

@@ -36,27 +36,24 @@ VispTemplateTracker::VispTemplateTracker(VispTrackerKind kind, const VispTracker
 
 VispTemplateTracker::~VispTemplateTracker() = default;
 
-void VispTemplateTracker::initialize(const cv::Mat& frame, const Quad& corners) {
-  const auto t0 = std::chrono::steady_clock::now();
-  TemplateBaseline::initialize(frame, corners);  // validates the corners, builds the loss-test grid
+void VispTemplateTracker::build(const cv::Mat& frame, const Quad& corners) const {
+  tracker_.reset();  // it refers to the warp: release it first
   if (kind_ == VispTrackerKind::SsdEsm)
     warp_ = std::make_unique<vpTemplateTrackerWarpHomographySL3>();
   else
     warp_ = std::make_unique<vpTemplateTrackerWarpHomography>();
-  switch (kind_) {
-    case VispTrackerKind::SsdInverseCompositional:
-      tracker_ = std::make_unique<vpTemplateTrackerSSDInverseCompositional>(warp_.get());
-      break;
-    case VispTrackerKind::SsdEsm: tracker_ = std::make_unique<vpTemplateTrackerSSDESM>(warp_.get()); break;
-    case VispTrackerKind::ZnccInverseCompositional:
-      tracker_ = std::make_unique<vpTemplateTrackerZNCCInverseCompositional>(warp_.get());
-      break;
-  }
-  tracker_->setSampling(settings_.sampling, settings_.sampling);
-  tracker_->setLambda(settings_.lambda);
-  tracker_->setIterationMax(static_cast<unsigned>(settings_.iteration_max));
-  tracker_->setPyramidal(static_cast<unsigned>(settings_.pyramid_levels),
-                         static_cast<unsigned>(settings_.pyramid_stop_level));
+  std::unique_ptr<vpTemplateTracker> t;
+  if (kind_ == VispTrackerKind::SsdInverseCompositional)
+    t = std::make_unique<vpTemplateTrackerSSDInverseCompositional>(warp_.get());
+  else if (kind_ == VispTrackerKind::SsdEsm)
+    t = std::make_unique<vpTemplateTrackerSSDESM>(warp_.get());
+  else
+    t = std::make_unique<vpTemplateTrackerZNCCInverseCompositional>(warp_.get());
+  if (!t) throw std::logic_error(method() + ": no tracker");  // (tells the compiler t is set)
+  t->setSampling(settings_.sampling, settings_.sampling);
+  t->setLambda(settings_.lambda);
+  t->setIterationMax(static_cast<unsigned>(settings_.iteration_max));
+  t->setPyramidal(static_cast<unsigned>(settings_.pyramid_levels), static_cast<unsigned>(settings_.pyramid_stop_level));
   // vpImagePoint is (row, column) = (y, x).
   auto ip = [&](int k) {
     const Eigen::Vector2d& c = corners[static_cast<std::size_t>(k)];
@@ -68,15 +65,28 @@ void VispTemplateTracker::initialize(const cv::Mat& frame, const Quad& corners) 
   vpImage<unsigned char> I;
   toVispImage(frame, I);
   try {
-    tracker_->initFromZone(I, zone);
+    t->initFromZone(I, zone);
   } catch (const vpException& e) {
     throw std::runtime_error(method() + ": ViSP could not initialise on these corners: " + e.getMessage());
   }
-  initial_ = corners;
+  tracker_ = std::move(t);
   const vpColVector p = tracker_->getp();
   last_p_.assign(p.data, p.data + p.size());
+}
+
+void VispTemplateTracker::initialize(const cv::Mat& frame, const Quad& corners) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TemplateBaseline::initialize(frame, corners);  // validates the corners, builds the loss-test grid
+  initial_ = corners;
+  initial_frame_ = frame.clone();
+  build(initial_frame_, initial_);
   last_H_ = H_;
   init_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void VispTemplateTracker::rebuild() const {
+  if (!tracker_) throw std::logic_error(method() + ": rebuild before initialize");
+  build(initial_frame_, initial_);
 }
 
 Quad VispTemplateTracker::cornersFor(const std::vector<double>& pv) const {
@@ -131,6 +141,8 @@ Eigen::Matrix3d VispTemplateTracker::align(const cv::Mat& frame, const Eigen::Ma
   // Continue from ViSP's own parameters when the previous frame was
   // accepted; otherwise (restart after a lost frame) re-derive them.
   const bool continues = (H - last_H_).norm() <= 1e-9 * (1.0 + H.norm());
+  // A restart follows a lost frame, i.e. a diverged alignment: start from a fresh tracker (see rebuild()).
+  if (!continues && rebuild_on_restart_) rebuild();
   const Quad c = alignCorners(frame, continues ? corners(last_H_) : corners(H), iterations);
   last_H_ = homographyFor(c);
   return last_H_;

@@ -51,6 +51,14 @@ class VispTemplateTracker : public TemplateBaseline {
   // convergence study); returns the corners it ends at.
   Quad alignCorners(const cv::Mat& frame, const Quad& start, int* iterations = nullptr) const;
 
+  // Builds ViSP's tracker again from the initial frame and corners. A
+  // diverged track() leaves state behind in ViSP's tracker that changes the
+  // outcome of later alignments from other starts (measured: the same 100
+  // starts at sigma 30 px align 79 % of the time on a fresh tracker, 40 %
+  // after the trials of smaller sigmas), so independent trials start fresh.
+  void rebuild() const;
+  void setRebuildOnRestart(bool on) { rebuild_on_restart_ = on; }
+
  private:
   void prepare() override {}
   // ViSP warp parameters whose warp sends the initial corners to `target`
@@ -60,8 +68,14 @@ class VispTemplateTracker : public TemplateBaseline {
 
   VispTrackerKind kind_;
   VispTrackerSettings settings_;
-  std::unique_ptr<vpTemplateTrackerWarp> warp_;
-  std::unique_ptr<vpTemplateTracker> tracker_;
+  void build(const cv::Mat& frame, const Quad& corners) const;
+
+  mutable std::unique_ptr<vpTemplateTrackerWarp> warp_;
+  mutable std::unique_ptr<vpTemplateTracker> tracker_;
+  cv::Mat initial_frame_;
+  // Measured on datasets/very-fast: visp-ssd-ic loses 98 frames without the
+  // rebuild, 51 with it (the rebuild's time counts in those frames' ms).
+  bool rebuild_on_restart_ = true;
   Quad initial_{};
   // The parameters of the last alignment and the homography they give, so a
   // frame tracked from ViSP's own state continues it exactly.

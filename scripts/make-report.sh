@@ -239,8 +239,12 @@ visp_section() {
   echo "  the same 8-DOF homography in SL(3) coordinates. invjac's own baselines (\`ecc\`: OpenCV findTransformECC,"
   echo "  3-level pyramid; \`lk-ceres\`: Lucas-Kanade on Ceres) run in the same process. Every method goes through"
   echo "  invjac's tracking loop and the same loss test (robust NCC of a 400-point grid with the frame-0 template); a"
-  echo "  lost frame restarts from the last good estimate. ms/frame is the whole track() call, loss test included;"
-  echo "  init is the learning (invjac) or template preparation (others) on frame 0."
+  echo "  lost frame restarts from the last good estimate; ViSP's tracker is then rebuilt from frame 0 (initFromZone),"
+  echo "  because a diverged ViSP alignment leaves state behind that spoils later ones (on very-fast, visp-ssd-ic"
+  echo "  loses 98 frames without the rebuild, about half with it). ms/frame is the whole track() call, loss test and"
+  echo "  rebuild included (so a ViSP tracker's mean is inflated on sequences it loses: see the median);"
+  echo "  init is the learning (invjac) or template preparation (others) on frame 0. In the convergence experiment"
+  echo "  ViSP's tracker is rebuilt (untimed) after every failed trial, so trials are independent."
   echo "- **Servoing.** invjac's laws (invjac-servo's methods, J⊕ learned in this run, no cache) and ViSP's: vpServo"
   echo "  (EYEINHAND_CAMERA, PSEUDO_INVERSE, gain = the scenario's lambda) on the 4 corners as vpFeaturePoint with"
   echo "  vpServo::CURRENT / DESIRED / MEAN interaction matrices, and photometric servoing on vpFeatureLuminance"
@@ -251,9 +255,9 @@ visp_section() {
   echo
   echo "### Tracking on the bundled datasets"
   echo
-  echo "| sequence | method | lost | first lost | error mean (px) | error median (px) | under 5 px | init (ms) | ms/frame |"
-  echo "|---|---|---|---|---|---|---|---|---|"
-  jq -r "$J"'.tracking.methods as $ms | .tracking.sequences | to_entries[] | .key as $s | .value as $v | $ms[] | {key: ., value: $v[.]} | "| \($s) | \(.key) | \(.value.lost_frames) | \(.value.first_lost_frame | fl) | \(.value.corner_error_mean_px | r(2)) | \(.value.corner_error_median_px | r(2)) | \(.value.share_under_5px | pct) | \(.value.learn_ms | r(0)) | \(.value.ms_per_frame_mean | r(2)) |"' "$c"
+  echo "| sequence | method | lost | first lost | error mean (px) | error median (px) | under 5 px | init (ms) | ms/frame mean | ms/frame median |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  jq -r "$J"'.tracking.methods as $ms | .tracking.sequences | to_entries[] | .key as $s | .value as $v | $ms[] | {key: ., value: $v[.]} | "| \($s) | \(.key) | \(.value.lost_frames) | \(.value.first_lost_frame | fl) | \(.value.corner_error_mean_px | r(2)) | \(.value.corner_error_median_px | r(2)) | \(.value.share_under_5px | pct) | \(.value.learn_ms | r(0)) | \(.value.ms_per_frame_mean | r(2)) | \(.value.ms_per_frame_median | r(2)) |"' "$c"
   echo
   echo "Overlays (frames 0, 50 and 99; one row per tracker; white: ground truth):"
   echo
@@ -345,9 +349,9 @@ summary_section() {
   echo "**Tracking.**"
   jq -r "$J"'
     .tracking as $t | ($t.sequences | keys) as $seqs
-    | ($t.methods | map(. as $m | {key: $m, value: ($seqs | map($t.sequences[.][$m].ms_per_frame_mean) | mean)}) | from_entries) as $ms
+    | ($t.methods | map(. as $m | {key: $m, value: ($seqs | map($t.sequences[.][$m].ms_per_frame_median) | mean)}) | from_entries) as $ms
     | ([$t.methods[] | select(. != "invjac") | $ms[.]] | min) as $best
-    | "- Speed (\(if $ms.invjac < $best then "ahead" else "behind" end)): invjac tracks a frame in \($ms.invjac | r(2)) ms on average over the \($seqs | length) datasets; "
+    | "- Speed (\(if $ms.invjac < $best then "ahead" else "behind" end)): invjac tracks a frame in \($ms.invjac | r(2)) ms (median per dataset, averaged over the \($seqs | length) datasets); "
       + ([$t.methods[] | select(. != "invjac") | "\(.) \($ms[.] / $ms.invjac | r(0))x that"] | join(", ")) + " (same process)."' "$c"
   jq -r "$J"'
     .tracking as $t | ($t.sequences | keys) as $seqs

@@ -56,6 +56,30 @@ TEST(VispTracker, AlignsFromShiftedCornersOnTheTemplateFrame) {
   }
 }
 
+TEST(VispTracker, RebuildAfterADivergedAlignmentMatchesAFreshTracker) {
+  const SequenceReader seq(kSlow);
+  const cv::Mat frame = seq.frame(0);
+  const Quad truth = seq.groundTruth().at(0);
+  const Quad start = shifted(truth, Eigen::Vector2d(6.0, 5.0));
+  VispTemplateTracker fresh(VispTrackerKind::SsdInverseCompositional);
+  fresh.initialize(frame, truth);
+  const Quad expected = fresh.alignCorners(frame, start);
+  ASSERT_LT(cornerError(expected, truth), 0.5);
+
+  VispTemplateTracker used(VispTrackerKind::SsdInverseCompositional);
+  used.initialize(frame, truth);
+  // A start far outside the basin: ViSP diverges (or throws).
+  Quad wild = truth;
+  wild[0] += Eigen::Vector2d(-90, -70), wild[1] += Eigen::Vector2d(80, -95);
+  wild[2] += Eigen::Vector2d(95, 85), wild[3] += Eigen::Vector2d(-85, 90);
+  try {
+    used.alignCorners(frame, wild);
+  } catch (const std::exception&) {
+  }
+  used.rebuild();
+  EXPECT_LT(cornerError(used.alignCorners(frame, start), expected), 1e-6);
+}
+
 TEST(VispTracker, TracksTheSlowSequenceCloseToTheGroundTruth) {
   const std::vector<TrackRow> gt = readCornerTrack(kSlow + "/groundtruth.csv");
   for (VispTrackerKind kind : {VispTrackerKind::SsdInverseCompositional, VispTrackerKind::ZnccInverseCompositional}) {
