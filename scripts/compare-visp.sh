@@ -10,7 +10,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 out=${OUT:-$root/out/compare-visp}
-jobs=${JOBS:-$(nproc)}
+jobs=${JOBS:-2}
 
 "$root/scripts/install-deps.sh" libvisp-dev visp-images-data
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} >/dev/null

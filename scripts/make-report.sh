@@ -349,9 +349,9 @@ summary_section() {
   echo "**Tracking.**"
   jq -r "$J"'
     .tracking as $t | ($t.sequences | keys) as $seqs
-    | ($t.methods | map(. as $m | {key: $m, value: ($seqs | map($t.sequences[.][$m].ms_per_frame_median) | mean)}) | from_entries) as $ms
-    | ([$t.methods[] | select(. != "invjac") | $ms[.]] | min) as $best
-    | "- Speed (\(if $ms.invjac < $best then "ahead" else "behind" end)): invjac tracks a frame in \($ms.invjac | r(2)) ms (median per dataset, averaged over the \($seqs | length) datasets); "
+    | ($t.methods | map(. as $m | {key: $m, value: ($seqs | map($t.sequences[.][$m] | select(.share_under_5px >= 0.99) | .ms_per_frame_median) | mean)}) | from_entries) as $ms
+    | ([$t.methods[] | select(. != "invjac") | $ms[.] | select(. != null)] | min) as $best
+    | "- Speed (\(if $ms.invjac < $best then "ahead" else "behind" end)): invjac tracks a frame in \($ms.invjac | r(2)) ms (median per dataset, averaged over the datasets each method holds, so restarts after losses do not count); "
       + ([$t.methods[] | select(. != "invjac") | "\(.) \($ms[.] / $ms.invjac | r(0))x that"] | join(", ")) + " (same process)."' "$c"
   jq -r "$J"'
     .tracking as $t | ($t.sequences | keys) as $seqs
