@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/RESULTS.md and its figures under docs/img/ in one run:
 # installs ViSP (libvisp-dev, visp-images-data) when missing, builds, then runs
-#   invjac-track on every bundled dataset, invjac-bench-track (convergence
+#   invjac-track on every bundled dataset, invjac-bench (convergence
 #   frequency and speed against ECC and LK-Ceres), invjac-track on ViSP's real
 #   mire-2 sequence (default and --refine, ECC as the reference, overlay
 #   montage), and the side-by-side comparison invjac-compare-visp (tracking
@@ -49,13 +49,13 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} -DINVJAC_
 targets=$(cmake --build "$build" --target help)
 want=(invjac-track invjac-servo)
 have_bench=0; have_visp=0
-grep -q invjac-bench-track <<<"$targets" && { want+=(invjac-bench-track); have_bench=1; }
+grep -q invjac-bench <<<"$targets" && { want+=(invjac-bench); have_bench=1; }
 grep -q invjac-compare-visp <<<"$targets" && { want+=(invjac-compare-visp invjac-compare-montage); have_visp=1; }
 echo "make-report: building ${want[*]} (-j $jobs)" >&2
 cmake --build "$build" --target "${want[@]}" -j "$jobs" >/dev/null
 track=$build/apps/invjac-track
 servo=$build/apps/invjac-servo
-bench=$build/bench/invjac-bench-track
+bench=$build/bench/invjac-bench
 compare=$build/compare/invjac-compare-visp
 montage=$build/compare/invjac-compare-montage
 have_mire=0
@@ -480,7 +480,7 @@ summary_section() {
     echo
   fi
   if [ $have_bench = 1 ]; then
-    echo "## Tracking: invjac against its baselines (invjac-bench-track)"
+    echo "## Tracking: invjac against its baselines (invjac-bench)"
     echo
     echo "Convergence frequency (4 template corners perturbed by Gaussian noise of sigma px, aligned on the"
     echo "unperturbed frame, converged when under 1 px corner error), then speed on \`datasets/slow\`:"

@@ -1,4 +1,4 @@
-// invjac-bench-track: the tracker against its baselines, measured in the
+// invjac-bench: the tracker against its baselines, measured in the
 // same run.
 //   --speed (default): learning time and per-frame tracking time of invjac,
 //     ECC and LK-Ceres on a sequence folder, with their ratios.
@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "invjac-bench-track: error: %s\n", e.what());
+    std::fprintf(stderr, "invjac-bench: error: %s\n", e.what());
     return 1;
   }
 }
