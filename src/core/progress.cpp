@@ -37,9 +37,13 @@ void Progress::finish() {
 
 void Progress::print(std::size_t done, bool final) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double pct = total_ ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;
-  std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s", label_.c_str(), pct, done, total_, secs,
-               final ? "\n" : "");
+  if (total_ == 0) {  // unknown length (a video or camera): count only
+    std::fprintf(stderr, "\r%s: %zu %.1fs%s", label_.c_str(), done, secs, final ? "\n" : "");
+  } else {
+    const double pct = 100.0 * static_cast<double>(done) / static_cast<double>(total_);
+    std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s", label_.c_str(), pct, done, total_, secs,
+                 final ? "\n" : "");
+  }
   std::fflush(stderr);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Progress of long work (learning, studies) on stderr, safe to tick from
 // worker threads. Prints at most a few updates per second; silent when
-// disabled (tests, --quiet).
+// disabled (tests, --quiet). A total of 0 means unknown length (count only).
 #include <atomic>
 #include <chrono>
 #include <cstddef>
