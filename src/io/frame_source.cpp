@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <vector>
 #include <stdexcept>
 
@@ -95,7 +96,13 @@ FrameSource::FrameSource(const std::string& spec) : description_(spec) {
       throw std::runtime_error("frame source: " + spec +
                                " is a directory but not a sequence folder (no frames/ inside); "
                                "use an image pattern such as DIR/%04d.png");
-    capture_.open(spec);
+    // FFmpeg reads every video file format OpenCV does here; trying the
+    // other back-ends on a file it rejects only adds noise (GStreamer
+    // prints errors and leaks in its device probing).
+    if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG))
+      capture_.open(spec, cv::CAP_FFMPEG);
+    else
+      capture_.open(spec);
   }
   if (pattern_.empty() && !capture_.isOpened()) throw std::runtime_error("frame source: cannot open " + description_);
   cv::Mat frame;
