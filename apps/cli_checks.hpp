@@ -12,8 +12,11 @@ namespace invjac::cli {
 inline CLI::Validator nonNegativeInteger() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
-        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 20)
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
           return "'" + s + "' is not a non-negative integer";
+        // Equal lengths compare as numbers: beyond 2^64 - 1 is out of range.
+        if (s.size() > 20 || (s.size() == 20 && s > "18446744073709551615"))
+          return "'" + s + "' is out of range (at most 18446744073709551615)";
         return "";
       },
       "UINT");
