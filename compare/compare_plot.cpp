@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "invjac/io/plot.hpp"
+
 namespace invjac {
 
 namespace {
@@ -14,19 +16,6 @@ namespace {
 const cv::Scalar kInk(30, 30, 30), kGrid(228, 228, 228), kWhite(255, 255, 255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
-// 1, 2 or 5 times a power of ten, for about n ticks over `range`.
-double tickStep(double range, int n) {
-  const double raw = range / std::max(n, 1);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  const double m = raw / p;
-  return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
-}
-
-std::string tickText(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
-  return buf;
-}
 
 // align: 0 left, 1 centred, 2 right.
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, int align = 0, int thickness = 1) {
@@ -130,19 +119,19 @@ cv::Mat drawComparePlot(const ComparePlot& plot) {
   const auto px = [&](double x) { return area.x + (x - xlo) / (xhi - xlo) * area.width; };
   const auto py = [&](double y) { return area.y + area.height - (y - ylo) / (yhi - ylo) * area.height; };
 
-  const double xs = tickStep(x1 - x0, 8);
+  const double xs = niceTickStep(x1 - x0, 8);
   for (double x = std::ceil(x0 / xs) * xs; x <= x1 + 1e-9 * xs; x += xs) {
     const int u = cvRound(px(x));
     cv::line(img, {u, area.y}, {u, area.y + area.height}, kGrid, 1);
     cv::line(img, {u, area.y + area.height}, {u, area.y + area.height + 5}, kInk, 1);
-    text(img, tickText(x), {u, area.y + area.height + 21}, 0.5, 1);
+    text(img, tickLabel(x), {u, area.y + area.height + 21}, 0.5, 1);
   }
-  const double ys = plot.log_y ? std::max(1.0, std::ceil((y1 - y0) / 8)) : tickStep(y1 - y0, 6);
+  const double ys = plot.log_y ? std::max(1.0, std::ceil((y1 - y0) / 8)) : niceTickStep(y1 - y0, 6);
   for (double y = std::ceil(y0 / ys) * ys; y <= y1 + 1e-9 * ys; y += ys) {
     const int v = cvRound(py(y));
     cv::line(img, {area.x, v}, {area.x + area.width, v}, kGrid, 1);
     cv::line(img, {area.x - 5, v}, {area.x, v}, kInk, 1);
-    text(img, plot.log_y ? "1e" + tickText(y) : tickText(y), {area.x - 8, v + 5}, 0.5, 2);
+    text(img, plot.log_y ? "1e" + tickLabel(y) : tickLabel(y), {area.x - 8, v + 5}, 0.5, 2);
   }
   cv::rectangle(img, area, kInk, 1);
 

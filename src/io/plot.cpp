@@ -18,21 +18,6 @@ const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {4
 const cv::Scalar kInk(30, 30, 30), kGrid(225, 225, 225);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
-// "Nice" tick step (1, 2 or 5 times a power of ten) for about n ticks.
-double tickStep(double range, int n) {
-  const double raw = range / std::max(n, 1);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  const double m = raw / p;
-  return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
-}
-
-std::string tickText(double v) {
-  char buf[32];
-  if (std::abs(v) < 1e-12) v = 0;
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 void putText(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv::Scalar color, int align = 0) {
   int base = 0;
   const cv::Size sz = cv::getTextSize(s, kFont, scale, 1, &base);
@@ -42,6 +27,20 @@ void putText(cv::Mat& img, const std::string& s, cv::Point at, double scale, cv:
 }
 
 }  // namespace
+
+double niceTickStep(double range, int n) {
+  const double raw = range / std::max(n, 1);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  const double m = raw / p;
+  return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+}
+
+std::string tickLabel(double v) {
+  char buf[32];
+  if (std::abs(v) < 1e-12) v = 0;
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 cv::Mat drawLinePlot(const LinePlot& plot) {
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -68,12 +67,12 @@ cv::Mat drawLinePlot(const LinePlot& plot) {
   const auto py = [&](double y) { return area.y + area.height - (y - y0) / (y1 - y0) * area.height; };
 
   // Ticks and grid.
-  const double xs = tickStep(x1 - x0, 8);
+  const double xs = niceTickStep(x1 - x0, 8);
   for (double x = std::ceil(x0 / xs) * xs; x <= x1 + 1e-9 * xs; x += xs) {
     const int u = static_cast<int>(std::lround(px(x)));
     cv::line(img, {u, area.y}, {u, area.y + area.height}, kGrid, 1);
     cv::line(img, {u, area.y + area.height}, {u, area.y + area.height + 5}, kInk, 1);
-    putText(img, tickText(x), {u, area.y + area.height + 20}, 0.45, kInk, 1);
+    putText(img, tickLabel(x), {u, area.y + area.height + 20}, 0.45, kInk, 1);
   }
   if (plot.log_y) {
     for (double e = std::floor(y0); e <= y1; e += 1) {
@@ -81,15 +80,15 @@ cv::Mat drawLinePlot(const LinePlot& plot) {
       const int v = static_cast<int>(std::lround(py(e)));
       cv::line(img, {area.x, v}, {area.x + area.width, v}, kGrid, 1);
       cv::line(img, {area.x - 5, v}, {area.x, v}, kInk, 1);
-      putText(img, "1e" + tickText(e), {area.x - 8, v + 5}, 0.45, kInk, 2);
+      putText(img, "1e" + tickLabel(e), {area.x - 8, v + 5}, 0.45, kInk, 2);
     }
   } else {
-    const double ys = tickStep(y1 - y0, 6);
+    const double ys = niceTickStep(y1 - y0, 6);
     for (double y = std::ceil(y0 / ys) * ys; y <= y1 + 1e-9 * ys; y += ys) {
       const int v = static_cast<int>(std::lround(py(y)));
       cv::line(img, {area.x, v}, {area.x + area.width, v}, kGrid, 1);
       cv::line(img, {area.x - 5, v}, {area.x, v}, kInk, 1);
-      putText(img, tickText(y), {area.x - 8, v + 5}, 0.45, kInk, 2);
+      putText(img, tickLabel(y), {area.x - 8, v + 5}, 0.45, kInk, 2);
     }
   }
   cv::rectangle(img, area, kInk, 1);

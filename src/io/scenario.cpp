@@ -60,7 +60,7 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
     try {
       s.camera.validate();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("scenario: camera: ") + e.what());
+      throw std::invalid_argument(std::string("scenario: ") + e.what());  // e names the camera
     }
   }
   double width_m = 1.0, height_m = 1.0;

@@ -18,6 +18,11 @@ struct PlotSeries {
   bool markers = false;
 };
 
+// Axis helpers shared by every figure the project draws: a tick step of 1, 2
+// or 5 times a power of ten giving about n ticks over `range`, and its label.
+double niceTickStep(double range, int n);
+std::string tickLabel(double v);
+
 struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
