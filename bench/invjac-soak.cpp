@@ -50,6 +50,46 @@ struct Window {
   double error = 0;         // tracking: mean corner error (px); servo: mean iterations
 };
 
+// Accumulates one sample per frame or run and closes a window every
+// `size` samples (and at the end), printing its table row.
+class WindowMeter {
+ public:
+  // max_digits, value_digits: decimals printed for the max time and the value.
+  WindowMeter(int size, long first, int max_digits, int value_digits)
+      : size_(size), max_digits_(max_digits), value_digits_(value_digits) {
+    w_.begin = first;
+  }
+
+  // ms: time of the sample; failed: lost frame / unconverged run; value: its error or iteration count.
+  void add(double ms, bool failed, double value, bool last) {
+    sum_ms_ += ms, sum_value_ += value, ++n_;
+    w_.max_ms = std::max(w_.max_ms, ms);
+    w_.lost += failed ? 1 : 0;
+    if (n_ < size_ && !last) return;
+    w_.end = w_.begin + n_;
+    w_.mean_ms = sum_ms_ / n_;
+    w_.error = sum_value_ / n_;
+    w_.rss_mb = residentMB();
+    std::printf("%6ld-%-7ld %12.4f %12.*f %10.1f %8d %12.*f\n", w_.begin, w_.end, w_.mean_ms, max_digits_, w_.max_ms,
+                w_.rss_mb, w_.lost, value_digits_, w_.error);
+    std::fflush(stdout);
+    windows_.push_back(w_);
+    const long next = w_.end;
+    w_ = Window{};
+    w_.begin = next;
+    sum_ms_ = sum_value_ = 0, n_ = 0;
+  }
+  const std::vector<Window>& windows() const { return windows_; }
+
+ private:
+  int size_;
+  int max_digits_, value_digits_;
+  Window w_;
+  double sum_ms_ = 0, sum_value_ = 0;
+  int n_ = 0;
+  std::vector<Window> windows_;
+};
+
 json toJson(const std::vector<Window>& ws) {
   json a = json::array();
   for (const Window& w : ws)
@@ -85,35 +125,16 @@ std::vector<Window> soakTracking(int frames, int window, int loop_frames, bool q
   tracker.initialize(renderer.render(poseAt(0)), projectCorners(camera, target, poseAt(0)));
   std::printf("tracking %d frames rendered on the fly (learning %.0f ms)\n", frames, tracker.initializeMs());
   std::printf("%14s %12s %12s %10s %8s %12s\n", "frames", "ms/frame", "max ms", "RSS MB", "lost", "error px");
-  std::vector<Window> out;
-  Window w;
-  w.begin = 1;
-  double sum = 0, err = 0;
-  int n = 0;
+  WindowMeter meter(window, 1, 3, 3);
   for (long k = 1; k < frames && !interrupted(); ++k) {
     const Pose cMo = poseAt(k);
     const cv::Mat frame = renderer.render(cMo);
     const auto t0 = Clock::now();
     const TrackStep step = tracker.track(frame);
     const double ms = msSince(t0);
-    sum += ms, w.max_ms = std::max(w.max_ms, ms), ++n;
-    w.lost += step.ok ? 0 : 1;
-    err += cornerError(step.corners, projectCorners(camera, target, cMo));
-    if (n == window || k + 1 == frames) {
-      w.end = k + 1;
-      w.mean_ms = sum / n;
-      w.error = err / n;
-      w.rss_mb = residentMB();
-      std::printf("%6ld-%-7ld %12.4f %12.3f %10.1f %8d %12.3f\n", w.begin, w.end, w.mean_ms, w.max_ms, w.rss_mb, w.lost,
-                  w.error);
-      std::fflush(stdout);
-      out.push_back(w);
-      w = Window{};
-      w.begin = k + 1;
-      sum = err = 0, n = 0;
-    }
+    meter.add(ms, !step.ok, cornerError(step.corners, projectCorners(camera, target, cMo)), k + 1 == frames);
   }
-  return out;
+  return meter.windows();
 }
 
 std::vector<Window> soakServo(const std::string& method, int runs, int window, bool quiet) {
@@ -125,33 +146,15 @@ std::vector<Window> soakServo(const std::string& method, int runs, int window, b
   std::printf("%14s %12s %12s %10s %8s %12s\n", "runs", "ms/iter", "max ms/iter", "RSS MB", "failed", "iterations");
   ServoOptions so;
   so.max_iterations = sc.max_iterations;
-  std::vector<Window> out;
-  Window w;
-  double sum = 0, iters = 0;
-  int n = 0;
+  WindowMeter meter(window, 0, 4, 1);
   for (int r = 0; r < runs && !interrupted(); ++r) {
     const auto t0 = Clock::now();
     const ServoResult res = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     // Wall time of the whole run per iteration: the loop's own bookkeeping included.
     const double ms = msSince(t0) / std::max(1, res.iterations);
-    sum += ms, w.max_ms = std::max(w.max_ms, ms), ++n;
-    iters += res.iterations;
-    w.lost += res.converged ? 0 : 1;
-    if (n == window || r + 1 == runs) {
-      w.end = r + 1;
-      w.mean_ms = sum / n;
-      w.error = iters / n;
-      w.rss_mb = residentMB();
-      std::printf("%6ld-%-7ld %12.4f %12.4f %10.1f %8d %12.1f\n", w.begin, w.end, w.mean_ms, w.max_ms, w.rss_mb, w.lost,
-                  w.error);
-      std::fflush(stdout);
-      out.push_back(w);
-      w = Window{};
-      w.begin = r + 1;
-      sum = iters = 0, n = 0;
-    }
+    meter.add(ms, !res.converged, res.iterations, r + 1 == runs);
   }
-  return out;
+  return meter.windows();
 }
 
 }  // namespace
