@@ -1,10 +1,11 @@
 #include "invjac/learn/jacobian.hpp"
 
-#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "svd.hpp"
 
 namespace invjac {
 
@@ -36,21 +37,20 @@ Eigen::MatrixXd finiteDifferenceJacobian(const VectorFunction& f, const Eigen::V
 Eigen::MatrixXd pseudoInverse(const Eigen::MatrixXd& A, double tolerance) {
   if (A.size() == 0) throw std::invalid_argument("pseudoInverse: empty matrix");
   if (!A.allFinite()) throw std::invalid_argument("pseudoInverse: matrix contains NaN or Inf");
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& s = svd.singularValues();
+  const ThinSvd svd = thinSvd(A);
+  const Eigen::VectorXd& s = svd.s;
   const double tol = tolerance >= 0 ? tolerance
                                     : static_cast<double>(std::max(A.rows(), A.cols())) *
                                           std::numeric_limits<double>::epsilon() * (s.size() ? s[0] : 0.0);
   Eigen::VectorXd inv(s.size());
   for (Eigen::Index i = 0; i < s.size(); ++i) inv[i] = (s[i] > tol && s[i] > 0) ? 1.0 / s[i] : 0.0;
-  return svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+  return svd.V * inv.asDiagonal() * svd.U.transpose();
 }
 
 int numericalRank(const Eigen::MatrixXd& A, double tolerance) {
   if (A.size() == 0) return 0;
   if (!A.allFinite()) throw std::invalid_argument("numericalRank: matrix contains NaN or Inf");
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(A);
-  const Eigen::VectorXd& s = svd.singularValues();
+  const Eigen::VectorXd s = singularValues(A);
   const double tol = tolerance >= 0 ? tolerance
                                     : static_cast<double>(std::max(A.rows(), A.cols())) *
                                           std::numeric_limits<double>::epsilon() * (s.size() ? s[0] : 0.0);

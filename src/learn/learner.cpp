@@ -1,7 +1,6 @@
 #include "invjac/learn/learner.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -10,6 +9,7 @@
 
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
+#include "svd.hpp"
 
 namespace invjac {
 namespace {
@@ -31,8 +31,8 @@ double filter(double sigma, double tol, double ridge) {
 
 Eigen::MatrixXd solveSvd(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
                          LearnDiagnostics& d) {
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(dX, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& s = svd.singularValues();
+  const ThinSvd svd = thinSvd(dX);
+  const Eigen::VectorXd& s = svd.s;
   const double smax = s.size() ? s[0] : 0.0;
   const double tol = tol_in >= 0 ? tol_in : defaultTolerance(dX.rows(), dX.cols(), smax);
   Eigen::VectorXd f(s.size());
@@ -45,7 +45,7 @@ Eigen::MatrixXd solveSvd(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& d
   d.rank = rank;
   d.rank_tolerance = tol;
   // J = dTheta V diag(f) Uᵀ
-  return ((dTheta * svd.matrixV()) * f.asDiagonal()) * svd.matrixU().transpose();
+  return ((dTheta * svd.V) * f.asDiagonal()) * svd.U.transpose();
 }
 
 Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
