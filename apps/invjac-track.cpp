@@ -8,9 +8,9 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_checks.hpp"
-#include <sstream>
 
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
@@ -69,7 +69,10 @@ int run(int argc, char** argv) {
   app.add_option("--points", points, "sample points on the template");
   app.add_option("--layout", layout, "grid or gradient sample layout")->check(CLI::IsMember({"grid", "gradient"}));
   app.add_flag("--no-normalize", no_normalize, "use raw gray levels (no zero-mean unit-variance normalisation)");
-  app.add_option("--ranges", ranges, "cascade ranges as fractions of the template size, coarse to fine (default 0.25,0.12,0.06,0.03)");
+  std::ostringstream default_ranges;
+  for (double r : LearnConfig{}.ranges) default_ranges << (default_ranges.tellp() > 0 ? "," : "") << r;
+  app.add_option("--ranges", ranges,
+                 "cascade ranges as fractions of the template size, coarse to fine (default " + default_ranges.str() + ")");
   app.add_option("--samples", samples, "learning perturbations per level (default 3 x points)");
   app.add_option("--iterations", iterations, "predictor iterations per cascade level");
   app.add_option("--min-correlation", min_correlation, "NCC below which a frame is lost");

@@ -91,10 +91,10 @@ inline bool bilinear(const cv::Mat& img, double x, double y, float* v) {
 
 template <typename T>
 double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
-                     Eigen::VectorXf& out) {
+                     Eigen::VectorXf& out, std::vector<char>& in) {
   const Eigen::Index m = static_cast<Eigen::Index>(points.size());
   out.resize(m);
-  std::vector<char> in(static_cast<std::size_t>(m));
+  in.resize(static_cast<std::size_t>(m));
   int inside = 0;
   double sum = 0;
   for (Eigen::Index k = 0; k < m; ++k) {
@@ -125,13 +125,15 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
 }  // namespace
 
 double sampleWarped(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
-                    Eigen::VectorXf& out) {
+                    Eigen::VectorXf& out, std::vector<char>* inside) {
   // The projective mapping is fused with the bilinear lookup: this is the
   // tracker's inner loop, run for every point of every iteration.
   if (image.empty() || image.channels() != 1 || image.rows < 2 || image.cols < 2)
     throw std::invalid_argument("sampleWarped: expected a non-empty single-channel image");
-  if (image.depth() == CV_8U) return sampleWarpedT<unsigned char>(image, H, points, out);
-  if (image.depth() == CV_32F) return sampleWarpedT<float>(image, H, points, out);
+  std::vector<char> local;
+  std::vector<char>& in = inside ? *inside : local;
+  if (image.depth() == CV_8U) return sampleWarpedT<unsigned char>(image, H, points, out, in);
+  if (image.depth() == CV_32F) return sampleWarpedT<float>(image, H, points, out, in);
   throw std::invalid_argument("sampleWarped: image must be CV_8UC1 or CV_32FC1");
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "invjac/learn/learner.hpp"
+#include "invjac/learn/missing_features.hpp"
 #include "invjac/learn/sampler.hpp"
 
 namespace invjac {
@@ -129,6 +130,7 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Quad& corners, const 
     CascadeLevel lv;
     lv.range = cfg.ranges[level];
     lv.J = J.cast<float>();
+    if (ridge > 0) lv.precision = ridgePrecision(dX, ridge).cast<float>();
     lv.rank = diag.rank;
     lv.train_residual = diag.train_residual;
     model.levels.push_back(std::move(lv));

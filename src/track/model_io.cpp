@@ -17,7 +17,9 @@ namespace invjac {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'N', 'V', 'J', 'A', 'C', 'T', 'M'};
-constexpr std::uint32_t kVersion = 1;
+// v2 adds each level's precision matrix (missing-sample prediction); v1
+// files still load, without it.
+constexpr std::uint32_t kVersion = 2;
 
 template <typename T>
 void put(std::string& out, const T& v) {
@@ -54,7 +56,11 @@ nlohmann::json configJson(const TrackerModel& m) {
   return j;
 }
 
-std::size_t payloadFloats(std::size_t m, std::size_t n, std::size_t levels) { return 2 * m + 2 * m + levels * n * m; }
+// Points (2 m), reference and raw reference (2 m), each level's J⊕ (n m) and,
+// from v2 on, the levels that have one their precision matrix (m m).
+std::size_t payloadFloats(std::size_t m, std::size_t n, std::size_t levels, std::size_t precisions) {
+  return 2 * m + 2 * m + levels * n * m + precisions * m * m;
+}
 
 }  // namespace
 
@@ -63,9 +69,16 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model) {
   if (m == 0 || model.levels.empty()) throw std::runtime_error("save model " + path + ": the model is empty");
   nlohmann::json j = configJson(model);
   j["levels"] = nlohmann::json::array();
-  for (const CascadeLevel& l : model.levels)
-    j["levels"].push_back({{"range", l.range}, {"rank", l.rank}, {"train_residual", l.train_residual}});
-  j["payload_floats"] = payloadFloats(m, n, model.levels.size());
+  std::size_t precisions = 0;
+  for (const CascadeLevel& l : model.levels) {
+    const bool has = l.precision.size() > 0;
+    if (has && (static_cast<std::size_t>(l.precision.rows()) != m || static_cast<std::size_t>(l.precision.cols()) != m))
+      throw std::runtime_error("save model " + path + ": inconsistent precision matrix size");
+    precisions += has ? 1 : 0;
+    j["levels"].push_back(
+        {{"range", l.range}, {"rank", l.rank}, {"train_residual", l.train_residual}, {"precision", has}});
+  }
+  j["payload_floats"] = payloadFloats(m, n, model.levels.size(), precisions);
   const std::string header = j.dump();
 
   std::string out;
@@ -85,6 +98,8 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model) {
     const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J = l.J;
     putFloats(out, J.data(), n * m);
   }
+  for (const CascadeLevel& l : model.levels)
+    if (l.precision.size() > 0) putFloats(out, l.precision.data(), m * m);
   writeAtomic(path, [&](const std::string& tmp) {
     std::ofstream f(tmp, std::ios::binary);
     f.write(out.data(), static_cast<std::streamsize>(out.size()));
@@ -107,7 +122,7 @@ TrackerModel loadTrackerModel(const std::string& path) {
   std::uint64_t hlen = 0;
   std::memcpy(&version, data.data() + 8, 4);
   std::memcpy(&hlen, data.data() + 12, 8);
-  if (version != kVersion)
+  if (version != 1 && version != kVersion)
     throw std::runtime_error(err + "unsupported model version " + std::to_string(version) + " (this build reads " +
                              std::to_string(kVersion) + ")");
   if (hlen > data.size() - 20) throw std::runtime_error(err + "truncated file (header)");
@@ -118,7 +133,8 @@ TrackerModel loadTrackerModel(const std::string& path) {
     throw std::runtime_error(err + "corrupt header: " + e.what());
   }
   TrackerModel model;
-  std::size_t m = 0, n = 0;
+  std::size_t m = 0, n = 0, precisions = 0;
+  std::vector<bool> has_precision;
   try {
     LearnConfig& c = model.config;
     c.warp = warpTypeFromString(j.at("warp").get<std::string>());
@@ -150,19 +166,22 @@ TrackerModel loadTrackerModel(const std::string& path) {
       lv.range = l.at("range").get<double>();
       lv.rank = l.at("rank").get<int>();
       lv.train_residual = l.at("train_residual").get<double>();
+      has_precision.push_back(version >= 2 && l.at("precision").get<bool>());
+      precisions += has_precision.back() ? 1 : 0;
       model.levels.push_back(lv);
     }
     if (n != (c.warp == WarpType::Pose ? 6u : 8u)) throw std::runtime_error("parameter count does not match the warp");
     if (model.levels.size() != c.ranges.size()) throw std::runtime_error("levels do not match ranges");
     c.validate();
-    if (j.at("payload_floats").get<std::size_t>() != payloadFloats(m, n, model.levels.size()))
+    if (m > (std::size_t{1} << 16)) throw std::runtime_error("implausible number of points");
+    if (j.at("payload_floats").get<std::size_t>() != payloadFloats(m, n, model.levels.size(), precisions))
       throw std::runtime_error("payload size does not match the configuration");
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(err + "bad header: " + e.what());
   } catch (const std::exception& e) {
     throw std::runtime_error(err + "bad header: " + e.what());
   }
-  const std::size_t expected = 20 + hlen + payloadFloats(m, n, model.levels.size()) * sizeof(float);
+  const std::size_t expected = 20 + hlen + payloadFloats(m, n, model.levels.size(), precisions) * sizeof(float);
   if (data.size() < expected)
     throw std::runtime_error(err + "truncated file (" + std::to_string(data.size()) + " of " + std::to_string(expected) +
                              " bytes)");
@@ -187,6 +206,13 @@ TrackerModel loadTrackerModel(const std::string& path) {
     take(J.data(), n * m);
     l.J = J;
     if (!l.J.allFinite()) throw std::runtime_error(err + "non-finite J⊕ values (corrupt file)");
+  }
+  for (std::size_t i = 0; i < model.levels.size(); ++i) {
+    if (!has_precision[i]) continue;
+    Eigen::MatrixXf& P = model.levels[i].precision;
+    P.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+    take(P.data(), m * m);
+    if (!P.allFinite()) throw std::runtime_error(err + "non-finite precision values (corrupt file)");
   }
   return model;
 }

@@ -1,5 +1,7 @@
 #include "invjac/track/tracker.hpp"
 
+#include "invjac/learn/missing_features.hpp"
+
 #include <chrono>
 #include <algorithm>
 #include <cmath>
@@ -39,6 +41,7 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Quad& corners) {
   state_ = warp_->fromCorners(corners);
   last_good_ = state_;
   have_previous_ = false;
+  occluded_ = false;
   if (options_.refine) {
     const cv::Mat tmpl = rectifyTemplate(frame, state_.H, model_->config.template_width, model_->config.template_height);
     refiner_ = std::make_unique<PhotometricAligner>(tmpl, options_.refinement);
@@ -48,71 +51,164 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Quad& corners) {
 
 namespace {
 
-// Occlusions and specularities show up as a few samples with residuals far
-// above the rest; zeroing them (beyond 3 robust standard deviations, MAD)
-// keeps them from dragging the linear prediction.
-void suppressOutliers(Eigen::VectorXf& dx, std::vector<float>& scratch) {
-  const std::size_t m = static_cast<std::size_t>(dx.size());
-  if (m < 16) return;
-  scratch.resize(m);
-  for (std::size_t k = 0; k < m; ++k) scratch[k] = std::abs(dx(static_cast<Eigen::Index>(k)));
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(m / 2), scratch.end());
-  const float limit = std::max(0.3f, 3.0f * 1.4826f * scratch[m / 2]);
-  for (Eigen::Index k = 0; k < dx.size(); ++k)
-    if (std::abs(dx(k)) > limit) dx(k) = 0.0f;
+// dx over the present samples (raw gray levels in r.raw); missing ones get 0.
+void presentResidual(const TrackerModel& m, SampleResidual& r) {
+  const Eigen::Index n = r.raw.size();
+  if (!m.config.normalize) {
+    for (Eigen::Index k = 0; k < n; ++k) r.dx(k) = r.present[static_cast<std::size_t>(k)] ? r.raw(k) - m.reference(k) : 0.0f;
+    return;
+  }
+  // Map the present samples to the mean and spread the reference has on
+  // them: with every sample present this is plain normalisation.
+  double sc = 0, scc = 0, sr = 0, srr = 0;
+  int count = 0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!r.present[static_cast<std::size_t>(k)]) continue;
+    const double c = static_cast<double>(r.raw(k)), f = static_cast<double>(m.reference(k));
+    sc += c;
+    scc += c * c;
+    sr += f;
+    srr += f * f;
+    ++count;
+  }
+  if (count == 0) {
+    r.dx.setZero();
+    return;
+  }
+  const double mc = sc / count, mr = sr / count;
+  const double vc = std::max(0.0, scc / count - mc * mc), vr = std::max(0.0, srr / count - mr * mr);
+  const double gain = vc > 1e-8 ? std::sqrt(vr / vc) : 0.0;
+  for (Eigen::Index k = 0; k < n; ++k)
+    r.dx(k) = r.present[static_cast<std::size_t>(k)]
+                  ? static_cast<float>(mr + gain * (static_cast<double>(r.raw(k)) - mc)) - m.reference(k)
+                  : 0.0f;
+}
+
+void listMissing(SampleResidual& r) {
+  r.missing.clear();
+  for (std::size_t k = 0; k < r.present.size(); ++k)
+    if (!r.present[k]) r.missing.push_back(static_cast<int>(k));
 }
 
 }  // namespace
 
-WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations, bool robust) const {
+void HyperplaneTracker::residual(const cv::Mat& frame, const WarpState& s, bool robust, SampleResidual& r) const {
   const TrackerModel& m = model();
-  WarpState s = start;
-  Eigen::VectorXf x;
-  int count = 0;
-  // Every iteration samples the frame anyway, so the pass can keep the state
-  // that matched the template best: a coarse level that overshoots on a
-  // frame it was not needed for cannot throw the estimate away.
-  std::vector<float> scratch;
-  WarpState best = start;
-  float best_err = std::numeric_limits<float>::infinity();
-  auto residual = [&](const WarpState& st) {
-    sampleWarped(frame, st.H, m.points, x);
-    if (m.config.normalize) normalizeFeatures(x);
-    x -= m.reference;
-    const float e = x.squaredNorm();
-    if (e < best_err) {
-      best_err = e;
-      best = st;
-    }
-  };
-  for (const CascadeLevel& level : m.levels) {
-    for (int it = 0; it < options_.iterations; ++it) {
-      residual(s);
-      if (robust) suppressOutliers(x, scratch);
-      const Eigen::VectorXd dtheta = (level.J * x).cast<double>();
-      ++count;
-      WarpState next;
-      try {
-        next = warp_->correct(s, reference_, dtheta);
-      } catch (const std::invalid_argument&) {
-        break;  // a folded update: keep the last usable state for this level
-      }
-      if (!next.H.allFinite()) break;
-      s = next;
-      if (warp_->cornerMotion(reference_, dtheta) < options_.min_update_px) break;
+  sampleWarped(frame, s.H, m.points, r.raw, &r.inside);
+  const std::size_t n = r.inside.size();
+  r.present = r.inside;
+  r.dx.resize(static_cast<Eigen::Index>(n));
+  presentResidual(m, r);
+  if (robust) {
+    // Occlusions and specularities show up as samples with residuals far
+    // above the rest: beyond 3 robust standard deviations (MAD) they are left
+    // out and the rest normalised again without them. A large occluder also
+    // skews the normalisation itself, so this is repeated while it changes
+    // the set (a few rounds).
+    for (int round = 0; round < 4; ++round) {
+      r.scratch.clear();
+      for (std::size_t k = 0; k < n; ++k)
+        if (r.present[k]) r.scratch.push_back(std::abs(r.dx(static_cast<Eigen::Index>(k))));
+      if (r.scratch.size() < 16) break;
+      const std::size_t mid = r.scratch.size() / 2;
+      std::nth_element(r.scratch.begin(), r.scratch.begin() + static_cast<std::ptrdiff_t>(mid), r.scratch.end());
+      const float limit = std::max(0.3f, 3.0f * 1.4826f * r.scratch[mid]);
+      bool changed = false;
+      for (std::size_t k = 0; k < n; ++k)
+        if (r.present[k] && std::abs(r.dx(static_cast<Eigen::Index>(k))) > limit) {
+          r.present[k] = 0;
+          changed = true;
+        }
+      if (!changed) break;
+      presentResidual(m, r);
     }
   }
-  residual(s);
+  listMissing(r);
+  // Missing samples count as much as a sample unrelated to the template
+  // (the expected squared difference of two normalised values is 2), so a
+  // state cannot look better by pushing samples out of the frame; a robust
+  // pass also caps the present ones there.
+  const double cap = 2.0;
+  double cost = cap * static_cast<double>(r.missing.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!r.present[k]) continue;
+    const double e = static_cast<double>(r.dx(static_cast<Eigen::Index>(k)));
+    cost += robust ? std::min(e * e, cap) : e * e;
+  }
+  r.cost = cost;
+}
+
+WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations, bool robust) const {
+  if (!warp_) throw std::logic_error("tracker: align() before initialize()");
+  const TrackerModel& m = model();
+  // Every iteration samples the frame anyway, so the pass keeps the state
+  // that matched the template best and starts each level from it: a level
+  // that extrapolates (a blurred frame, a start beyond its range) cannot
+  // throw a good estimate away, and the finer levels carry on from the best.
+  WarpState s = start, best = start;
+  SampleResidual cur, next, best_r;
+  residual(frame, s, robust, cur);
+  best_r = cur;
+  int count = 0;
+  const std::size_t max_missing = m.points.size() / 2;
+  const double size = std::max(warp_->width(), warp_->height());
+  for (std::size_t l = 0; l < m.levels.size(); ++l) {
+    const CascadeLevel& level = m.levels[l];
+    // A level's job is to bring the estimate well inside the next one's
+    // range; only the last one iterates down to min_update_px.
+    const double exit_px = l + 1 < m.levels.size()
+                               ? std::max(options_.min_update_px, options_.level_exit * level.range * size)
+                               : options_.min_update_px;
+    s = best;
+    cur = best_r;
+    MissingFeatureImputer imputer;
+    for (int it = 0; it < options_.iterations; ++it) {
+      // Predict from the present samples only (exactly the predictor learned
+      // without the missing ones); past half missing the state is hopeless
+      // anyway and the loss test will say so.
+      if (!cur.missing.empty() && level.precision.size() > 0 && cur.missing.size() <= max_missing)
+        imputer.fill(level.precision, cur.missing, cur.dx);
+      const Eigen::VectorXd dtheta = (level.J * cur.dx).cast<double>();
+      ++count;
+      WarpState moved;
+      try {
+        moved = warp_->correct(s, reference_, dtheta);
+      } catch (const std::invalid_argument&) {
+        break;  // a folded update: the level stops at its last usable state
+      }
+      if (!moved.H.allFinite()) break;
+      s = moved;
+      residual(frame, s, robust, next);
+      std::swap(cur, next);
+      if (cur.cost < best_r.cost) {
+        best = s;
+        best_r = cur;
+      }
+      if (warp_->cornerMotion(reference_, dtheta) < exit_px) break;
+    }
+  }
   if (iterations) *iterations = count;
   return best;
 }
 
 double HyperplaneTracker::correlation(const cv::Mat& frame, const WarpState& s, double* inside, double* inliers) const {
+  if (!warp_) throw std::logic_error("tracker: correlation() before initialize()");
   const TrackerModel& m = model();
   Eigen::VectorXf x;
-  const double in = sampleWarped(frame, s.H, m.points, x);
-  if (inside) *inside = in;
-  return robustCorrelation(x, m.reference_raw, inliers);
+  std::vector<char> in;
+  const double share = sampleWarped(frame, s.H, m.points, x, &in);
+  if (inside) *inside = share;
+  // Over the samples inside the frame only: the fill value outside would
+  // weaken the correlation of a target partly out of view.
+  Eigen::VectorXf a(x.size()), b(x.size());
+  Eigen::Index n = 0;
+  for (Eigen::Index k = 0; k < x.size(); ++k)
+    if (in[static_cast<std::size_t>(k)]) {
+      a(n) = x(k);
+      b(n) = m.reference_raw(k);
+      ++n;
+    }
+  return robustCorrelation(a.head(n), b.head(n), inliers);
 }
 
 std::string HyperplaneTracker::lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const {
@@ -150,17 +246,32 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   int its = 0;
   WarpState s = align(frame, start, &its);
   step.iterations = its;
-  if (options_.robust_below > 0 && correlation(frame, s) < options_.robust_below) {
-    // Something covers part of the target (or the pass went astray): a
-    // second pass that ignores outlying samples, kept if it matches better.
+  // Something covers part of the target (the match is imperfect, or the
+  // robust pass won on the previous frame: occluders stay a while): a
+  // second pass that leaves outlying samples out, kept if it matches better.
+  // It starts from the first pass's result, and from the start too when
+  // that pass went astray.
+  const bool was_occluded = occluded_;
+  occluded_ = false;
+  const double ncc = options_.robust_below > 0 ? correlation(frame, s) : 1.0;
+  if (options_.robust_below > 0 && (ncc < options_.robust_below || was_occluded)) {
     int k = 0;
-    WarpState r = align(frame, start, &k, true);
-    int k2 = 0;
-    const WarpState r2 = align(frame, s, &k2, true);
-    k += k2;
-    if (correlation(frame, r2) > correlation(frame, r)) r = r2;
+    WarpState r = align(frame, s, &k, true);
     step.iterations += k;
-    if (correlation(frame, r) > correlation(frame, s)) s = r;
+    double best = correlation(frame, r);
+    if (ncc < options_.astray_below) {
+      const WarpState r2 = align(frame, start, &k, true);
+      step.iterations += k;
+      const double c2 = correlation(frame, r2);
+      if (c2 > best) {
+        r = r2;
+        best = c2;
+      }
+    }
+    if (best > ncc) {
+      s = r;
+      occluded_ = true;
+    }
   }
   if (refiner_ && s.H.allFinite()) s.H = refiner_->align(frame, s.H);
   std::string reason = lossReason(frame, s, &step.correlation);
@@ -187,13 +298,13 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
       WarpState cand = align(frame, st, &k, options_.robust_below > 0);
       step.iterations += k;
       if (refiner_ && cand.H.allFinite()) cand.H = refiner_->align(frame, cand.H);
-      double ncc = 0;
-      const std::string why = lossReason(frame, cand, &ncc);
-      if (why.empty() && ncc > best) {
-        best = ncc;
+      double c = 0;
+      const std::string why = lossReason(frame, cand, &c);
+      if (why.empty() && c > best) {
+        best = c;
         s = cand;
         reason.clear();
-        step.correlation = ncc;
+        step.correlation = c;
       }
     }
   }

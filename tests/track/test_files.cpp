@@ -128,7 +128,11 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
   ASSERT_EQ(back.levels.size(), model_->levels.size());
   EXPECT_EQ(back.points.size(), model_->points.size());
   EXPECT_EQ(back.config.template_width, model_->config.template_width);
-  for (std::size_t l = 0; l < back.levels.size(); ++l) EXPECT_EQ((back.levels[l].J - model_->levels[l].J).norm(), 0.0f);
+  for (std::size_t l = 0; l < back.levels.size(); ++l) {
+    EXPECT_EQ((back.levels[l].J - model_->levels[l].J).norm(), 0.0f);
+    ASSERT_GT(back.levels[l].precision.size(), 0);
+    EXPECT_EQ((back.levels[l].precision - model_->levels[l].precision).norm(), 0.0f);
+  }
   EXPECT_EQ((back.reference - model_->reference).norm(), 0.0f);
   EXPECT_TRUE(modelMismatch(back, model_->config).empty());
 
@@ -144,6 +148,21 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
   fs::remove_all(dir);
 }
 
+// Format v1 (before the precision matrices) still loads; such a model
+// tracks, leaving missing samples at zero instead of predicting without them.
+TEST(ModelFilesV1, OldFormatLoadsWithoutPrecision) {
+  const TrackerModel v1 = loadTrackerModel(std::string(INVJAC_SOURCE_DIR) + "/fuzz/corpus/tracker_model/homography.model");
+  ASSERT_FALSE(v1.levels.empty());
+  for (const CascadeLevel& l : v1.levels) EXPECT_EQ(l.precision.size(), 0);
+  // And a model saved without them round-trips as such.
+  TrackerModel copy = v1;
+  const std::string dir = tempDir("model_v1");
+  saveTrackerModel(dir + "/m.bin", copy);
+  const TrackerModel back = loadTrackerModel(dir + "/m.bin");
+  for (const CascadeLevel& l : back.levels) EXPECT_EQ(l.precision.size(), 0);
+  fs::remove_all(dir);
+}
+
 TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
   const std::string dir = tempDir("model_bad");
   const std::string path = dir + "/m.bin";
@@ -155,10 +174,10 @@ TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
   EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/head.bin"); }).find("truncated"), std::string::npos);
   writeTextAtomic(dir + "/junk.bin", "hello world, not a model at all");
   EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/junk.bin"); }).find("not an invjac tracker model"), std::string::npos);
-  std::string v2 = bytes;
-  v2[8] = 2;
-  writeTextAtomic(dir + "/v2.bin", v2);
-  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/v2.bin"); }).find("version"), std::string::npos);
+  std::string v9 = bytes;
+  v9[8] = 9;
+  writeTextAtomic(dir + "/v9.bin", v9);
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/v9.bin"); }).find("version"), std::string::npos);
   EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/none.bin"); }).find("cannot open"), std::string::npos);
   LearnConfig pose;
   pose.warp = WarpType::Pose;

@@ -28,8 +28,9 @@ std::vector<Eigen::Vector2d> gradientPoints(const cv::Mat& template_image, int c
 // Samples `image` (CV_8UC1 or CV_32FC1) at H * points (H: reference -> image)
 // into `out`; returns the fraction of points that fell inside the image
 // (outside points take the mean of the inside ones, so they add no contrast).
+// inside: when given, receives 1 for the points inside the image, 0 otherwise.
 double sampleWarped(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
-                    Eigen::VectorXf& out);
+                    Eigen::VectorXf& out, std::vector<char>* inside = nullptr);
 
 // Zero mean, unit variance in place. A constant vector becomes all zeros and
 // the function returns false.

@@ -15,14 +15,15 @@
 namespace invjac {
 
 // How a model is learned. Defaults: a 400-point grid, normalised features,
-// four cascade levels from 25 % to 3 % of the template size, 3 m samples per
-// level, solved through the Gram matrix with a small ridge.
+// six cascade levels from 25 % down to 0.75 % of the template size (the fine
+// ones bring the error well under 0.1 px), 3 m samples per level, solved
+// through the Gram matrix with a small ridge.
 struct LearnConfig {
   WarpType warp = WarpType::Homography;
   SampleLayout layout = SampleLayout::Grid;
   int points = 400;
   bool normalize = true;
-  std::vector<double> ranges = {0.25, 0.12, 0.06, 0.03};  // fractions of the template size, coarse to fine
+  std::vector<double> ranges = {0.25, 0.12, 0.06, 0.03, 0.015, 0.0075};  // fractions of the template size, coarse to fine
   int samples_per_level = 0;  // 0: 3 * points
   // Ridge relative to the mean diagonal of dX dXᵀ (keeps the Gram solve well posed).
   double relative_ridge = 1e-3;
@@ -43,6 +44,10 @@ struct LearnConfig {
 struct CascadeLevel {
   double range = 0;            // fraction of the template size
   Eigen::MatrixXf J;           // J⊕: parameters x points
+  // (dX dXᵀ + ridge I)⁻¹, points x points: lets the level predict from the
+  // samples that are present (occluded or outside the frame ones left out,
+  // learn/missing_features.hpp). Empty for models saved before format v2.
+  Eigen::MatrixXf precision;
   int rank = 0;                // numerical rank of dX
   double train_residual = 0;   // RMS |J dx - dtheta| on the learning set
 };

@@ -5,7 +5,8 @@
 // One cascade pass from estimate s: for every level, up to `iterations`
 // times: sample the frame at s.H * points, normalise, dx = x - x_ref,
 // dtheta = J⊕ dx, s = correct(s, dtheta) (warp.hpp); leave the level early when
-// the implied corner motion is below min_update_px.
+// the implied corner motion is small (level_exit of its range; min_update_px
+// on the last level). Each level starts from the best state visited so far.
 //
 // Frame to frame the pass starts from the previous estimate (or a
 // constant-velocity prediction). A frame whose result fails the loss test
@@ -23,17 +24,36 @@
 namespace invjac {
 
 struct TrackOptions {
-  int iterations = 4;             // per cascade level
-  double min_update_px = 0.02;    // early exit of a level
+  int iterations = 4;             // per cascade level (at most)
+  double min_update_px = 0.02;    // early exit of the last level
+  // Early exit of the other levels: an update below this fraction of the
+  // level's range (in corner px) leaves the estimate well inside the next
+  // level's range.
+  double level_exit = 0.2;
   bool constant_velocity = false;
-  // When a pass ends with NCC below this, run a second pass that zeroes
-  // sample residuals beyond 3 robust sigmas (occlusions) and keep the better
-  // one; recovery passes are robust too. 0: never.
-  double robust_below = 0.9;
+  // When a pass ends with NCC below this (or the robust pass won on the
+  // previous frame), run a second pass that leaves out samples beyond 3
+  // robust sigmas (occlusions) and keep the better one; recovery passes are
+  // robust too. 0: never.
+  double robust_below = 0.99;
+  // Below this NCC the first pass went astray: the robust pass also starts
+  // from where the first one did.
+  double astray_below = 0.9;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
   LossOptions loss;
   PhotometricOptions refinement;
+};
+
+// The sample residual of a state, with the samples the prediction leaves
+// out (outside the frame; in a robust pass also outliers such as an
+// occluder). Buffers are reused from one iteration to the next.
+struct SampleResidual {
+  Eigen::VectorXf raw, dx;       // gray levels; dx = x - x_ref, 0 where missing
+  std::vector<char> inside, present;
+  std::vector<int> missing;      // ascending
+  std::vector<float> scratch;
+  double cost = 0;               // what align() minimises over the states it visits
 };
 
 class HyperplaneTracker : public FrameTracker {
@@ -56,11 +76,16 @@ class HyperplaneTracker : public FrameTracker {
   // the template best and counts iterations (used by tests and the
   // convergence study). robust: zero outlying sample residuals.
   WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr, bool robust = false) const;
-  // Robust NCC with the template (features.hpp) for state s, with the share
-  // of samples inside the frame and the share of agreeing samples.
+  // Robust NCC with the template (features.hpp) over the samples inside the
+  // frame for state s, with the share of samples inside and the share of the
+  // inside ones that agree.
   double correlation(const cv::Mat& frame, const WarpState& s, double* inside = nullptr, double* inliers = nullptr) const;
 
  private:
+  // Samples the frame at s into r: dx over the present samples, normalised on
+  // them alone to the reference's statistics there (so a gain/bias change
+  // still cancels when part of the target is hidden).
+  void residual(const cv::Mat& frame, const WarpState& s, bool robust, SampleResidual& r) const;
   // "" when s is a plausible track on frame, else why not.
   std::string lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const;
 
@@ -71,6 +96,7 @@ class HyperplaneTracker : public FrameTracker {
   WarpState reference_;
   WarpState state_, previous_, last_good_;
   bool have_previous_ = false;
+  bool occluded_ = false;
   std::unique_ptr<PhotometricAligner> refiner_;
   double init_ms_ = 0;
 };

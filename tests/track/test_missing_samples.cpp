@@ -1,0 +1,128 @@
+// Samples the prediction must leave out: part of the target covered by an
+// occluder, or outside the frame. The cascade then predicts from the present
+// samples alone (learn/missing_features.hpp) instead of reading the occluder
+// or the frame border as template motion.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "invjac/core/random.hpp"
+#include "invjac/track/tracker.hpp"
+#include "synthetic.hpp"
+
+namespace invjac {
+namespace {
+
+using testing::defaultQuad;
+using testing::frameWithTexture;
+using testing::offsetQuad;
+
+class MissingSamples : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    LearnConfig c;
+    c.progress = false;
+    c.threads = 2;
+    model_ = new TrackerModel(learnTrackerModel(frameWithTexture(defaultQuad()), defaultQuad(), c));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    model_ = nullptr;
+  }
+  // The same model without its precision matrices: missing samples are
+  // then zeroed (what models saved in format v1 do).
+  static TrackerModel withoutPrecision() {
+    TrackerModel m = *model_;
+    for (CascadeLevel& l : m.levels) l.precision.resize(0, 0);
+    return m;
+  }
+  // A tracker placed on the first frame.
+  static HyperplaneTracker placed(TrackerModel m) {
+    HyperplaneTracker t(std::move(m));
+    t.initialize(frameWithTexture(defaultQuad()), defaultQuad());
+    return t;
+  }
+  static TrackerModel* model_;
+};
+TrackerModel* MissingSamples::model_ = nullptr;
+
+// Worst and mean corner error of one pass from the initial quad on frames
+// made by make_frame for a few random corner displacements (up to 6 px).
+template <typename MakeFrame>
+std::pair<double, double> alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame, bool robust) {
+  Rng rng(11);
+  double worst = 0, sum = 0;
+  const int trials = testing::sanitized() ? 3 : 8;
+  for (int k = 0; k < trials; ++k) {
+    Eigen::Matrix<double, 8, 1> d;
+    for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-6.0, 6.0);
+    const auto [frame, truth] = make_frame(d);
+    const WarpState s = t.align(frame, t.warp().fromCorners(defaultQuad()), nullptr, robust);
+    const double e = cornerError(t.warp().imageCorners(s), truth);
+    worst = std::max(worst, e);
+    sum += e;
+  }
+  return {worst, sum / trials};
+}
+
+// A high-contrast striped bar over a quarter of the template.
+TEST_F(MissingSamples, RobustPassIgnoresAnOccluder) {
+  auto occluded = [](const Eigen::Matrix<double, 8, 1>& d) {
+    const Quad truth = offsetQuad(defaultQuad(), d);
+    cv::Mat f = frameWithTexture(truth);
+    for (int y = 250; y < 350; ++y)
+      for (int x = 200; x < 330; ++x) f.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
+    return std::make_pair(f, truth);
+  };
+  const HyperplaneTracker with = placed(*model_), without = placed(withoutPrecision());
+  const auto [worst, mean] = alignErrors(with, occluded, true);
+  const auto [worst_zeroed, mean_zeroed] = alignErrors(without, occluded, true);
+  const auto [worst_plain, mean_plain] = alignErrors(with, occluded, false);
+  std::printf("occluder: robust %.3f / %.3f px, zeroed %.3f / %.3f px, plain %.3f / %.3f px (worst / mean)\n", worst,
+              mean, worst_zeroed, mean_zeroed, worst_plain, mean_plain);
+  EXPECT_LT(worst, 1.0);
+  EXPECT_LT(mean, 0.3);
+  // Leaving the occluded samples out beats reading them (plain) and beats
+  // zeroing their residuals (measured: 0.16 px against 20 and 5.8 px).
+  EXPECT_LT(mean, 0.1 * mean_plain);
+  EXPECT_LT(mean, 0.3 * mean_zeroed);
+}
+
+// The target partly out of the frame: a third of the samples fall outside.
+TEST_F(MissingSamples, TargetPartlyOutOfTheFrame) {
+  auto cut = [](const Eigen::Matrix<double, 8, 1>& d) {
+    Quad truth = offsetQuad(defaultQuad(), d);
+    for (auto& c : truth) c.x() += 280;  // the template spans x in [500, 700] of a 640-wide frame
+    const cv::Mat f = frameWithTexture(truth);
+    return std::make_pair(f, truth);
+  };
+  // Start from the shifted quad: the test is the alignment near the border.
+  auto shifted_errors = [&](const HyperplaneTracker& t) {
+    Rng rng(5);
+    double worst = 0, sum = 0;
+    const int trials = testing::sanitized() ? 3 : 8;
+    for (int k = 0; k < trials; ++k) {
+      Eigen::Matrix<double, 8, 1> d;
+      for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-12.0, 12.0);
+      const auto [frame, truth] = cut(d);
+      Quad start = defaultQuad();
+      for (auto& c : start) c.x() += 280;
+      const WarpState s = t.align(frame, t.warp().fromCorners(start));
+      const double e = cornerError(t.warp().imageCorners(s), truth);
+      worst = std::max(worst, e);
+      sum += e;
+    }
+    return std::make_pair(worst, sum / trials);
+  };
+  const HyperplaneTracker with = placed(*model_), without = placed(withoutPrecision());
+  const auto [worst, mean] = shifted_errors(with);
+  const auto [worst_zeroed, mean_zeroed] = shifted_errors(without);
+  std::printf("out of frame: %.3f / %.3f px, zeroed %.3f / %.3f px (worst / mean)\n", worst, mean, worst_zeroed,
+              mean_zeroed);
+  EXPECT_LT(worst, 0.5);
+  EXPECT_LT(mean, 0.2);
+  EXPECT_LT(mean, 0.3 * mean_zeroed);  // measured: 0.09 px against 1.8 px
+}
+
+}  // namespace
+}  // namespace invjac
