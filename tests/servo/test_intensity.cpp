@@ -31,7 +31,9 @@ ServoResult run(ServoLaw& law, const Scenario& sc, const Pose& initial) {
   return runServo(*copy, sc.camera, *sc.target, sc.desired_cMo, initial, o);
 }
 
-TEST(JPlusIntensity, ConvergesInEveryPaperScenario) {
+// One test for both properties: each test runs in its own process, and the
+// learning (6000 rendered views) is the expensive part, 70 s under ASan.
+TEST(JPlusIntensity, ConvergesInEveryPaperScenarioAndStaysAtTheGoal) {
   for (const auto& name : paperScenarioNames()) {
     const Scenario sc = paperScenario(name);
     auto law = learnedLaw().clone();
@@ -40,9 +42,8 @@ TEST(JPlusIntensity, ConvergesInEveryPaperScenario) {
                              << r.final_rotation_error_deg << " deg";
     EXPECT_LT(r.iterations, 100) << name;  // measured 23-49
   }
-}
 
-TEST(JPlusIntensity, StaysAtTheGoal) {
+  // At the goal the control is zero and the finest stage is in charge.
   const Scenario sc = paperScenario("paper-rot50");
   auto law = learnedLaw().clone();
   Observation obs;
