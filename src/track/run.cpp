@@ -20,6 +20,11 @@ double median(std::vector<double> v) {
   return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
 }
 
+std::size_t nextCheckpoint(std::size_t rows, int every) {
+  if (every <= 0) return 0;
+  return rows + std::max(static_cast<std::size_t>(every), rows / 10);
+}
+
 TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
                          const std::vector<TrackRow>* gt, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out) {
@@ -32,6 +37,7 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad&
   s.has_gt = gt != nullptr;
   std::vector<TrackRow> rows;
   std::vector<double> ms;
+  std::size_t checkpoint = nextCheckpoint(0, options.checkpoint_every);
   cv::Mat frame;
   // The frame count is unknown for videos and cameras: show frames done.
   Progress progress("tracking (" + tracker.method() + ")", gt ? gt->size() : 0, options.progress);
@@ -72,9 +78,10 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad&
     if (grow) s.errors.push_back(cornerError(row.corners, grow->corners));
     rows.push_back(row);
     if (options.on_frame && status == FrameSource::Status::Frame) options.on_frame(frame, row, grow);
-    if (!options.output.empty() && options.checkpoint_every > 0 &&
-        static_cast<int>(rows.size()) % options.checkpoint_every == 0)
+    if (!options.output.empty() && checkpoint > 0 && rows.size() >= checkpoint) {
       writeTrackCsv(options.output, rows);
+      checkpoint = nextCheckpoint(rows.size(), options.checkpoint_every);
+    }
     progress.tick();
   }
   progress.finish();

@@ -94,6 +94,23 @@ void expectValidTrack(const std::vector<TrackRow>& rows, const std::string& csv)
   }
 }
 
+// A long run rewrites its checkpoints a bounded number of times per row:
+// every 100 rows at first, then every 10 % of the track.
+TEST(Checkpoints, RewritesStayLinearInTheTrackLength) {
+  EXPECT_EQ(nextCheckpoint(0, 100), 100u);
+  EXPECT_EQ(nextCheckpoint(100, 100), 200u);
+  EXPECT_EQ(nextCheckpoint(5000, 100), 5500u);
+  EXPECT_EQ(nextCheckpoint(5000, 0), 0u);
+  const std::size_t frames = 1000000;
+  std::size_t written = 0, rewrites = 0;
+  for (std::size_t at = nextCheckpoint(0, 100); at <= frames; at = nextCheckpoint(at, 100)) {
+    written += at;
+    ++rewrites;
+  }
+  EXPECT_LT(written, 11 * frames);  // every 100 rows: 5000 x the track length
+  EXPECT_LT(rewrites, 200u);
+}
+
 TEST_F(Faults, UnreadableFramesInTheMiddleAreLostAndTrackingGoesOn) {
   const int n = 30;
   const std::string pattern = copySlowFrames(n, {10, 11});

@@ -16,7 +16,9 @@ namespace invjac {
 
 struct TrackRunOptions {
   std::string output;             // track CSV ("" : not written)
-  int checkpoint_every = 100;     // rewrite the CSV (atomically) every this many frames
+  // Rewrite the CSV (atomically) every this many frames, and once the track
+  // is long every 10 % of its rows (nextCheckpoint): 0 never.
+  int checkpoint_every = 100;
   int max_frames = 0;             // 0: all
   bool progress = true;
   // Called for every frame after tracking (e.g. overlay): frame, row, gt row
@@ -52,6 +54,12 @@ struct TrackSummary {
 TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
                          const std::vector<TrackRow>* ground_truth, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out = nullptr);
+
+// Row count at which the next checkpoint is written after one at `rows`
+// (0: never): every `every` rows at first, then every 10 % of the track,
+// so the rewrites of a long track total a few times its size instead of
+// growing with its square.
+std::size_t nextCheckpoint(std::size_t rows, int every);
 
 // Median of a copy (0 for empty).
 double median(std::vector<double> values);
