@@ -138,7 +138,8 @@ void HyperplaneTracker::residual(const cv::Mat& frame, const WarpState& s, bool 
   r.cost = cost;
 }
 
-WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations, bool robust) const {
+WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start, int* iterations, bool robust,
+                                   std::size_t first_level) const {
   if (!warp_) throw std::logic_error("tracker: align() before initialize()");
   const TrackerModel& m = model();
   // Every iteration samples the frame anyway, so the pass keeps the state
@@ -152,7 +153,7 @@ WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start,
   int count = 0;
   const std::size_t max_missing = m.points.size() / 2;
   const double size = std::max(warp_->width(), warp_->height());
-  for (std::size_t l = 0; l < m.levels.size(); ++l) {
+  for (std::size_t l = first_level; l < m.levels.size(); ++l) {
     const CascadeLevel& level = m.levels[l];
     // A level's job is to bring the estimate well inside the next one's
     // range; only the last one iterates down to min_update_px.
@@ -249,14 +250,19 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   // Something covers part of the target (the match is imperfect, or the
   // robust pass won on the previous frame: occluders stay a while): a
   // second pass that leaves outlying samples out, kept if it matches better.
-  // It starts from the first pass's result, and from the start too when
-  // that pass went astray.
+  // It refines the first pass's result, and starts over from the frame's
+  // start too when that pass went astray.
   const bool was_occluded = occluded_;
   occluded_ = false;
   const double ncc = options_.robust_below > 0 ? correlation(frame, s) : 1.0;
   if (options_.robust_below > 0 && (ncc < options_.robust_below || was_occluded)) {
     int k = 0;
-    WarpState r = align(frame, s, &k, true);
+    // From the first pass's result only the fine levels are needed; the
+    // coarse ones would only risk a blurred frame's extrapolation again.
+    const auto& levels = model().levels;
+    std::size_t fine = 0;
+    while (fine + 1 < levels.size() && levels[fine].range > options_.robust_refine_range) ++fine;
+    WarpState r = align(frame, s, &k, true, fine);
     step.iterations += k;
     double best = correlation(frame, r);
     if (ncc < options_.astray_below) {

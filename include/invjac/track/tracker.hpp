@@ -36,8 +36,12 @@ struct TrackOptions {
   // robust sigmas (occlusions) and keep the better one; recovery passes are
   // robust too. 0: never.
   double robust_below = 0.99;
-  // Below this NCC the first pass went astray: the robust pass also starts
-  // from where the first one did.
+  // The robust pass refines the first pass's result with the levels of
+  // range up to this (an occluder drags the first pass by a few px at most
+  // when it does not make it go astray)...
+  double robust_refine_range = 0.03;
+  // ...and below this NCC the first pass went astray: the robust pass also
+  // runs the whole cascade from where the first one started.
   double astray_below = 0.9;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
@@ -72,10 +76,12 @@ class HyperplaneTracker : public FrameTracker {
   const WarpModel& warp() const { return *warp_; }
   const WarpState& state() const { return state_; }
 
-  // One cascade pass from `start` on `frame`; returns the state that matched
-  // the template best and counts iterations (used by tests and the
-  // convergence study). robust: zero outlying sample residuals.
-  WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr, bool robust = false) const;
+  // One cascade pass from `start` on `frame` (levels first_level onwards);
+  // returns the state that matched the template best and counts iterations
+  // (used by tests and the convergence study). robust: leave outlying
+  // samples out.
+  WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr, bool robust = false,
+                  std::size_t first_level = 0) const;
   // Robust NCC with the template (features.hpp) over the samples inside the
   // frame for state s, with the share of samples inside and the share of the
   // inside ones that agree.
