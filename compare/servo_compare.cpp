@@ -9,6 +9,7 @@
 
 #include "compare_plot.hpp"
 #include "figures.hpp"
+#include "invjac/core/angles.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/scene/view.hpp"
@@ -23,7 +24,6 @@ namespace invjac {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 const std::vector<VispServoKind> kVispKinds = {VispServoKind::Current, VispServoKind::Desired, VispServoKind::Mean,
                                                VispServoKind::Luminance};
 
@@ -56,7 +56,7 @@ void writeTrajectory(const std::string& path, const ServoResult& r) {
               "u0", "v0", "u1", "v1", "u2", "v2", "u3", "v3"};
   for (const ServoStep& s : r.steps) {
     std::vector<std::string> row = {std::to_string(s.iteration), formatNumber(s.translation_error_m),
-                                    formatNumber(s.rotation_error_rad / kDeg), formatNumber(s.feature_error)};
+                                    formatNumber(s.rotation_error_rad / kDegree), formatNumber(s.feature_error)};
     for (const auto& c : s.corners_px) row.push_back(formatNumber(c.x())), row.push_back(formatNumber(c.y()));
     t.rows.push_back(row);
   }
@@ -76,7 +76,7 @@ void saveErrorPlot(const std::string& path, const std::string& title, const std:
     const MethodStyle st = methodStyle(r.method);
     StyledSeries s{r.method, {}, {}, st.color, st.dashed, Marker::None, 2};
     for (const ServoStep& step : r.steps) {
-      const double v = rotation ? step.rotation_error_rad / kDeg : step.translation_error_m;
+      const double v = rotation ? step.rotation_error_rad / kDegree : step.translation_error_m;
       // Below the floor the error is numerically zero (an exact goal): not drawn.
       if (v > floor && std::isfinite(v)) s.x.push_back(step.iteration), s.y.push_back(v);
     }
@@ -161,7 +161,7 @@ Scenario vispKlimtScenario(const std::string& texture_path) {
   sc.texture = texture_path;
   sc.target = std::make_shared<PlanarTarget>(PlanarTarget::fromImageFile(texture_path, 0.6, 0.43));
   sc.desired_cMo = Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 1.0));
-  const Pose initial = Pose::fromThetaU(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(15, -5, 20) * kDeg);
+  const Pose initial = Pose::fromThetaU(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(15, -5, 20) * kDegree);
   sc.initial_displacement = sc.desired_cMo * initial.inverse();  // cdMc, so initialCMo() == initial
   sc.max_rotation_deg = 30;
   sc.max_translation_m = 0.3;

@@ -8,9 +8,12 @@ build=${BUILD_DIR:-$root/build-asan}
 generator=()
 [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null && generator=(-G Ninja)
 # -g1 (line tables) is all the sanitizers' reports need, and much cheaper
-# to compile and link than full debug information.
+# to compile and link than full debug information. A unity build (a few
+# sources per compiler run) halves the time of this stage; the Release
+# build of scripts/test.sh stays file by file, so both ways are checked.
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINVJAC_SANITIZE=ON \
-  -DINVJAC_BUILD_APPS=ON -DINVJAC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" >/dev/null
+  -DINVJAC_BUILD_APPS=ON -DINVJAC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_UNITY_BUILD=ON >/dev/null
 cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

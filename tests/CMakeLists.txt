@@ -3,7 +3,7 @@ include(GoogleTest)
 # build and run independently.
 file(GLOB INVJAC_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${INVJAC_TEST_DIRS})
-  if(IS_DIRECTORY ${dir} AND NOT dir MATCHES "/(consumer|data)$")
+  if(IS_DIRECTORY ${dir} AND NOT dir MATCHES "/(common|consumer|data)$")
     get_filename_component(module ${dir} NAME)
     file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(module STREQUAL "fuzz")  # the fuzz harnesses, replayed over the kept inputs

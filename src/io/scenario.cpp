@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "json_fields.hpp"
 
@@ -13,7 +14,6 @@ using nlohmann::json;
 
 namespace invjac {
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 // Scenario files report errors as "scenario: ..." (DESIGN.md's strict JSON).
 const std::string kContext = "scenario";
@@ -35,7 +35,7 @@ Pose pose(const json& j, const std::string& where, const Pose& fallback) {
   checkKeys(j, where, {"translation_m", "rotation_thetau_deg"});
   Eigen::Vector3d t = fallback.translation(), r = fallback.thetaU();
   if (j.contains("translation_m")) t = vector3(j["translation_m"], where + ".translation_m");
-  if (j.contains("rotation_thetau_deg")) r = vector3(j["rotation_thetau_deg"], where + ".rotation_thetau_deg") * kDeg;
+  if (j.contains("rotation_thetau_deg")) r = vector3(j["rotation_thetau_deg"], where + ".rotation_thetau_deg") * kDegree;
   return Pose::fromThetaU(t, r);
 }
 

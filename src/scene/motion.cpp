@@ -4,12 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/random.hpp"
 
 namespace invjac {
 namespace {
-
-const double kDeg = M_PI / 180.0;
 
 // A smooth, non-periodic signal in [-1, 1]: two sines of incommensurate
 // random frequencies. Only low harmonics: the target must stay in view, so a
@@ -41,8 +40,8 @@ struct Path {
     const double cu = scale * spec.centre_range_px_x * sig[0](t) + extra_x_px;
     const double cv = scale * spec.centre_range_px_y * sig[1](t);
     const double z = z0 * (1 + scale * spec.depth_ratio * sig[2](t));
-    const Eigen::Vector3d tilt(scale * spec.tilt_deg * kDeg * sig[3](t), scale * spec.tilt_deg * kDeg * sig[4](t), 0);
-    const Eigen::Vector3d roll(0, 0, scale * spec.roll_deg * kDeg * sig[5](t));
+    const Eigen::Vector3d tilt(scale * spec.tilt_deg * kDegree * sig[3](t), scale * spec.tilt_deg * kDegree * sig[4](t), 0);
+    const Eigen::Vector3d roll(0, 0, scale * spec.roll_deg * kDegree * sig[5](t));
     const Eigen::Matrix3d R = rotationExp(roll) * rotationExp(tilt);
     return Pose(R, Eigen::Vector3d(cu * z / fx, cv * z / fy, z));
   }

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/learn/learner.hpp"
 #include "invjac/scene/view.hpp"
@@ -14,8 +15,6 @@
 
 namespace invjac {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 double millisecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -34,9 +33,9 @@ DisplacementDistribution stageDistribution(const IntensityLawOptions& o, const I
   DisplacementDistribution d;
   d.shape = o.shape;
   d.centre = o.centre;
-  d.max_rotation_rad = s.max_rotation_deg * kDeg;
+  d.max_rotation_rad = s.max_rotation_deg * kDegree;
   d.max_translation_m = s.max_translation_m;
-  d.max_roll_rad = s.max_roll_deg * kDeg;
+  d.max_roll_rad = s.max_roll_deg * kDegree;
   d.target_depth_m = depth;
   return d;
 }
@@ -202,7 +201,7 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     auto features = std::make_shared<const IntensityFeatures>(p.camera, *context.target, cdMo, spec.layout);
     stage.features = features;
     stage.x_star = features->extract(desired_view);
-    stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDeg;
+    stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
     const std::uint64_t seed = context.seed * 1000003ull + k;
@@ -255,7 +254,7 @@ std::unique_ptr<IntensityCascadeLaw> makePhotometricLaw(const ServoContext& cont
     // The Levenberg-Marquardt step (H + mu diag H)⁻¹ L_Iᵀ e estimates the
     // displacement; the twist is -lambda times it, as for J⊕.
     stage.C = std::make_shared<const Eigen::MatrixXd>(H.ldlt().solve(L.transpose()));
-    stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDeg;
+    stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     stages.push_back(std::move(stage));
   }

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/servo/displacement.hpp"
 
 namespace invjac {
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 void checkPositive(double v, const std::string& what) {
   if (!std::isfinite(v) || !(v > 0)) throw std::invalid_argument("scenario: " + what + " must be positive and finite");
@@ -51,7 +51,7 @@ ServoContext Scenario::context(const std::string& cache_dir, int threads, bool p
   c.desired_cMo = desired_cMo;
   c.lambda = lambda;
   c.samples = samples;
-  c.max_rotation_rad = max_rotation_deg * kDeg;
+  c.max_rotation_rad = max_rotation_deg * kDegree;
   c.max_translation_m = max_translation_m;
   c.seed = seed;
   c.cache_dir = cache_dir;
@@ -69,12 +69,12 @@ Scenario paperScenario(const std::string& name) {
   Scenario s;
   s.name = name;
   s.target = std::make_shared<const PlanarTarget>(PlanarTarget::builtin(1.0, 1.0));
-  const auto roll = [](double deg) { return Pose(rotationExp(Eigen::Vector3d(0, 0, deg * kDeg)), Eigen::Vector3d::Zero()); };
+  const auto roll = [](double deg) { return Pose(rotationExp(Eigen::Vector3d(0, 0, deg * kDegree)), Eigen::Vector3d::Zero()); };
   if (name == "paper-rot50") s.initial_displacement = roll(50);
   else if (name == "paper-rot160") s.initial_displacement = roll(160);
   else if (name == "paper-rot180") s.initial_displacement = roll(180);
   else if (name == "paper-complex") {
-    const Eigen::Matrix3d R = rotationExp(Eigen::Vector3d(50 * kDeg, 0, 0)) * rotationExp(Eigen::Vector3d(0, 0, 50 * kDeg));
+    const Eigen::Matrix3d R = rotationExp(Eigen::Vector3d(50 * kDegree, 0, 0)) * rotationExp(Eigen::Vector3d(0, 0, 50 * kDegree));
     s.initial_displacement = orbitDisplacement(R, Eigen::Vector3d::Zero(), s.desired_cMo.translation().z());
   } else {
     std::string known;

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
@@ -14,7 +15,6 @@
 
 namespace invjac {
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 Eigen::Vector3d randomUnit(Rng& rng) {
   for (;;) {
@@ -67,7 +67,7 @@ std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
 Pose studyDisplacement(const StudyLevel& level, double depth, std::uint64_t seed, int level_index, int trial) {
   Rng rng = Rng::stream(seed, static_cast<std::uint64_t>(level_index) * 1000003ull + static_cast<std::uint64_t>(trial));
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  double angle = level.rotation_deg * kDeg;
+  double angle = level.rotation_deg * kDegree;
   if (level.kind == StudyLevel::Kind::Tilt) axis = randomUnit(rng);
   else if (rng.uniform() < 0.5) angle = -angle;
   const Eigen::Vector3d t = level.translation_m * randomUnit(rng);

@@ -18,13 +18,13 @@
 
 #include "../io/temp_dir.hpp"
 #include "child_process.hpp"
+#include "../common/datasets.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
-const fs::path kSlow = fs::path(INVJAC_SOURCE_DIR) / "datasets" / "slow";
 // Frame 0 of datasets/slow (its ground truth, rounded).
 const std::string kInit = "213.27,124.74,479.67,127.96,490.27,395.01,214.12,406.93";
 const std::string kPrevious = "previous content, must survive a failed run\n";
@@ -52,13 +52,13 @@ void makeSequence(const fs::path& dir) {
   fs::create_directories(dir / "frames");
   for (int i = 0; i < 5; ++i) {
     const std::string f = "000" + std::to_string(i) + ".png";
-    fs::copy_file(kSlow / "frames" / f, dir / "frames" / f);
+    fs::copy_file(testing::datasetDir("slow") / "frames" / f, dir / "frames" / f);
   }
-  std::istringstream gt(bytesOf(kSlow / "groundtruth.csv"));
+  std::istringstream gt(bytesOf(testing::datasetDir("slow") / "groundtruth.csv"));
   std::string line, head;
   for (int i = 0; i < 6 && std::getline(gt, line); ++i) head += line + "\n";
   writeFile(dir / "groundtruth.csv", head);
-  for (const char* f : {"camera.json", "target.json", "texture.png"}) fs::copy_file(kSlow / f, dir / f);
+  for (const char* f : {"camera.json", "target.json", "texture.png"}) fs::copy_file(testing::datasetDir("slow") / f, dir / f);
 }
 
 std::string noiseBytes() {
@@ -76,9 +76,9 @@ void writeImage(const fs::path& p, const cv::Mat& m) {
 // their first path component under the scratch folder.
 using Builder = std::function<void(const fs::path& path)>;
 const std::map<std::string, Builder>& builders() {
-  static const std::string png = bytesOf(kSlow / "frames" / "0000.png");
-  static const std::string gt = bytesOf(kSlow / "groundtruth.csv");
-  static const std::string camera = bytesOf(kSlow / "camera.json");
+  static const std::string png = bytesOf(testing::datasetDir("slow") / "frames" / "0000.png");
+  static const std::string gt = bytesOf(testing::datasetDir("slow") / "groundtruth.csv");
+  static const std::string camera = bytesOf(testing::datasetDir("slow") / "camera.json");
   auto text = [](std::string t) { return [t](const fs::path& p) { writeFile(p, t); }; };
   static const std::map<std::string, Builder> b = {
       {"seq", makeSequence},
@@ -89,14 +89,14 @@ const std::map<std::string, Builder>& builders() {
       {"flat_seq",
        [](const fs::path& p) {
          for (const char* f : {"0000.png", "0001.png"}) writeImage(p / "frames" / f, cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
-         fs::copy_file(kSlow / "groundtruth.csv", p / "groundtruth.csv");
+         fs::copy_file(testing::datasetDir("slow") / "groundtruth.csv", p / "groundtruth.csv");
        }},
       // Frames of changing size: the third one is half as large.
       {"sizes",
        [](const fs::path& p) {
          fs::create_directories(p);
-         fs::copy_file(kSlow / "frames" / "0000.png", p / "0000.png");
-         fs::copy_file(kSlow / "frames" / "0001.png", p / "0001.png");
+         fs::copy_file(testing::datasetDir("slow") / "frames" / "0000.png", p / "0000.png");
+         fs::copy_file(testing::datasetDir("slow") / "frames" / "0001.png", p / "0001.png");
          writeImage(p / "0002.png", cv::Mat(240, 320, CV_8U, cv::Scalar(100)));
        }},
       // Videos: random bytes, empty, and a real one cut in half.
@@ -109,7 +109,7 @@ const std::map<std::string, Builder>& builders() {
            cv::VideoWriter w(full.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25, cv::Size(640, 480), false);
            ASSERT_TRUE(w.isOpened()) << "no mp4v writer";
            for (int i = 0; i < 5; ++i)
-             w.write(cv::imread((kSlow / "frames" / ("000" + std::to_string(i) + ".png")).string(), cv::IMREAD_GRAYSCALE));
+             w.write(cv::imread((testing::datasetDir("slow") / "frames" / ("000" + std::to_string(i) + ".png")).string(), cv::IMREAD_GRAYSCALE));
          }
          writeFile(p, bytesOf(full).substr(0, fs::file_size(full) / 2));
        }},

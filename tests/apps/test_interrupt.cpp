@@ -11,13 +11,13 @@
 #include "child_process.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/track_file.hpp"
+#include "../common/datasets.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
-const fs::path kSlow = fs::path(INVJAC_SOURCE_DIR) / "datasets" / "slow";
 
 // No temporary file of an atomic write is left anywhere under `dir`.
 void expectNoTemporaries(const std::string& dir) {
@@ -37,7 +37,7 @@ TEST(Interrupt, TrackerStopsWithACompleteTrackFile) {
     char from[16], to[16];
     std::snprintf(from, sizeof from, "%04d.png", src);
     std::snprintf(to, sizeof to, "%05d.png", i);
-    fs::create_symlink(kSlow / "frames" / from, fs::path(d) / "long" / "frames" / to);
+    fs::create_symlink(testing::datasetDir("slow") / "frames" / from, fs::path(d) / "long" / "frames" / to);
   }
   testing::ChildProcess p("invjac-track",
                           {"--input", d + "/long/frames/%05d.png", "--output", d + "/track.csv", "--init",

@@ -10,24 +10,14 @@
 #include "invjac/io/csv.hpp"
 #include "invjac/io/target_json.hpp"
 #include "temp_dir.hpp"
+#include "../common/errors.hpp"
 
 namespace invjac {
 namespace {
 
+using testing::contains;
+using testing::errorOf;
 using testing::TempDir;
-
-// The error message of f(), or "" if it did not throw std::runtime_error.
-template <class F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 TEST(CameraJson, RoundTrip) {
   TempDir dir("camjson");

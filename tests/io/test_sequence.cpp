@@ -7,24 +7,16 @@
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/io/sequence.hpp"
 #include "temp_dir.hpp"
+#include "../common/errors.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
+using testing::contains;
+using testing::errorOf;
 using testing::TempDir;
-
-template <class F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // A small 3-frame sequence with known content.
 struct Small {

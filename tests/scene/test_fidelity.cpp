@@ -6,12 +6,12 @@
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/scene/view.hpp"
 
 namespace invjac {
 namespace {
 
-const double kDeg = M_PI / 180.0;
 bool sanitized() { return std::getenv("INVJAC_SANITIZED") != nullptr; }
 
 // Bilinear texture lookup, edges repeated (written here independently).
@@ -112,13 +112,13 @@ struct Case {
 std::vector<Case> cases() {
   return {
       {"frontal", Pose::fromThetaU({0.05, -0.03, 2.0}, {0, 0, 0})},
-      {"in-plane 50deg", Pose::fromThetaU({-0.1, 0.05, 2.2}, {0, 0, 50 * kDeg})},
-      {"oblique 45deg", Pose::fromThetaU({0, 0, 2.0}, {45 * kDeg, 10 * kDeg, 0})},
-      {"oblique 65deg", Pose::fromThetaU({0.0, 0.1, 1.8}, {5 * kDeg, 65 * kDeg, 20 * kDeg})},
-      {"minified 4x", Pose::fromThetaU({0.2, 0.1, 7.8}, {10 * kDeg, -15 * kDeg, 30 * kDeg})},
-      {"magnified", Pose::fromThetaU({0.1, 0.1, 0.7}, {-5 * kDeg, 5 * kDeg, 0})},
-      {"rot-oblique", Pose(rotationExp({0, 0, 45 * kDeg}) * rotationExp({0, 70 * kDeg, 0}), {0, 0, 2.5})},
-      {"rot-oblique-far", Pose(rotationExp({0, 0, 40 * kDeg}) * rotationExp({65 * kDeg, 0, 0}), {0, 0, 5})},
+      {"in-plane 50deg", Pose::fromThetaU({-0.1, 0.05, 2.2}, {0, 0, 50 * kDegree})},
+      {"oblique 45deg", Pose::fromThetaU({0, 0, 2.0}, {45 * kDegree, 10 * kDegree, 0})},
+      {"oblique 65deg", Pose::fromThetaU({0.0, 0.1, 1.8}, {5 * kDegree, 65 * kDegree, 20 * kDegree})},
+      {"minified 4x", Pose::fromThetaU({0.2, 0.1, 7.8}, {10 * kDegree, -15 * kDegree, 30 * kDegree})},
+      {"magnified", Pose::fromThetaU({0.1, 0.1, 0.7}, {-5 * kDegree, 5 * kDegree, 0})},
+      {"rot-oblique", Pose(rotationExp({0, 0, 45 * kDegree}) * rotationExp({0, 70 * kDegree, 0}), {0, 0, 2.5})},
+      {"rot-oblique-far", Pose(rotationExp({0, 0, 40 * kDegree}) * rotationExp({65 * kDegree, 0, 0}), {0, 0, 5})},
   };
 }
 
@@ -141,7 +141,7 @@ TEST(Fidelity, AgreesWithWarpPerspectiveWhenNotMinified) {
   const PinholeCamera cam;
   const PlanarTarget target = PlanarTarget::builtin();
   const ViewRenderer renderer(cam, target);
-  const Pose pose = Pose::fromThetaU({0.02, 0.0, 0.9}, {10 * kDeg, -8 * kDeg, 25 * kDeg});
+  const Pose pose = Pose::fromThetaU({0.02, 0.0, 0.9}, {10 * kDegree, -8 * kDegree, 25 * kDegree});
   const Eigen::Matrix3d H = homographyFromPose(cam, target, pose);
   cv::Mat Hcv(3, 3, CV_64F);
   for (int r = 0; r < 3; ++r)
@@ -162,7 +162,7 @@ TEST(Fidelity, MinifiedViewsAreFilteredNotAliased) {
   // departs from the area average; the mip-mapped view stays close to it.
   const PinholeCamera cam;
   const PlanarTarget target = PlanarTarget::builtin();
-  const Pose far = Pose::fromThetaU({0.1, -0.1, 12.0}, {0, 0, 20 * kDeg});
+  const Pose far = Pose::fromThetaU({0.1, -0.1, 12.0}, {0, 0, 20 * kDegree});
   RenderOptions plain;
   plain.antialias = false;
   cv::Mat ref, mask;

@@ -6,22 +6,21 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/scene/view.hpp"
 
 namespace invjac {
 namespace {
 
-const double kDeg = M_PI / 180.0;
-
 // A few poses: frontal, rotated in plane, oblique, far (minified) and close.
 std::vector<Pose> testPoses() {
   return {
       Pose::fromThetaU({0, 0, 2.0}, {0, 0, 0}),
-      Pose::fromThetaU({0.1, -0.05, 2.5}, {0, 0, 40 * kDeg}),
-      Pose::fromThetaU({-0.2, 0.1, 2.2}, {35 * kDeg, -20 * kDeg, 10 * kDeg}),
-      Pose::fromThetaU({0.0, 0.0, 9.0}, {10 * kDeg, 15 * kDeg, -30 * kDeg}),
-      Pose::fromThetaU({0.05, 0.02, 0.8}, {-5 * kDeg, 8 * kDeg, 0}),
+      Pose::fromThetaU({0.1, -0.05, 2.5}, {0, 0, 40 * kDegree}),
+      Pose::fromThetaU({-0.2, 0.1, 2.2}, {35 * kDegree, -20 * kDegree, 10 * kDegree}),
+      Pose::fromThetaU({0.0, 0.0, 9.0}, {10 * kDegree, 15 * kDegree, -30 * kDegree}),
+      Pose::fromThetaU({0.05, 0.02, 0.8}, {-5 * kDegree, 8 * kDegree, 0}),
   };
 }
 

@@ -19,13 +19,13 @@
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
+#include "../common/datasets.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
-const fs::path kSlow = fs::path(INVJAC_SOURCE_DIR) / "datasets" / "slow";
 
 class Faults : public ::testing::Test {
  protected:
@@ -47,7 +47,7 @@ class Faults : public ::testing::Test {
       if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
       char name[16];
       std::snprintf(name, sizeof name, "%04d.png", i);
-      fs::copy_file(kSlow / "frames" / name, dir_ / "frames" / name);
+      fs::copy_file(testing::datasetDir("slow") / "frames" / name, dir_ / "frames" / name);
     }
     return (dir_ / "frames" / "%04d.png").string();
   }
@@ -57,7 +57,7 @@ class Faults : public ::testing::Test {
   fs::path dir_;
 };
 
-std::vector<TrackRow> slowTruth() { return readCornerTrack((kSlow / "groundtruth.csv").string()); }
+std::vector<TrackRow> slowTruth() { return readCornerTrack((testing::datasetDir("slow") / "groundtruth.csv").string()); }
 
 LearnConfig quick() {
   LearnConfig c;
@@ -117,7 +117,7 @@ TEST_F(Faults, UnreadableFramesInTheMiddleAreLostAndTrackingGoesOn) {
   // Frame 10: not an image at all; frame 11: the first half of a PNG.
   std::ofstream(path("frames/0010.png"), std::ios::binary) << "this is not a PNG file\n";
   {
-    const std::string bytes = readText((kSlow / "frames" / "0011.png").string());
+    const std::string bytes = readText((testing::datasetDir("slow") / "frames" / "0011.png").string());
     std::ofstream(path("frames/0011.png"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
   const auto gt = slowTruth();
@@ -186,7 +186,7 @@ TEST_F(Faults, TruncatedVideoEndsEarlyWithAValidTrack) {
     for (int i = 0; i < n; ++i) {
       char name[16];
       std::snprintf(name, sizeof name, "%04d.png", i);
-      w.write(cv::imread((kSlow / "frames" / name).string(), cv::IMREAD_GRAYSCALE));
+      w.write(cv::imread((testing::datasetDir("slow") / "frames" / name).string(), cv::IMREAD_GRAYSCALE));
     }
   }
   fs::resize_file(video, fs::file_size(video) * 6 / 10);

@@ -13,27 +13,20 @@
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
+#include "../common/errors.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
+using testing::errorOf;
+
 std::string tempDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("invjac_track_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
-}
-
-template <typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(TrackFile, RoundTripsAndReadsGroundTruth) {

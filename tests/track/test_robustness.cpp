@@ -12,21 +12,15 @@
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
+#include "../common/errors.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
-template <typename E, typename F>
-std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::contains;
+using testing::errorOf;
 
 LearnConfig small() {
   LearnConfig c;
