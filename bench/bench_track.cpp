@@ -3,6 +3,8 @@
 // (goal < 0.1 ms), and the same alignment by the baselines (ECC, LK-Ceres).
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/tracker.hpp"
 #include "track_scene.hpp"
@@ -25,7 +27,8 @@ void BM_LearnDefault(benchmark::State& state) {
   LearnConfig c;
   c.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(learnTrackerModel(f, bench::benchQuad(), c));
-  state.SetLabel("400 points, 4 levels x 1200 samples");
+  state.SetLabel(std::to_string(c.points) + " points, " + std::to_string(c.ranges.size()) + " levels x " +
+                 std::to_string(3 * c.points) + " samples");
 }
 BENCHMARK(BM_LearnDefault)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
 

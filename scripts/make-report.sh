@@ -208,13 +208,13 @@ mire_section() {
   ranges=$(awk '$2 >= 5 { if (s == "" || $1 != p + 1) { if (s != "") out = out (out == "" ? "" : ", ") (s == p ? s : s "–" p); s = $1 } p = $1 }
                 END { if (s != "") out = out (out == "" ? "" : ", ") (s == p ? s : s "–" p); print out }' "$m/invjac-vs-ecc.txt")
   if [ -n "$ranges" ]; then
-    echo "**What the overlays show.** With its defaults invjac follows the target from frame 0 to the last frame and"
-    echo "is back on it at the end, but it is off the target (over 5 px from ECC) on frames $ranges,"
-    echo "while reporting $(jq .lost_frames "$m/invjac.json") frames lost: the loss test accepts those wrong warps. The montage"
-    echo "below includes the worst frame ($worst); its green quadrilateral (invjac) is far from the blue one (ECC)."
+    echo "**What the overlays show.** With its defaults invjac follows the target from frame 0 to the last frame,"
+    echo "but it is more than 5 px from ECC on frames $ranges (worst: frame $worst, in the montage below,"
+    echo "green invjac against blue ECC), while reporting $(jq .lost_frames "$m/invjac.json") frames lost: the loss test accepts those warps."
     echo "The largest inter-frame motion of ECC's corners on this sequence is $(awk -F, 'NR > 2 && $2 != "" { s = 0; for (k = 2; k <= 9; ++k) s += ($k - p[k])^2; d = sqrt(s / 4); if (d > mx) mx = d } $2 != "" { for (k = 2; k <= 9; ++k) p[k] = $k } END { printf "%.1f", mx }' "$m/ecc.csv") px RMS per frame,"
     echo "against a mean of $(jq -r '.corner_motion_px.mean | . * 10 | round / 10' datasets/very-fast/meta.json 2>/dev/null || echo "?") px on \`datasets/very-fast\`, which invjac holds, so this is not a speed"
-    echo "limit: the learned predictor drifts on a template whose black face carries little texture. With \`--refine\` (Ceres photometric refinement after"
+    echo "limit: the template's black face carries little texture (most of the 20x20 grid samples see flat black and only the"
+    echo "disc edges constrain the warp), so the learned predictor is less precise there. With \`--refine\` (Ceres photometric refinement after"
     echo "the cascade) $(awk '$2 >= 5' "$m/invjac-refine-vs-ecc.txt" | wc -l) frames are over 5 px from ECC, at $(jq -r "$J"'.ms_per_frame_mean | r(2)' "$m/invjac-refine.json") ms per frame instead of"
     echo "$(jq -r "$J"'.ms_per_frame_mean | r(2)' "$m/invjac.json") (mean, tracking alone)."
   else
