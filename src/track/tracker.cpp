@@ -1,12 +1,11 @@
 #include "invjac/track/tracker.hpp"
 
-#include "invjac/learn/missing_features.hpp"
-
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
+
+#include "invjac/learn/missing_features.hpp"
 
 namespace invjac {
 
