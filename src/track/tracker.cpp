@@ -211,16 +211,19 @@ double HyperplaneTracker::correlation(const cv::Mat& frame, const WarpState& s, 
   return robustCorrelation(a.head(n), b.head(n), inliers);
 }
 
-std::string HyperplaneTracker::lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const {
-  *ncc = 0;
+HyperplaneTracker::Match HyperplaneTracker::match(const cv::Mat& frame, const WarpState& s) const {
+  Match mt;
+  mt.ncc = correlation(frame, s, &mt.inside, &mt.inliers);
+  return mt;
+}
+
+std::string HyperplaneTracker::lossReason(const WarpState& s, const Match& mt) const {
   if (!s.H.allFinite()) return "non-finite warp";
   const std::string q = quadProblem(warp_->imageCorners(s), options_.loss.min_area_px);
   if (!q.empty()) return "degenerate warp: " + q;
-  double inside = 0, inliers = 0;
-  *ncc = correlation(frame, s, &inside, &inliers);
-  if (inside < options_.loss.min_inside) return "target out of view";
-  if (inliers < options_.loss.min_inliers) return "too few samples agree with the template";
-  if (*ncc < options_.loss.min_correlation) return "low correlation with the template";
+  if (mt.inside < options_.loss.min_inside) return "target out of view";
+  if (mt.inliers < options_.loss.min_inliers) return "too few samples agree with the template";
+  if (mt.ncc < options_.loss.min_correlation) return "low correlation with the template";
   return "";
 }
 
@@ -253,8 +256,10 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   // start too when that pass went astray.
   const bool was_occluded = occluded_;
   occluded_ = false;
-  const double ncc = options_.robust_below > 0 ? correlation(frame, s) : 1.0;
-  if (options_.robust_below > 0 && (ncc < options_.robust_below || was_occluded)) {
+  // Measured once per state: the robust pass's decision and the loss test
+  // share it.
+  Match mt = match(frame, s);
+  if (options_.robust_below > 0 && (mt.ncc < options_.robust_below || was_occluded)) {
     int k = 0;
     // From the first pass's result only the fine levels are needed; the
     // coarse ones would only risk a blurred frame's extrapolation again.
@@ -263,23 +268,28 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
     while (fine + 1 < levels.size() && levels[fine].range > options_.robust_refine_range) ++fine;
     WarpState r = align(frame, s, &k, true, fine);
     step.iterations += k;
-    double best = correlation(frame, r);
-    if (ncc < options_.astray_below) {
+    Match mr = match(frame, r);
+    if (mt.ncc < options_.astray_below) {
       const WarpState r2 = align(frame, start, &k, true);
       step.iterations += k;
-      const double c2 = correlation(frame, r2);
-      if (c2 > best) {
+      const Match m2 = match(frame, r2);
+      if (m2.ncc > mr.ncc) {
         r = r2;
-        best = c2;
+        mr = m2;
       }
     }
-    if (best > ncc) {
+    if (mr.ncc > mt.ncc) {
       s = r;
+      mt = mr;
       occluded_ = true;
     }
   }
-  if (refiner_ && s.H.allFinite()) s.H = refiner_->align(frame, s.H);
-  std::string reason = lossReason(frame, s, &step.correlation);
+  if (refiner_ && s.H.allFinite()) {
+    s.H = refiner_->align(frame, s.H);
+    mt = match(frame, s);
+  }
+  std::string reason = lossReason(s, mt);
+  step.correlation = mt.ncc;
 
   if (!reason.empty()) {
     // Recovery: the last good estimate, then coarse shifts around it.
@@ -303,13 +313,12 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
       WarpState cand = align(frame, st, &k, options_.robust_below > 0);
       step.iterations += k;
       if (refiner_ && cand.H.allFinite()) cand.H = refiner_->align(frame, cand.H);
-      double c = 0;
-      const std::string why = lossReason(frame, cand, &c);
-      if (why.empty() && c > best) {
-        best = c;
+      const Match mc = match(frame, cand);
+      if (lossReason(cand, mc).empty() && mc.ncc > best) {
+        best = mc.ncc;
         s = cand;
         reason.clear();
-        step.correlation = c;
+        step.correlation = mc.ncc;
       }
     }
   }

@@ -109,5 +109,14 @@ TEST_F(MissingSamples, TargetPartlyOutOfTheFrame) {
   EXPECT_LT(mean, 0.3 * mean_zeroed);  // measured: 0.09 px against 0.99 px
 }
 
+// A tracker given a model but not yet placed on a frame has no warp: asking
+// it to align is a usage error, not a crash.
+TEST_F(MissingSamples, AlignBeforeInitializeIsAClearError) {
+  const HyperplaneTracker t(*model_);
+  const cv::Mat f = frameWithTexture(defaultQuad());
+  EXPECT_THROW(t.align(f, WarpState{}), std::logic_error);
+  EXPECT_THROW(t.correlation(f, WarpState{}), std::logic_error);
+}
+
 }  // namespace
 }  // namespace invjac

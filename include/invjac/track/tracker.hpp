@@ -92,8 +92,13 @@ class HyperplaneTracker : public FrameTracker {
   // them alone to the reference's statistics there (so a gain/bias change
   // still cancels when part of the target is hidden).
   void residual(const cv::Mat& frame, const WarpState& s, bool robust, SampleResidual& r) const;
-  // "" when s is a plausible track on frame, else why not.
-  std::string lossReason(const cv::Mat& frame, const WarpState& s, double* ncc) const;
+  // How well state s matches the template on a frame (correlation() with
+  // its shares), and "" when that makes s a plausible track, else why not.
+  struct Match {
+    double ncc = 0, inside = 0, inliers = 0;
+  };
+  Match match(const cv::Mat& frame, const WarpState& s) const;
+  std::string lossReason(const WarpState& s, const Match& mt) const;
 
   LearnConfig learn_;
   TrackOptions options_;
