@@ -28,12 +28,6 @@ using namespace invjac;
 
 namespace {
 
-void ensureDirectory(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create output directory '" + dir + "'");
-}
-
 void writeTrajectory(const std::string& path, const ServoResult& r) {
   CsvTable t;
   t.header = {"iteration", "translation_error_m", "rotation_error_deg", "feature_error", "u0", "v0", "u1", "v1",
@@ -76,7 +70,7 @@ void writeFigures(const std::string& dir, const ServoResult& r, const Scenario& 
 
 void writeViews(const std::string& dir, const ServoResult& r) {
   const std::string vdir = dir + "/views";
-  ensureDirectory(vdir);
+  createDirectories(vdir, "output directory");
   for (std::size_t i = 0; i < r.views.size(); ++i) {
     cv::Mat bgr;
     cv::cvtColor(r.views[i], bgr, cv::COLOR_GRAY2BGR);
@@ -107,7 +101,7 @@ json summaryOf(const ServoResult& r) {
 
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                 const std::string& cache, bool video, bool json_out) {
-  ensureDirectory(out);
+  createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   json summary = {{"scenario", sc.name}, {"methods", json::object()}};
   std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
@@ -125,7 +119,7 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
     so.keep_views = video;
     const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     const std::string dir = out + "/" + m;
-    ensureDirectory(dir);
+    createDirectories(dir, "output directory");
     writeTrajectory(dir + "/trajectory.csv", r);
     writeFigures(dir, r, sc);
     if (video) writeViews(dir, r);
@@ -151,7 +145,7 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
                     const std::string& cache, int trials, const std::string& levels, int max_iterations, bool json_out) {
   StudyOptions so;
   if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
-  ensureDirectory(out);
+  createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   std::vector<std::unique_ptr<ServoLaw>> owned;
   std::vector<const ServoLaw*> laws;

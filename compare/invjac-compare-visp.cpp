@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
     }
     if (no_cache) cache.clear();
     else if (cache.empty()) cache = defaultCacheDirectory();
-    fs::create_directories(out + "/img");
+    createDirectories(out + "/img");
 
     json summary = {{"tool", "invjac-compare-visp"},
                     {"visp_version", std::to_string(VISP_VERSION_MAJOR) + "." + std::to_string(VISP_VERSION_MINOR) + "." + std::to_string(VISP_VERSION_PATCH)},

@@ -10,6 +10,7 @@
 #include "compare_plot.hpp"
 #include "figures.hpp"
 #include "invjac/core/angles.hpp"
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/scene/view.hpp"
@@ -26,12 +27,6 @@ namespace {
 
 const std::vector<VispServoKind> kVispKinds = {VispServoKind::Current, VispServoKind::Desired, VispServoKind::Mean,
                                                VispServoKind::Luminance};
-
-void ensureDir(const std::string& d) {
-  std::error_code ec;
-  fs::create_directories(d, ec);
-  if (!fs::is_directory(d)) throw std::runtime_error("cannot create directory '" + d + "'");
-}
 
 std::unique_ptr<ServoLaw> makeAnyLaw(const std::string& m, const ServoContext& ctx) {
   for (VispServoKind k : kVispKinds)
@@ -176,7 +171,7 @@ std::vector<std::string> servoMethodNames() {
 }
 
 json runServoComparison(const ServoCompareOptions& o) {
-  ensureDir(o.out_dir + "/img");
+  createDirectories(o.out_dir + "/img");
   const std::vector<std::string> methods = servoMethodNames();
   json j = {{"methods", methods}, {"scenarios", json::object()}};
   CsvTable table;
@@ -196,7 +191,7 @@ json runServoComparison(const ServoCompareOptions& o) {
       ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
       r.method = m;
       const std::string dir = o.out_dir + "/servo/" + name + "/" + m;
-      ensureDir(dir);
+      createDirectories(dir);
       writeTrajectory(dir + "/trajectory.csv", r);
       std::vector<std::array<Eigen::Vector2d, 4>> corners;
       for (const ServoStep& s : r.steps) corners.push_back(s.corners_px);

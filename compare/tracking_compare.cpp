@@ -9,6 +9,7 @@
 
 #include "compare_plot.hpp"
 #include "figures.hpp"
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/io/csv.hpp"
@@ -50,12 +51,6 @@ std::unique_ptr<FrameTracker> makeTracker(const std::string& method) {
   throw std::invalid_argument("unknown tracking method '" + method + "'");
 }
 
-void ensureDir(const std::string& d) {
-  std::error_code ec;
-  fs::create_directories(d, ec);
-  if (!fs::is_directory(d)) throw std::runtime_error("cannot create directory '" + d + "'");
-}
-
 json summaryJson(const TrackSummary& s) {
   json j = {{"frames", s.frames},
             {"lost_frames", s.lost_frames},
@@ -94,7 +89,7 @@ SequenceRun runSequence(const std::string& name, const std::string& spec, const 
                         const std::vector<TrackRow>* gt, const TrackingCompareOptions& o, bool scale_overlays) {
   SequenceRun run;
   const std::string dir = o.out_dir + "/tracks/" + name;
-  ensureDir(dir);
+  createDirectories(dir);
   int frames_total = gt ? static_cast<int>(gt->size()) : 0;
   if (!gt) {  // count the real sequence's frames once for the overlay positions
     FrameSource count(spec);
@@ -244,7 +239,7 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
 }  // namespace
 
 json runTrackingComparison(const TrackingCompareOptions& o) {
-  ensureDir(o.out_dir + "/img");
+  createDirectories(o.out_dir + "/img");
   json j = {{"methods", trackingMethodNames()}, {"sequences", json::object()}};
   CsvTable table;
   table.header = {"sequence", "method", "frames", "lost_frames", "first_lost_frame", "corner_error_mean_px",

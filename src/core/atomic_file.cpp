@@ -48,6 +48,13 @@ void writeTextAtomic(const std::string& path, const std::string& content) {
   });
 }
 
+void createDirectories(const std::string& dir, const std::string& what) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw std::runtime_error("cannot create " + what + " '" + dir + "'" + (ec ? ": " + ec.message() : ""));
+}
+
 std::string readText(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw std::runtime_error("file not found: '" + path + "'");

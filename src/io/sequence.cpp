@@ -161,9 +161,7 @@ cv::Mat SequenceReader::frame(std::size_t i) const {
 SequenceWriter::SequenceWriter(const std::string& dir, const PinholeCamera& camera, const PlanarTarget& target)
     : dir_(dir), camera_(camera) {
   camera_.validate();
-  std::error_code ec;
-  fs::create_directories(fs::path(dir) / "frames", ec);
-  if (ec) throw std::runtime_error("cannot create sequence folder '" + dir + "': " + ec.message());
+  createDirectories((fs::path(dir) / "frames").string(), "sequence folder");
   saveCameraJson((fs::path(dir) / "camera.json").string(), camera_);
   saveTargetJson(dir, target, "texture.png");
 }

@@ -96,9 +96,7 @@ std::optional<Eigen::MatrixXd> MatrixCache::load(const std::string& name, const 
 
 void MatrixCache::store(const std::string& name, const std::string& key, const Eigen::MatrixXd& M) const {
   if (!enabled()) return;
-  std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("cannot create cache directory '" + dir_ + "': " + ec.message());
+  createDirectories(dir_, "cache directory");
   const std::string file = path(name, key);
   writeAtomic(file, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary);

@@ -42,10 +42,7 @@ OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(ta
     if (!parent.empty() && !fs::is_directory(parent, ec))
       throw std::runtime_error("overlay: the directory of " + target + " does not exist");
   } else {
-    std::error_code ec;
-    fs::create_directories(target, ec);
-    if (ec || !fs::is_directory(target))
-      throw std::runtime_error("overlay: cannot create directory " + target + (ec ? ": " + ec.message() : ""));
+    createDirectories(target, "overlay directory");
   }
 }
 

@@ -15,6 +15,10 @@ void writeAtomic(const std::string& path, const std::function<void(const std::st
 
 void writeTextAtomic(const std::string& path, const std::string& content);
 
+// Creates `dir` and its parents when missing. Throws std::runtime_error
+// "cannot create <what> '<dir>': <reason>" when it is not a directory after.
+void createDirectories(const std::string& dir, const std::string& what = "directory");
+
 // Reads a whole text file; throws std::runtime_error naming the path.
 std::string readText(const std::string& path);
 
