@@ -2,6 +2,7 @@
 // is reported lost; baselines and refinement behave.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "invjac/io/frame_source.hpp"
@@ -9,6 +10,9 @@
 #include "invjac/scene/dataset.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/track/baselines.hpp"
+#include "invjac/track/features.hpp"
+#include "invjac/track/homography.hpp"
+#include "invjac/track/photometric.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
@@ -139,6 +143,32 @@ TEST(Refinement, CeresRefinementTightensTheCascade) {
   const double e_refined = cornerError(refined.track(f1).corners, truth);
   EXPECT_LT(e_refined, 0.05);
   EXPECT_LT(e_refined, e_plain);
+}
+
+// A striped bar over a quarter of the target: least squares is dragged off
+// by it, the reweighted (Cauchy) refinement is not.
+TEST(Refinement, RobustRefinementIgnoresAnOccluder) {
+  const Quad q0 = testing::defaultQuad();
+  const Quad ref = rectangleQuad(200, 200);
+  const cv::Mat tmpl = rectifyTemplate(testing::frameWithTexture(q0), homographyFromQuads(ref, q0), 200, 200);
+  Eigen::Matrix<double, 8, 1> d;
+  d << 3, -2, 2, -1, 3, -2, 2, -3;
+  const Quad truth = testing::offsetQuad(q0, d);
+  cv::Mat f1 = testing::frameWithTexture(truth);
+  for (int y = 250; y < 350; ++y)
+    for (int x = 200; x < 330; ++x) f1.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
+  // Start 1 px off the truth in every corner coordinate.
+  const Quad start = testing::offsetQuad(truth, Eigen::Matrix<double, 8, 1>::Constant(1.0));
+  const Eigen::Matrix3d H = homographyFromQuads(ref, start);
+  PhotometricOptions o;
+  const double e_plain = cornerError(applyHomography(PhotometricAligner(tmpl, o).align(f1, H), ref), truth);
+  o.robust = true;
+  const double e_robust = cornerError(applyHomography(PhotometricAligner(tmpl, o).align(f1, H), ref), truth);
+  std::printf("occluded refinement: least squares %.3f px, robust %.3f px\n", e_plain, e_robust);
+  // Measured: 0.886 px for least squares, 0.028 px robust (0.021 px robust
+  // without the occluder).
+  EXPECT_LT(e_robust, 0.06);
+  EXPECT_GT(e_plain, 5 * e_robust);
 }
 
 TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {

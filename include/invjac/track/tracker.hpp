@@ -46,7 +46,12 @@ struct TrackOptions {
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
   LossOptions loss;
-  PhotometricOptions refinement;
+  // The refinement is robust: it runs on frames with occluders too.
+  PhotometricOptions refinement = [] {
+    PhotometricOptions o;
+    o.robust = true;
+    return o;
+  }();
 };
 
 // The sample residual of a state, with the samples the prediction leaves
