@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/learn/missing_features.hpp"
 
 namespace invjac {
@@ -292,20 +293,24 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   step.correlation = mt.ncc;
 
   if (!reason.empty()) {
-    // Recovery: the last good estimate, then coarse shifts around it.
-    const TrackerModel& m = model();
-    const double r = m.levels.front().range;
+    // Recovery: the last good estimate, then coarse shifts of it across the
+    // image, by 1.5 times the coarsest range. The shifted corners give the
+    // start, so it works for any warp.
+    const double r = model().levels.front().range;
+    const Quad q = warp_->imageCorners(last_good_);
+    const double side_x = 0.5 * ((q[1] - q[0]).norm() + (q[2] - q[3]).norm());
+    const double side_y = 0.5 * ((q[3] - q[0]).norm() + (q[2] - q[1]).norm());
     std::vector<WarpState> starts = {last_good_};
-    const double W = warp_->width(), H = warp_->height();
     for (int k = 0; k < options_.recovery_shifts; ++k) {
-      const double a = 6.283185307179586 * k / std::max(1, options_.recovery_shifts);
-      Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
-      T(0, 2) = 1.5 * r * W * std::cos(a);
-      T(1, 2) = 1.5 * r * H * std::sin(a);
-      WarpState w = last_good_;
-      w.H = last_good_.H * T;
-      if (warp_->type() == WarpType::Pose) continue;  // shifts only for the homography warp
-      starts.push_back(w);
+      const double a = 2 * kPi * k / std::max(1, options_.recovery_shifts);
+      const Eigen::Vector2d shift(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a));
+      Quad shifted = q;
+      for (Eigen::Vector2d& c : shifted) c += shift;
+      try {
+        starts.push_back(warp_->fromCorners(shifted));
+      } catch (const std::invalid_argument&) {
+        // no state fits the shifted corners (the pose warp): skip it
+      }
     }
     double best = -2;
     for (const WarpState& st : starts) {

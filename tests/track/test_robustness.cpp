@@ -196,5 +196,40 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
   EXPECT_LT(poseError(t.state().cMo, c1).translation_m, 0.04);
 }
 
+// The pose warp recovers with image shifts too: the target comes back from
+// a blank stretch half its size to the right, beyond the coarsest
+// level's reach from the last good estimate, but next to one of the shifts.
+TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
+  const PinholeCamera cam(500, 500, 319.5, 239.5, 640, 480);
+  const PlanarTarget target = PlanarTarget::builtin(1.0, 1.0);
+  const ViewRenderer renderer(cam, target);
+  const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(-0.2, 0.0, 2.6), Eigen::Vector3d(0.1, -0.05, 0.02));
+  const Quad q0 = projectCorners(cam, target, c0);
+  const double side = 0.5 * ((q0[1] - q0[0]).norm() + (q0[2] - q0[3]).norm());
+  // Half the size in x at the target's depth.
+  const Pose c1 = Pose::fromThetaU(c0.translation() + Eigen::Vector3d(0.5 * side * c0.translation().z() / 500, 0, 0),
+                                   Eigen::Vector3d(0.1, -0.05, 0.02));
+  const Quad truth = projectCorners(cam, target, c1);
+  const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(128));
+  LearnConfig c = small();
+  c.warp = WarpType::Pose;
+  c.camera = cam;
+  c.target_width_m = 1.0;
+  c.target_height_m = 1.0;
+  auto firstBack = [&](int shifts) {
+    TrackOptions o;
+    o.recovery_shifts = shifts;
+    HyperplaneTracker t(c, o);
+    t.initialize(renderer.render(c0), q0);
+    EXPECT_FALSE(t.track(blank).ok);
+    return t.track(renderer.render(c1));
+  };
+  const TrackStep with = firstBack(8);
+  EXPECT_TRUE(with.ok) << with.reason;
+  EXPECT_LT(cornerError(with.corners, truth), 1.0);
+  const TrackStep without = firstBack(0);
+  EXPECT_FALSE(without.ok && cornerError(without.corners, truth) < 1.0);
+}
+
 }  // namespace
 }  // namespace invjac
