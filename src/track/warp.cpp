@@ -1,5 +1,6 @@
 #include "invjac/track/warp.hpp"
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
@@ -111,8 +112,33 @@ WarpState PoseWarp::perturb(const WarpState& reference, const Eigen::VectorXd& d
 
 WarpState PoseWarp::correct(const WarpState& current, const WarpState& reference, const Eigen::VectorXd& dtheta) const {
   if (dtheta.size() != 6) throw std::invalid_argument("pose warp: expected 6 parameters");
-  const Pose& c0 = reference.cMo;
-  return fromPose(current.cMo * c0.inverse() * Pose::exp(Vector6d(dtheta)) * c0);
+  // The offset learning saw, in the template's own coordinates: W(d) =
+  // H(cMo0)^-1 H(perturb(cMo0, d)). Removing it from the current homography
+  // is exact for the image whatever the current pose (a rigid offset carried
+  // in the target frame is not: a tilt looks different from another tilt);
+  // the result is then read back as the nearest pose.
+  const Eigen::Matrix3d W = reference.H.inverse() * perturb(reference, dtheta).H;
+  Eigen::Matrix3d H = current.H * W.inverse();
+  return fromPose(poseFromHomography(H, current.cMo));
+}
+
+Pose PoseWarp::poseFromHomography(const Eigen::Matrix3d& H, const Pose& fallback) const {
+  // H ~ K [r1 r2 t] ref_to_plane: scale the first two columns to unit
+  // length (on average), then take the nearest rotation (polar decomposition).
+  const Eigen::Matrix3d M = camera_.K().inverse() * H * ref_to_plane_.inverse();
+  double lambda = 2.0 / (M.col(0).norm() + M.col(1).norm());
+  if (!std::isfinite(lambda)) return fallback;
+  if (M(2, 2) * lambda < 0) lambda = -lambda;  // the target in front of the camera
+  const Eigen::Matrix<double, 3, 2> A = lambda * M.leftCols<2>();
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix<double, 3, 2> R12 = svd.matrixU().leftCols<2>() * svd.matrixV().transpose();
+  Eigen::Matrix3d R;
+  R.col(0) = R12.col(0);
+  R.col(1) = R12.col(1);
+  R.col(2) = R12.col(0).cross(R12.col(1));
+  const Eigen::Vector3d t = lambda * M.col(2);
+  if (!R.allFinite() || !t.allFinite()) return fallback;
+  return Pose(R, t);
 }
 
 Eigen::VectorXd PoseWarp::drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const {

@@ -81,6 +81,12 @@ TEST(Warp, PoseWarpRoundTrips) {
   const WarpState back = w.correct(w.perturb(s, d), s, d);
   EXPECT_LT(poseError(back.cMo, cMo).translation_m, 1e-9);
   EXPECT_LT(poseError(back.cMo, cMo).rotation_rad, 1e-9);
+  // A pose's homography, at any scale and sign, gives the pose back.
+  for (double scale : {1.0, 3.7, -0.02}) {
+    const Pose p = w.poseFromHomography(scale * s.H, Pose());
+    EXPECT_LT(poseError(p, cMo).translation_m, 1e-9) << scale;
+    EXPECT_LT(poseError(p, cMo).rotation_rad, 1e-9) << scale;
+  }
   EXPECT_THROW(PoseWarp(200, 200, cam, 0.0, 1.0), std::invalid_argument);
 }
 

@@ -16,8 +16,10 @@
 //  - homography: perturb(H0, d) = H0 * W(d), W(d) the homography sending the
 //    reference corners c to c + d; correct(H, d) = H * W(d)^-1.
 //  - pose: perturb(cMo0, d) = exp(d)^-1 cMo0 (camera moved by twist d, as
-//    applyTwist); the offset is carried in the target frame,
-//    D = cMo0^-1 exp(d)^-1 cMo0, so correct(cMo, d) = cMo cMo0^-1 exp(d) cMo0.
+//    applyTwist). The offset is removed as a homography of the template,
+//    W(d) = H(cMo0)^-1 H(perturb(cMo0, d)): correct(cMo, d) is the pose
+//    nearest to H(cMo) W(d)^-1 (exact for the image at any pose, which a
+//    rigid offset carried in the target frame is not).
 //    This is exact for motions within the target plane and first-order
 //    otherwise.
 #include <Eigen/Core>
@@ -109,6 +111,9 @@ class PoseWarp : public WarpModel {
   const PinholeCamera& camera() const { return camera_; }
   double widthMetres() const { return width_m_; }
   double heightMetres() const { return height_m_; }
+  // The pose whose homography is nearest to H (scale from the first two
+  // columns, then the nearest rotation); `fallback` when H is degenerate.
+  Pose poseFromHomography(const Eigen::Matrix3d& H, const Pose& fallback) const;
 
  private:
   PinholeCamera camera_;
