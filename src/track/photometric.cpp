@@ -40,17 +40,14 @@ inline bool project(const double* h, double x, double y, double* u, double* t) {
 
 // A loss on each residual: the cost is 1/2 sum_k rho(r_k^2), rho'(0) = 1.
 struct PointLoss {
-  enum Kind { Squares, Cauchy, Tukey };
+  enum Kind { Squares, Tukey };
   Kind kind = Squares;
   double c = 1.0;  // scale, gray levels
 
   // rho(s) and rho'(s) for s = r^2.
   void evaluate(double s, double* rho, double* drho) const {
     const double c2 = c * c;
-    if (kind == Cauchy) {
-      *rho = c2 * std::log1p(s / c2);
-      *drho = 1.0 / (1.0 + s / c2);
-    } else if (kind == Tukey) {
+    if (kind == Tukey) {
       const double q = s < c2 ? 1.0 - s / c2 : 0.0;  // Tukey's biweight: no pull beyond c
       *rho = c2 / 3.0 * (1.0 - q * q * q);
       *drho = q * q;
@@ -262,11 +259,11 @@ Eigen::Matrix3d PhotometricAligner::align(const cv::Mat& image, const Eigen::Mat
     Hl /= Hl(2, 2);
     double h[8] = {Hl(0, 0), Hl(0, 1), Hl(0, 2), Hl(1, 0), Hl(1, 1), Hl(1, 2), Hl(2, 0), Hl(2, 1)};
     double gb[2] = {1.0, 0.0};
-    // Robust: a Cauchy solve (it pulls towards the template's inliers from
-    // far starts), then two of Tukey's biweight with patches of outliers left
-    // out (the second with the scale and patches at the first's result). The
-    // scale of each from the residuals where it starts: 2.385 and 4.685 sigma,
-    // 95 % efficiency on Gaussian residuals.
+    // Robust: least squares first (its basin is the widest; a robust loss
+    // scaled at a start several pixels off rejects the very edges that would
+    // bring it back), then twice Tukey's biweight with patches of outliers
+    // left out, each scaled at 4.685 robust sigmas (95 % efficiency on
+    // Gaussian residuals) of the residuals where it starts.
     const int rounds = options_.robust ? 3 : 1;
     bool usable = false;
     for (int round = 0; round < rounds; ++round) {
@@ -275,13 +272,13 @@ Eigen::Matrix3d PhotometricAligner::align(const cv::Mat& image, const Eigen::Mat
       std::copy(gb, gb + 2, gb_start);
       PointLoss loss;
       std::vector<char> excluded;
-      if (options_.robust) {
+      if (options_.robust && round > 0) {
         std::vector<double> abs_r;
         const double sigma = robustSpread(I, h, lv.points, lv.values, gb, &abs_r);
         if (sigma > 0) {
-          loss.kind = round == 0 ? PointLoss::Cauchy : PointLoss::Tukey;
-          loss.c = (round == 0 ? 2.385 : 4.685) * sigma;
-          if (round > 0) excluded = patchOutliers(abs_r, lv.cols, lv.rows, loss.c);
+          loss.kind = PointLoss::Tukey;
+          loss.c = 4.685 * sigma;
+          excluded = patchOutliers(abs_r, lv.cols, lv.rows, loss.c);
         }
       }
       ceres::Problem::Options popts;

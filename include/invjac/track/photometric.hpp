@@ -5,13 +5,13 @@
 // levels T(r_k); the gain a and bias b absorb lighting changes. Image
 // gradients come from central differences, sampled bilinearly.
 //
-// Robust mode (for frames with occluders) replaces the squares by a Cauchy
-// loss, then by Tukey's biweight, which leaves outliers no pull at all, each
-// scaled from the spread (MAD) of the residuals where it starts. Outliers come
-// in patches: in the Tukey solves a point also drops out when the median
-// residual of its 3 x 3 neighbourhood is an outlier's, so that occluder
-// pixels that happen to match the template do not drag the warp either
-// (blockwise weights, as in Hager & Belhumeur's robust SSD tracking).
+// Robust mode (for frames with occluders) follows the least squares solve by
+// two with Tukey's biweight, which leaves outliers no pull at all, scaled
+// from the spread (MAD) of the residuals where each starts. Outliers come in
+// patches: a point also drops out when the median residual of its 3 x 3
+// neighbourhood is an outlier's, so that occluder pixels that happen to
+// match the template do not drag the warp either (blockwise weights, as in
+// Hager & Belhumeur's robust SSD tracking).
 //
 // Used twice: as the tracker's optional final refinement (one level, full
 // resolution) and as the Lucas-Kanade baseline (a coarse-to-fine pyramid).
@@ -26,7 +26,7 @@ struct PhotometricOptions {
   int pyramid_levels = 1;          // 1: full resolution only
   int max_points = 4000;           // template pixels used per level (strided)
   double parameter_tolerance = 1e-8;
-  bool robust = false;             // Cauchy loss instead of squares (see above)
+  bool robust = false;             // Tukey solves after least squares (see above)
 };
 
 class PhotometricAligner {
