@@ -118,8 +118,7 @@ WarpState PoseWarp::correct(const WarpState& current, const WarpState& reference
   // in the target frame is not: a tilt looks different from another tilt);
   // the result is then read back as the nearest pose.
   const Eigen::Matrix3d W = reference.H.inverse() * perturb(reference, dtheta).H;
-  Eigen::Matrix3d H = current.H * W.inverse();
-  return fromPose(poseFromHomography(H, current.cMo));
+  return fromPose(poseFromHomography(current.H * W.inverse(), current.cMo));
 }
 
 Pose PoseWarp::poseFromHomography(const Eigen::Matrix3d& H, const Pose& fallback) const {

@@ -19,9 +19,9 @@
 //    applyTwist). The offset is removed as a homography of the template,
 //    W(d) = H(cMo0)^-1 H(perturb(cMo0, d)): correct(cMo, d) is the pose
 //    nearest to H(cMo) W(d)^-1 (exact for the image at any pose, which a
-//    rigid offset carried in the target frame is not).
-//    This is exact for motions within the target plane and first-order
-//    otherwise.
+//    rigid offset carried in the target frame is not). The nearest pose is
+//    still an approximation far from the reference tilt: the 6 twists learned
+//    there do not span the offsets another tilt produces (docs/tracker.md).
 #include <Eigen/Core>
 #include <memory>
 #include <string>
