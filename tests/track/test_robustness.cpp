@@ -216,11 +216,13 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
   c.camera = cam;
   c.target_width_m = 1.0;
   c.target_height_m = 1.0;
+  const cv::Mat f0 = renderer.render(c0);
+  const TrackerModel model = learnTrackerModel(f0, q0, c);  // learned once, for both trackers
   auto firstBack = [&](int shifts) {
     TrackOptions o;
     o.recovery_shifts = shifts;
-    HyperplaneTracker t(c, o);
-    t.initialize(renderer.render(c0), q0);
+    HyperplaneTracker t(model, o);
+    t.initialize(f0, q0);
     EXPECT_FALSE(t.track(blank).ok);
     return t.track(renderer.render(c1));
   };
