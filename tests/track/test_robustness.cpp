@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/io/track_file.hpp"
 #include "invjac/scene/dataset.hpp"
@@ -194,6 +195,35 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
   EXPECT_LT(cornerError(s.corners, truth), 1.0);
   // Depth is the least observable direction: 4 cm is under 2 % of it.
   EXPECT_LT(poseError(t.state().cMo, c1).translation_m, 0.04);
+}
+
+// The pose correction holds away from the pose J⊕ was learned at: a model
+// learned on a fronto-parallel view aligns a view tilted by 40° (measured:
+// 0.07 px from 16 px; the rigid offset carried in the target frame that
+// correct() used before ended 250 px off).
+TEST(PoseWarpTracking, AlignsAtATiltFarFromTheLearnedOne) {
+  const PinholeCamera cam(500, 500, 319.5, 239.5, 640, 480);
+  const PlanarTarget target = PlanarTarget::builtin(1.0, 1.0);
+  const ViewRenderer renderer(cam, target);
+  const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(0, 0, 2.4), Eigen::Vector3d(0, 0, 0));
+  const Pose c1 = Pose::fromThetaU(Eigen::Vector3d(0.05, 0, 2.4), Eigen::Vector3d(0, 40 * kDegree, 0.1));
+  LearnConfig c = small();
+  c.warp = WarpType::Pose;
+  c.camera = cam;
+  c.target_width_m = 1.0;
+  c.target_height_m = 1.0;
+  HyperplaneTracker t(learnTrackerModel(renderer.render(c0), projectCorners(cam, target, c0), c));
+  const cv::Mat f1 = renderer.render(c1);
+  const Quad truth = projectCorners(cam, target, c1);
+  t.initialize(f1, truth);
+  Vector6d xi;
+  xi << 0.03, -0.02, 0.04, 0.02, -0.02, 0.03;
+  const WarpState start = t.warp().fromCorners(projectCorners(cam, target, applyTwist(c1, xi)));
+  ASSERT_GT(cornerError(t.warp().imageCorners(start), truth), 4.0);
+  const WarpState s = t.align(f1, start);
+  std::printf("pose warp at a 40 deg tilt: %.3f px from %.1f px\n", cornerError(t.warp().imageCorners(s), truth),
+              cornerError(t.warp().imageCorners(start), truth));
+  EXPECT_LT(cornerError(t.warp().imageCorners(s), truth), 0.5);
 }
 
 // The pose warp recovers with image shifts too: the target comes back from
