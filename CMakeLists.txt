@@ -53,7 +53,7 @@ target_include_directories(invjac PUBLIC
 target_compile_options(invjac PRIVATE ${INVJAC_WARNINGS})
 target_link_libraries(invjac
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Ceres::ceres Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # header-only, not part of the API
+  nlohmann_json::nlohmann_json)  # header-only; io/json.hpp and the toJson() summaries use it
 # OpenCV's imported targets carry no include dirs on some distributions.
 target_include_directories(invjac SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 target_compile_definitions(invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")

@@ -15,11 +15,12 @@
 #include "invjac/core/progress.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/plot.hpp"
-#include "invjac/io/scenario.hpp"
+#include "invjac/servo/scenario_io.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/law.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/matrix_cache.hpp"
+#include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
 
 namespace fs = std::filesystem;
@@ -27,20 +28,6 @@ using nlohmann::json;
 using namespace invjac;
 
 namespace {
-
-void writeTrajectory(const std::string& path, const ServoResult& r) {
-  CsvTable t;
-  t.header = {"iteration", "translation_error_m", "rotation_error_deg", "feature_error", "u0", "v0", "u1", "v1",
-              "u2", "v2", "u3", "v3", "vx", "vy", "vz", "wx", "wy", "wz"};
-  for (const ServoStep& s : r.steps) {
-    std::vector<std::string> row = {std::to_string(s.iteration), formatNumber(s.translation_error_m),
-                                    formatNumber(s.rotation_error_rad * 180.0 / M_PI), formatNumber(s.feature_error)};
-    for (const auto& c : s.corners_px) row.push_back(formatNumber(c.x())), row.push_back(formatNumber(c.y()));
-    for (int i = 0; i < 6; ++i) row.push_back(formatNumber(s.twist(i)));
-    t.rows.push_back(row);
-  }
-  writeCsv(path, t);
-}
 
 void writeFigures(const std::string& dir, const ServoResult& r, const Scenario& sc) {
   std::vector<std::array<Eigen::Vector2d, 4>> corners;
@@ -85,20 +72,6 @@ void writeViews(const std::string& dir, const ServoResult& r) {
   }
 }
 
-json summaryOf(const ServoResult& r) {
-  return {{"converged", r.converged},
-          {"iterations", r.iterations},
-          {"final_translation_error_m", r.final_translation_error_m},
-          {"final_rotation_error_deg", r.final_rotation_error_deg},
-          {"points_left_image", r.points_left_image},
-          {"stop_reason", r.stop_reason},
-          {"learn_ms", r.learn_ms},
-          {"ms_per_iteration", r.ms_per_iteration},
-          {"render_ms", r.render_ms},
-          {"feature_ms", r.feature_ms},
-          {"control_ms", r.control_ms}};
-}
-
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                 const std::string& cache, bool video, bool json_out) {
   createDirectories(out, "output directory");
@@ -120,11 +93,11 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
     const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     const std::string dir = out + "/" + m;
     createDirectories(dir, "output directory");
-    writeTrajectory(dir + "/trajectory.csv", r);
+    writeTrajectoryCsv(dir + "/trajectory.csv", r);
     writeFigures(dir, r, sc);
     if (video) writeViews(dir, r);
-    summary["methods"][m] = summaryOf(r);
-    std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.4f %11.2f\n", m.c_str(), r.converged ? "yes" : "no",
+    summary["methods"][m] = toJson(r);
+    std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.4f %11.2f\n", m.c_str(), r.converged() ? "yes" : "no",
                 r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
                 r.points_left_image ? "yes" : "no", r.learn_ms, r.ms_per_iteration, 1000.0 * r.control_ms);
     std::fflush(stdout);

@@ -14,10 +14,10 @@
 
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
-#include "invjac/io/camera_json.hpp"
+#include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/target_json.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/scene/target_io.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/overlay.hpp"

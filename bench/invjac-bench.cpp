@@ -21,7 +21,7 @@
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"

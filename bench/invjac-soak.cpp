@@ -152,7 +152,7 @@ std::vector<Window> soakServo(const std::string& method, int runs, int window, b
     const ServoResult res = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     // Wall time of the whole run per iteration: the loop's own bookkeeping included.
     const double ms = msSince(t0) / std::max(1, res.iterations);
-    meter.add(ms, !res.converged, res.iterations, r + 1 == runs);
+    meter.add(ms, !res.converged(), res.iterations, r + 1 == runs);
   }
   return meter.windows();
 }

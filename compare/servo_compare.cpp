@@ -15,6 +15,7 @@
 #include "invjac/io/csv.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/loop.hpp"
+#include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
 #include "visp_servo.hpp"
 
@@ -32,30 +33,6 @@ std::unique_ptr<ServoLaw> makeAnyLaw(const std::string& m, const ServoContext& c
   for (VispServoKind k : kVispKinds)
     if (toString(k) == m) return makeVispLaw(k, ctx);
   return makeLaw(m, ctx);
-}
-
-json summaryOf(const ServoResult& r) {
-  return {{"converged", r.converged},
-          {"iterations", r.iterations},
-          {"final_translation_error_m", r.final_translation_error_m},
-          {"final_rotation_error_deg", r.final_rotation_error_deg},
-          {"points_left_image", r.points_left_image},
-          {"stop_reason", r.stop_reason},
-          {"learn_ms", r.learn_ms},
-          {"ms_per_iteration", r.ms_per_iteration}};
-}
-
-void writeTrajectory(const std::string& path, const ServoResult& r) {
-  CsvTable t;
-  t.header = {"iteration", "translation_error_m", "rotation_error_deg", "feature_error",
-              "u0", "v0", "u1", "v1", "u2", "v2", "u3", "v3"};
-  for (const ServoStep& s : r.steps) {
-    std::vector<std::string> row = {std::to_string(s.iteration), formatNumber(s.translation_error_m),
-                                    formatNumber(s.rotation_error_rad / kDegree), formatNumber(s.feature_error)};
-    for (const auto& c : s.corners_px) row.push_back(formatNumber(c.x())), row.push_back(formatNumber(c.y()));
-    t.rows.push_back(row);
-  }
-  writeCsv(path, t);
 }
 
 // Error-versus-iteration curves of every method on one axis (log scale).
@@ -192,20 +169,20 @@ json runServoComparison(const ServoCompareOptions& o) {
       r.method = m;
       const std::string dir = o.out_dir + "/servo/" + name + "/" + m;
       createDirectories(dir);
-      writeTrajectory(dir + "/trajectory.csv", r);
+      writeTrajectoryCsv(dir + "/trajectory.csv", r);
       std::vector<std::array<Eigen::Vector2d, 4>> corners;
       for (const ServoStep& s : r.steps) corners.push_back(s.corners_px);
-      const std::string status = r.converged ? "converged, " + std::to_string(r.iterations) + " it" : r.stop_reason;
+      const std::string status = r.converged() ? "converged, " + std::to_string(r.iterations) + " it" : toString(r.stop_reason);
       cells.push_back(cellOf(m, methodNames(),
                              drawTrajectoryPanel(corners, goal, sc.camera.width, sc.camera.height,
                                                  m + " (" + status + ")", 330)));
-      js[m] = summaryOf(r);
-      table.rows.push_back({name, m, r.converged ? "yes" : "no", std::to_string(r.iterations),
+      js[m] = toJson(r);
+      table.rows.push_back({name, m, r.converged() ? "yes" : "no", std::to_string(r.iterations),
                             formatNumber(r.final_translation_error_m), formatNumber(r.final_rotation_error_deg),
-                            r.points_left_image ? "yes" : "no", r.stop_reason, formatNumber(r.learn_ms),
+                            r.points_left_image ? "yes" : "no", toString(r.stop_reason), formatNumber(r.learn_ms),
                             formatNumber(r.ms_per_iteration)});
       std::fprintf(stderr, "  %-14s %-18s %-3s %5d it  t %.3g m  r %.3g deg  %.3f ms/it\n", name.c_str(), m.c_str(),
-                   r.converged ? "yes" : "no", r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
+                   r.converged() ? "yes" : "no", r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
                    r.ms_per_iteration);
       r.steps.shrink_to_fit();
       results.push_back(std::move(r));

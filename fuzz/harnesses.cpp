@@ -9,12 +9,12 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "invjac/io/camera_json.hpp"
+#include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/csv.hpp"
-#include "invjac/io/scenario.hpp"
-#include "invjac/io/sequence.hpp"
-#include "invjac/io/target_json.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/servo/scenario_io.hpp"
+#include "invjac/scene/sequence.hpp"
+#include "invjac/scene/target_io.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/track/model_io.hpp"
 
 namespace invjac::fuzz {

@@ -6,8 +6,8 @@
 #include <cstdlib>
 
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/sequence.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/scene/sequence.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/point_laws.hpp"
@@ -135,7 +135,7 @@ TEST(VispServo, PhotometricLawConvergesFromASmallDisplacement) {
   ServoOptions o;
   o.max_iterations = sanitized() ? 60 : 200;
   const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, start, o);
-  EXPECT_TRUE(r.converged) << r.stop_reason << " t " << r.final_translation_error_m << " r "
+  EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " t " << r.final_translation_error_m << " r "
                            << r.final_rotation_error_deg;
   // At the goal the error image is zero and so is the twist.
   const ViewRenderer renderer(sc.camera, *sc.target);

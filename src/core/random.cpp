@@ -30,6 +30,8 @@ Rng Rng::stream(std::uint64_t seed, std::uint64_t stream) {
   return Rng(a ^ rotl(b, 17));
 }
 
+std::uint64_t Rng::deriveSeed(std::uint64_t seed, std::uint64_t stream) { return Rng::stream(seed, stream).next(); }
+
 std::uint64_t Rng::next() {
   const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
   const std::uint64_t t = s_[1] << 17;

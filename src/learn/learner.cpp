@@ -122,6 +122,7 @@ Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen:
   // no caller ever receives one (e.g. overflow from absurd magnitudes).
   if (!J.allFinite()) throw std::runtime_error("learner: solution overflowed (features or perturbations too large)");
   d.train_residual = predictionResidual(J, dTheta, dX);
+  d.ridge = ridge;
   return J;
 }
 
@@ -159,6 +160,9 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
   if (!theta0.allFinite()) throw std::invalid_argument("learner: theta0 contains NaN or Inf");
   if (o.samples < 1) throw std::invalid_argument("learner: need N >= 1 samples, got " + std::to_string(o.samples));
   if (o.heldout_samples < 0) throw std::invalid_argument("learner: held-out sample count must be >= 0");
+  if (!std::isfinite(o.relative_ridge) || o.relative_ridge < 0)
+    throw std::invalid_argument("learner: relative ridge must be finite and non-negative, got " +
+                                std::to_string(o.relative_ridge));
   if (sampler.dimension() != theta0.size())
     throw std::invalid_argument("learner: sampler has dimension " + std::to_string(sampler.dimension()) +
                                 " but theta0 has " + std::to_string(theta0.size()));
@@ -168,12 +172,14 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
   if (r.x0.size() == 0) throw std::invalid_argument("learner: f returned no features");
   if (!r.x0.allFinite()) throw std::invalid_argument("learner: f(theta0) contains NaN or Inf");
 
-  const Eigen::MatrixXd dTheta = sampler.draw(o.samples, o.seed);
+  const std::uint64_t seed = o.drawSeed();
+  const Eigen::MatrixXd dTheta = sampler.draw(o.samples, seed);
   const Eigen::MatrixXd dX = featureDifferences(f, theta0, r.x0, dTheta, o.threads, o.progress, o.label);
-  r.J = solveInverseJacobian(dTheta, dX, o.ridge, o.rank_tolerance, o.solver, &r.diagnostics);
+  const double ridge = o.ridge + o.relative_ridge * dX.squaredNorm() / static_cast<double>(dX.rows());
+  r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics);
 
   if (o.heldout_samples > 0) {
-    const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, o.seed ^ kHeldoutSeedSalt);
+    const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, seed ^ kHeldoutSeedSalt);
     const Eigen::MatrixXd hX = featureDifferences(f, theta0, r.x0, hTheta, o.threads, false, o.label);
     r.diagnostics.heldout_residual = predictionResidual(r.J, hTheta, hX);
   }

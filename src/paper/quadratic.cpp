@@ -42,14 +42,15 @@ QuadraticResult runQuadratic(const QuadraticSetup& s) {
   const Eigen::MatrixXd jtilde = pseudoInverse(A).topRows(2);
 
   const UniformBoxSampler sampler(Eigen::Vector2d(s.half_range, s.half_range));
-  const Eigen::MatrixXd freshTheta = sampler.draw(s.fresh_samples, s.seed + 1000003);
+  const Eigen::MatrixXd freshTheta = sampler.draw(s.fresh_samples, Rng::deriveSeed(s.seed, 0));
   const Eigen::MatrixXd freshX = featureDifferences(f, origin, f(origin), freshTheta, 1);
 
   r.N = s.N;
   for (int N : s.N) {
     LearnOptions o;
     o.samples = N;
-    o.seed = s.seed + static_cast<std::uint64_t>(N);
+    o.seed = s.seed;
+    o.stream = static_cast<std::uint64_t>(N);  // N >= 1: never the fresh set's stream 0
     o.keep_samples = true;
     o.threads = 1;
     const LearnResult L = learnInverseJacobian(f, origin, sampler, o);

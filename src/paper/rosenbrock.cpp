@@ -109,7 +109,8 @@ Learned learn(const RosenbrockSetup& s) {
   };
   LearnOptions o;
   o.samples = s.perturbations;
-  o.seed = s.seed + 17;
+  o.seed = s.seed;
+  o.stream = 1;  // the probes use the seed itself
   o.threads = 1;
   const LearnResult r = learnInverseJacobian(f, Eigen::VectorXd::Zero(2), UniformBoxSampler(Eigen::Vector2d(1, 1)), o);
   L.J = r.J;

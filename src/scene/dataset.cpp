@@ -10,7 +10,7 @@
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
-#include "invjac/io/sequence.hpp"
+#include "invjac/scene/sequence.hpp"
 #include "invjac/scene/perturb.hpp"
 #include "invjac/scene/view.hpp"
 

@@ -1,13 +1,12 @@
 #include "invjac/servo/intensity_laws.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "invjac/core/angles.hpp"
-#include "invjac/core/progress.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/learner.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/interaction.hpp"
@@ -15,10 +14,6 @@
 
 namespace invjac {
 namespace {
-
-double millisecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void checkOptions(const IntensityLawOptions& o) {
   if (o.stages.empty()) throw std::invalid_argument("intensity law: no stages");
@@ -189,7 +184,7 @@ Prepared prepare(const ServoContext& context, const IntensityLawOptions& options
 std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& context,
                                                            const IntensityLawOptions& options) {
   const Prepared p = prepare(context, options);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const MatrixCache cache(context.cache_dir);
   const Pose cdMo = context.desired_cMo;
   const cv::Mat desired_view = p.renderer->renderFloat(cdMo);
@@ -204,34 +199,34 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
-    const std::uint64_t seed = context.seed * 1000003ull + k;
-    const std::string key = "jplus-intensity-v1;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
+    const std::string key = "jplus-intensity-v2;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
                             describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
                             spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
-                            ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(seed);
+                            ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(context.seed) +
+                            ";stage=" + std::to_string(k);
     if (auto cached = cache.load("jplus-intensity", key); cached && cached->rows() == 6 && cached->cols() == stage.x_star.size()) {
       stage.C = std::make_shared<const Eigen::MatrixXd>(std::move(*cached));
     } else {
-      const FunctionSampler sampler = displacementSampler(dist);
-      const Eigen::MatrixXd dTheta = sampler.draw(spec.samples, seed);
       const std::shared_ptr<ViewRenderer> renderer = p.renderer;
       const VectorFunction f = [renderer, features, cdMo](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
         return features->extract(renderer->renderFloat(applyTwist(cdMo, theta)));
       };
-      const Eigen::MatrixXd dX =
-          featureDifferences(f, Eigen::VectorXd::Zero(6), stage.x_star, dTheta, context.threads, context.progress,
-                             "learning J⊕ intensities, stage " + std::to_string(k + 1) + "/" +
-                                 std::to_string(options.stages.size()));
-      // Ridge relative to the mean squared feature difference per sample.
-      const double rho = spec.ridge * dX.squaredNorm() / static_cast<double>(dX.rows());
-      Eigen::MatrixXd C = solveInverseJacobian(dTheta, dX, rho);
-      cache.store("jplus-intensity", key, C);
-      stage.C = std::make_shared<const Eigen::MatrixXd>(std::move(C));
+      LearnOptions learn;
+      learn.samples = spec.samples;
+      learn.relative_ridge = spec.ridge;
+      learn.seed = context.seed;
+      learn.stream = k;
+      learn.threads = context.threads;
+      learn.progress = context.progress;
+      learn.label = "learning J⊕ intensities, stage " + std::to_string(k + 1) + "/" + std::to_string(options.stages.size());
+      LearnResult r = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), displacementSampler(dist), learn);
+      cache.store("jplus-intensity", key, r.J);
+      stage.C = std::make_shared<const Eigen::MatrixXd>(std::move(r.J));
       learned = true;
     }
     stages.push_back(std::move(stage));
   }
-  const double ms = learned ? millisecondsSince(t0) : 0.0;
+  const double ms = learned ? watch.ms() : 0.0;
   return std::make_unique<IntensityCascadeLaw>("jplus-intensity", context, options, std::move(stages), ms);
 }
 

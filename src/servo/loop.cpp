@@ -1,18 +1,27 @@
 #include "invjac/servo/loop.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/interrupt.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/scene/view.hpp"
 
 namespace invjac {
-namespace {
-using Clock = std::chrono::steady_clock;
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-}  // namespace
 
+std::string toString(StopReason reason) {
+  switch (reason) {
+    case StopReason::Converged: return "converged";
+    case StopReason::MaxIterations: return "max_iterations";
+    case StopReason::BehindCamera: return "behind_camera";
+    case StopReason::Diverged: return "diverged";
+    case StopReason::Stalled: return "stalled";
+    case StopReason::Interrupted: return "interrupted";
+  }
+  return "unknown";
+}
 ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTarget& target, const Pose& desired_cMo,
                      const Pose& initial_cMo, const ServoOptions& options) {
   ServoResult r;
@@ -23,7 +32,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
   if (const PinholeCamera* vc = law.viewCamera()) renderer = std::make_unique<ViewRenderer>(*vc, target);
   std::unique_ptr<ViewRenderer> full_renderer;
   if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target);
-  const double rot_tol = options.converged_rotation_deg * M_PI / 180.0;
+  const double rot_tol = options.converged_rotation_deg * kDegree;
   Pose cMo = initial_cMo;
   int still = 0;
   for (int it = 0;; ++it) {
@@ -44,36 +53,36 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
     }
     step.corners_px = obs.corners_px;
     r.final_translation_error_m = err.translation_m;
-    r.final_rotation_error_deg = err.rotation_rad * 180.0 / M_PI;
+    r.final_rotation_error_deg = err.rotation_rad / kDegree;
     const bool done = err.translation_m < options.converged_translation_m && err.rotation_rad < rot_tol;
-    if (behind) r.stop_reason = "behind_camera";
+    std::optional<StopReason> stop;
+    if (behind) stop = StopReason::BehindCamera;
     else if (!std::isfinite(err.translation_m) || err.translation_m > options.max_translation_error_m)
-      r.stop_reason = "diverged";
-    else if (done && options.stop_when_converged) r.stop_reason = "converged";
-    else if (still >= options.stall_iterations) r.stop_reason = "stalled";
-    else if (it >= options.max_iterations) r.stop_reason = done ? "converged" : "max_iterations";
-    else if (interrupted()) r.stop_reason = "interrupted";
-    if (!r.stop_reason.empty()) {
-      r.converged = r.stop_reason == "converged";
+      stop = StopReason::Diverged;
+    else if (done && options.stop_when_converged) stop = StopReason::Converged;
+    else if (still >= options.stall_iterations) stop = StopReason::Stalled;
+    else if (it >= options.max_iterations) stop = done ? StopReason::Converged : StopReason::MaxIterations;
+    else if (interrupted()) stop = StopReason::Interrupted;
+    if (stop) {
+      r.stop_reason = *stop;
       r.steps.push_back(step);
       break;
     }
-    const auto t0 = Clock::now();
+    Stopwatch watch;
     if (renderer) obs.view = renderer->renderFloat(cMo);
-    const auto t1 = Clock::now();
+    step.render_ms = watch.ms();
+    watch.restart();
     const Eigen::VectorXd x = law.features(obs);
-    const auto t2 = Clock::now();
+    step.feature_ms = watch.ms();
+    watch.restart();
     const Vector6d xi = law.control(x, obs);
-    const auto t3 = Clock::now();
-    step.render_ms = ms(t0, t1);
-    step.feature_ms = ms(t1, t2);
-    step.control_ms = ms(t2, t3);
+    step.control_ms = watch.ms();
     step.feature_error = law.featureError();
     step.twist = xi;
     if (full_renderer) r.views.push_back(full_renderer->render(cMo));
     r.steps.push_back(step);
     if (!xi.allFinite()) {
-      r.stop_reason = "diverged";
+      r.stop_reason = StopReason::Diverged;
       break;
     }
     still = xi.norm() < options.stall_twist ? still + 1 : 0;

@@ -1,8 +1,8 @@
 #include "invjac/servo/point_laws.hpp"
 
-#include <chrono>
 #include <stdexcept>
 
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/jacobian.hpp"
 #include "invjac/servo/interaction.hpp"
 
@@ -50,7 +50,7 @@ DisplacementDistribution defaultPointsDistribution(const ServoContext& context) 
 JPlusPointsLaw::JPlusPointsLaw(const ServoContext& context, const PointsLearning& learning)
     : camera_(context.camera), lambda_(context.lambda) {
   if (!context.target) throw std::invalid_argument("jplus-points: no target");
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const PlanarTarget target = *context.target;
   const Pose cdMo = context.desired_cMo;
   x_star_ = cornerFeatures(target, cdMo);
@@ -67,7 +67,7 @@ JPlusPointsLaw::JPlusPointsLaw(const ServoContext& context, const PointsLearning
   LearnResult result = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), sampler, options);
   J_ = std::make_shared<const Eigen::MatrixXd>(std::move(result.J));
   diag_ = std::make_shared<const LearnDiagnostics>(std::move(result.diagnostics));
-  learn_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  learn_ms_ = watch.ms();
 }
 
 Eigen::VectorXd JPlusPointsLaw::features(const Observation& obs) { return observedCorners(camera_, obs); }

@@ -65,7 +65,7 @@ std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
 }
 
 Pose studyDisplacement(const StudyLevel& level, double depth, std::uint64_t seed, int level_index, int trial) {
-  Rng rng = Rng::stream(seed, static_cast<std::uint64_t>(level_index) * 1000003ull + static_cast<std::uint64_t>(trial));
+  Rng rng = Rng::stream(Rng::deriveSeed(seed, static_cast<std::uint64_t>(level_index)), static_cast<std::uint64_t>(trial));
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double angle = level.rotation_deg * kDegree;
   if (level.kind == StudyLevel::Kind::Tilt) axis = randomUnit(rng);
@@ -99,7 +99,7 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
             std::unique_ptr<ServoLaw> law = laws[m]->clone();
             const ServoResult r =
                 runServo(*law, scenario.camera, *scenario.target, scenario.desired_cMo, initial, options.servo);
-            outcome[job * M + m] = r.converged ? r.iterations : -1;
+            outcome[job * M + m] = r.converged() ? r.iterations : -1;
           }
           progress.tick();
         },

@@ -20,8 +20,7 @@ Eigen::Matrix3d TemplateBaseline::homographyFor(const Quad& c) const {
 void TemplateBaseline::initialize(const cv::Mat& frame, const Quad& c) {
   const auto t0 = std::chrono::steady_clock::now();
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument(method() + ": expected a gray first frame");
-  const std::string problem = initialCornersProblem(c, frame.cols, frame.rows);
-  if (!problem.empty()) throw std::invalid_argument(problem);
+  checkInitialCorners(c, frame.cols, frame.rows);
   const Eigen::Vector2i size = templateSizeFor(c, options_.max_template_side);
   width_ = size.x();
   height_ = size.y();
@@ -36,30 +35,22 @@ void TemplateBaseline::initialize(const cv::Mat& frame, const Quad& c) {
 TrackStep TemplateBaseline::track(const cv::Mat& frame) {
   TrackStep step;
   Eigen::Matrix3d H = H_;
-  std::string reason;
   try {
     H = align(frame, H_, &step.iterations);
   } catch (const std::exception& e) {
-    reason = std::string("alignment failed: ") + e.what();
+    step.loss = LossReason::AlignmentFailed;
+    step.reason = toString(step.loss) + ": " + e.what();
   }
-  if (reason.empty()) {
-    const std::string q = quadProblem(corners(H), options_.loss.min_area_px);
-    if (!q.empty()) reason = "degenerate warp: " + q;
+  if (step.loss == LossReason::None) {
+    TemplateMatch m;
+    if (isValidQuad(corners(H), options_.loss.min_area_px)) {  // else lossTest says why, no sampling needed
+      Eigen::VectorXf x;
+      m.inside = sampleWarped(frame, H, grid_, x);
+      m.ncc = step.correlation = robustCorrelation(x, grid_values_, &m.inliers);
+    }
+    step.loss = lossTest(options_.loss, corners(H), m, &step.reason);
   }
-  if (reason.empty()) {
-    Eigen::VectorXf x;
-    const double inside = sampleWarped(frame, H, grid_, x);
-    double inliers = 0;
-    step.correlation = robustCorrelation(x, grid_values_, &inliers);
-    if (inside < options_.loss.min_inside)
-      reason = "target out of view";
-    else if (inliers < options_.loss.min_inliers)
-      reason = "too few samples agree with the template";
-    else if (step.correlation < options_.loss.min_correlation)
-      reason = "low correlation with the template";
-  }
-  step.ok = reason.empty();
-  step.reason = reason;
+  step.ok = step.loss == LossReason::None;
   if (step.ok) H_ = H;
   step.corners = corners(H_);
   return step;

@@ -78,24 +78,37 @@ double quadArea(const Quad& q) {
   return 0.5 * a;
 }
 
-std::string quadProblem(const Quad& q, double min_area) {
+std::string toString(QuadDefect defect) {
+  switch (defect) {
+    case QuadDefect::None: return "none";
+    case QuadDefect::NonFinite: return "non-finite";
+    case QuadDefect::Collinear: return "collinear";
+    case QuadDefect::NotConvex: return "not convex";
+    case QuadDefect::Mirrored: return "mirrored";
+    case QuadDefect::TooSmall: return "too small";
+  }
+  return "unknown";
+}
+
+QuadCheck checkQuad(const Quad& q, double min_area) {
   for (const auto& p : q)
-    if (!p.allFinite()) return "non-finite corner coordinate";
-  if (hasCollinearTriple(q)) return "three corners are collinear";
+    if (!p.allFinite()) return {QuadDefect::NonFinite, "non-finite corner coordinate"};
+  if (hasCollinearTriple(q)) return {QuadDefect::Collinear, "three corners are collinear"};
   // Convex with the TL,TR,BR,BL orientation: every turn has the same positive sign.
   int positive = 0, negative = 0;
   for (std::size_t i = 0; i < 4; ++i) {
     const double c = cross(q[(i + 1) % 4] - q[i], q[(i + 2) % 4] - q[(i + 1) % 4]);
     (c > 0 ? positive : negative)++;
   }
-  if (positive != 4 && negative != 4) return "quadrilateral is not convex (or its edges cross)";
-  if (negative == 4) return "corners are not in TL, TR, BR, BL order (mirrored quadrilateral)";
+  if (positive != 4 && negative != 4) return {QuadDefect::NotConvex, "quadrilateral is not convex (or its edges cross)"};
+  if (negative == 4)
+    return {QuadDefect::Mirrored, "corners are not in TL, TR, BR, BL order (mirrored quadrilateral)"};
   if (quadArea(q) < min_area) {
     std::ostringstream os;
     os << "quadrilateral area " << quadArea(q) << " px^2 is below " << min_area;
-    return os.str();
+    return {QuadDefect::TooSmall, os.str()};
   }
-  return "";
+  return {};
 }
 
 double cornerError(const Quad& a, const Quad& b) {

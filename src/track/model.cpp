@@ -40,6 +40,8 @@ std::unique_ptr<WarpModel> TrackerModel::makeWarp() const {
   return std::make_unique<HomographyWarp>(w, h);
 }
 
+int TrackerModel::parameters() const { return makeWarp()->dimension(); }
+
 WarpState TrackerModel::referenceState() const {
   if (config.warp == WarpType::Pose) {
     const PoseWarp warp(config.template_width, config.template_height, config.camera, config.target_width_m,

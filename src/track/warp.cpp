@@ -37,6 +37,13 @@ WarpState HomographyWarp::fromCorners(const Quad& corners) const {
   return s;
 }
 
+WarpState HomographyWarp::extrapolate(const WarpState& current, const WarpState& previous) const {
+  const Quad c = imageCorners(current), p = imageCorners(previous);
+  Quad next;
+  for (std::size_t i = 0; i < 4; ++i) next[i] = 2.0 * c[i] - p[i];
+  return fromCorners(next);
+}
+
 WarpState HomographyWarp::perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const {
   WarpState s = reference;
   s.H = reference.H * displacementHomography(dtheta);
@@ -103,6 +110,10 @@ WarpState PoseWarp::fromCorners(const Quad& corners) const {
   const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
   if (!(t.z() > 0)) throw std::invalid_argument("pose warp: the initial corners put the target behind the camera");
   return fromPose(Pose::fromThetaU(t, r));
+}
+
+WarpState PoseWarp::extrapolate(const WarpState& current, const WarpState& previous) const {
+  return fromPose(current.cMo * previous.cMo.inverse() * current.cMo);
 }
 
 WarpState PoseWarp::perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const {

@@ -10,7 +10,7 @@
 #include "../io/temp_dir.hpp"
 #include "child_process.hpp"
 #include "invjac/io/csv.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 #include "../common/datasets.hpp"
 
 namespace fs = std::filesystem;

@@ -6,9 +6,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "invjac/core/atomic_file.hpp"
-#include "invjac/io/camera_json.hpp"
+#include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/csv.hpp"
-#include "invjac/io/target_json.hpp"
+#include "invjac/scene/target_io.hpp"
 #include "temp_dir.hpp"
 #include "../common/errors.hpp"
 

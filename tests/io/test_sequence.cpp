@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "invjac/core/atomic_file.hpp"
-#include "invjac/io/sequence.hpp"
+#include "invjac/scene/sequence.hpp"
 #include "temp_dir.hpp"
 #include "../common/errors.hpp"
 

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "invjac/core/atomic_file.hpp"
-#include "invjac/io/sequence.hpp"
+#include "invjac/scene/sequence.hpp"
 #include "invjac/scene/dataset.hpp"
 
 namespace fs = std::filesystem;

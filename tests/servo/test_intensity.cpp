@@ -38,7 +38,7 @@ TEST(JPlusIntensity, ConvergesInEveryPaperScenarioAndStaysAtTheGoal) {
     const Scenario sc = paperScenario(name);
     auto law = learnedLaw().clone();
     const ServoResult r = run(*law, sc, sc.initialCMo());
-    EXPECT_TRUE(r.converged) << name << ": " << r.stop_reason << ", final " << r.final_translation_error_m << " m, "
+    EXPECT_TRUE(r.converged()) << name << ": " << toString(r.stop_reason) << ", final " << r.final_translation_error_m << " m, "
                              << r.final_rotation_error_deg << " deg";
     EXPECT_LT(r.iterations, 100) << name;  // measured 23-49
   }
@@ -61,7 +61,7 @@ TEST(Photometric, ConvergesFromASmallDisplacement) {
   auto law = makePhotometricLaw(sc.context(), o);
   const Pose cdMc = Pose::exp((Vector6d() << 0.03, -0.02, 0.05, 0.04, -0.03, 0.05).finished());
   const ServoResult r = run(*law, sc, cdMc.inverse() * sc.desired_cMo);
-  EXPECT_TRUE(r.converged) << r.stop_reason << " " << r.final_translation_error_m << " m";
+  EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " " << r.final_translation_error_m << " m";
 }
 
 TEST(Photometric, FailsAtTheLargeRolls) {
@@ -70,7 +70,7 @@ TEST(Photometric, FailsAtTheLargeRolls) {
   for (const char* name : {"paper-rot160", "paper-rot180"}) {
     const Scenario sc = paperScenario(name);
     auto law = makePhotometricLaw(sc.context(), o);
-    EXPECT_FALSE(run(*law, sc, sc.initialCMo()).converged) << name;
+    EXPECT_FALSE(run(*law, sc, sc.initialCMo()).converged()) << name;
   }
 }
 

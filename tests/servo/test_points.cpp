@@ -36,7 +36,7 @@ TEST(JPlusPoints, RankOfFeatureDifferencesIsEightNotSix) {
 TEST(JPlusPoints, ConvergesInEveryPaperScenario) {
   for (const auto& name : paperScenarioNames()) {
     const ServoResult r = run(name, "jplus-points");
-    EXPECT_TRUE(r.converged) << name << ": " << r.stop_reason << ", final " << r.final_translation_error_m << " m, "
+    EXPECT_TRUE(r.converged()) << name << ": " << toString(r.stop_reason) << ", final " << r.final_translation_error_m << " m, "
                              << r.final_rotation_error_deg << " deg";
     EXPECT_LT(r.final_translation_error_m, 0.01) << name;
     EXPECT_LT(r.final_rotation_error_deg, 1.0) << name;
@@ -57,17 +57,17 @@ TEST(JPlusPoints, NearlyPureRotationAt50DegreesWhereIbvsTranslates) {
 TEST(Ibvs, ClassicLawsFailAt180Degrees) {
   for (const char* m : {"ibvs-current", "ibvs-desired"}) {
     const ServoResult r = run("paper-rot180", m);
-    EXPECT_FALSE(r.converged) << m;
+    EXPECT_FALSE(r.converged()) << m;
   }
 }
 
 TEST(Ibvs, DesiredMatrixFailsAt160WhileCurrentDepthsSucceed) {
-  EXPECT_FALSE(run("paper-rot160", "ibvs-desired").converged);
-  EXPECT_TRUE(run("paper-rot160", "ibvs-current").converged);
+  EXPECT_FALSE(run("paper-rot160", "ibvs-desired").converged());
+  EXPECT_TRUE(run("paper-rot160", "ibvs-current").converged());
 }
 
 TEST(Ibvs, ConvergeFromTheComplexScenario) {
-  for (const char* m : {"ibvs-current", "ibvs-desired", "ibvs-mean"}) EXPECT_TRUE(run("paper-complex", m).converged) << m;
+  for (const char* m : {"ibvs-current", "ibvs-desired", "ibvs-mean"}) EXPECT_TRUE(run("paper-complex", m).converged()) << m;
 }
 
 TEST(JPlusPoints, LearningIsIndependentOfThreadCount) {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "invjac/io/scenario.hpp"
+#include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/law.hpp"
 
 namespace invjac {

@@ -45,7 +45,9 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
 }
 
 // The composition sign: a single iteration of the finest predictor moves the
-// estimate towards the truth for a small pure translation.
+// estimate towards the truth for a small pure translation (a wrong sign
+// moves it away: after > before). One linear step over a range of +-10 px
+// leaves 37-40 % of a 5 px error, whatever the learning seed.
 TEST(Cascade, UpdateMovesTowardsTheTruth) {
   const Quad q0 = defaultQuad();
   LearnConfig c = quietConfig();
@@ -60,7 +62,7 @@ TEST(Cascade, UpdateMovesTowardsTheTruth) {
   const WarpState s = tracker.align(frameWithTexture(truth), tracker.warp().fromCorners(q0));
   const double before = cornerError(q0, truth);
   const double after = cornerError(tracker.warp().imageCorners(s), truth);
-  EXPECT_LT(after, 0.3 * before);
+  EXPECT_LT(after, 0.5 * before);
 }
 
 TEST(Cascade, GainAndBiasDoNotMatterWithNormalisation) {

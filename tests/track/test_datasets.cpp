@@ -7,7 +7,7 @@
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"

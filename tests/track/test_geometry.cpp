@@ -20,13 +20,16 @@ TEST(Homography, MapsTheFourCornersExactly) {
 TEST(Homography, DegenerateQuadsAreRejected) {
   const Quad line = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 2), Eigen::Vector2d(0, 5)};
   EXPECT_THROW(homographyFromQuads(rectangleQuad(10, 10), line), std::invalid_argument);
-  EXPECT_NE(quadProblem(line).find("collinear"), std::string::npos);
+  EXPECT_EQ(checkQuad(line).defect, QuadDefect::Collinear);
+  EXPECT_NE(checkQuad(line).message.find("collinear"), std::string::npos);
   const Quad bowtie = {Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 10), Eigen::Vector2d(10, 0), Eigen::Vector2d(0, 10)};
-  EXPECT_NE(quadProblem(bowtie).find("convex"), std::string::npos);
+  EXPECT_EQ(checkQuad(bowtie).defect, QuadDefect::NotConvex);
   const Quad mirrored = {Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 10), Eigen::Vector2d(10, 10), Eigen::Vector2d(10, 0)};
-  EXPECT_NE(quadProblem(mirrored).find("order"), std::string::npos);
-  EXPECT_TRUE(quadProblem(rectangleQuad(10, 10)).empty());
-  EXPECT_FALSE(quadProblem(rectangleQuad(2, 2), 16.0).empty());  // too small
+  EXPECT_EQ(checkQuad(mirrored).defect, QuadDefect::Mirrored);
+  EXPECT_NE(checkQuad(mirrored).message.find("order"), std::string::npos);
+  EXPECT_TRUE(checkQuad(rectangleQuad(10, 10)).ok());
+  EXPECT_TRUE(checkQuad(rectangleQuad(10, 10)).message.empty());
+  EXPECT_EQ(checkQuad(rectangleQuad(2, 2), 16.0).defect, QuadDefect::TooSmall);
   EXPECT_NEAR(quadArea(rectangleQuad(10, 20)), 200.0, 1e-12);
 }
 

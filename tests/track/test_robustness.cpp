@@ -7,7 +7,7 @@
 
 #include "invjac/core/angles.hpp"
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/scene/dataset.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/track/baselines.hpp"

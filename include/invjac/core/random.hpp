@@ -16,6 +16,10 @@ class Rng {
   // An independent generator for sub-stream `stream` of this seed; used to give
   // each sample or frame its own stream so results never depend on threading.
   static Rng stream(std::uint64_t seed, std::uint64_t stream);
+  // The seed of sub-stream `stream` of `seed`, for work that itself draws
+  // many streams (a cascade level's samples, a study level's trials): the
+  // one way invjac derives a seed from another.
+  static std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t stream);
 
   std::uint64_t next();
   double uniform();                       // [0, 1)

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "invjac/learn/sampler.hpp"
@@ -31,22 +32,34 @@ enum class LearnSolver {
 struct LearnOptions {
   int samples = 100;            // N, number of learning perturbations
   int heldout_samples = 0;      // fresh perturbations for the held-out residual (0: none)
-  double ridge = 0.0;           // Tikhonov term rho: J = dTheta dXᵀ (dX dXᵀ + rho I)⁻¹
+  // Tikhonov term rho: J = dTheta dXᵀ (dX dXᵀ + rho I)⁻¹, with
+  // rho = ridge + relative_ridge * |dX|²_F / m: the relative part scales
+  // with the mean squared feature difference per feature, so one setting
+  // suits features of any magnitude (gray levels, normalised intensities).
+  double ridge = 0.0;
+  double relative_ridge = 0.0;
   // Singular values of dX below rank_tolerance are treated as zero. Negative:
   // the default max(m, N) * eps * sigma_max (as in numpy.linalg.matrix_rank).
   double rank_tolerance = -1.0;
   LearnSolver solver = LearnSolver::SVD;
   std::uint64_t seed = 1;       // fixes dTheta (and the held-out set) whatever the thread count
+  // Draw from sub-stream `stream` of seed (Rng::deriveSeed), e.g. one per
+  // cascade level, instead of from seed itself.
+  std::optional<std::uint64_t> stream;
   int threads = 0;              // 0: all hardware threads
   bool progress = false;        // progress on stderr
   std::string label = "learning J⊕";
   bool keep_samples = false;    // keep dTheta and dX in the result
+
+  // The seed the perturbations are drawn with (seed, or its sub-stream).
+  std::uint64_t drawSeed() const { return stream ? Rng::deriveSeed(seed, *stream) : seed; }
 };
 
 struct LearnDiagnostics {
   Eigen::VectorXd singular_values;  // of dX, descending
   int rank = 0;                     // numerical rank of dX
   double rank_tolerance = 0;        // the tolerance used for rank and truncation
+  double ridge = 0;                 // the Tikhonov term rho used (absolute)
   double train_residual = 0;        // RMS over samples of |J dx - dtheta| on the learning set
   double heldout_residual = -1;     // same on held-out perturbations (-1: not computed)
   double condition_number() const;  // sigma_max / sigma_rank (inf when rank is 0)
@@ -59,9 +72,12 @@ struct LearnResult {
   Eigen::VectorXd x0;          // f(theta0)
 };
 
-// Learns J⊕ of f around theta0 from sampler's perturbations.
+// Learns J⊕ of f around theta0 from sampler's perturbations: the one entry
+// point every J⊕ of invjac (tracker levels, servo stages, the paper's
+// examples) is learned through.
 // Throws std::invalid_argument for N < 1, a sampler of the wrong dimension,
-// an empty theta0, or f returning non-finite values or sizes that vary.
+// an empty theta0, a negative or non-finite ridge, or f returning
+// non-finite values or sizes that vary.
 LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd& theta0,
                                  const PerturbationSampler& sampler, const LearnOptions& options = {});
 

@@ -37,16 +37,28 @@ struct ServoStep {
   double render_ms = 0, feature_ms = 0, control_ms = 0;
 };
 
+// Why a servo run stopped.
+enum class StopReason {
+  Converged,      // within the convergence tolerances
+  MaxIterations,  // the iteration budget ran out short of the goal
+  BehindCamera,   // a corner of the target came closer than min_depth_m
+  Diverged,       // non-finite twist, or the error beyond max_translation_error_m
+  Stalled,        // the twist stayed below stall_twist for stall_iterations
+  Interrupted,    // SIGINT/SIGTERM (core/interrupt.hpp)
+};
+// The names JSON and CSV outputs use: "converged", "max_iterations",
+// "behind_camera", "diverged", "stalled", "interrupted".
+std::string toString(StopReason reason);
+
 struct ServoResult {
   std::string method;
   std::vector<ServoStep> steps;
-  bool converged = false;
+  StopReason stop_reason = StopReason::MaxIterations;
+  bool converged() const { return stop_reason == StopReason::Converged; }
   int iterations = 0;                 // control iterations made
   double final_translation_error_m = 0;
   double final_rotation_error_deg = 0;
   bool points_left_image = false;     // some corner left the image at some iteration
-  std::string stop_reason;            // converged, max_iterations, behind_camera, diverged, stalled,
-                                      // interrupted (SIGINT/SIGTERM, core/interrupt.hpp)
   double learn_ms = 0;
   double render_ms = 0, feature_ms = 0, control_ms = 0;  // means per iteration
   double ms_per_iteration = 0;

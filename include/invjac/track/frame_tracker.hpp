@@ -9,12 +9,25 @@
 
 namespace invjac {
 
+// Why a frame is reported lost.
+enum class LossReason {
+  None,             // tracked
+  AlignmentFailed,  // the method's optimiser gave up (baselines)
+  NonFiniteWarp,
+  DegenerateWarp,   // the quadrilateral folds, is mirrored or too small
+  OutOfView,        // too few of the template's samples inside the frame
+  FewInliers,       // too few samples agree with the template
+  LowCorrelation,   // the agreeing samples correlate too weakly with it
+};
+std::string toString(LossReason reason);  // "tracked", "alignment failed", "non-finite warp", ...
+
 struct TrackStep {
   Quad corners;            // the estimate (the last good one when lost)
   bool ok = true;          // false: the target is considered lost in this frame
   double correlation = 0;  // NCC of the samples with the template
   int iterations = 0;      // predictor / optimiser iterations spent
-  std::string reason;      // why the frame is lost ("" when ok)
+  LossReason loss = LossReason::None;
+  std::string reason;      // toString(loss) with the details, for people ("" when ok)
 };
 
 class FrameTracker {
@@ -39,5 +52,18 @@ struct LossOptions {
   double min_inside = 0.7;       // share of the template's samples inside the frame
   double min_area_px = 25;       // smaller (or folded) quadrilaterals: lost
 };
+
+// How well an estimate matches the template on a frame: robust NCC of the
+// agreeing samples, the share of the samples inside the frame, and the share
+// of those that agree.
+struct TemplateMatch {
+  double ncc = 0, inside = 0, inliers = 0;
+};
+
+// The loss test shared by all methods: why an estimate with these image
+// corners and this match is not a track (None when it is). `message` gets
+// the reason with its details.
+LossReason lossTest(const LossOptions& options, const Quad& corners, const TemplateMatch& match,
+                    std::string* message = nullptr);
 
 }  // namespace invjac

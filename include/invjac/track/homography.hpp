@@ -34,11 +34,21 @@ Quad quadFromVector(const Eigen::Matrix<double, 8, 1>& v);
 // in which templates are described.
 Quad rectangleQuad(double width, double height);
 
-// Why a quad is unusable as a warp of a template ("" when it is fine): a
-// non-finite coordinate, collinear corners, a non-convex or self-crossing
-// (twisted) quadrilateral, or an area below min_area.
-std::string quadProblem(const Quad& q, double min_area = 1.0);
-inline bool isValidQuad(const Quad& q, double min_area = 1.0) { return quadProblem(q, min_area).empty(); }
+// What makes a quad unusable as a warp of a template.
+enum class QuadDefect { None, NonFinite, Collinear, NotConvex, Mirrored, TooSmall };
+std::string toString(QuadDefect defect);  // "none", "non-finite", "collinear", ...
+
+struct QuadCheck {
+  QuadDefect defect = QuadDefect::None;
+  std::string message;  // what is wrong, for people ("" when fine)
+  bool ok() const { return defect == QuadDefect::None; }
+};
+
+// Checks a quad: finite coordinates, no three corners collinear, convex
+// with the TL, TR, BR, BL orientation (not twisted, not mirrored), and an
+// area of at least min_area.
+QuadCheck checkQuad(const Quad& q, double min_area = 1.0);
+inline bool isValidQuad(const Quad& q, double min_area = 1.0) { return checkQuad(q, min_area).ok(); }
 
 // Signed area (positive for TL,TR,BR,BL in image coordinates, y down).
 double quadArea(const Quad& q);

@@ -23,7 +23,8 @@ Eigen::Vector2i templateSizeFor(const Quad& corners, int max_side);
 // below the number of parameters).
 TrackerModel learnTrackerModel(const cv::Mat& frame, const Quad& corners, const LearnConfig& config);
 
-// Why these corners cannot start a track in an image of this size ("" if fine).
-std::string initialCornersProblem(const Quad& corners, int image_width, int image_height);
+// Throws std::invalid_argument saying why these corners cannot start a
+// track in an image of this size (degenerate, not convex, outside it).
+void checkInitialCorners(const Quad& corners, int image_width, int image_height);
 
 }  // namespace invjac

@@ -61,7 +61,7 @@ struct TrackerModel {
   Pose reference_pose;         // pose warp: the pose the template was learned at
   double learn_ms = 0;
 
-  int parameters() const { return config.warp == WarpType::Pose ? 6 : 8; }
+  int parameters() const;  // the warp's dimension
   // The warp model this model was learned for.
   std::unique_ptr<WarpModel> makeWarp() const;
   // Pose warp: the state the cascade was learned around (correct() needs it).

@@ -8,7 +8,7 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 
 namespace invjac {
 

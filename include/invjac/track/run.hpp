@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "invjac/io/frame_source.hpp"
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 #include "invjac/track/frame_tracker.hpp"
 
 namespace invjac {

@@ -8,13 +8,14 @@
 // the implied corner motion is small (level_exit of its range; min_update_px
 // on the last level). Each level starts from the best state visited so far.
 //
-// Frame to frame the pass starts from the previous estimate (or a
-// constant-velocity prediction). A frame whose result fails the loss test
-// (NCC with the template, share inside the image, a valid quadrilateral) is
-// retried from the last good estimate and from a few coarse shifts around it;
-// if all fail the frame is reported lost and the last good estimate kept.
+// A frame goes through named phases: predict (the previous estimate, or a
+// constant-velocity extrapolation by the warp), first pass, robust pass
+// (when the match is imperfect: occluders), refinement (optional), verify
+// (the loss test: a valid quadrilateral, share inside the image, agreement
+// and NCC with the template), recover (when the verification fails: passes
+// from the last good estimate and from coarse shifts around it), then accept
+// or reject (the frame is lost and the last good estimate kept).
 #include <memory>
-#include <optional>
 
 #include "invjac/track/frame_tracker.hpp"
 #include "invjac/track/learning.hpp"
@@ -54,16 +55,7 @@ struct TrackOptions {
   }();
 };
 
-// The sample residual of a state, with the samples the prediction leaves
-// out (outside the frame; in a robust pass also outliers such as an
-// occluder). Buffers are reused from one iteration to the next.
-struct SampleResidual {
-  Eigen::VectorXf raw, dx;       // gray levels; dx = x - x_ref, 0 where missing
-  std::vector<char> inside, present;
-  std::vector<int> missing;      // ascending
-  std::vector<float> scratch;
-  double cost = 0;               // what align() minimises over the states it visits
-};
+class Cascade;  // private: one pass of the cascade (src/track/cascade.hpp)
 
 class HyperplaneTracker : public FrameTracker {
  public:
@@ -81,35 +73,47 @@ class HyperplaneTracker : public FrameTracker {
   const WarpModel& warp() const { return *warp_; }
   const WarpState& state() const { return state_; }
 
-  // One cascade pass from `start` on `frame` (levels first_level onwards);
-  // returns the state that matched the template best and counts iterations
-  // (used by tests and the convergence study). robust: leave outlying
-  // samples out.
-  WarpState align(const cv::Mat& frame, const WarpState& start, int* iterations = nullptr, bool robust = false,
-                  std::size_t first_level = 0) const;
-  // Robust NCC with the template (features.hpp) over the samples inside the
-  // frame for state s, with the share of samples inside and the share of the
-  // inside ones that agree.
-  double correlation(const cv::Mat& frame, const WarpState& s, double* inside = nullptr, double* inliers = nullptr) const;
+  // One plain cascade pass from `start` on `frame`, without the robust pass,
+  // refinement or loss test: what a single-frame alignment from a given
+  // start reaches (convergence studies). Throws std::logic_error before
+  // initialize().
+  WarpState align(const cv::Mat& frame, const WarpState& start) const;
+  // How well state s matches the template on `frame` (the loss test's input).
+  TemplateMatch match(const cv::Mat& frame, const WarpState& s) const;
+
+  ~HyperplaneTracker() override;
+  HyperplaneTracker(HyperplaneTracker&&) noexcept;
+  HyperplaneTracker& operator=(HyperplaneTracker&&) noexcept;
 
  private:
-  // Samples the frame at s into r: dx over the present samples, normalised on
-  // them alone to the reference's statistics there (so a gain/bias change
-  // still cancels when part of the target is hidden).
-  void residual(const cv::Mat& frame, const WarpState& s, bool robust, SampleResidual& r) const;
-  // How well state s matches the template on a frame (correlation() with
-  // its shares), and "" when that makes s a plausible track, else why not.
-  struct Match {
-    double ncc = 0, inside = 0, inliers = 0;
+  // An estimate of the frame's state and how well it matches the template.
+  struct Candidate {
+    WarpState state;
+    TemplateMatch match;
   };
-  Match match(const cv::Mat& frame, const WarpState& s) const;
-  std::string lossReason(const WarpState& s, const Match& mt) const;
+  // The phases of track(), in order.
+  WarpState predict() const;  // where the search starts
+  Candidate firstPass(const cv::Mat& frame, const WarpState& start, TrackStep& step) const;
+  // Something covers part of the target: a pass that leaves outlying
+  // samples out, kept when it matches better.
+  void robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step);
+  void refine(const cv::Mat& frame, Candidate& c) const;
+  LossReason verify(const Candidate& c, std::string* message) const;
+  // Searches from the last good estimate and shifts of it; true when a
+  // candidate passes the loss test.
+  bool recover(const cv::Mat& frame, Candidate& c, TrackStep& step) const;
+  void accept(const Candidate& c, TrackStep& step);
+  void reject(LossReason reason, std::string message, TrackStep& step);
+
+  const Cascade& cascade() const;
 
   LearnConfig learn_;
   TrackOptions options_;
-  std::optional<TrackerModel> model_;
+  // On the heap, as the warp: the cascade refers to both, and a moved
+  // tracker keeps them where they are.
+  std::unique_ptr<TrackerModel> model_;
   std::unique_ptr<WarpModel> warp_;
-  WarpState reference_;
+  std::unique_ptr<Cascade> cascade_;
   WarpState state_, previous_, last_good_;
   bool have_previous_ = false;
   bool occluded_ = false;

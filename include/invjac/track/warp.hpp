@@ -59,6 +59,10 @@ class WarpModel {
   virtual Eigen::VectorXd drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const = 0;
   // Parameter change -> approximate RMS corner motion in pixels (early exit).
   virtual double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const = 0;
+  // Constant-velocity prediction: the state that moves on from `current` as
+  // `current` moved on from `previous`. Throws std::invalid_argument when no
+  // state fits the prediction.
+  virtual WarpState extrapolate(const WarpState& current, const WarpState& previous) const = 0;
 
   double width() const { return width_; }
   double height() const { return height_; }
@@ -82,6 +86,8 @@ class HomographyWarp : public WarpModel {
   // Each corner coordinate uniform in +-fraction of the template width / height.
   Eigen::VectorXd drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const override;
   double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
+  // Each image corner moves on by its last displacement.
+  WarpState extrapolate(const WarpState& current, const WarpState& previous) const override;
 
   // W(d): reference corners c -> c + d.
   Eigen::Matrix3d displacementHomography(const Eigen::VectorXd& d) const;
@@ -107,6 +113,8 @@ class PoseWarp : public WarpModel {
   // up to fraction / 2 rad and roll up to fraction rad.
   Eigen::VectorXd drawPerturbation(const WarpState& reference, double fraction, Rng& rng) const override;
   double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
+  // The camera repeats its last motion: cMo (cMo_prev)^-1 cMo.
+  WarpState extrapolate(const WarpState& current, const WarpState& previous) const override;
 
   const PinholeCamera& camera() const { return camera_; }
   double widthMetres() const { return width_m_; }

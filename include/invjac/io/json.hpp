@@ -1,5 +1,5 @@
 #pragma once
-// Private helpers for strict JSON objects: parse with a context, reject
+// Helpers for strict JSON objects (nlohmann::json): parse with a context, reject
 // unknown fields, typed access with errors that name the field. Every
 // failure is a std::runtime_error whose message starts with the context.
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace invjac::detail {
+namespace invjac::io {
 
 // Any nlohmann exception (syntax errors, but also out_of_range for numbers
 // such as 1e999) becomes a runtime_error naming the file.
@@ -79,4 +79,4 @@ inline std::string stringField(const nlohmann::json& j, const char* name, const 
   return asString(requireField(j, name, context), name, context);
 }
 
-}  // namespace invjac::detail
+}  // namespace invjac::io

@@ -1,4 +1,4 @@
-#include "invjac/io/sequence.hpp"
+#include "invjac/scene/sequence.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,10 +7,10 @@
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
-#include "invjac/io/camera_json.hpp"
+#include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/csv.hpp"
-#include "invjac/io/target_json.hpp"
-#include "json_fields.hpp"
+#include "invjac/scene/target_io.hpp"
+#include "invjac/io/json.hpp"
 
 namespace fs = std::filesystem;
 
@@ -137,7 +137,7 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   const fs::path meta = d / "meta.json";
   if (fs::exists(meta)) {
     meta_json_ = readText(meta.string());
-    detail::parseJsonObject(meta_json_, meta.string());  // validates
+    io::parseJsonObject(meta_json_, meta.string());  // validates
   }
 }
 
@@ -190,7 +190,7 @@ void SequenceWriter::finish(const std::vector<Corners>& corners, const std::vect
   writeGroundTruthCsv((d / "groundtruth.csv").string(), corners);
   if (!poses.empty()) writePosesCsv((d / "poses.csv").string(), poses);
   if (!meta_json.empty()) {
-    detail::parseJsonObject(meta_json, "meta.json");
+    io::parseJsonObject(meta_json, "meta.json");
     writeTextAtomic((d / "meta.json").string(), meta_json + (meta_json.back() == '\n' ? "" : "\n"));
   }
 }

@@ -1,14 +1,14 @@
-#include "invjac/io/camera_json.hpp"
+#include "invjac/geometry/camera_io.hpp"
 
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
-#include "json_fields.hpp"
+#include "invjac/io/json.hpp"
 
 namespace invjac {
 
 PinholeCamera parseCameraJson(const std::string& json_text, const std::string& context) {
-  using namespace detail;
+  using namespace io;
   const nlohmann::json j = parseJsonObject(json_text, context);
   rejectUnknownFields(j, {"fx", "fy", "cx", "cy", "width", "height"}, context);
   PinholeCamera cam(numberField(j, "fx", context), numberField(j, "fy", context), numberField(j, "cx", context),

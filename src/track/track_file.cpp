@@ -1,4 +1,4 @@
-#include "invjac/io/track_file.hpp"
+#include "invjac/track/track_file.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,18 +1,18 @@
-#include "invjac/io/target_json.hpp"
+#include "invjac/scene/target_io.hpp"
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
-#include "json_fields.hpp"
+#include "invjac/io/json.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 
 TargetSpec parseTargetJson(const std::string& json_text, const std::string& context) {
-  using namespace detail;
+  using namespace io;
   const nlohmann::json j = parseJsonObject(json_text, context);
   rejectUnknownFields(j, {"texture", "width_m", "height_m"}, context);
   TargetSpec spec;

@@ -1,4 +1,4 @@
-#include "invjac/io/scenario.hpp"
+#include "invjac/servo/scenario_io.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -7,7 +7,7 @@
 
 #include "invjac/core/angles.hpp"
 #include "invjac/core/atomic_file.hpp"
-#include "json_fields.hpp"
+#include "invjac/io/json.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -19,12 +19,12 @@ namespace {
 const std::string kContext = "scenario";
 
 void checkKeys(const json& j, const std::string& where, std::initializer_list<const char*> allowed) {
-  detail::rejectUnknownFields(j, allowed, kContext, where);
+  io::rejectUnknownFields(j, allowed, kContext, where);
 }
 
-double number(const json& j, const std::string& what) { return detail::asNumber(j, what, kContext); }
+double number(const json& j, const std::string& what) { return io::asNumber(j, what, kContext); }
 
-int integer(const json& j, const std::string& what) { return detail::asInteger(j, what, kContext); }
+int integer(const json& j, const std::string& what) { return io::asInteger(j, what, kContext); }
 
 Eigen::Vector3d vector3(const json& j, const std::string& what) {
   if (!j.is_array() || j.size() != 3) throw std::invalid_argument("scenario: '" + what + "' must be an array of 3 numbers");
@@ -42,7 +42,7 @@ Pose pose(const json& j, const std::string& where, const Pose& fallback) {
 }  // namespace
 
 Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, const std::string& name) {
-  const json j = detail::parseJson(text, "scenario '" + name + "'");
+  const json j = io::parseJson(text, "scenario '" + name + "'");
   Scenario s;
   s.name = name;
   checkKeys(j, "", {"camera", "target", "desired_cMo", "initial_displacement", "lambda", "max_iterations", "learning"});
@@ -68,7 +68,7 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
     const json& t = j["target"];
     checkKeys(t, "target", {"texture", "width_m", "height_m"});
     if (t.contains("texture")) {
-      s.texture = detail::asString(t["texture"], "target.texture", kContext);
+      s.texture = io::asString(t["texture"], "target.texture", kContext);
     }
     if (t.contains("width_m")) width_m = number(t["width_m"], "target.width_m");
     if (t.contains("height_m")) height_m = number(t["height_m"], "target.height_m");
