@@ -16,7 +16,7 @@
 int main(int argc, char** argv) {
   invjac::installInterruptHandler();
   CLI::App app{"Writes a synthetic sequence folder: frames/NNNN.png, groundtruth.csv, poses.csv, camera.json, "
-               "target.json + texture.png and meta.json (DESIGN.md). Camera 640x480, f = 500 px; target about "
+               "target.json + texture.png and meta.json (docs/design.md). Camera 640x480, f = 500 px; target about "
                "250 px wide in the image."};
   invjac::DatasetOptions opt;
   std::string motion = "slow";

@@ -1,6 +1,6 @@
 // invjac-track: track a planar template through a video, an image pattern, a
 // sequence folder or a camera, with the learned hyperplane tracker or a
-// baseline (DESIGN.md, "Command lines").
+// baseline (docs/design.md, "Command lines").
 #include <CLI/CLI.hpp>
 
 #include <cstdio>

@@ -15,7 +15,7 @@ using nlohmann::json;
 namespace invjac {
 namespace {
 
-// Scenario files report errors as "scenario: ..." (DESIGN.md's strict JSON).
+// Scenario files report errors as "scenario: ..." (strict JSON: docs/scenario.md).
 const std::string kContext = "scenario";
 
 void checkKeys(const json& j, const std::string& where, std::initializer_list<const char*> allowed) {
@@ -47,7 +47,7 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
   s.name = name;
   checkKeys(j, "", {"camera", "target", "desired_cMo", "initial_displacement", "lambda", "max_iterations", "learning"});
   if (j.contains("camera")) {
-    // Same fields as camera.json (DESIGN.md).
+    // Same fields as camera.json (docs/design.md, "Sequence folders"), all optional here.
     const json& c = j["camera"];
     checkKeys(c, "camera", {"fx", "fy", "cx", "cy", "width", "height"});
     if (c.contains("fx")) s.camera.fx = number(c["fx"], "camera.fx");

@@ -30,7 +30,7 @@ TEST(CameraJson, RoundTrip) {
   EXPECT_EQ(back.cy, cam.cy);
   EXPECT_EQ(back.width, 800);
   EXPECT_EQ(back.height, 600);
-  // The DESIGN.md example parses.
+  // The example of docs/design.md parses.
   const PinholeCamera d =
       parseCameraJson(R"({"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480})");
   EXPECT_EQ(d.cx, 320.0);

@@ -1,5 +1,5 @@
 #pragma once
-// Four image points in DESIGN.md's corner order: top-left, top-right,
+// Four image points in the corner order of docs/design.md: top-left, top-right,
 // bottom-right, bottom-left. The scene projects a target to Corners, the
 // tracker's warps are quadrilaterals of the same type.
 #include <Eigen/Core>

@@ -1,7 +1,7 @@
 #pragma once
 // SE(3) poses and twists.
 //
-// Conventions (DESIGN.md): cMo maps target points into the camera frame,
+// Conventions (docs/design.md, "Frames, poses and twists"): cMo maps target points into the camera frame,
 // X_c = cMo * X_o. A twist is (v, w) = (vx, vy, vz, wx, wy, wz) in the current
 // camera frame; moving the camera by twist xi gives cMo' = exp(xi)^-1 * cMo.
 // Rotations are exchanged as theta-u vectors (axis times angle, radians).

@@ -1,5 +1,5 @@
 #pragma once
-// camera.json (DESIGN.md): {"fx":…, "fy":…, "cx":…, "cy":…, "width":…, "height":…}.
+// camera.json (docs/design.md): {"fx":…, "fy":…, "cx":…, "cy":…, "width":…, "height":…}.
 // All six fields are required; width and height are integers; unknown fields
 // are errors. Every error is a std::runtime_error naming the file (or the
 // `context` given) and the field.

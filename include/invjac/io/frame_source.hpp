@@ -1,7 +1,7 @@
 #pragma once
 // Frames for the tracker from any of the sources invjac-track accepts: a
 // video file, an image pattern (frames/%04d.png), a sequence folder
-// (DESIGN.md: SRC/frames/0000.png, ...) or a camera index ("0").
+// (docs/design.md: SRC/frames/0000.png, ...) or a camera index ("0").
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>

@@ -1,10 +1,10 @@
 #pragma once
-// Scenario files (DESIGN.md "scenario file"): JSON with optional blocks
-// camera, target, desired_cMo, initial_displacement, lambda, max_iterations,
+// Scenario files (docs/scenario.md): JSON with optional blocks camera,
+// target, desired_cMo, initial_displacement, lambda, max_iterations,
 // learning. Missing fields take the defaults of invjac::Scenario (the
-// paper's set-up); unknown fields, wrong types and impossible values are
-// errors (std::invalid_argument naming the field), a missing or malformed
-// file a std::runtime_error naming the path.
+// paper's set-up). Errors name the field or the file: a missing or
+// malformed file, unknown fields and wrong types are std::runtime_error,
+// impossible values std::invalid_argument.
 #include <string>
 
 #include "invjac/servo/scenario.hpp"

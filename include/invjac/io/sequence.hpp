@@ -1,5 +1,5 @@
 #pragma once
-// Sequence folders (DESIGN.md), what datasets/NAME/ holds:
+// Sequence folders (docs/design.md), what datasets/NAME/ holds:
 //   frames/0000.png, 0001.png, …   8-bit gray frames
 //   groundtruth.csv                frame,x0,y0,x1,y1,x2,y2,x3,y3 (corners TL, TR, BR, BL)
 //   poses.csv                      frame,tx,ty,tz,ux,uy,uz (cMo, metres, theta-u radians)

@@ -1,5 +1,5 @@
 #pragma once
-// target.json (DESIGN.md): {"texture": "texture.png", "width_m":…, "height_m":…},
+// target.json (docs/design.md): {"texture": "texture.png", "width_m":…, "height_m":…},
 // the texture path relative to the JSON file ("builtin" names the project's
 // own texture). All three fields are required; unknown fields are errors.
 #include <string>

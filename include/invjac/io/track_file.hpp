@@ -1,5 +1,5 @@
 #pragma once
-// Track files (DESIGN.md): CSV `frame,x0,y0,x1,y1,x2,y2,x3,y3,status`, status
+// Track files (docs/design.md): CSV `frame,x0,y0,x1,y1,x2,y2,x3,y3,status`, status
 // `ok` or `lost`. The reader also accepts ground-truth files (same columns
 // without status), so both load through readCornerTrack.
 #include <string>

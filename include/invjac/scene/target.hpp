@@ -1,7 +1,7 @@
 #pragma once
 // A planar textured target: a gray texture and its metric size.
 //
-// Target frame (DESIGN.md): origin at the centre, X along the texture's
+// Target frame (docs/design.md): origin at the centre, X along the texture's
 // columns, Y along its rows, Z away from a camera that faces it. The
 // texture's outer pixel edges are the target's corners: texture coordinates
 // (-0.5, -0.5) and (W-0.5, H-0.5) are the top-left and bottom-right corners.

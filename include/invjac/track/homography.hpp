@@ -2,7 +2,7 @@
 // Plane-to-image homographies described by where they send 4 corners, and the
 // geometric sanity checks the tracker relies on.
 //
-// Corner order everywhere: TL, TR, BR, BL (DESIGN.md). A Quad is 4 points.
+// Corner order everywhere: TL, TR, BR, BL (docs/design.md). A Quad is 4 points.
 #include <Eigen/Core>
 #include <array>
 #include <string>
@@ -43,7 +43,7 @@ inline bool isValidQuad(const Quad& q, double min_area = 1.0) { return quadProbl
 // Signed area (positive for TL,TR,BR,BL in image coordinates, y down).
 double quadArea(const Quad& q);
 
-// RMS over the 4 corners of the distance between a and b (DESIGN.md's corner error).
+// RMS over the 4 corners of the distance between a and b (the corner error of docs/design.md).
 double cornerError(const Quad& a, const Quad& b);
 
 // Parses "x0,y0,x1,y1,x2,y2,x3,y3"; throws std::invalid_argument explaining
