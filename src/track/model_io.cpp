@@ -17,8 +17,8 @@ namespace invjac {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'N', 'V', 'J', 'A', 'C', 'T', 'M'};
-// v2 adds each level's precision matrix (missing-sample prediction); v1
-// files still load, without it.
+// Version 2 carries each level's precision matrix (missing-sample
+// prediction); version 1 files, which lack it, are still read.
 constexpr std::uint32_t kVersion = 2;
 
 template <typename T>
@@ -57,7 +57,7 @@ nlohmann::json configJson(const TrackerModel& m) {
 }
 
 // Points (2 m), reference and raw reference (2 m), each level's J⊕ (n m) and,
-// from v2 on, the levels that have one their precision matrix (m m).
+// in version 2, the precision matrix (m m) of each level that has one.
 std::size_t payloadFloats(std::size_t m, std::size_t n, std::size_t levels, std::size_t precisions) {
   return 2 * m + 2 * m + levels * n * m + precisions * m * m;
 }

@@ -127,7 +127,9 @@ TEST(Csv, ParsesAndRejectsRaggedRows) {
   EXPECT_THROW(parseCsv(""), std::runtime_error);
 }
 
-// Found by fuzzing: a stray CR survived parsing and changed on the way back.
+// The CSV dialect has no quoting, so what could not be read back unchanged
+// (a stray CR, a comma inside a field) is refused, not passed through
+// (fuzz/regressions/csv/stray-cr.csv).
 TEST(Csv, WhatCannotRoundTripIsAnError) {
   EXPECT_TRUE(contains(errorOf([] { parseCsv("a,b\n1\r\r,2\n", "x.csv"); }), "x.csv: line 2 holds a control character"));
   EXPECT_THROW(formatCsv(CsvTable{{"a", "b"}, {{"1,5", "2"}}}), std::invalid_argument);
@@ -136,7 +138,8 @@ TEST(Csv, WhatCannotRoundTripIsAnError) {
   EXPECT_EQ(parseCsv(formatCsv(tabs)).header, tabs.header);
 }
 
-// Found by fuzzing: nlohmann reports 1e999 as out_of_range, not parse_error.
+// nlohmann reports 1e999 as out_of_range, not parse_error: it must still
+// become a malformed-JSON error (fuzz/regressions/camera_json/number-overflow.json).
 TEST(CameraJson, HugeNumbersAreMalformedJsonNotACrash) {
   const std::string e = errorOf([] { parseCameraJson(R"({"fx": 10e2679})", "cam.json"); });
   EXPECT_TRUE(contains(e, "cam.json: malformed JSON")) << e;

@@ -141,8 +141,9 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
   fs::remove_all(dir);
 }
 
-// Format v1 (before the precision matrices) still loads; such a model
-// tracks, leaving missing samples at zero instead of predicting without them.
+// Format-1 files, which carry no precision matrices, still load; such a
+// model tracks, leaving missing samples at zero instead of predicting
+// without them.
 TEST(ModelFilesV1, OldFormatLoadsWithoutPrecision) {
   const TrackerModel v1 = loadTrackerModel(std::string(INVJAC_SOURCE_DIR) + "/fuzz/corpus/tracker_model/homography.model");
   ASSERT_FALSE(v1.levels.empty());

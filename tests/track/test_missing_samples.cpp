@@ -30,7 +30,7 @@ class MissingSamples : public ::testing::Test {
     model_ = nullptr;
   }
   // The same model without its precision matrices: missing samples are
-  // then zeroed (what models saved in format v1 do).
+  // then zeroed (as for a model read from a format-1 file).
   static TrackerModel withoutPrecision() {
     TrackerModel m = *model_;
     for (CascadeLevel& l : m.levels) l.precision.resize(0, 0);

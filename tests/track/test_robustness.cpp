@@ -147,7 +147,7 @@ TEST(Refinement, CeresRefinementTightensTheCascade) {
 }
 
 // A striped bar over a quarter of the target: least squares is dragged off
-// by it, the reweighted (Cauchy) refinement is not.
+// by it, the robust (Tukey) refinement is not.
 TEST(Refinement, RobustRefinementIgnoresAnOccluder) {
   const Quad q0 = testing::defaultQuad();
   const Quad ref = rectangleQuad(200, 200);
@@ -199,8 +199,9 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
 
 // The pose correction holds away from the pose J⊕ was learned at: a model
 // learned on a fronto-parallel view aligns a view tilted by 40° (measured:
-// 0.07 px from 16 px; the rigid offset carried in the target frame that
-// correct() used before ended 250 px off).
+// 0.07 px from 16 px). This is why the offset is removed as a homography of
+// the template: a rigid offset carried in the target frame does not hold
+// here, since a tilt seen from another tilt does not look the same.
 TEST(PoseWarpTracking, AlignsAtATiltFarFromTheLearnedOne) {
   const PinholeCamera cam(500, 500, 319.5, 239.5, 640, 480);
   const PlanarTarget target = PlanarTarget::builtin(1.0, 1.0);

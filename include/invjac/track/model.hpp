@@ -46,7 +46,8 @@ struct CascadeLevel {
   Eigen::MatrixXf J;           // J⊕: parameters x points
   // (dX dXᵀ + ridge I)⁻¹, points x points: lets the level predict from the
   // samples that are present (occluded or outside the frame ones left out,
-  // learn/missing_features.hpp). Empty for models saved before format v2.
+  // learn/missing_features.hpp). Empty for a model read from a format-1
+  // file, which has none.
   Eigen::MatrixXf precision;
   int rank = 0;                // numerical rank of dX
   double train_residual = 0;   // RMS |J dx - dtheta| on the learning set

@@ -1,14 +1,17 @@
 #pragma once
 // Saving and loading tracker models.
 //
-// Format (version 1, little-endian): the 8 bytes "INVJACTM", a uint32
-// version, a uint64 length and that many bytes of JSON describing the
-// configuration (warp, layout, points, normalisation, ranges, template
-// size, camera and target size for the pose warp, reference pose, learning
-// seed and samples), then the float32 payload: points (m x 2), reference
-// features (m), raw reference gray levels (m), and per level J⊕ (n x m,
-// row-major). The JSON also records the payload size, so a truncated file
-// is detected before anything is used.
+// Format (version 2, little-endian; docs/design.md, "Tracker model files"):
+// the 8 bytes "INVJACTM", a uint32 version, a uint64 length and that many
+// bytes of JSON describing the configuration (warp, layout, points,
+// normalisation, ranges, template size, camera and target size for the pose
+// warp, reference pose, learning seed and samples, and per level whether it
+// stores a precision matrix), then the float32 payload: points (m x 2),
+// reference features (m), raw reference gray levels (m), per level J⊕ (n x m,
+// row-major), and the m x m precision matrix of each level that has one.
+// The JSON also records the payload size, so a truncated file is detected
+// before anything is used. Version 1 files (no precision matrices) are read
+// too.
 #include <string>
 
 #include "invjac/track/model.hpp"
