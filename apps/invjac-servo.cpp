@@ -30,7 +30,7 @@ using namespace invjac;
 namespace {
 
 void writeFigures(const std::string& dir, const ServoResult& r, const Scenario& sc) {
-  std::vector<std::array<Eigen::Vector2d, 4>> corners;
+  std::vector<Corners> corners;
   for (const auto& s : r.steps) corners.push_back(s.corners_px);
   const auto goal = projectCorners(sc.camera, *sc.target, sc.desired_cMo);
   saveImage(dir + "/image_trajectories.png",

@@ -103,7 +103,7 @@ int run(int argc, char** argv) {
   std::optional<std::vector<TrackRow>> gt;
   if (!gt_path.empty()) gt = readCornerTrack(gt_path);
 
-  Quad init_corners;
+  Corners init_corners;
   if (!init.empty()) {
     init_corners = parseQuad(init);
   } else if (gt && !gt->empty() && gt->front().frame == 0) {

@@ -12,9 +12,9 @@
 namespace invjac {
 namespace {
 
-const Quad& movedQuad() {
-  static const Quad q = [] {
-    Quad m = bench::benchQuad();
+const Corners& movedQuad() {
+  static const Corners q = [] {
+    Corners m = bench::benchQuad();
     const double d[8] = {3, 2, 4, 1, 2, 3, 3, 2};  // ~3 px: a typical frame-to-frame motion
     for (std::size_t i = 0; i < 4; ++i) m[i] += Eigen::Vector2d(d[2 * i], d[2 * i + 1]);
     return m;

@@ -70,7 +70,7 @@ nlohmann::json speed(const std::string& input, int max_frames, bool quiet) {
 
 nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::uint64_t seed, const std::string& csv,
                            const std::vector<std::string>& methods, const LearnConfig& learn, bool quiet) {
-  const Quad q0 = bench::benchQuad();
+  const Corners q0 = bench::benchQuad();
   const cv::Mat frame = bench::benchFrame(q0);
   HyperplaneTracker inv{learn};
   inv.initialize(frame, q0);
@@ -98,10 +98,10 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
       parallelFor(static_cast<std::size_t>(trials), [&](std::size_t k) {
         // Same perturbation for every method: stream (seed, trial) at this sigma.
         Rng rng = Rng::stream(seed + static_cast<std::uint64_t>(sigma * 1000), k);
-        Quad start = q0;
+        Corners start = q0;
         for (auto& p : start) p += Eigen::Vector2d(rng.normal(0, sigma), rng.normal(0, sigma));
         if (!isValidQuad(start, 25.0)) return;  // a folded start cannot be aligned by any method: counts as failure
-        Quad result = start;
+        Corners result = start;
         const auto t0 = Clock::now();
         try {
           if (m == "invjac") {

@@ -8,13 +8,13 @@
 
 namespace invjac::bench {
 
-inline Quad benchQuad() {
+inline Corners benchQuad() {
   return {Eigen::Vector2d(220, 140), Eigen::Vector2d(420, 140), Eigen::Vector2d(420, 340), Eigen::Vector2d(220, 340)};
 }
 
-inline cv::Mat benchFrame(const Quad& corners) {
+inline cv::Mat benchFrame(const Corners& corners) {
   static const cv::Mat texture = builtinTexture(256);
-  Quad edges = rectangleQuad(texture.cols, texture.rows);
+  Corners edges = rectangleQuad(texture.cols, texture.rows);
   for (auto& p : edges) p -= Eigen::Vector2d(0.5, 0.5);
   const Eigen::Matrix3d H = homographyFromQuads(edges, corners);
   cv::Mat Hcv(3, 3, CV_64F);

@@ -16,7 +16,7 @@ cv::Point toPoint(const Eigen::Vector2d& p, double scale) {
   return cv::Point(static_cast<int>(std::lround(p.x() * scale * 16)), static_cast<int>(std::lround(p.y() * scale * 16)));
 }
 
-void drawQuad(cv::Mat& img, const Quad& q, double scale, const cv::Scalar& color, int thickness) {
+void drawQuad(cv::Mat& img, const Corners& q, double scale, const cv::Scalar& color, int thickness) {
   for (std::size_t k = 0; k < 4; ++k) {
     const int t = k == 0 ? thickness + 1 : thickness;  // the top edge shows the orientation
     cv::line(img, toPoint(q[k], scale), toPoint(q[(k + 1) % 4], scale), color, t, cv::LINE_AA, 4);
@@ -28,7 +28,7 @@ void label(cv::Mat& img, const std::string& s, cv::Point at, double scale, const
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
 }
 
-void dashedQuad(cv::Mat& img, const Quad& q, double scale, const cv::Scalar& color, int thickness) {
+void dashedQuad(cv::Mat& img, const Corners& q, double scale, const cv::Scalar& color, int thickness) {
   for (std::size_t k = 0; k < 4; ++k) {
     const Eigen::Vector2d a = q[k] * scale, d = q[(k + 1) % 4] * scale - a;
     const double len = d.norm();
@@ -91,8 +91,8 @@ cv::Mat drawOverlayGrid(const std::vector<cv::Mat>& frames, const std::vector<in
   return titled(body, title, footer);
 }
 
-cv::Mat drawTrajectoryPanel(const std::vector<std::array<Eigen::Vector2d, 4>>& corners,
-                            const std::array<Eigen::Vector2d, 4>& goal, int image_width, int image_height,
+cv::Mat drawTrajectoryPanel(const std::vector<Corners>& corners,
+                            const Corners& goal, int image_width, int image_height,
                             const std::string& title, int panel_width) {
   // The image rectangle takes 76 % of the panel width; the rest is margin.
   const double s = 0.76 * panel_width / image_width;
@@ -108,7 +108,7 @@ cv::Mat drawTrajectoryPanel(const std::vector<std::array<Eigen::Vector2d, 4>>& c
                      static_cast<int>(std::lround((top + mx + (p.y() + 0.5) * s) * 16)));
   };
   const auto finite = [](const Eigen::Vector2d& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() < 1e6; };
-  const auto outline = [&](const std::array<Eigen::Vector2d, 4>& q, const cv::Scalar& color) {
+  const auto outline = [&](const Corners& q, const cv::Scalar& color) {
     for (std::size_t k = 0; k < 4; ++k)
       if (finite(q[k]) && finite(q[(k + 1) % 4])) cv::line(img, P(q[k]), P(q[(k + 1) % 4]), color, 1, cv::LINE_AA, 4);
   };

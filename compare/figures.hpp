@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "invjac/geometry/corners.hpp"
 #include "invjac/track/homography.hpp"
 
 namespace invjac {
@@ -13,7 +14,7 @@ namespace invjac {
 struct QuadLayer {
   std::string label;
   cv::Scalar color;  // BGR
-  std::vector<Quad> quads;   // one per overlay frame
+  std::vector<Corners> quads;   // one per overlay frame
   std::vector<bool> ok;      // drawn dashed when false (lost)
 };
 
@@ -28,8 +29,8 @@ cv::Mat drawOverlayGrid(const std::vector<cv::Mat>& frames, const std::vector<in
 // One servo run's image trajectories for a montage: the image rectangle with
 // a margin (paths that leave the image stay visible up to it), each corner's
 // path, start (circle) and goal (cross), start and goal quadrilaterals.
-cv::Mat drawTrajectoryPanel(const std::vector<std::array<Eigen::Vector2d, 4>>& corners,
-                            const std::array<Eigen::Vector2d, 4>& goal, int image_width, int image_height,
+cv::Mat drawTrajectoryPanel(const std::vector<Corners>& corners,
+                            const Corners& goal, int image_width, int image_height,
                             const std::string& title, int panel_width);
 
 // Writes a PNG atomically with zlib's strongest compression (figures go into docs/).

@@ -170,7 +170,7 @@ json runServoComparison(const ServoCompareOptions& o) {
       const std::string dir = o.out_dir + "/servo/" + name + "/" + m;
       createDirectories(dir);
       writeTrajectoryCsv(dir + "/trajectory.csv", r);
-      std::vector<std::array<Eigen::Vector2d, 4>> corners;
+      std::vector<Corners> corners;
       for (const ServoStep& s : r.steps) corners.push_back(s.corners_px);
       const std::string status = r.converged() ? "converged, " + std::to_string(r.iterations) + " it" : toString(r.stop_reason);
       cells.push_back(cellOf(m, methodNames(),

@@ -85,7 +85,7 @@ struct SequenceRun {
 };
 
 // Every method on one source; frames for the overlays are kept on the way.
-SequenceRun runSequence(const std::string& name, const std::string& spec, const Quad& init,
+SequenceRun runSequence(const std::string& name, const std::string& spec, const Corners& init,
                         const std::vector<TrackRow>* gt, const TrackingCompareOptions& o, bool scale_overlays) {
   SequenceRun run;
   const std::string dir = o.out_dir + "/tracks/" + name;
@@ -144,9 +144,9 @@ void writeOverlay(const std::string& path, const std::string& title, const Seque
   savePng(path, drawOverlayGrid(run.overlay_frames, run.overlay_numbers, layers, gt ? &g : nullptr, panel_width, title));
 }
 
-Quad perturbQuad(const Quad& q, double sigma, Rng& rng) {
+Corners perturbQuad(const Corners& q, double sigma, Rng& rng) {
   for (int attempt = 0; attempt < 1000; ++attempt) {
-    Quad p = q;
+    Corners p = q;
     for (auto& c : p) c += Eigen::Vector2d(rng.normal(0, sigma), rng.normal(0, sigma));
     if (isValidQuad(p, 25.0)) return p;
   }
@@ -156,7 +156,7 @@ Quad perturbQuad(const Quad& q, double sigma, Rng& rng) {
 json convergenceExperiment(const TrackingCompareOptions& o) {
   const SequenceReader reader(o.convergence_dataset);
   const cv::Mat frame = reader.frame(0);
-  const Quad truth = reader.groundTruth().at(0);
+  const Corners truth = reader.groundTruth().at(0);
   const std::vector<std::string> methods = trackingMethodNames();
   json j = {{"dataset", fs::path(o.convergence_dataset).filename().string()},
             {"sigmas_px", o.sigmas},
@@ -190,8 +190,8 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
         // Same start for every method: a pure function of (seed, sigma, trial).
         const auto sigma_key = static_cast<std::uint64_t>(std::llround(o.sigmas[si] * 1000));
         Rng rng = Rng::stream(o.seed, sigma_key * 1000000 + static_cast<std::uint64_t>(t));
-        const Quad start = perturbQuad(truth, o.sigmas[si], rng);
-        Quad result = start;
+        const Corners start = perturbQuad(truth, o.sigmas[si], rng);
+        Corners result = start;
         int it = 0;
         const auto t0 = std::chrono::steady_clock::now();
         try {

@@ -16,7 +16,7 @@ struct TrackingCompareOptions {
   std::vector<std::string> datasets;   // sequence folders (datasets/NAME)
   std::string real_pattern;            // e.g. .../mire-2/image.%04d.pgm ("" : skipped)
   std::string real_name = "mire-2";
-  Quad real_init{};                    // corners of the real sequence's first frame
+  Corners real_init{};                    // corners of the real sequence's first frame
   int max_frames = 0;                  // 0: all
   std::vector<int> overlay_frames = {0, 50, 99};  // per sequence (real: scaled to its length)
   // Convergence frequency: template = frame 0 of convergence_dataset at its ground truth.

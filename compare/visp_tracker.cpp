@@ -36,7 +36,7 @@ VispTemplateTracker::VispTemplateTracker(VispTrackerKind kind, const VispTracker
 
 VispTemplateTracker::~VispTemplateTracker() = default;
 
-void VispTemplateTracker::build(const cv::Mat& frame, const Quad& corners) const {
+void VispTemplateTracker::build(const cv::Mat& frame, const Corners& corners) const {
   tracker_.reset();  // it refers to the warp: release it first
   if (kind_ == VispTrackerKind::SsdEsm)
     warp_ = std::make_unique<vpTemplateTrackerWarpHomographySL3>();
@@ -74,7 +74,7 @@ void VispTemplateTracker::build(const cv::Mat& frame, const Quad& corners) const
   last_p_.assign(p.data, p.data + p.size());
 }
 
-void VispTemplateTracker::initialize(const cv::Mat& frame, const Quad& corners) {
+void VispTemplateTracker::initialize(const cv::Mat& frame, const Corners& corners) {
   const auto t0 = std::chrono::steady_clock::now();
   TemplateBaseline::initialize(frame, corners);  // validates the corners, builds the loss-test grid
   initial_ = corners;
@@ -89,13 +89,13 @@ void VispTemplateTracker::rebuild() const {
   build(initial_frame_, initial_);
 }
 
-Quad VispTemplateTracker::cornersFor(const std::vector<double>& pv) const {
+Corners VispTemplateTracker::cornersFor(const std::vector<double>& pv) const {
   vpColVector p(static_cast<unsigned>(pv.size()));
   for (unsigned i = 0; i < p.size(); ++i) p[i] = pv[i];
   // ViSP's warps are stateful: coefficients (SL3) and the projective
   // denominator must be computed before warpX.
   warp_->computeCoeff(p);
-  Quad out;
+  Corners out;
   for (std::size_t k = 0; k < 4; ++k) {
     vpColVector X1(2), X2(2);
     X1[0] = initial_[k].x();  // ViSP's warp points are (u, v) = (x, y)
@@ -107,9 +107,9 @@ Quad VispTemplateTracker::cornersFor(const std::vector<double>& pv) const {
   return out;
 }
 
-std::vector<double> VispTemplateTracker::parametersFor(const Quad& target) const {
+std::vector<double> VispTemplateTracker::parametersFor(const Corners& target) const {
   auto residual = [&](const std::vector<double>& q) {
-    const Quad c = cornersFor(q);
+    const Corners c = cornersFor(q);
     Eigen::VectorXd r(8);
     for (std::size_t k = 0; k < 4; ++k) r.segment<2>(static_cast<Eigen::Index>(2 * k)) = c[k] - target[k];
     return r;
@@ -143,14 +143,14 @@ Eigen::Matrix3d VispTemplateTracker::align(const cv::Mat& frame, const Eigen::Ma
   const bool continues = (H - last_H_).norm() <= 1e-9 * (1.0 + H.norm());
   // A restart follows a lost frame, i.e. a diverged alignment: start from a fresh tracker (see rebuild()).
   if (!continues && rebuild_on_restart_) rebuild();
-  const Quad c = alignCorners(frame, continues ? corners(last_H_) : corners(H), iterations);
+  const Corners c = alignCorners(frame, continues ? corners(last_H_) : corners(H), iterations);
   last_H_ = homographyFor(c);
   return last_H_;
 }
 
-Quad VispTemplateTracker::alignCorners(const cv::Mat& frame, const Quad& start, int* iterations) const {
+Corners VispTemplateTracker::alignCorners(const cv::Mat& frame, const Corners& start, int* iterations) const {
   if (!tracker_) throw std::logic_error(method() + ": align before initialize");
-  const Quad current = cornersFor(last_p_);
+  const Corners current = cornersFor(last_p_);
   if (cornerError(current, start) > 1e-6) {
     last_p_ = parametersFor(start);
     vpColVector p(static_cast<unsigned>(last_p_.size()));

@@ -43,13 +43,13 @@ class VispTemplateTracker : public TemplateBaseline {
 
   std::string method() const override { return toString(kind_); }
   // Learns ViSP's reference zone on `frame` (plus the shared template and loss grid).
-  void initialize(const cv::Mat& frame, const Quad& corners) override;
+  void initialize(const cv::Mat& frame, const Corners& corners) override;
   // Starts ViSP from homography H (reference -> image) and runs track().
   Eigen::Matrix3d align(const cv::Mat& frame, const Eigen::Matrix3d& H, int* iterations) const override;
 
   // One ViSP alignment on `frame` starting from corners `start` (the
   // convergence study); returns the corners it ends at.
-  Quad alignCorners(const cv::Mat& frame, const Quad& start, int* iterations = nullptr) const;
+  Corners alignCorners(const cv::Mat& frame, const Corners& start, int* iterations = nullptr) const;
 
   // Builds ViSP's tracker again from the initial frame and corners. A
   // diverged track() leaves state behind in ViSP's tracker that changes the
@@ -63,12 +63,12 @@ class VispTemplateTracker : public TemplateBaseline {
   void prepare() override {}
   // ViSP warp parameters whose warp sends the initial corners to `target`
   // (Gauss-Newton on the 4 corners, from the current parameters).
-  std::vector<double> parametersFor(const Quad& target) const;
-  Quad cornersFor(const std::vector<double>& p) const;
+  std::vector<double> parametersFor(const Corners& target) const;
+  Corners cornersFor(const std::vector<double>& p) const;
 
   VispTrackerKind kind_;
   VispTrackerSettings settings_;
-  void build(const cv::Mat& frame, const Quad& corners) const;
+  void build(const cv::Mat& frame, const Corners& corners) const;
 
   mutable std::unique_ptr<vpTemplateTrackerWarp> warp_;
   mutable std::unique_ptr<vpTemplateTracker> tracker_;
@@ -76,7 +76,7 @@ class VispTemplateTracker : public TemplateBaseline {
   // Measured on datasets/very-fast: visp-ssd-ic loses 98 frames without the
   // rebuild, 51 with it (the rebuild's time counts in those frames' ms).
   bool rebuild_on_restart_ = true;
-  Quad initial_{};
+  Corners initial_{};
   // The parameters of the last alignment and the homography they give, so a
   // frame tracked from ViSP's own state continues it exactly.
   mutable std::vector<double> last_p_;

@@ -23,8 +23,8 @@ namespace {
 const std::string kSlow = std::string(INVJAC_SOURCE_DIR) + "/datasets/slow";
 bool sanitized() { return std::getenv("INVJAC_SANITIZED") != nullptr; }
 
-Quad shifted(const Quad& q, const Eigen::Vector2d& d) {
-  Quad out = q;
+Corners shifted(const Corners& q, const Eigen::Vector2d& d) {
+  Corners out = q;
   for (auto& c : out) c += d;
   return out;
 }
@@ -45,12 +45,12 @@ Observation observe(const PlanarTarget& target, const PinholeCamera& camera, con
 TEST(VispTracker, AlignsFromShiftedCornersOnTheTemplateFrame) {
   const SequenceReader seq(kSlow);
   const cv::Mat frame = seq.frame(0);
-  const Quad truth = seq.groundTruth().at(0);
+  const Corners truth = seq.groundTruth().at(0);
   for (VispTrackerKind kind : allVispTrackerKinds()) {
     VispTemplateTracker t(kind);
     t.initialize(frame, truth);
     int iterations = 0;
-    const Quad result = t.alignCorners(frame, shifted(truth, Eigen::Vector2d(4.0, -3.0)), &iterations);
+    const Corners result = t.alignCorners(frame, shifted(truth, Eigen::Vector2d(4.0, -3.0)), &iterations);
     EXPECT_LT(cornerError(result, truth), 0.5) << toString(kind);
     EXPECT_GT(iterations, 0) << toString(kind);
   }
@@ -59,17 +59,17 @@ TEST(VispTracker, AlignsFromShiftedCornersOnTheTemplateFrame) {
 TEST(VispTracker, RebuildAfterADivergedAlignmentMatchesAFreshTracker) {
   const SequenceReader seq(kSlow);
   const cv::Mat frame = seq.frame(0);
-  const Quad truth = seq.groundTruth().at(0);
-  const Quad start = shifted(truth, Eigen::Vector2d(6.0, 5.0));
+  const Corners truth = seq.groundTruth().at(0);
+  const Corners start = shifted(truth, Eigen::Vector2d(6.0, 5.0));
   VispTemplateTracker fresh(VispTrackerKind::SsdInverseCompositional);
   fresh.initialize(frame, truth);
-  const Quad expected = fresh.alignCorners(frame, start);
+  const Corners expected = fresh.alignCorners(frame, start);
   ASSERT_LT(cornerError(expected, truth), 0.5);
 
   VispTemplateTracker used(VispTrackerKind::SsdInverseCompositional);
   used.initialize(frame, truth);
   // A start far outside the basin: ViSP diverges (or throws).
-  Quad wild = truth;
+  Corners wild = truth;
   wild[0] += Eigen::Vector2d(-90, -70), wild[1] += Eigen::Vector2d(80, -95);
   wild[2] += Eigen::Vector2d(95, 85), wild[3] += Eigen::Vector2d(-85, 90);
   try {
@@ -97,7 +97,7 @@ TEST(VispTracker, TracksTheSlowSequenceCloseToTheGroundTruth) {
 TEST(VispTracker, RejectsUnusableCorners) {
   const SequenceReader seq(kSlow);
   VispTemplateTracker t(VispTrackerKind::SsdInverseCompositional);
-  const Quad collinear = {Eigen::Vector2d(10, 10), Eigen::Vector2d(50, 10), Eigen::Vector2d(90, 10),
+  const Corners collinear = {Eigen::Vector2d(10, 10), Eigen::Vector2d(50, 10), Eigen::Vector2d(90, 10),
                           Eigen::Vector2d(130, 10)};
   EXPECT_THROW(t.initialize(seq.frame(0), collinear), std::invalid_argument);
   EXPECT_THROW(t.alignCorners(seq.frame(0), collinear), std::logic_error);  // never initialised

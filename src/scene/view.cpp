@@ -22,7 +22,7 @@ Eigen::Matrix3d homographyFromPose(const PinholeCamera& camera, const PlanarTarg
 Corners projectCorners(const PinholeCamera& camera, const PlanarTarget& target,
                                               const Pose& cMo) {
   const auto corners = target.corners();
-  std::array<Eigen::Vector2d, 4> out;
+  Corners out;
   for (std::size_t i = 0; i < 4; ++i) out[i] = camera.project(cMo * corners[i]);
   return out;
 }

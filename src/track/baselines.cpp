@@ -11,13 +11,13 @@
 
 namespace invjac {
 
-Quad TemplateBaseline::corners(const Eigen::Matrix3d& H) const { return applyHomography(H, rectangleQuad(width_, height_)); }
+Corners TemplateBaseline::corners(const Eigen::Matrix3d& H) const { return applyHomography(H, rectangleQuad(width_, height_)); }
 
-Eigen::Matrix3d TemplateBaseline::homographyFor(const Quad& c) const {
+Eigen::Matrix3d TemplateBaseline::homographyFor(const Corners& c) const {
   return homographyFromQuads(rectangleQuad(width_, height_), c);
 }
 
-void TemplateBaseline::initialize(const cv::Mat& frame, const Quad& c) {
+void TemplateBaseline::initialize(const cv::Mat& frame, const Corners& c) {
   const auto t0 = std::chrono::steady_clock::now();
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument(method() + ": expected a gray first frame");
   checkInitialCorners(c, frame.cols, frame.rows);

@@ -15,7 +15,7 @@ std::string toString(LossReason reason) {
   return "unknown";
 }
 
-LossReason lossTest(const LossOptions& options, const Quad& corners, const TemplateMatch& match, std::string* message) {
+LossReason lossTest(const LossOptions& options, const Corners& corners, const TemplateMatch& match, std::string* message) {
   LossReason reason = LossReason::None;
   std::string detail;
   const QuadCheck q = checkQuad(corners, options.min_area_px);

@@ -13,7 +13,7 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() 
 
 // Smallest |cross| of the corner triples, relative to the quad's scale: 0 means
 // three corners are collinear.
-bool hasCollinearTriple(const Quad& q) {
+bool hasCollinearTriple(const Corners& q) {
   double scale = 0;
   for (int i = 0; i < 4; ++i) scale = std::max(scale, (q[static_cast<std::size_t>(i)] - q[static_cast<std::size_t>((i + 1) % 4)]).norm());
   if (!(scale > 0)) return true;
@@ -29,7 +29,7 @@ bool hasCollinearTriple(const Quad& q) {
 
 }  // namespace
 
-Eigen::Matrix3d homographyFromQuads(const Quad& from, const Quad& to) {
+Eigen::Matrix3d homographyFromQuads(const Corners& from, const Corners& to) {
   if (hasCollinearTriple(from) || hasCollinearTriple(to))
     throw std::invalid_argument("homographyFromQuads: degenerate quadrilateral (three collinear corners)");
   // Unknowns h11..h32 (h33 = 1): two equations per correspondence.
@@ -50,29 +50,29 @@ Eigen::Matrix3d homographyFromQuads(const Quad& from, const Quad& to) {
   return H;
 }
 
-Quad applyHomography(const Eigen::Matrix3d& H, const Quad& q) {
-  Quad out;
+Corners applyHomography(const Eigen::Matrix3d& H, const Corners& q) {
+  Corners out;
   for (std::size_t i = 0; i < 4; ++i) out[i] = applyHomography(H, q[i]);
   return out;
 }
 
-Eigen::Matrix<double, 8, 1> quadToVector(const Quad& q) {
+Eigen::Matrix<double, 8, 1> quadToVector(const Corners& q) {
   Eigen::Matrix<double, 8, 1> v;
   for (std::size_t i = 0; i < 4; ++i) v.segment<2>(static_cast<Eigen::Index>(2 * i)) = q[i];
   return v;
 }
 
-Quad quadFromVector(const Eigen::Matrix<double, 8, 1>& v) {
-  Quad q;
+Corners quadFromVector(const Eigen::Matrix<double, 8, 1>& v) {
+  Corners q;
   for (std::size_t i = 0; i < 4; ++i) q[i] = v.segment<2>(static_cast<Eigen::Index>(2 * i));
   return q;
 }
 
-Quad rectangleQuad(double width, double height) {
+Corners rectangleQuad(double width, double height) {
   return {Eigen::Vector2d(0, 0), Eigen::Vector2d(width, 0), Eigen::Vector2d(width, height), Eigen::Vector2d(0, height)};
 }
 
-double quadArea(const Quad& q) {
+double quadArea(const Corners& q) {
   double a = 0;
   for (std::size_t i = 0; i < 4; ++i) a += cross(q[i], q[(i + 1) % 4]);
   return 0.5 * a;
@@ -90,7 +90,7 @@ std::string toString(QuadDefect defect) {
   return "unknown";
 }
 
-QuadCheck checkQuad(const Quad& q, double min_area) {
+QuadCheck checkQuad(const Corners& q, double min_area) {
   for (const auto& p : q)
     if (!p.allFinite()) return {QuadDefect::NonFinite, "non-finite corner coordinate"};
   if (hasCollinearTriple(q)) return {QuadDefect::Collinear, "three corners are collinear"};
@@ -111,13 +111,13 @@ QuadCheck checkQuad(const Quad& q, double min_area) {
   return {};
 }
 
-double cornerError(const Quad& a, const Quad& b) {
+double cornerError(const Corners& a, const Corners& b) {
   double s = 0;
   for (std::size_t i = 0; i < 4; ++i) s += (a[i] - b[i]).squaredNorm();
   return std::sqrt(s / 4.0);
 }
 
-Quad parseQuad(const std::string& text) {
+Corners parseQuad(const std::string& text) {
   std::vector<double> values;
   std::stringstream ss(text);
   std::string item;
@@ -137,7 +137,7 @@ Quad parseQuad(const std::string& text) {
   if (values.size() != 8)
     throw std::invalid_argument("corners \"" + text + "\": expected 8 comma-separated numbers x0,y0,...,x3,y3, got " +
                                 std::to_string(values.size()));
-  Quad q;
+  Corners q;
   for (std::size_t i = 0; i < 4; ++i) q[i] = Eigen::Vector2d(values[2 * i], values[2 * i + 1]);
   return q;
 }

@@ -12,7 +12,7 @@
 
 namespace invjac {
 
-Eigen::Vector2i templateSizeFor(const Quad& c, int max_side) {
+Eigen::Vector2i templateSizeFor(const Corners& c, int max_side) {
   double w = 0.5 * ((c[1] - c[0]).norm() + (c[2] - c[3]).norm());
   double h = 0.5 * ((c[3] - c[0]).norm() + (c[2] - c[1]).norm());
   const double scale = std::min(1.0, max_side / std::max(w, h));
@@ -21,7 +21,7 @@ Eigen::Vector2i templateSizeFor(const Quad& c, int max_side) {
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
-void checkInitialCorners(const Quad& corners, int image_width, int image_height) {
+void checkInitialCorners(const Corners& corners, int image_width, int image_height) {
   const QuadCheck q = checkQuad(corners, 64.0);
   if (!q.ok()) throw std::invalid_argument("initial corners: " + q.message);
   for (std::size_t i = 0; i < 4; ++i) {
@@ -94,7 +94,7 @@ FunctionSampler levelSampler(const WarpModel& warp, const WarpState& ref, double
 
 }  // namespace
 
-TrackerModel learnTrackerModel(const cv::Mat& frame, const Quad& corners, const LearnConfig& config_in) {
+TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const LearnConfig& config_in) {
   const Stopwatch watch;
   config_in.validate();
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray first frame");

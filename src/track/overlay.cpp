@@ -21,7 +21,7 @@ std::string lowerExtension(const std::string& path) {
   return e;
 }
 
-void drawQuad(cv::Mat& img, const Quad& q, const cv::Scalar& colour, int thickness) {
+void drawQuad(cv::Mat& img, const Corners& q, const cv::Scalar& colour, int thickness) {
   // Fixed-point coordinates (4 fractional bits) keep sub-pixel positions visible.
   constexpr int shift = 4;
   auto pt = [](const Eigen::Vector2d& p) {

@@ -25,7 +25,7 @@ std::size_t nextCheckpoint(std::size_t rows, int every) {
   return rows + std::max(static_cast<std::size_t>(every), rows / 10);
 }
 
-TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
+TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corners& init,
                          const std::vector<TrackRow>* gt, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out) {
   std::map<int, const TrackRow*> gt_by_frame;

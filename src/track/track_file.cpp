@@ -13,7 +13,7 @@ namespace {
 
 const std::vector<std::string> kCornerColumns = {"frame", "x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3"};
 
-bool allFinite(const Quad& q) {
+bool allFinite(const Corners& q) {
   for (const auto& p : q)
     if (!p.allFinite()) return false;
   return true;

@@ -44,7 +44,7 @@ const Cascade& HyperplaneTracker::cascade() const {
   return *cascade_;
 }
 
-void HyperplaneTracker::initialize(const cv::Mat& frame, const Quad& corners) {
+void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners) {
   const Stopwatch watch;
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray first frame");
   checkInitialCorners(corners, frame.cols, frame.rows);
@@ -130,14 +130,14 @@ bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& s
   // 1.5 times the coarsest range. The shifted corners give the start, so it
   // works for any warp.
   const double r = model().levels.front().range;
-  const Quad q = warp_->imageCorners(last_good_);
+  const Corners q = warp_->imageCorners(last_good_);
   const double side_x = 0.5 * ((q[1] - q[0]).norm() + (q[2] - q[3]).norm());
   const double side_y = 0.5 * ((q[3] - q[0]).norm() + (q[2] - q[1]).norm());
   std::vector<WarpState> starts = {last_good_};
   for (int k = 0; k < options_.recovery_shifts; ++k) {
     const double a = 2 * kPi * k / std::max(1, options_.recovery_shifts);
     const Eigen::Vector2d shift(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a));
-    Quad shifted = q;
+    Corners shifted = q;
     for (Eigen::Vector2d& corner : shifted) corner += shift;
     try {
       starts.push_back(warp_->fromCorners(shifted));

@@ -25,21 +25,21 @@ WarpModel::WarpModel(double width, double height) : width_(width), height_(heigh
 
 Eigen::Matrix3d HomographyWarp::displacementHomography(const Eigen::VectorXd& d) const {
   if (d.size() != 8) throw std::invalid_argument("homography warp: expected 8 parameters");
-  const Quad ref = referenceCorners();
-  Quad moved = ref;
+  const Corners ref = referenceCorners();
+  Corners moved = ref;
   for (std::size_t i = 0; i < 4; ++i) moved[i] += d.segment<2>(static_cast<Eigen::Index>(2 * i));
   return homographyFromQuads(ref, moved);
 }
 
-WarpState HomographyWarp::fromCorners(const Quad& corners) const {
+WarpState HomographyWarp::fromCorners(const Corners& corners) const {
   WarpState s;
   s.H = homographyFromQuads(referenceCorners(), corners);
   return s;
 }
 
 WarpState HomographyWarp::extrapolate(const WarpState& current, const WarpState& previous) const {
-  const Quad c = imageCorners(current), p = imageCorners(previous);
-  Quad next;
+  const Corners c = imageCorners(current), p = imageCorners(previous);
+  Corners next;
   for (std::size_t i = 0; i < 4; ++i) next[i] = 2.0 * c[i] - p[i];
   return fromCorners(next);
 }
@@ -92,10 +92,10 @@ WarpState PoseWarp::fromPose(const Pose& cMo) const {
   return s;
 }
 
-WarpState PoseWarp::fromCorners(const Quad& corners) const {
+WarpState PoseWarp::fromCorners(const Corners& corners) const {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  const Quad ref = referenceCorners();
+  const Corners ref = referenceCorners();
   for (std::size_t i = 0; i < 4; ++i) {
     const Eigen::Vector3d X = ref_to_plane_ * Eigen::Vector3d(ref[i].x(), ref[i].y(), 1.0);
     object.emplace_back(X.x(), X.y(), 0.0);

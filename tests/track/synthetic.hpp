@@ -12,11 +12,11 @@ namespace invjac::testing {
 inline bool sanitized() { return std::getenv("INVJAC_SANITIZED") != nullptr; }
 
 // 640 x 480 frame with the builtin texture mapped onto quad `corners`.
-inline cv::Mat frameWithTexture(const Quad& corners, int width = 640, int height = 480, int texture_size = 256) {
+inline cv::Mat frameWithTexture(const Corners& corners, int width = 640, int height = 480, int texture_size = 256) {
   static const cv::Mat texture = builtinTexture(texture_size);
-  const Quad tex = rectangleQuad(texture.cols, texture.rows);
+  const Corners tex = rectangleQuad(texture.cols, texture.rows);
   // Texture pixel centres at integers: its outer edges are at -0.5 and W - 0.5.
-  Quad tex_edges;
+  Corners tex_edges;
   for (std::size_t i = 0; i < 4; ++i) tex_edges[i] = tex[i] - Eigen::Vector2d(0.5, 0.5);
   const Eigen::Matrix3d H = homographyFromQuads(tex_edges, corners);
   cv::Mat Hcv(3, 3, CV_64F);
@@ -27,13 +27,13 @@ inline cv::Mat frameWithTexture(const Quad& corners, int width = 640, int height
   return frame;
 }
 
-inline Quad offsetQuad(const Quad& q, const Eigen::Matrix<double, 8, 1>& d) {
-  Quad out = q;
+inline Corners offsetQuad(const Corners& q, const Eigen::Matrix<double, 8, 1>& d) {
+  Corners out = q;
   for (std::size_t i = 0; i < 4; ++i) out[i] += d.segment<2>(static_cast<Eigen::Index>(2 * i));
   return out;
 }
 
-inline Quad defaultQuad() {
+inline Corners defaultQuad() {
   return {Eigen::Vector2d(220, 140), Eigen::Vector2d(420, 140), Eigen::Vector2d(420, 340), Eigen::Vector2d(220, 340)};
 }
 

@@ -24,7 +24,7 @@ LearnConfig quietConfig() {
 // known corner displacement inside the learned range is recovered by one
 // pass of the cascade to under 0.5 px corner error.
 TEST(Cascade, OnePassRecoversKnownDisplacement) {
-  const Quad q0 = defaultQuad();
+  const Corners q0 = defaultQuad();
   const cv::Mat frame0 = frameWithTexture(q0);
   HyperplaneTracker tracker(quietConfig());
   tracker.initialize(frame0, q0);
@@ -35,7 +35,7 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
   for (int trial = 0; trial < trials; ++trial) {
     Eigen::Matrix<double, 8, 1> d;
     for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-30.0, 30.0);  // 15 % of the 200 px template
-    const Quad truth = offsetQuad(q0, d);
+    const Corners truth = offsetQuad(q0, d);
     const cv::Mat frame = frameWithTexture(truth);
     const WarpState start = t.warp().fromCorners(q0);
     EXPECT_GT(cornerError(t.warp().imageCorners(start), truth), 10.0);
@@ -49,7 +49,7 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
 // moves it away: after > before). One linear step over a range of +-10 px
 // leaves 37-40 % of a 5 px error, whatever the learning seed.
 TEST(Cascade, UpdateMovesTowardsTheTruth) {
-  const Quad q0 = defaultQuad();
+  const Corners q0 = defaultQuad();
   LearnConfig c = quietConfig();
   c.ranges = {0.05};
   TrackOptions o;
@@ -58,7 +58,7 @@ TEST(Cascade, UpdateMovesTowardsTheTruth) {
   tracker.initialize(frameWithTexture(q0), q0);
   Eigen::Matrix<double, 8, 1> d;
   d << 4, -3, 4, -3, 4, -3, 4, -3;
-  const Quad truth = offsetQuad(q0, d);
+  const Corners truth = offsetQuad(q0, d);
   const WarpState s = tracker.align(frameWithTexture(truth), tracker.warp().fromCorners(q0));
   const double before = cornerError(q0, truth);
   const double after = cornerError(tracker.warp().imageCorners(s), truth);
@@ -66,12 +66,12 @@ TEST(Cascade, UpdateMovesTowardsTheTruth) {
 }
 
 TEST(Cascade, GainAndBiasDoNotMatterWithNormalisation) {
-  const Quad q0 = defaultQuad();
+  const Corners q0 = defaultQuad();
   HyperplaneTracker tracker(quietConfig());
   tracker.initialize(frameWithTexture(q0), q0);
   Eigen::Matrix<double, 8, 1> d;
   d << 6, 5, 8, 3, 7, 6, 5, 2;
-  const Quad truth = offsetQuad(q0, d);
+  const Corners truth = offsetQuad(q0, d);
   cv::Mat frame = frameWithTexture(truth);
   frame.convertTo(frame, CV_8U, 0.6, 40.0);  // darker, lower contrast
   const WarpState s = tracker.align(frame, tracker.warp().fromCorners(q0));
@@ -79,10 +79,10 @@ TEST(Cascade, GainAndBiasDoNotMatterWithNormalisation) {
 }
 
 TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
-  const Quad q0 = defaultQuad();
+  const Corners q0 = defaultQuad();
   HyperplaneTracker tracker(quietConfig());
   tracker.initialize(frameWithTexture(q0), q0);
-  Quad truth = q0;
+  Corners truth = q0;
   for (int k = 1; k <= 10; ++k) {
     Eigen::Matrix<double, 8, 1> d;
     d << 3, 1, 3, 1.5, 3, 1, 3, 0.5;
@@ -114,7 +114,7 @@ namespace invjac {
 namespace {
 
 TEST(Cascade, LearningDoesNotDependOnTheThreadCount) {
-  const Quad q0 = testing::defaultQuad();
+  const Corners q0 = testing::defaultQuad();
   const cv::Mat f = testing::frameWithTexture(q0);
   LearnConfig c;
   c.points = 100;

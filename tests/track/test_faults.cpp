@@ -72,7 +72,7 @@ TrackRunOptions quiet(const std::string& output = "") {
   return o;
 }
 
-bool finite(const Quad& q) {
+bool finite(const Corners& q) {
   for (const auto& c : q)
     if (!c.allFinite()) return false;
   return true;
@@ -207,9 +207,9 @@ TEST_F(Faults, FullOcclusionForAStretchIsLostThenRecovered) {
   // The texture drifts 1.5 px per frame to the right; frames 12..21 are
   // covered entirely by a flat patch.
   const int n = 34, occluded_from = 12, occluded_to = 21;
-  const Quad q0 = testing::defaultQuad();
+  const Corners q0 = testing::defaultQuad();
   auto truth = [&](int k) {
-    Quad q = q0;
+    Corners q = q0;
     for (auto& c : q) c.x() += 1.5 * k;
     return q;
   };

@@ -10,21 +10,21 @@ namespace invjac {
 namespace {
 
 TEST(Homography, MapsTheFourCornersExactly) {
-  const Quad from = rectangleQuad(100, 80);
-  const Quad to = {Eigen::Vector2d(12, 20), Eigen::Vector2d(130, 8), Eigen::Vector2d(150, 110), Eigen::Vector2d(5, 95)};
+  const Corners from = rectangleQuad(100, 80);
+  const Corners to = {Eigen::Vector2d(12, 20), Eigen::Vector2d(130, 8), Eigen::Vector2d(150, 110), Eigen::Vector2d(5, 95)};
   const Eigen::Matrix3d H = homographyFromQuads(from, to);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_LT((applyHomography(H, from[i]) - to[i]).norm(), 1e-9);
   EXPECT_NEAR(H(2, 2), 1.0, 1e-12);
 }
 
 TEST(Homography, DegenerateQuadsAreRejected) {
-  const Quad line = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 2), Eigen::Vector2d(0, 5)};
+  const Corners line = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 2), Eigen::Vector2d(0, 5)};
   EXPECT_THROW(homographyFromQuads(rectangleQuad(10, 10), line), std::invalid_argument);
   EXPECT_EQ(checkQuad(line).defect, QuadDefect::Collinear);
   EXPECT_NE(checkQuad(line).message.find("collinear"), std::string::npos);
-  const Quad bowtie = {Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 10), Eigen::Vector2d(10, 0), Eigen::Vector2d(0, 10)};
+  const Corners bowtie = {Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 10), Eigen::Vector2d(10, 0), Eigen::Vector2d(0, 10)};
   EXPECT_EQ(checkQuad(bowtie).defect, QuadDefect::NotConvex);
-  const Quad mirrored = {Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 10), Eigen::Vector2d(10, 10), Eigen::Vector2d(10, 0)};
+  const Corners mirrored = {Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 10), Eigen::Vector2d(10, 10), Eigen::Vector2d(10, 0)};
   EXPECT_EQ(checkQuad(mirrored).defect, QuadDefect::Mirrored);
   EXPECT_NE(checkQuad(mirrored).message.find("order"), std::string::npos);
   EXPECT_TRUE(checkQuad(rectangleQuad(10, 10)).ok());
@@ -34,7 +34,7 @@ TEST(Homography, DegenerateQuadsAreRejected) {
 }
 
 TEST(Homography, ParseQuadExplainsItsErrors) {
-  const Quad q = parseQuad("1,2, 3,4,5,6,7,8.5");
+  const Corners q = parseQuad("1,2, 3,4,5,6,7,8.5");
   EXPECT_DOUBLE_EQ(q[3].y(), 8.5);
   EXPECT_DOUBLE_EQ(q[1].x(), 3.0);
   try {
@@ -48,15 +48,15 @@ TEST(Homography, ParseQuadExplainsItsErrors) {
 }
 
 TEST(Homography, CornerErrorIsRmsOverCorners) {
-  const Quad a = rectangleQuad(10, 10);
-  Quad b = a;
+  const Corners a = rectangleQuad(10, 10);
+  Corners b = a;
   b[0] += Eigen::Vector2d(3, 4);  // 5 px on one corner: sqrt(25 / 4)
   EXPECT_NEAR(cornerError(a, b), 2.5, 1e-12);
 }
 
 TEST(Warp, HomographyPerturbAndCorrectAreInverse) {
   const HomographyWarp w(200, 150);
-  const Quad corners = {Eigen::Vector2d(100, 90), Eigen::Vector2d(310, 80), Eigen::Vector2d(320, 250), Eigen::Vector2d(95, 240)};
+  const Corners corners = {Eigen::Vector2d(100, 90), Eigen::Vector2d(310, 80), Eigen::Vector2d(320, 250), Eigen::Vector2d(95, 240)};
   const WarpState s = w.fromCorners(corners);
   EXPECT_LT(cornerError(w.imageCorners(s), corners), 1e-9);
   Eigen::VectorXd d(8);

@@ -58,7 +58,7 @@ struct AlignErrors {
 };
 template <typename MakeFrame>
 AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame, bool robust,
-                        const Quad& start = defaultQuad()) {
+                        const Corners& start = defaultQuad()) {
   Rng rng(11);
   const int trials = testing::sanitized() ? 3 : 8;
   std::vector<double> errors;
@@ -79,7 +79,7 @@ AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame,
 // A high-contrast striped bar over a quarter of the template.
 TEST_F(MissingSamples, RobustPassIgnoresAnOccluder) {
   auto occluded = [](const Eigen::Matrix<double, 8, 1>& d) {
-    const Quad truth = offsetQuad(defaultQuad(), d);
+    const Corners truth = offsetQuad(defaultQuad(), d);
     cv::Mat f = frameWithTexture(truth);
     for (int y = 250; y < 350; ++y)
       for (int x = 200; x < 330; ++x) f.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
@@ -106,12 +106,12 @@ TEST_F(MissingSamples, RobustPassIgnoresAnOccluder) {
 // The target partly out of the frame: a third of the samples fall outside.
 TEST_F(MissingSamples, TargetPartlyOutOfTheFrame) {
   auto cut = [](const Eigen::Matrix<double, 8, 1>& d) {
-    Quad truth = offsetQuad(defaultQuad(), d);
+    Corners truth = offsetQuad(defaultQuad(), d);
     for (auto& c : truth) c.x() += 280;  // the template spans x in [500, 700] of a 640-wide frame
     const cv::Mat f = frameWithTexture(truth);
     return std::make_pair(f, truth);
   };
-  Quad start = defaultQuad();
+  Corners start = defaultQuad();
   for (auto& c : start) c.x() += 280;
   const HyperplaneTracker with = placed(*model_), without = placed(withoutPrecision());
   const AlignErrors e = alignErrors(with, cut, false, start), zeroed = alignErrors(without, cut, false, start);

@@ -36,10 +36,10 @@ LearnConfig small() {
 TEST(BadInput, CornersOutsideTheImageOrCollinear) {
   const cv::Mat frame = testing::frameWithTexture(testing::defaultQuad());
   HyperplaneTracker t(small());
-  Quad outside = testing::defaultQuad();
+  Corners outside = testing::defaultQuad();
   outside[1].x() = 700;
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, outside); }).find("outside"), std::string::npos);
-  const Quad line = {Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(300, 100), Eigen::Vector2d(100, 300)};
+  const Corners line = {Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(300, 100), Eigen::Vector2d(100, 300)};
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, line); }).find("collinear"), std::string::npos);
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(cv::Mat(), testing::defaultQuad()); }).find("gray"),
             std::string::npos);
@@ -111,10 +111,10 @@ TEST(Loss, TargetLeavingTheViewIsReportedLost) {
 }
 
 TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {
-  const Quad q0 = testing::defaultQuad();
+  const Corners q0 = testing::defaultQuad();
   Eigen::Matrix<double, 8, 1> d;
   d << 6, 4, 5, 3, 7, 5, 6, 2;
-  const Quad truth = testing::offsetQuad(q0, d);
+  const Corners truth = testing::offsetQuad(q0, d);
   const cv::Mat f0 = testing::frameWithTexture(q0), f1 = testing::frameWithTexture(truth);
   EccTracker ecc;
   ecc.initialize(f0, q0);
@@ -129,10 +129,10 @@ TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {
 }
 
 TEST(Refinement, CeresRefinementTightensTheCascade) {
-  const Quad q0 = testing::defaultQuad();
+  const Corners q0 = testing::defaultQuad();
   Eigen::Matrix<double, 8, 1> d;
   d << 11, -7, 9, -4, 12, -6, 10, -8;
-  const Quad truth = testing::offsetQuad(q0, d);
+  const Corners truth = testing::offsetQuad(q0, d);
   const cv::Mat f0 = testing::frameWithTexture(q0), f1 = testing::frameWithTexture(truth);
   HyperplaneTracker plain(small());
   plain.initialize(f0, q0);
@@ -149,17 +149,17 @@ TEST(Refinement, CeresRefinementTightensTheCascade) {
 // A striped bar over a quarter of the target: least squares is dragged off
 // by it, the robust (Tukey) refinement is not.
 TEST(Refinement, RobustRefinementIgnoresAnOccluder) {
-  const Quad q0 = testing::defaultQuad();
-  const Quad ref = rectangleQuad(200, 200);
+  const Corners q0 = testing::defaultQuad();
+  const Corners ref = rectangleQuad(200, 200);
   const cv::Mat tmpl = rectifyTemplate(testing::frameWithTexture(q0), homographyFromQuads(ref, q0), 200, 200);
   Eigen::Matrix<double, 8, 1> d;
   d << 3, -2, 2, -1, 3, -2, 2, -3;
-  const Quad truth = testing::offsetQuad(q0, d);
+  const Corners truth = testing::offsetQuad(q0, d);
   cv::Mat f1 = testing::frameWithTexture(truth);
   for (int y = 250; y < 350; ++y)
     for (int x = 200; x < 330; ++x) f1.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
   // Start 1 px off the truth in every corner coordinate.
-  const Quad start = testing::offsetQuad(truth, Eigen::Matrix<double, 8, 1>::Constant(1.0));
+  const Corners start = testing::offsetQuad(truth, Eigen::Matrix<double, 8, 1>::Constant(1.0));
   const Eigen::Matrix3d H = homographyFromQuads(ref, start);
   PhotometricOptions o;
   const double e_plain = cornerError(applyHomography(PhotometricAligner(tmpl, o).align(f1, H), ref), truth);
@@ -177,7 +177,7 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
   const PlanarTarget target = PlanarTarget::builtin(1.0, 1.0);
   const ViewRenderer renderer(cam, target);
   const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(0.05, -0.03, 2.2), Eigen::Vector3d(0.15, -0.1, 0.05));
-  const Quad q0 = projectCorners(cam, target, c0);
+  const Corners q0 = projectCorners(cam, target, c0);
   LearnConfig c = small();
   c.warp = WarpType::Pose;
   c.camera = cam;
@@ -188,7 +188,7 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
   Vector6d xi;
   xi << 0.03, -0.02, 0.05, 0.01, -0.015, 0.04;  // a few pixels to ~10 px of corner motion
   const Pose c1 = applyTwist(c0, xi);
-  const Quad truth = projectCorners(cam, target, c1);
+  const Corners truth = projectCorners(cam, target, c1);
   ASSERT_GT(cornerError(q0, truth), 4.0);
   const TrackStep s = t.track(renderer.render(c1));
   EXPECT_TRUE(s.ok) << s.reason;
@@ -215,7 +215,7 @@ TEST(PoseWarpTracking, AlignsAtATiltFarFromTheLearnedOne) {
   c.target_height_m = 1.0;
   HyperplaneTracker t(learnTrackerModel(renderer.render(c0), projectCorners(cam, target, c0), c));
   const cv::Mat f1 = renderer.render(c1);
-  const Quad truth = projectCorners(cam, target, c1);
+  const Corners truth = projectCorners(cam, target, c1);
   t.initialize(f1, truth);
   Vector6d xi;
   xi << 0.03, -0.02, 0.04, 0.02, -0.02, 0.03;
@@ -235,12 +235,12 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
   const PlanarTarget target = PlanarTarget::builtin(1.0, 1.0);
   const ViewRenderer renderer(cam, target);
   const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(-0.2, 0.0, 2.6), Eigen::Vector3d(0.1, -0.05, 0.02));
-  const Quad q0 = projectCorners(cam, target, c0);
+  const Corners q0 = projectCorners(cam, target, c0);
   const double side = 0.5 * ((q0[1] - q0[0]).norm() + (q0[2] - q0[3]).norm());
   // Half the size in x at the target's depth.
   const Pose c1 = Pose::fromThetaU(c0.translation() + Eigen::Vector3d(0.5 * side * c0.translation().z() / 500, 0, 0),
                                    Eigen::Vector3d(0.1, -0.05, 0.02));
-  const Quad truth = projectCorners(cam, target, c1);
+  const Corners truth = projectCorners(cam, target, c1);
   const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(128));
   LearnConfig c = small();
   c.warp = WarpType::Pose;

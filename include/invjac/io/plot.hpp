@@ -40,6 +40,7 @@ void saveLinePlot(const std::string& path, const LinePlot& plot);
 // The image plane (image_width x image_height) with, for each of the 4
 // corners, its path, start (circle) and goal (cross); the start and goal
 // quadrilaterals are outlined.
+// corners are invjac::Corners (geometry/corners.hpp; io stays below geometry).
 cv::Mat drawImageTrajectories(const std::vector<std::array<Eigen::Vector2d, 4>>& corners,
                               const std::array<Eigen::Vector2d, 4>& goal, int image_width, int image_height,
                               const std::string& title);

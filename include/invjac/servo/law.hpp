@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "invjac/geometry/corners.hpp"
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/pose.hpp"
 #include "invjac/scene/target.hpp"
@@ -38,7 +39,7 @@ struct ServoContext {
 // What the camera sees at one iteration.
 struct Observation {
   cv::Mat view;                                // CV_32F view at viewCamera(), when the law needs one
-  std::array<Eigen::Vector2d, 4> corners_px;   // target corners (TL, TR, BR, BL), pixels
+  Corners corners_px;   // target corners (TL, TR, BR, BL), pixels
   std::array<double, 4> depths{};              // their depths in the current camera frame
 };
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "invjac/geometry/corners.hpp"
 #include "invjac/servo/law.hpp"
 
 namespace invjac {
@@ -32,7 +33,7 @@ struct ServoStep {
   double translation_error_m = 0;  // of the pose at which the view was taken
   double rotation_error_rad = 0;
   double feature_error = 0;        // |x - x*| as the law defines it
-  std::array<Eigen::Vector2d, 4> corners_px;
+  Corners corners_px;
   Vector6d twist = Vector6d::Zero();
   double render_ms = 0, feature_ms = 0, control_ms = 0;
 };

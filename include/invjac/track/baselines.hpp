@@ -26,15 +26,15 @@ struct BaselineOptions {
 class TemplateBaseline : public FrameTracker {
  public:
   explicit TemplateBaseline(const BaselineOptions& options) : options_(options) {}
-  void initialize(const cv::Mat& frame, const Quad& corners) override;
+  void initialize(const cv::Mat& frame, const Corners& corners) override;
   TrackStep track(const cv::Mat& frame) override;
   double initializeMs() const override { return init_ms_; }
 
   // One alignment from homography H (reference -> image); throws
   // std::runtime_error when the method fails to converge.
   virtual Eigen::Matrix3d align(const cv::Mat& frame, const Eigen::Matrix3d& H, int* iterations) const = 0;
-  Quad corners(const Eigen::Matrix3d& H) const;
-  Eigen::Matrix3d homographyFor(const Quad& corners) const;
+  Corners corners(const Eigen::Matrix3d& H) const;
+  Eigen::Matrix3d homographyFor(const Corners& corners) const;
 
  protected:
   virtual void prepare() = 0;  // after the template is extracted

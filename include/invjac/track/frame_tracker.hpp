@@ -22,7 +22,7 @@ enum class LossReason {
 std::string toString(LossReason reason);  // "tracked", "alignment failed", "non-finite warp", ...
 
 struct TrackStep {
-  Quad corners;            // the estimate (the last good one when lost)
+  Corners corners;            // the estimate (the last good one when lost)
   bool ok = true;          // false: the target is considered lost in this frame
   double correlation = 0;  // NCC of the samples with the template
   int iterations = 0;      // predictor / optimiser iterations spent
@@ -36,7 +36,7 @@ class FrameTracker {
   virtual std::string method() const = 0;
   // Prepares on the first frame (learning, template extraction). Throws
   // std::invalid_argument for unusable corners.
-  virtual void initialize(const cv::Mat& frame, const Quad& corners) = 0;
+  virtual void initialize(const cv::Mat& frame, const Corners& corners) = 0;
   // Tracks the next frame (CV_8UC1), starting from the previous estimate.
   virtual TrackStep track(const cv::Mat& frame) = 0;
   // Milliseconds spent in initialize() (learning for the hyperplane tracker).
@@ -63,7 +63,7 @@ struct TemplateMatch {
 // The loss test shared by all methods: why an estimate with these image
 // corners and this match is not a track (None when it is). `message` gets
 // the reason with its details.
-LossReason lossTest(const LossOptions& options, const Quad& corners, const TemplateMatch& match,
+LossReason lossTest(const LossOptions& options, const Corners& corners, const TemplateMatch& match,
                     std::string* message = nullptr);
 
 }  // namespace invjac

@@ -15,16 +15,16 @@ namespace invjac {
 
 // Template size (width, height) in reference pixels for these corners: the
 // mean lengths of opposite sides, scaled down to max_side when larger.
-Eigen::Vector2i templateSizeFor(const Quad& corners, int max_side);
+Eigen::Vector2i templateSizeFor(const Corners& corners, int max_side);
 
 // Throws std::invalid_argument for unusable corners (degenerate, not convex,
 // outside `frame`) or configuration, std::runtime_error when the template
 // has too little texture to learn from (constant gray level, or dX of rank
 // below the number of parameters).
-TrackerModel learnTrackerModel(const cv::Mat& frame, const Quad& corners, const LearnConfig& config);
+TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const LearnConfig& config);
 
 // Throws std::invalid_argument saying why these corners cannot start a
 // track in an image of this size (degenerate, not convex, outside it).
-void checkInitialCorners(const Quad& corners, int image_width, int image_height);
+void checkInitialCorners(const Corners& corners, int image_width, int image_height);
 
 }  // namespace invjac

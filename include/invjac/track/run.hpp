@@ -51,7 +51,7 @@ struct TrackSummary {
 // writing the rows so far, when interrupted() turns true. Throws what the
 // tracker or the source throws (the output then keeps its last checkpoint,
 // if any: never a half-written file).
-TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Quad& init,
+TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corners& init,
                          const std::vector<TrackRow>* ground_truth, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out = nullptr);
 

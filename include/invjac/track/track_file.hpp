@@ -11,7 +11,7 @@ namespace invjac {
 
 struct TrackRow {
   int frame = 0;
-  Quad corners;
+  Corners corners;
   bool ok = true;
 };
 

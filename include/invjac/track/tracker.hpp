@@ -65,7 +65,7 @@ class HyperplaneTracker : public FrameTracker {
   HyperplaneTracker(TrackerModel model, const TrackOptions& options = {});
 
   std::string method() const override { return "invjac"; }
-  void initialize(const cv::Mat& frame, const Quad& corners) override;
+  void initialize(const cv::Mat& frame, const Corners& corners) override;
   TrackStep track(const cv::Mat& frame) override;
   double initializeMs() const override { return init_ms_; }
 

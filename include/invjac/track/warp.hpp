@@ -50,7 +50,7 @@ class WarpModel {
   virtual int dimension() const = 0;
 
   // The state whose reference corners project to `corners` in the image.
-  virtual WarpState fromCorners(const Quad& corners) const = 0;
+  virtual WarpState fromCorners(const Corners& corners) const = 0;
   virtual WarpState perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const = 0;
   virtual WarpState correct(const WarpState& current, const WarpState& reference,
                             const Eigen::VectorXd& dtheta) const = 0;
@@ -66,8 +66,8 @@ class WarpModel {
 
   double width() const { return width_; }
   double height() const { return height_; }
-  Quad referenceCorners() const { return rectangleQuad(width_, height_); }
-  Quad imageCorners(const WarpState& s) const { return applyHomography(s.H, referenceCorners()); }
+  Corners referenceCorners() const { return rectangleQuad(width_, height_); }
+  Corners imageCorners(const WarpState& s) const { return applyHomography(s.H, referenceCorners()); }
 
  protected:
   WarpModel(double width, double height);
@@ -80,7 +80,7 @@ class HomographyWarp : public WarpModel {
   HomographyWarp(double width, double height) : WarpModel(width, height) {}
   WarpType type() const override { return WarpType::Homography; }
   int dimension() const override { return 8; }
-  WarpState fromCorners(const Quad& corners) const override;
+  WarpState fromCorners(const Corners& corners) const override;
   WarpState perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   WarpState correct(const WarpState& current, const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   // Each corner coordinate uniform in +-fraction of the template width / height.
@@ -103,7 +103,7 @@ class PoseWarp : public WarpModel {
   int dimension() const override { return 6; }
   // Pose from the 4 corners by planar PnP (OpenCV IPPE); throws
   // std::invalid_argument when no pose puts the target in front of the camera.
-  WarpState fromCorners(const Quad& corners) const override;
+  WarpState fromCorners(const Corners& corners) const override;
   WarpState fromPose(const Pose& cMo) const;
   WarpState perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   WarpState correct(const WarpState& current, const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
