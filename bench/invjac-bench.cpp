@@ -24,6 +24,7 @@
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/run.hpp"
+#include "invjac/track/summary_io.hpp"
 #include "invjac/track/tracker.hpp"
 #include "track_scene.hpp"
 
@@ -49,13 +50,7 @@ nlohmann::json speed(const std::string& input, int max_frames, bool quiet) {
     ro.max_frames = max_frames;
     const TrackSummary s = runTracking(src, *t, gt.front().corners, &gt, ro);
     per_frame[method] = s.ms_per_frame_median;
-    out[method] = {{"learn_ms", s.learn_ms},
-                   {"ms_per_frame_mean", s.ms_per_frame_mean},
-                   {"ms_per_frame_median", s.ms_per_frame_median},
-                   {"corner_error_mean_px", s.corner_error_mean_px},
-                   {"share_under_5px", s.share_under_5px},
-                   {"lost_frames", s.lost_frames},
-                   {"frames", s.frames}};
+    out[method] = toJson(s);
     std::printf("%-9s learn %8.1f ms  track %9.4f ms/frame (median %.4f)  error %.3f px  %5.1f %% < 5 px  %d lost\n",
                 method.c_str(), s.learn_ms, s.ms_per_frame_mean, s.ms_per_frame_median, s.corner_error_mean_px,
                 100 * s.share_under_5px, s.lost_frames);
