@@ -38,15 +38,11 @@ std::unique_ptr<ServoLaw> makeAnyLaw(const std::string& m, const ServoContext& c
 // Error-versus-iteration curves of every method on one axis (log scale).
 void saveErrorPlot(const std::string& path, const std::string& title, const std::vector<ServoResult>& results,
                    bool rotation) {
-  ComparePlot p;
-  p.title = title;
-  p.x_label = "iteration";
-  p.y_label = rotation ? "rotation error (deg, log)" : "translation error (m, log)";
+  LinePlot p = comparePlot(title, "iteration", rotation ? "rotation error (deg, log)" : "translation error (m, log)");
   p.log_y = true;
   const double floor = rotation ? 1e-4 : 1e-6;
   for (const ServoResult& r : results) {
-    const MethodStyle st = methodStyle(r.method);
-    StyledSeries s{r.method, {}, {}, st.color, st.dashed, Marker::None, 2};
+    PlotSeries s = methodSeries(r.method, false);
     for (const ServoStep& step : r.steps) {
       const double v = rotation ? step.rotation_error_rad / kDegree : step.translation_error_m;
       // Below the floor the error is numerically zero (an exact goal): not drawn.
@@ -54,7 +50,7 @@ void saveErrorPlot(const std::string& path, const std::string& title, const std:
     }
     if (!s.x.empty()) p.series.push_back(s);
   }
-  if (!p.series.empty()) savePng(path, drawComparePlot(p));
+  if (!p.series.empty()) saveLinePlot(path, p);
 }
 
 // Grid cell of a method's trajectory panel: invjac's laws on the first row,
@@ -105,21 +101,19 @@ json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::str
   writeCsv(o.out_dir + "/study.csv", t);
   for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
     const bool tilt = kind == StudyLevel::Kind::Tilt;
-    ComparePlot p;
-    p.title = sc.name + (tilt ? ": random-axis rotations with translation" : ": rotations about the optical axis") +
-              " (" + std::to_string(o.study_trials) + " trials per level)";
-    p.x_label = "initial rotation (deg)";
-    p.y_label = "converged (%)";
+    LinePlot p = comparePlot(
+        sc.name + (tilt ? ": random-axis rotations with translation" : ": rotations about the optical axis") + " (" +
+            std::to_string(o.study_trials) + " trials per level)",
+        "initial rotation (deg)", "converged (%)");
     p.y_min = 0, p.y_max = 100;
     for (std::size_t m = 0; m < res.methods.size(); ++m) {
-      const MethodStyle st = methodStyle(res.methods[m]);
-      StyledSeries s{res.methods[m], {}, {}, st.color, st.dashed, st.marker, 2};
+      PlotSeries s = methodSeries(res.methods[m]);
       for (std::size_t l = 0; l < res.levels.size(); ++l)
         if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
       if (!s.x.empty()) p.series.push_back(s);
     }
     if (!p.series.empty())
-      savePng(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), drawComparePlot(p));
+      saveLinePlot(o.out_dir + (tilt ? "/img/study_tilt.png" : "/img/study_roll.png"), p);
   }
   return j;
 }

@@ -11,12 +11,21 @@
 
 namespace invjac {
 
+enum class Marker { None, Circle, Square, Triangle, Diamond };
+
 struct PlotSeries {
   std::string label;
   std::vector<double> x, y;
   cv::Scalar color{0, 0, 0};  // BGR; black picks from the default palette
-  bool markers = false;
+  Marker marker = Marker::None;  // a series of one point is drawn as a circle regardless
+  // Dashed over solid in the same colour keeps coinciding curves apart.
+  bool dashed = false;
+  int thickness = 2;
 };
+
+// Inside: a legend box in the top right corner of the axes. Right: a column
+// to the right of the axes (200 px), for legends long enough to cover data.
+enum class Legend { Inside, Right };
 
 // Axis helpers shared by every figure the project draws: a tick step of 1, 2
 // or 5 times a power of ten giving about n ticks over `range`, and its label.
@@ -26,9 +35,10 @@ std::string tickLabel(double v);
 struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
-  bool log_y = false;                  // log10 axis; non-positive values are dropped
+  bool log_y = false;                  // log10 axis over whole decades; non-positive values are dropped
   double y_min = std::numeric_limits<double>::quiet_NaN();  // NaN: from the data
   double y_max = std::numeric_limits<double>::quiet_NaN();
+  Legend legend = Legend::Inside;
   int width = 800, height = 500;
 };
 
