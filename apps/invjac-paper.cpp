@@ -33,6 +33,67 @@ nlohmann::json columns(const std::vector<ResidualRow>& rows) {
   return j;
 }
 
+using invjac::paper::QuadraticSetup;
+using invjac::paper::RosenbrockSetup;
+using invjac::paper::QuadraticResult;
+using invjac::paper::RosenbrockResult;
+using CountStudy = std::vector<invjac::paper::RosenbrockCountRow>;
+
+void printReport(const QuadraticSetup& qs, const RosenbrockSetup& rs, const QuadraticResult& q,
+                 const RosenbrockResult& r, const CountStudy& counts) {
+  std::printf("Quadratic example: f: R^2 -> R^%d, x_i = a_i1 t1 + a_i2 t2 + a_i3 t1 t2 + a_i4 t1^2 + a_i5 t2^2,\n"
+              "a_ij ~ U[-1,1] (seed %llu), perturbations ~ U[-%g,%g]^2 around the origin; "
+              "entries are mean |C dx - dtheta|.\n",
+              qs.features, static_cast<unsigned long long>(qs.seed), qs.half_range, qs.half_range);
+  printTable("Table 1: on the perturbations used for learning", q, q.train);
+  printTable("Table 2: on fresh perturbations", q, q.fresh);
+
+  std::printf("\nRosenbrock example: r(u,v) = (u-1)^2 + 10(u^2-v)^2 translated by s = (%g, %g); "
+              "%d probes, %d perturbations.\n",
+              rs.shift.x(), rs.shift.y(), rs.probes, rs.perturbations);
+  std::printf("rank of dX: %d   singular values:", r.rank);
+  for (Eigen::Index i = 0; i < r.singular_values.size(); ++i) std::printf(" %.3g", r.singular_values[i]);
+  std::printf("\n%18s  %16s  %14s  %14s\n", "start", "J(+) 1-step err", "LM iterations", "LM final err");
+  for (const auto& s : r.starts)
+    std::printf("(%6.2f, %6.2f)  %16.3e  %14d  %14.3e%s\n", s.start.x(), s.start.y(), s.joplus_error,
+                s.lm_iterations, s.lm_final_error, s.lm_converged ? "" : "  (not reached)");
+  std::printf("\nOne J(+) step, worst error over the starts, by probe count p and perturbation count q:\n");
+  std::printf("%4s %4s %5s %12s\n", "p", "q", "rank", "max error");
+  for (const auto& c : counts) std::printf("%4d %4d %5d %12.3e\n", c.probes, c.perturbations, c.rank, c.max_error);
+}
+
+nlohmann::json summaryJson(const QuadraticSetup& qs, const RosenbrockSetup& rs, const QuadraticResult& q,
+                           const RosenbrockResult& r, const CountStudy& counts) {
+  nlohmann::json j;
+  j["quadratic"] = {{"features", qs.features}, {"half_range", qs.half_range}, {"seed", qs.seed},
+                    {"fresh_samples", qs.fresh_samples}, {"N", q.N}, {"rank", q.rank},
+                    {"train", columns(q.train)}, {"fresh", columns(q.fresh)}};
+  nlohmann::json starts = nlohmann::json::array(), it = nlohmann::json::array(), fe = nlohmann::json::array(),
+                 lmerr = nlohmann::json::array();
+  for (const auto& s : r.starts) {
+    starts.push_back({s.start.x(), s.start.y()});
+    it.push_back(s.lm_iterations);
+    fe.push_back(s.joplus_error);
+    lmerr.push_back(s.lm_final_error);
+  }
+  nlohmann::json grid = nlohmann::json::array();
+  for (const auto& c : counts)
+    grid.push_back({{"probes", c.probes}, {"perturbations", c.perturbations}, {"rank", c.rank},
+                    {"max_error", c.max_error}});
+  j["rosenbrock"] = {{"shift", {rs.shift.x(), rs.shift.y()}},
+                     {"minimum", {r.minimum.x(), r.minimum.y()}},
+                     {"probes", rs.probes},
+                     {"perturbations", rs.perturbations},
+                     {"rank", r.rank},
+                     {"starts", starts},
+                     {"joplus_iterations", 1},
+                     {"joplus_final_error", fe},
+                     {"lm_iterations", it},
+                     {"lm_final_error", lmerr},
+                     {"count_study", grid}};
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,56 +124,8 @@ int main(int argc, char** argv) {
     const auto r = invjac::paper::runRosenbrock(rs);
     const auto counts = invjac::paper::rosenbrockCountStudy({2, 3, 4, 5, 6, 10}, rs);
 
-    std::printf("Quadratic example: f: R^2 -> R^%d, x_i = a_i1 t1 + a_i2 t2 + a_i3 t1 t2 + a_i4 t1^2 + a_i5 t2^2,\n"
-                "a_ij ~ U[-1,1] (seed %llu), perturbations ~ U[-%g,%g]^2 around the origin; "
-                "entries are mean |C dx - dtheta|.\n",
-                qs.features, static_cast<unsigned long long>(seed), qs.half_range, qs.half_range);
-    printTable("Table 1: on the perturbations used for learning", q, q.train);
-    printTable("Table 2: on fresh perturbations", q, q.fresh);
-
-    std::printf("\nRosenbrock example: r(u,v) = (u-1)^2 + 10(u^2-v)^2 translated by s = (%g, %g); "
-                "%d probes, %d perturbations.\n",
-                rs.shift.x(), rs.shift.y(), rs.probes, rs.perturbations);
-    std::printf("rank of dX: %d   singular values:", r.rank);
-    for (Eigen::Index i = 0; i < r.singular_values.size(); ++i) std::printf(" %.3g", r.singular_values[i]);
-    std::printf("\n%18s  %16s  %14s  %14s\n", "start", "J(+) 1-step err", "LM iterations", "LM final err");
-    for (const auto& s : r.starts)
-      std::printf("(%6.2f, %6.2f)  %16.3e  %14d  %14.3e%s\n", s.start.x(), s.start.y(), s.joplus_error,
-                  s.lm_iterations, s.lm_final_error, s.lm_converged ? "" : "  (not reached)");
-    std::printf("\nOne J(+) step, worst error over the starts, by probe count p and perturbation count q:\n");
-    std::printf("%4s %4s %5s %12s\n", "p", "q", "rank", "max error");
-    for (const auto& c : counts) std::printf("%4d %4d %5d %12.3e\n", c.probes, c.perturbations, c.rank, c.max_error);
-
-    if (json) {
-      nlohmann::json j;
-      j["quadratic"] = {{"features", qs.features}, {"half_range", qs.half_range}, {"seed", seed},
-                        {"fresh_samples", qs.fresh_samples}, {"N", q.N}, {"rank", q.rank},
-                        {"train", columns(q.train)}, {"fresh", columns(q.fresh)}};
-      nlohmann::json starts = nlohmann::json::array(), it = nlohmann::json::array(), fe = nlohmann::json::array(),
-                     lmerr = nlohmann::json::array();
-      for (const auto& s : r.starts) {
-        starts.push_back({s.start.x(), s.start.y()});
-        it.push_back(s.lm_iterations);
-        fe.push_back(s.joplus_error);
-        lmerr.push_back(s.lm_final_error);
-      }
-      nlohmann::json grid = nlohmann::json::array();
-      for (const auto& c : counts)
-        grid.push_back({{"probes", c.probes}, {"perturbations", c.perturbations}, {"rank", c.rank},
-                        {"max_error", c.max_error}});
-      j["rosenbrock"] = {{"shift", {rs.shift.x(), rs.shift.y()}},
-                         {"minimum", {r.minimum.x(), r.minimum.y()}},
-                         {"probes", rs.probes},
-                         {"perturbations", rs.perturbations},
-                         {"rank", r.rank},
-                         {"starts", starts},
-                         {"joplus_iterations", 1},
-                         {"joplus_final_error", fe},
-                         {"lm_iterations", it},
-                         {"lm_final_error", lmerr},
-                         {"count_study", grid}};
-      std::cout << j.dump() << std::endl;
-    }
+    printReport(qs, rs, q, r, counts);
+    if (json) std::cout << summaryJson(qs, rs, q, r, counts).dump() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "invjac-paper: error: " << e.what() << "\n";
     return 1;

@@ -114,6 +114,26 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
   return 0;
 }
 
+// One success-rate plot per level kind, rate against rotation.
+void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::string& out) {
+  for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
+    LinePlot p;
+    const bool tilt = kind == StudyLevel::Kind::Tilt;
+    p.title = sc.name + (tilt ? ": random-axis rotations (with translation)" : ": rotations about the optical axis");
+    p.x_label = "initial rotation (deg)";
+    p.y_label = "success rate (%)";
+    p.y_min = 0, p.y_max = 100;
+    for (std::size_t m = 0; m < res.methods.size(); ++m) {
+      PlotSeries s{res.methods[m], {}, {}};
+      s.marker = Marker::Circle;
+      for (std::size_t l = 0; l < res.levels.size(); ++l)
+        if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
+      if (!s.x.empty()) p.series.push_back(s);
+    }
+    if (!p.series.empty()) saveLinePlot(out + (tilt ? "/success_tilt.png" : "/success_roll.png"), p);
+  }
+}
+
 int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                     const std::string& cache, int trials, const std::string& levels, int max_iterations, bool json_out) {
   StudyOptions so;
@@ -155,23 +175,7 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   std::printf("study: %zu levels x %d trials x %zu methods in %.1f s\n", res.levels.size(), trials,
               res.methods.size(), res.seconds);
   writeCsv(out + "/study.csv", t);
-  // One success-rate plot per level kind, rate against rotation.
-  for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
-    LinePlot p;
-    const bool tilt = kind == StudyLevel::Kind::Tilt;
-    p.title = sc.name + (tilt ? ": random-axis rotations (with translation)" : ": rotations about the optical axis");
-    p.x_label = "initial rotation (deg)";
-    p.y_label = "success rate (%)";
-    p.y_min = 0, p.y_max = 100;
-    for (std::size_t m = 0; m < res.methods.size(); ++m) {
-      PlotSeries s{res.methods[m], {}, {}};
-      s.markers = true;
-      for (std::size_t l = 0; l < res.levels.size(); ++l)
-        if (res.levels[l].kind == kind) s.x.push_back(res.levels[l].rotation_deg), s.y.push_back(100 * res.cells[l][m].rate());
-      if (!s.x.empty()) p.series.push_back(s);
-    }
-    if (!p.series.empty()) saveLinePlot(out + (tilt ? "/success_tilt.png" : "/success_roll.png"), p);
-  }
+  saveSuccessPlots(sc, res, out);
   writeTextAtomic(out + "/study.json", j.dump(2) + "\n");
   if (json_out) std::cout << j.dump(2) << std::endl;
   return 0;

@@ -10,6 +10,7 @@
 // Writes DIR/compare.json (the summary; also printed with --json), CSV tables,
 // tracks and trajectories, and figures in DIR/img/.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -67,100 +68,132 @@ std::string utcNow() {
   return buf;
 }
 
+struct Args {
+  std::string out, datasets_dir = "datasets", datasets_list, visp_images, sections = "track,converge,servo,study";
+  std::string real_init = "70,170,235,165,240,265,75,272",
+              scenarios = "paper-rot50,paper-rot160,paper-rot180,paper-complex,visp-klimt";
+  std::string sigmas = "2,5,10,15,20,25,30,35,40", cache, study_levels, convergence_dataset = "slow";
+  int frames = 0, trials = 100, study_trials = 20, study_iterations = 300;
+  bool json_out = false, quiet = false, no_cache = false;
+};
+
+void addOptions(CLI::App& app, Args& a) {
+  app.add_option("--out", a.out, "output directory")->required();
+  app.add_option("--datasets", a.datasets_dir, "folder of sequence folders (default: ./datasets)");
+  app.add_option("--sequences", a.datasets_list, "comma-separated sequence names inside --datasets (default: all)");
+  app.add_option("--visp-images", a.visp_images,
+                 "ViSP-images folder (default: $VISP_INPUT_IMAGE_PATH/ViSP-images or /usr/share/visp-images-data/ViSP-images)");
+  app.add_option("--sections", a.sections, "comma-separated subset of track,converge,servo,study");
+  app.add_option("--real-init", a.real_init, "corners of mire-2's first frame, x0,y0,...,x3,y3 (TL,TR,BR,BL)");
+  app.add_option("--frames", a.frames, "at most this many frames per sequence (0: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--trials", a.trials, "convergence frequency: trials per sigma")->check(CLI::Range(1, 100000));
+  app.add_option("--sigmas", a.sigmas, "convergence frequency: corner noise sigmas in px");
+  app.add_option("--convergence-sequence", a.convergence_dataset,
+                 "convergence frequency: template = frame 0 of this sequence");
+  app.add_option("--scenarios", a.scenarios, "servo scenarios (paper names and/or visp-klimt)");
+  app.add_option("--study-trials", a.study_trials, "study: trials per level")->check(CLI::Range(1, 100000));
+  app.add_option("--study-iterations", a.study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
+  app.add_option("--study-levels", a.study_levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: invjac's)");
+  app.add_option("--cache", a.cache, "directory of learned J⊕ (default: invjac's cache directory)");
+  app.add_flag("--no-cache", a.no_cache, "always learn");
+  app.add_flag("--json", a.json_out, "print the summary as JSON, last on stdout");
+  app.add_flag("--quiet", a.quiet, "no progress on stderr");
+}
+
+std::set<std::string> parseSections(const std::string& text) {
+  std::set<std::string> todo;
+  for (const std::string& s : splitList(text)) {
+    if (s != "track" && s != "converge" && s != "servo" && s != "study")
+      throw std::invalid_argument("--sections: unknown section '" + s + "' (track, converge, servo, study)");
+    todo.insert(s);
+  }
+  return todo;
+}
+
+// Every sequence folder named by --sequences, or all of --datasets, sorted.
+std::vector<std::string> sequenceFolders(const Args& a) {
+  if (!fs::is_directory(a.datasets_dir)) throw std::runtime_error("--datasets: no folder '" + a.datasets_dir + "'");
+  std::vector<std::string> names = splitList(a.datasets_list);
+  if (names.empty())
+    for (const auto& e : fs::directory_iterator(a.datasets_dir))
+      if (fs::is_directory(e.path() / "frames")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  std::vector<std::string> folders;
+  for (const std::string& n : names) folders.push_back((fs::path(a.datasets_dir) / n).string());
+  return folders;
+}
+
+TrackingCompareOptions trackingOptions(const Args& a, const std::set<std::string>& todo) {
+  TrackingCompareOptions to;
+  to.out_dir = a.out;
+  to.max_frames = a.frames;
+  if (todo.count("track")) {
+    to.datasets = sequenceFolders(a);
+    const std::string mire = a.visp_images + "/mire-2/image.%04d.pgm";
+    if (fs::exists(a.visp_images + "/mire-2/image.0001.pgm")) {
+      to.real_pattern = mire;
+      to.real_init = parseQuad(a.real_init);
+    } else {
+      std::cerr << "invjac-compare-visp: no mire-2 sequence under " << a.visp_images << ", skipping it\n";
+    }
+  }
+  if (todo.count("converge")) {
+    to.convergence_dataset = (fs::path(a.datasets_dir) / a.convergence_dataset).string();
+    to.sigmas = parseList(a.sigmas, "--sigmas");
+    to.trials = a.trials;
+  }
+  return to;
+}
+
+ServoCompareOptions servoOptions(const Args& a, const std::set<std::string>& todo) {
+  ServoCompareOptions so;
+  so.out_dir = a.out;
+  so.cache_dir = a.cache;
+  if (todo.count("servo")) so.scenarios = splitList(a.scenarios);
+  so.klimt_texture = a.visp_images + "/Klimt/Klimt.pgm";
+  so.study = todo.count("study") > 0;
+  so.study_trials = a.study_trials;
+  so.study_iterations = a.study_iterations;
+  so.study_levels = a.study_levels;
+  return so;
+}
+
+int run(Args& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::set<std::string> todo = parseSections(a.sections);
+  if (a.visp_images.empty()) {
+    const char* env = std::getenv("VISP_INPUT_IMAGE_PATH");
+    a.visp_images = env && *env ? std::string(env) + "/ViSP-images" : "/usr/share/visp-images-data/ViSP-images";
+  }
+  if (a.no_cache)
+    a.cache.clear();
+  else if (a.cache.empty())
+    a.cache = defaultCacheDirectory();
+  createDirectories(a.out + "/img");
+
+  json summary = {{"tool", "invjac-compare-visp"},
+                  {"visp_version", std::to_string(VISP_VERSION_MAJOR) + "." + std::to_string(VISP_VERSION_MINOR) + "." +
+                                       std::to_string(VISP_VERSION_PATCH)},
+                  {"date_utc", utcNow()},
+                  {"hardware_threads", std::thread::hardware_concurrency()}};
+  if (todo.count("track") || todo.count("converge")) summary["tracking"] = runTrackingComparison(trackingOptions(a, todo));
+  if (todo.count("servo") || todo.count("study")) summary["servo"] = runServoComparison(servoOptions(a, todo));
+  summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  writeTextAtomic(a.out + "/compare.json", summary.dump(2) + "\n");
+  if (a.json_out) std::cout << summary.dump(2) << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"invjac against ViSP (template trackers, vpServo, photometric servoing) on the same frames and scenes."};
-  std::string out, datasets_dir = "datasets", datasets_list, visp_images, sections = "track,converge,servo,study";
-  std::string real_init = "70,170,235,165,240,265,75,272", scenarios = "paper-rot50,paper-rot160,paper-rot180,paper-complex,visp-klimt";
-  std::string sigmas = "2,5,10,15,20,25,30,35,40", cache, study_levels, convergence_dataset = "slow";
-  int frames = 0, trials = 100, study_trials = 20, study_iterations = 300;
-  bool json_out = false, quiet = false, no_cache = false;
-  app.add_option("--out", out, "output directory")->required();
-  app.add_option("--datasets", datasets_dir, "folder of sequence folders (default: ./datasets)");
-  app.add_option("--sequences", datasets_list, "comma-separated sequence names inside --datasets (default: all)");
-  app.add_option("--visp-images", visp_images,
-                 "ViSP-images folder (default: $VISP_INPUT_IMAGE_PATH/ViSP-images or /usr/share/visp-images-data/ViSP-images)");
-  app.add_option("--sections", sections, "comma-separated subset of track,converge,servo,study");
-  app.add_option("--real-init", real_init, "corners of mire-2's first frame, x0,y0,...,x3,y3 (TL,TR,BR,BL)");
-  app.add_option("--frames", frames, "at most this many frames per sequence (0: all)")->check(CLI::NonNegativeNumber);
-  app.add_option("--trials", trials, "convergence frequency: trials per sigma")->check(CLI::Range(1, 100000));
-  app.add_option("--sigmas", sigmas, "convergence frequency: corner noise sigmas in px");
-  app.add_option("--convergence-sequence", convergence_dataset, "convergence frequency: template = frame 0 of this sequence");
-  app.add_option("--scenarios", scenarios, "servo scenarios (paper names and/or visp-klimt)");
-  app.add_option("--study-trials", study_trials, "study: trials per level")->check(CLI::Range(1, 100000));
-  app.add_option("--study-iterations", study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
-  app.add_option("--study-levels", study_levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: invjac's)");
-  app.add_option("--cache", cache, "directory of learned J⊕ (default: invjac's cache directory)");
-  app.add_flag("--no-cache", no_cache, "always learn");
-  app.add_flag("--json", json_out, "print the summary as JSON, last on stdout");
-  app.add_flag("--quiet", quiet, "no progress on stderr");
+  Args a;
+  addOptions(app, a);
   CLI11_PARSE(app, argc, argv);
-  if (quiet) Progress::setEnabled(false);
+  if (a.quiet) Progress::setEnabled(false);
   try {
-    const auto t0 = std::chrono::steady_clock::now();
-    std::set<std::string> todo;
-    for (const std::string& s : splitList(sections)) {
-      if (s != "track" && s != "converge" && s != "servo" && s != "study")
-        throw std::invalid_argument("--sections: unknown section '" + s + "' (track, converge, servo, study)");
-      todo.insert(s);
-    }
-    if (visp_images.empty()) {
-      const char* env = std::getenv("VISP_INPUT_IMAGE_PATH");
-      visp_images = env && *env ? std::string(env) + "/ViSP-images" : "/usr/share/visp-images-data/ViSP-images";
-    }
-    if (no_cache) cache.clear();
-    else if (cache.empty()) cache = defaultCacheDirectory();
-    createDirectories(out + "/img");
-
-    json summary = {{"tool", "invjac-compare-visp"},
-                    {"visp_version", std::to_string(VISP_VERSION_MAJOR) + "." + std::to_string(VISP_VERSION_MINOR) + "." + std::to_string(VISP_VERSION_PATCH)},
-                    {"date_utc", utcNow()},
-                    {"hardware_threads", std::thread::hardware_concurrency()}};
-
-    if (todo.count("track") || todo.count("converge")) {
-      TrackingCompareOptions to;
-      to.out_dir = out;
-      to.max_frames = frames;
-      if (todo.count("track")) {
-        if (!fs::is_directory(datasets_dir)) throw std::runtime_error("--datasets: no folder '" + datasets_dir + "'");
-        std::vector<std::string> names = splitList(datasets_list);
-        if (names.empty())
-          for (const auto& e : fs::directory_iterator(datasets_dir))
-            if (fs::is_directory(e.path() / "frames")) names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        for (const std::string& n : names) to.datasets.push_back((fs::path(datasets_dir) / n).string());
-        const std::string mire = visp_images + "/mire-2/image.%04d.pgm";
-        if (fs::exists(visp_images + "/mire-2/image.0001.pgm")) {
-          to.real_pattern = mire;
-          to.real_init = parseQuad(real_init);
-        } else {
-          std::cerr << "invjac-compare-visp: no mire-2 sequence under " << visp_images << ", skipping it\n";
-        }
-      }
-      if (todo.count("converge")) {
-        to.convergence_dataset = (fs::path(datasets_dir) / convergence_dataset).string();
-        to.sigmas = parseList(sigmas, "--sigmas");
-        to.trials = trials;
-      }
-      summary["tracking"] = runTrackingComparison(to);
-    }
-    if (todo.count("servo") || todo.count("study")) {
-      ServoCompareOptions so;
-      so.out_dir = out;
-      so.cache_dir = cache;
-      if (todo.count("servo")) so.scenarios = splitList(scenarios);
-      so.klimt_texture = visp_images + "/Klimt/Klimt.pgm";
-      so.study = todo.count("study") > 0;
-      so.study_trials = study_trials;
-      so.study_iterations = study_iterations;
-      so.study_levels = study_levels;
-      summary["servo"] = runServoComparison(so);
-    }
-    summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    writeTextAtomic(out + "/compare.json", summary.dump(2) + "\n");
-    if (json_out) std::cout << summary.dump(2) << std::endl;
-    return 0;
+    return run(a);
   } catch (const std::exception& e) {
     std::cerr << "invjac-compare-visp: error: " << e.what() << "\n";
     return 1;

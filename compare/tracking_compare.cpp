@@ -18,6 +18,7 @@
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/run.hpp"
+#include "invjac/track/summary_io.hpp"
 #include "invjac/track/tracker.hpp"
 #include "visp_tracker.hpp"
 
@@ -49,21 +50,6 @@ std::unique_ptr<FrameTracker> makeTracker(const std::string& method) {
   if (method == "ecc") return std::make_unique<EccTracker>();
   if (method == "lk-ceres") return std::make_unique<LucasKanadeTracker>();
   throw std::invalid_argument("unknown tracking method '" + method + "'");
-}
-
-json summaryJson(const TrackSummary& s) {
-  json j = {{"frames", s.frames},
-            {"lost_frames", s.lost_frames},
-            {"first_lost_frame", s.first_lost_frame},
-            {"learn_ms", s.learn_ms},
-            {"ms_per_frame_mean", s.ms_per_frame_mean},
-            {"ms_per_frame_median", s.ms_per_frame_median}};
-  if (s.has_gt) {
-    j["corner_error_mean_px"] = s.corner_error_mean_px;
-    j["corner_error_median_px"] = s.corner_error_median_px;
-    j["share_under_5px"] = s.share_under_5px;
-  }
-  return j;
 }
 
 // Frame indices of the overlay panels for a sequence of n frames.
@@ -153,6 +139,16 @@ Corners perturbQuad(const Corners& q, double sigma, Rng& rng) {
   throw std::runtime_error("could not draw a valid perturbed quadrilateral");
 }
 
+// One alignment on `frame` from `start`, by whichever kind of tracker this
+// is; `iterations` is left as it is for invjac (its cascade does not count them).
+Corners alignFrom(FrameTracker& tracker, const cv::Mat& frame, const Corners& start, int* iterations) {
+  if (auto* hyper = dynamic_cast<HyperplaneTracker*>(&tracker))
+    return hyper->warp().imageCorners(hyper->align(frame, hyper->warp().fromCorners(start)));
+  if (auto* visp = dynamic_cast<VispTemplateTracker*>(&tracker)) return visp->alignCorners(frame, start, iterations);
+  auto& baseline = dynamic_cast<TemplateBaseline&>(tracker);
+  return baseline.corners(baseline.align(frame, baseline.homographyFor(start), iterations));
+}
+
 json convergenceExperiment(const TrackingCompareOptions& o) {
   const SequenceReader reader(o.convergence_dataset);
   const cv::Mat frame = reader.frame(0);
@@ -163,24 +159,19 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
             {"trials", o.trials},
             {"success_px", o.success_px},
             {"methods", json::object()}};
-  ComparePlot plot;
-  plot.title = "Convergence frequency (" + j["dataset"].get<std::string>() + " frame 0, " +
-               std::to_string(o.trials) + " trials per sigma)";
-  plot.x_label = "corner perturbation sigma (px)";
-  plot.y_label = "aligned within 1 px (%)";
+  LinePlot plot = comparePlot("Convergence frequency (" + j["dataset"].get<std::string>() + " frame 0, " +
+                                  std::to_string(o.trials) + " trials per sigma)",
+                              "corner perturbation sigma (px)", "aligned within 1 px (%)");
   plot.y_min = 0, plot.y_max = 100;
   CsvTable table;
   table.header = {"method", "sigma_px", "successes", "trials", "rate", "ms_per_alignment", "mean_iterations", "errors"};
   for (const std::string& m : methods) {
     std::unique_ptr<FrameTracker> tracker = makeTracker(m);
     tracker->initialize(frame, truth);
-    auto* hyper = dynamic_cast<HyperplaneTracker*>(tracker.get());
     auto* visp = dynamic_cast<VispTemplateTracker*>(tracker.get());
-    auto* baseline = dynamic_cast<TemplateBaseline*>(tracker.get());
     std::vector<double> rates, ms;
     std::vector<int> errors_per_sigma;
-    const MethodStyle style = methodStyle(m);
-    StyledSeries series{m, {}, {}, style.color, style.dashed, style.marker, 2};
+    PlotSeries series = methodSeries(m);
     Progress progress("convergence (" + m + ")", o.sigmas.size() * static_cast<std::size_t>(o.trials),
                       Progress::enabled());
     for (std::size_t si = 0; si < o.sigmas.size(); ++si) {
@@ -195,14 +186,7 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
         int it = 0;
         const auto t0 = std::chrono::steady_clock::now();
         try {
-          if (hyper) {
-            const WarpState s = hyper->align(frame, hyper->warp().fromCorners(start), &it);
-            result = hyper->warp().imageCorners(s);
-          } else if (visp) {
-            result = visp->alignCorners(frame, start, &it);
-          } else {
-            result = baseline->corners(baseline->align(frame, baseline->homographyFor(start), &it));
-          }
+          result = alignFrom(*tracker, frame, start, &it);
         } catch (const std::exception& e) {
           result = start;  // a failed alignment counts as not converged
           if (errors++ == 0 && Progress::enabled())
@@ -232,8 +216,71 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
     j["methods"][m] = {{"rate", rates}, {"ms_per_alignment", ms}, {"errors", errors_per_sigma}};
   }
   writeCsv(o.out_dir + "/convergence_frequency.csv", table);
-  savePng(o.out_dir + "/img/convergence_frequency.png", drawComparePlot(plot));
+  saveLinePlot(o.out_dir + "/img/convergence_frequency.png", plot);
   return j;
+}
+
+// Agreement of a method's track with the reference's on the frames both
+// report tracked.
+void addAgreement(json& jm, const std::vector<TrackRow>& rows, const std::vector<TrackRow>& ref) {
+  std::vector<double> d;
+  int silent = 0;  // reported ok but over 5 px from the reference
+  for (std::size_t i = 0; i < std::min(rows.size(), ref.size()); ++i)
+    if (rows[i].ok && ref[i].ok) {
+      d.push_back(cornerError(rows[i].corners, ref[i].corners));
+      silent += d.back() >= 5.0;
+    }
+  double mean = 0;
+  int under = 0;
+  for (double v : d) mean += v, under += v < 5.0;
+  jm["agreement_frames"] = d.size();
+  jm["agreement_mean_px"] = d.empty() ? 0.0 : mean / static_cast<double>(d.size());
+  jm["agreement_median_px"] = median(d);
+  jm["agreement_max_px"] = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
+  jm["agreement_share_under_5px"] = d.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(d.size());
+  jm["ok_but_over_5px"] = silent;
+}
+
+// Overlay panels: the first frame, the frame where a method is farthest
+// from the reference (where a failure shows), and the last frame.
+void pickRealOverlayFrames(SequenceRun& run, const std::vector<TrackRow>& ref, const std::string& pattern) {
+  int worst = 0, last = static_cast<int>(ref.size()) - 1;
+  double worst_d = -1;
+  for (const auto& [m, rows] : run.rows)
+    for (std::size_t i = 0; i < std::min(rows.size(), ref.size()); ++i) {
+      const double d = cornerError(rows[i].corners, ref[i].corners);
+      if (std::isfinite(d) && d > worst_d) worst_d = d, worst = static_cast<int>(i);
+    }
+  run.overlay_numbers.clear();
+  for (int f : {0, worst, last})
+    if (f >= 0 && (run.overlay_numbers.empty() || f > run.overlay_numbers.back())) run.overlay_numbers.push_back(f);
+  run.overlay_frames.clear();
+  FrameSource again(pattern);
+  cv::Mat frame;
+  for (int i = 0; i <= run.overlay_numbers.back() && again.read(frame); ++i)
+    if (std::find(run.overlay_numbers.begin(), run.overlay_numbers.end(), i) != run.overlay_numbers.end())
+      run.overlay_frames.push_back(frame.clone());
+  run.overlay_numbers.resize(run.overlay_frames.size());
+}
+
+// The real sequence has no ground truth: every method is compared with ECC
+// (the most accurate method on the synthetic sequences).
+json realSequenceComparison(const TrackingCompareOptions& o) {
+  SequenceRun run = runSequence(o.real_name, o.real_pattern, o.real_init, nullptr, o, true);
+  json jr = {{"pattern", o.real_pattern}, {"init", quadToVector(o.real_init)}, {"methods", json::object()}};
+  const std::string ref_name = "ecc";
+  jr["agreement_reference"] = ref_name;
+  const auto& ref = run.rows.at(ref_name);
+  for (const auto& [m, s] : run.summaries) {
+    json jm = toJson(s);
+    if (m != ref_name) addAgreement(jm, run.rows.at(m), ref);
+    jr["methods"][m] = jm;
+  }
+  pickRealOverlayFrames(run, ref, o.real_pattern);
+  jr["overlay_frames"] = run.overlay_numbers;
+  writeOverlay(o.out_dir + "/img/track_" + o.real_name + ".png", o.real_name + " (real, no ground truth): every tracker",
+               run, nullptr, 192);
+  return jr;
 }
 
 }  // namespace
@@ -251,7 +298,7 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
     const SequenceRun run = runSequence(name, folder, gt.front().corners, &gt, o, false);
     json js = json::object();
     for (const auto& [m, s] : run.summaries) {
-      js[m] = summaryJson(s);
+      js[m] = toJson(s);
       table.rows.push_back({name, m, std::to_string(s.frames), std::to_string(s.lost_frames),
                             std::to_string(s.first_lost_frame), formatNumber(s.corner_error_mean_px),
                             formatNumber(s.corner_error_median_px), formatNumber(s.share_under_5px),
@@ -262,61 +309,7 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
   }
   writeCsv(o.out_dir + "/tracking.csv", table);
 
-  if (!o.real_pattern.empty()) {
-    SequenceRun run = runSequence(o.real_name, o.real_pattern, o.real_init, nullptr, o, true);
-    json jr = {{"pattern", o.real_pattern}, {"init", quadToVector(o.real_init)}, {"methods", json::object()}};
-    // No ground truth: agreement with ECC (the most accurate method on the
-    // synthetic sequences) on frames both report tracked.
-    const std::string ref_name = "ecc";
-    jr["agreement_reference"] = ref_name;
-    const auto& ref = run.rows.at(ref_name);
-    for (const auto& [m, s] : run.summaries) {
-      json jm = summaryJson(s);
-      if (m != ref_name) {
-        std::vector<double> d;
-        int silent = 0;  // reported ok but over 5 px from the reference
-        const auto& rows = run.rows.at(m);
-        for (std::size_t i = 0; i < std::min(rows.size(), ref.size()); ++i)
-          if (rows[i].ok && ref[i].ok) {
-            d.push_back(cornerError(rows[i].corners, ref[i].corners));
-            silent += d.back() >= 5.0;
-          }
-        double mean = 0;
-        int under = 0;
-        for (double v : d) mean += v, under += v < 5.0;
-        jm["agreement_frames"] = d.size();
-        jm["agreement_mean_px"] = d.empty() ? 0.0 : mean / static_cast<double>(d.size());
-        jm["agreement_median_px"] = median(d);
-        jm["agreement_max_px"] = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
-        jm["agreement_share_under_5px"] = d.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(d.size());
-        jm["ok_but_over_5px"] = silent;
-      }
-      jr["methods"][m] = jm;
-    }
-    j["real"] = jr;
-    // Overlay panels: the first frame, the frame where a method is farthest
-    // from the reference (where a failure shows), and the last frame.
-    int worst = 0, last = static_cast<int>(ref.size()) - 1;
-    double worst_d = -1;
-    for (const auto& [m, rows] : run.rows)
-      for (std::size_t i = 0; i < std::min(rows.size(), ref.size()); ++i) {
-        const double d = cornerError(rows[i].corners, ref[i].corners);
-        if (std::isfinite(d) && d > worst_d) worst_d = d, worst = static_cast<int>(i);
-      }
-    run.overlay_numbers.clear();
-    for (int f : {0, worst, last})
-      if (f >= 0 && (run.overlay_numbers.empty() || f > run.overlay_numbers.back())) run.overlay_numbers.push_back(f);
-    run.overlay_frames.clear();
-    FrameSource again(o.real_pattern);
-    cv::Mat frame;
-    for (int i = 0; i <= run.overlay_numbers.back() && again.read(frame); ++i)
-      if (std::find(run.overlay_numbers.begin(), run.overlay_numbers.end(), i) != run.overlay_numbers.end())
-        run.overlay_frames.push_back(frame.clone());
-    run.overlay_numbers.resize(run.overlay_frames.size());
-    j["real"]["overlay_frames"] = run.overlay_numbers;
-    writeOverlay(o.out_dir + "/img/track_" + o.real_name + ".png",
-                 o.real_name + " (real, no ground truth): every tracker", run, nullptr, 192);
-  }
+  if (!o.real_pattern.empty()) j["real"] = realSequenceComparison(o);
   if (!o.convergence_dataset.empty()) j["convergence"] = convergenceExperiment(o);
   return j;
 }

@@ -62,9 +62,7 @@ void removeStaleSequenceFiles(const std::string& dir, int frames) {
   }
 }
 
-}  // namespace
-
-DatasetSummary generateDataset(const DatasetOptions& opt) {
+void validate(const DatasetOptions& opt) {
   if (opt.out_dir.empty()) throw std::invalid_argument("generateDataset: no output folder");
   if (opt.frames < 2 || opt.frames > 100000)
     throw std::invalid_argument("generateDataset: frames must be in [2, 100000], got " + std::to_string(opt.frames));
@@ -75,29 +73,67 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   if (opt.write_frames < 0 || opt.write_frames > opt.frames)
     throw std::invalid_argument("generateDataset: write_frames must be in [0, frames]");
   opt.camera.validate();
+}
 
+PlanarTarget makeTarget(const DatasetOptions& opt) {
   const cv::Mat texture = opt.texture_path.empty() ? PlanarTarget::builtin().texture()
                                                    : PlanarTarget::fromImageFile(opt.texture_path, 1, 1).texture();
-  const PlanarTarget target(texture, opt.target_width_m, opt.target_width_m * texture.rows / texture.cols);
-  const std::vector<Pose> poses = generateTrajectory(opt.camera, target, opt.motion, opt.frames, opt.seed);
+  return PlanarTarget(texture, opt.target_width_m, opt.target_width_m * texture.rows / texture.cols);
+}
+
+// Everything a frame is rendered from: the poses, their corners and the
+// perturbations drawn once from the seed.
+struct Scene {
+  std::vector<Pose> poses;
+  std::vector<Corners> corners;
+  Photometric photo;
+  OccluderPath occ;
+};
+
+Scene makeScene(const DatasetOptions& opt, const PlanarTarget& target) {
   const int n = opt.frames;
-  std::vector<Corners> corners(static_cast<std::size_t>(n));
-  for (std::size_t k = 0; k < corners.size(); ++k) corners[k] = projectCorners(opt.camera, target, poses[k]);
-
+  Scene sc;
+  sc.poses = generateTrajectory(opt.camera, target, opt.motion, n, opt.seed);
+  sc.corners.resize(static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < sc.corners.size(); ++k) sc.corners[k] = projectCorners(opt.camera, target, sc.poses[k]);
   Rng photo_rng = Rng::stream(opt.seed, kPhotometric);
-  const Photometric photo{2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI),
-                          2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI)};
+  sc.photo = {2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI),
+              2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI)};
   double mean_y = 0;
-  for (const auto& c : corners) mean_y += centreOf(c).y() / n;
+  for (const auto& c : sc.corners) mean_y += centreOf(c).y() / n;
   Rng occ_rng = Rng::stream(opt.seed, kOccluder);
-  const OccluderPath occ{mean_y + occ_rng.uniform(-40, 40), mean_y + occ_rng.uniform(-40, 40),
-                         occ_rng.uniform(0, M_PI), occ_rng.uniform(-1.0, 1.0),
-                         static_cast<float>(occ_rng.uniform(40, 90))};
+  sc.occ = {mean_y + occ_rng.uniform(-40, 40), mean_y + occ_rng.uniform(-40, 40), occ_rng.uniform(0, M_PI),
+            occ_rng.uniform(-1.0, 1.0), static_cast<float>(occ_rng.uniform(40, 90))};
+  return sc;
+}
 
-  const SequenceWriter writer(opt.out_dir, opt.camera, target);
-  removeStaleSequenceFiles(opt.out_dir, opt.write_frames > 0 ? opt.write_frames : n);
+cv::Mat renderFrame(const DatasetOptions& opt, const Scene& sc, const ViewRenderer& renderer, std::size_t i) {
+  const int k = static_cast<int>(i);
+  const auto& corners = sc.corners;
+  cv::Mat view = renderer.renderFloat(sc.poses[i]);
+  if (opt.occluder) drawOccluder(view, sc.occ.at(k, opt.frames, opt.camera));
+  if (opt.blur) {
+    // Exposure of 60% of the frame interval, along the centre's motion.
+    const Eigen::Vector2d a = centreOf(corners[i == 0 ? 0 : i - 1]);
+    const Eigen::Vector2d b = centreOf(corners[std::min<std::size_t>(i + 1, corners.size() - 1)]);
+    const Eigen::Vector2d v = (b - a) / ((i == 0 || i + 1 == corners.size()) ? 1.0 : 2.0);
+    const double length = std::max(2.0, 0.6 * v.norm());
+    view = motionBlur(view, length, v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0);
+  }
+  if (opt.photometric) applyGainBias(view, sc.photo.gain(k), sc.photo.bias(k));
+  if (opt.noise_sigma > 0) {
+    Rng noise = Rng::stream(opt.seed, kNoise + i);
+    addGaussianNoise(view, opt.noise_sigma, noise);
+  }
+  cv::Mat frame;
+  view.convertTo(frame, CV_8U);
+  return frame;
+}
+
+// Renders frames 0..written-1 in parallel; throws Interrupted when stopped.
+void renderFrames(const DatasetOptions& opt, const Scene& sc, const PlanarTarget& target,
+                  const SequenceWriter& writer, int written) {
   const ViewRenderer renderer(opt.camera, target);
-  const int written = opt.write_frames > 0 ? opt.write_frames : n;
   Progress progress("rendering " + std::to_string(written) + " frames", static_cast<std::size_t>(written),
                     opt.progress);
   try {
@@ -105,25 +141,7 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
         static_cast<std::size_t>(written),
         [&](std::size_t i) {
           if (interrupted()) return;  // stop within the chunk too; reported below
-          const int k = static_cast<int>(i);
-          cv::Mat view = renderer.renderFloat(poses[i]);
-          if (opt.occluder) drawOccluder(view, occ.at(k, n, opt.camera));
-          if (opt.blur) {
-            // Exposure of 60% of the frame interval, along the centre's motion.
-            const Eigen::Vector2d a = centreOf(corners[i == 0 ? 0 : i - 1]);
-            const Eigen::Vector2d b = centreOf(corners[std::min<std::size_t>(i + 1, corners.size() - 1)]);
-            const Eigen::Vector2d v = (b - a) / ((i == 0 || i + 1 == corners.size()) ? 1.0 : 2.0);
-            const double length = std::max(2.0, 0.6 * v.norm());
-            view = motionBlur(view, length, v.norm() > 0 ? std::atan2(v.y(), v.x()) : 0.0);
-          }
-          if (opt.photometric) applyGainBias(view, photo.gain(k), photo.bias(k));
-          if (opt.noise_sigma > 0) {
-            Rng noise = Rng::stream(opt.seed, kNoise + i);
-            addGaussianNoise(view, opt.noise_sigma, noise);
-          }
-          cv::Mat frame;
-          view.convertTo(frame, CV_8U);
-          writer.writeFrame(i, frame);
+          writer.writeFrame(i, renderFrame(opt, sc, renderer, i));
           progress.tick();
         },
         opt.threads);
@@ -136,7 +154,13 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   if (interrupted())
     throw Interrupted("interrupted: sequence folder '" + opt.out_dir +
                       "' is incomplete (some frames, no groundtruth.csv, poses.csv or meta.json)");
+}
 
+// Corner motion between frames and the frames where the target is wholly
+// inside or wholly out on the right; first_out/last_out: -1 when never out.
+DatasetSummary summarize(const std::vector<Corners>& corners, const PinholeCamera& camera, int& first_out,
+                         int& last_out) {
+  const int n = static_cast<int>(corners.size());
   DatasetSummary sum;
   sum.frames = n;
   sum.motion_min_px = 1e300;
@@ -146,12 +170,12 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
     sum.motion_max_px = std::max(sum.motion_max_px, d);
     sum.motion_min_px = std::min(sum.motion_min_px, d);
   }
-  int first_out = -1, last_out = -1;
+  first_out = -1, last_out = -1;
   for (int k = 0; k < n; ++k) {
     int inside = 0, outside_right = 0;
     for (const auto& p : corners[static_cast<std::size_t>(k)]) {
-      inside += opt.camera.contains(p);
-      outside_right += p.x() > opt.camera.width - 0.5;
+      inside += camera.contains(p);
+      outside_right += p.x() > camera.width - 0.5;
     }
     if (inside == 4) ++sum.frames_inside;
     if (outside_right == 4) {
@@ -160,14 +184,18 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
       last_out = k;
     }
   }
+  return sum;
+}
 
+std::string metaJson(const DatasetOptions& opt, const PlanarTarget& target, const DatasetSummary& sum, int first_out,
+                     int last_out) {
   nlohmann::ordered_json meta;
   meta["generator"] = "invjac-make-dataset";
   meta["seed"] = opt.seed;
   meta["motion"] = motionModelName(opt.motion);
   const MotionSpec spec = motionSpec(opt.motion);
   meta["motion_target_px_per_frame"] = {spec.min_px_per_frame, spec.max_px_per_frame};
-  meta["frames"] = n;
+  meta["frames"] = opt.frames;
   meta["texture"] = opt.texture_path.empty() ? "builtin" : opt.texture_path;
   meta["target_size_m"] = {target.widthMetres(), target.heightMetres()};
   meta["perturbations"] = {
@@ -179,10 +207,26 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   meta["frames_target_inside"] = sum.frames_inside;
   meta["frames_target_outside"] = sum.frames_outside;
   if (first_out >= 0) meta["target_outside_frames"] = {first_out, last_out};
-  sum.meta_json = meta.dump(2);
+  return meta.dump(2);
+}
+
+}  // namespace
+
+DatasetSummary generateDataset(const DatasetOptions& opt) {
+  validate(opt);
+  const PlanarTarget target = makeTarget(opt);
+  const Scene sc = makeScene(opt, target);
+  const SequenceWriter writer(opt.out_dir, opt.camera, target);
+  const int written = opt.write_frames > 0 ? opt.write_frames : opt.frames;
+  removeStaleSequenceFiles(opt.out_dir, written);
+  renderFrames(opt, sc, target, writer, written);
+
+  int first_out = -1, last_out = -1;
+  DatasetSummary sum = summarize(sc.corners, opt.camera, first_out, last_out);
+  sum.meta_json = metaJson(opt, target, sum, first_out, last_out);
   const auto end = static_cast<std::ptrdiff_t>(written);
-  writer.finish(std::vector<Corners>(corners.begin(), corners.begin() + end),
-                std::vector<Pose>(poses.begin(), poses.begin() + end), sum.meta_json);
+  writer.finish(std::vector<Corners>(sc.corners.begin(), sc.corners.begin() + end),
+                std::vector<Pose>(sc.poses.begin(), sc.poses.begin() + end), sum.meta_json);
   return sum;
 }
 

@@ -62,6 +62,140 @@ std::size_t payloadFloats(std::size_t m, std::size_t n, std::size_t levels, std:
   return 2 * m + 2 * m + levels * n * m + precisions * m * m;
 }
 
+std::string readWholeFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) throw std::runtime_error("load model " + path + ": cannot open the file");
+  const std::streamoff size = f.tellg();
+  if (size < 0) throw std::runtime_error("load model " + path + ": cannot read the file");
+  std::string data(static_cast<std::size_t>(size), '\0');
+  f.seekg(0);
+  if (!f.read(data.data(), size)) throw std::runtime_error("load model " + path + ": cannot read the file");
+  return data;
+}
+
+// The fixed 20-byte prefix (magic, version, header length) and the JSON header.
+struct ModelHeader {
+  std::uint32_t version = 0;
+  std::uint64_t length = 0;  // of the JSON text
+  nlohmann::json json;
+};
+
+ModelHeader readHeader(const std::string& data, const std::string& err) {
+  if (data.size() < 20 || std::memcmp(data.data(), kMagic, 8) != 0)
+    throw std::runtime_error(err + "not an invjac tracker model (bad magic)");
+  ModelHeader h;
+  std::memcpy(&h.version, data.data() + 8, 4);
+  std::memcpy(&h.length, data.data() + 12, 8);
+  if (h.version != 1 && h.version != kVersion)
+    throw std::runtime_error(err + "unsupported model version " + std::to_string(h.version) + " (this build reads " +
+                             std::to_string(kVersion) + ")");
+  if (h.length > data.size() - 20) throw std::runtime_error(err + "truncated file (header)");
+  try {
+    h.json = nlohmann::json::parse(data.substr(20, h.length));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(err + "corrupt header: " + e.what());
+  }
+  return h;
+}
+
+// Sizes of the payload that follows the header.
+struct PayloadShape {
+  std::size_t points = 0, parameters = 0, precisions = 0;
+  std::vector<bool> has_precision;  // per level
+};
+
+void readConfig(const nlohmann::json& j, TrackerModel& model, PayloadShape& shape) {
+  LearnConfig& c = model.config;
+  c.warp = warpTypeFromString(j.at("warp").get<std::string>());
+  c.layout = sampleLayoutFromString(j.at("layout").get<std::string>());
+  shape.points = j.at("points").get<std::size_t>();
+  c.points = static_cast<int>(shape.points);
+  c.normalize = j.at("normalize").get<bool>();
+  c.ranges = j.at("ranges").get<std::vector<double>>();
+  c.samples_per_level = j.at("samples_per_level").get<int>();
+  c.relative_ridge = j.at("relative_ridge").get<double>();
+  c.seed = j.at("seed").get<std::uint64_t>();
+  c.template_width = j.at("template_width").get<int>();
+  c.template_height = j.at("template_height").get<int>();
+  shape.parameters = j.at("parameters").get<std::size_t>();
+  model.learn_ms = j.value("learn_ms", 0.0);
+  if (c.warp != WarpType::Pose) return;
+  const auto& cam = j.at("camera");
+  c.camera = PinholeCamera(cam.at("fx").get<double>(), cam.at("fy").get<double>(), cam.at("cx").get<double>(),
+                           cam.at("cy").get<double>(), cam.at("width").get<int>(), cam.at("height").get<int>());
+  c.target_width_m = j.at("target_width_m").get<double>();
+  c.target_height_m = j.at("target_height_m").get<double>();
+  const auto t = j.at("reference_pose").at("translation_m").get<std::vector<double>>();
+  const auto u = j.at("reference_pose").at("thetau_rad").get<std::vector<double>>();
+  if (t.size() != 3 || u.size() != 3) throw std::runtime_error("reference_pose needs 3-vectors");
+  model.reference_pose = Pose::fromThetaU(Eigen::Vector3d(t[0], t[1], t[2]), Eigen::Vector3d(u[0], u[1], u[2]));
+}
+
+// The model's configuration and levels from the header, checked against
+// each other; any failure is a "bad header".
+PayloadShape readHeaderModel(const ModelHeader& h, TrackerModel& model, const std::string& err) {
+  PayloadShape shape;
+  try {
+    const nlohmann::json& j = h.json;
+    readConfig(j, model, shape);
+    for (const auto& l : j.at("levels")) {
+      CascadeLevel lv;
+      lv.range = l.at("range").get<double>();
+      lv.rank = l.at("rank").get<int>();
+      lv.train_residual = l.at("train_residual").get<double>();
+      shape.has_precision.push_back(h.version >= 2 && l.at("precision").get<bool>());
+      shape.precisions += shape.has_precision.back() ? 1 : 0;
+      model.levels.push_back(lv);
+    }
+    const LearnConfig& c = model.config;
+    if (shape.parameters != (c.warp == WarpType::Pose ? 6u : 8u))
+      throw std::runtime_error("parameter count does not match the warp");
+    if (model.levels.size() != c.ranges.size()) throw std::runtime_error("levels do not match ranges");
+    c.validate();
+    if (shape.points > (std::size_t{1} << 16)) throw std::runtime_error("implausible number of points");
+    if (j.at("payload_floats").get<std::size_t>() !=
+        payloadFloats(shape.points, shape.parameters, model.levels.size(), shape.precisions))
+      throw std::runtime_error("payload size does not match the configuration");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(err + "bad header: " + e.what());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(err + "bad header: " + e.what());
+  }
+  return shape;
+}
+
+// Points, references, each level's J⊕ and precision, from `p` on.
+void readPayload(const char* p, const PayloadShape& shape, TrackerModel& model, const std::string& err) {
+  const std::size_t m = shape.points, n = shape.parameters;
+  auto take = [&p](float* dst, std::size_t count) {
+    std::memcpy(dst, p, count * sizeof(float));
+    p += count * sizeof(float);
+  };
+  model.points.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    float xy[2];
+    take(xy, 2);
+    model.points[k] = Eigen::Vector2d(static_cast<double>(xy[0]), static_cast<double>(xy[1]));
+  }
+  model.reference.resize(static_cast<Eigen::Index>(m));
+  model.reference_raw.resize(static_cast<Eigen::Index>(m));
+  take(model.reference.data(), m);
+  take(model.reference_raw.data(), m);
+  for (CascadeLevel& l : model.levels) {
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, m);
+    take(J.data(), n * m);
+    l.J = J;
+    if (!l.J.allFinite()) throw std::runtime_error(err + "non-finite J⊕ values (corrupt file)");
+  }
+  for (std::size_t i = 0; i < model.levels.size(); ++i) {
+    if (!shape.has_precision[i]) continue;
+    Eigen::MatrixXf& P = model.levels[i].precision;
+    P.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+    take(P.data(), m * m);
+    if (!P.allFinite()) throw std::runtime_error(err + "non-finite precision values (corrupt file)");
+  }
+}
+
 }  // namespace
 
 void saveTrackerModel(const std::string& path, const TrackerModel& model) {
@@ -108,112 +242,18 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model) {
 }
 
 TrackerModel loadTrackerModel(const std::string& path) {
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
-  if (!f) throw std::runtime_error("load model " + path + ": cannot open the file");
-  const std::streamoff size = f.tellg();
-  if (size < 0) throw std::runtime_error("load model " + path + ": cannot read the file");
-  std::string data(static_cast<std::size_t>(size), '\0');
-  f.seekg(0);
-  if (!f.read(data.data(), size)) throw std::runtime_error("load model " + path + ": cannot read the file");
+  const std::string data = readWholeFile(path);
   const std::string err = "load model " + path + ": ";
-  if (data.size() < 20 || std::memcmp(data.data(), kMagic, 8) != 0)
-    throw std::runtime_error(err + "not an invjac tracker model (bad magic)");
-  std::uint32_t version = 0;
-  std::uint64_t hlen = 0;
-  std::memcpy(&version, data.data() + 8, 4);
-  std::memcpy(&hlen, data.data() + 12, 8);
-  if (version != 1 && version != kVersion)
-    throw std::runtime_error(err + "unsupported model version " + std::to_string(version) + " (this build reads " +
-                             std::to_string(kVersion) + ")");
-  if (hlen > data.size() - 20) throw std::runtime_error(err + "truncated file (header)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(data.substr(20, hlen));
-  } catch (const std::exception& e) {
-    throw std::runtime_error(err + "corrupt header: " + e.what());
-  }
+  const ModelHeader h = readHeader(data, err);
   TrackerModel model;
-  std::size_t m = 0, n = 0, precisions = 0;
-  std::vector<bool> has_precision;
-  try {
-    LearnConfig& c = model.config;
-    c.warp = warpTypeFromString(j.at("warp").get<std::string>());
-    c.layout = sampleLayoutFromString(j.at("layout").get<std::string>());
-    m = j.at("points").get<std::size_t>();
-    c.points = static_cast<int>(m);
-    c.normalize = j.at("normalize").get<bool>();
-    c.ranges = j.at("ranges").get<std::vector<double>>();
-    c.samples_per_level = j.at("samples_per_level").get<int>();
-    c.relative_ridge = j.at("relative_ridge").get<double>();
-    c.seed = j.at("seed").get<std::uint64_t>();
-    c.template_width = j.at("template_width").get<int>();
-    c.template_height = j.at("template_height").get<int>();
-    n = j.at("parameters").get<std::size_t>();
-    model.learn_ms = j.value("learn_ms", 0.0);
-    if (c.warp == WarpType::Pose) {
-      const auto& cam = j.at("camera");
-      c.camera = PinholeCamera(cam.at("fx").get<double>(), cam.at("fy").get<double>(), cam.at("cx").get<double>(),
-                               cam.at("cy").get<double>(), cam.at("width").get<int>(), cam.at("height").get<int>());
-      c.target_width_m = j.at("target_width_m").get<double>();
-      c.target_height_m = j.at("target_height_m").get<double>();
-      const auto t = j.at("reference_pose").at("translation_m").get<std::vector<double>>();
-      const auto u = j.at("reference_pose").at("thetau_rad").get<std::vector<double>>();
-      if (t.size() != 3 || u.size() != 3) throw std::runtime_error("reference_pose needs 3-vectors");
-      model.reference_pose = Pose::fromThetaU(Eigen::Vector3d(t[0], t[1], t[2]), Eigen::Vector3d(u[0], u[1], u[2]));
-    }
-    for (const auto& l : j.at("levels")) {
-      CascadeLevel lv;
-      lv.range = l.at("range").get<double>();
-      lv.rank = l.at("rank").get<int>();
-      lv.train_residual = l.at("train_residual").get<double>();
-      has_precision.push_back(version >= 2 && l.at("precision").get<bool>());
-      precisions += has_precision.back() ? 1 : 0;
-      model.levels.push_back(lv);
-    }
-    if (n != (c.warp == WarpType::Pose ? 6u : 8u)) throw std::runtime_error("parameter count does not match the warp");
-    if (model.levels.size() != c.ranges.size()) throw std::runtime_error("levels do not match ranges");
-    c.validate();
-    if (m > (std::size_t{1} << 16)) throw std::runtime_error("implausible number of points");
-    if (j.at("payload_floats").get<std::size_t>() != payloadFloats(m, n, model.levels.size(), precisions))
-      throw std::runtime_error("payload size does not match the configuration");
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(err + "bad header: " + e.what());
-  } catch (const std::exception& e) {
-    throw std::runtime_error(err + "bad header: " + e.what());
-  }
-  const std::size_t expected = 20 + hlen + payloadFloats(m, n, model.levels.size(), precisions) * sizeof(float);
+  const PayloadShape shape = readHeaderModel(h, model, err);
+  const std::size_t expected =
+      20 + h.length + payloadFloats(shape.points, shape.parameters, model.levels.size(), shape.precisions) * sizeof(float);
   if (data.size() < expected)
     throw std::runtime_error(err + "truncated file (" + std::to_string(data.size()) + " of " + std::to_string(expected) +
                              " bytes)");
   if (data.size() > expected) throw std::runtime_error(err + "unexpected trailing bytes after the model");
-  const char* p = data.data() + 20 + hlen;
-  auto take = [&p](float* dst, std::size_t count) {
-    std::memcpy(dst, p, count * sizeof(float));
-    p += count * sizeof(float);
-  };
-  model.points.resize(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    float xy[2];
-    take(xy, 2);
-    model.points[k] = Eigen::Vector2d(static_cast<double>(xy[0]), static_cast<double>(xy[1]));
-  }
-  model.reference.resize(static_cast<Eigen::Index>(m));
-  model.reference_raw.resize(static_cast<Eigen::Index>(m));
-  take(model.reference.data(), m);
-  take(model.reference_raw.data(), m);
-  for (CascadeLevel& l : model.levels) {
-    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, m);
-    take(J.data(), n * m);
-    l.J = J;
-    if (!l.J.allFinite()) throw std::runtime_error(err + "non-finite J⊕ values (corrupt file)");
-  }
-  for (std::size_t i = 0; i < model.levels.size(); ++i) {
-    if (!has_precision[i]) continue;
-    Eigen::MatrixXf& P = model.levels[i].precision;
-    P.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-    take(P.data(), m * m);
-    if (!P.allFinite()) throw std::runtime_error(err + "non-finite precision values (corrupt file)");
-  }
+  readPayload(data.data() + 20 + h.length, shape, model, err);
   return model;
 }
 
