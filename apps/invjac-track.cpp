@@ -169,8 +169,8 @@ std::unique_ptr<HyperplaneTracker> hyperplaneTracker(const Args& a, const LearnC
   topts.loss.min_correlation = a.min_correlation;
   if (a.model_path.empty()) return std::make_unique<HyperplaneTracker>(learn, topts);
   TrackerModel model = loadTrackerModel(a.model_path);
-  const std::string mismatch = modelMismatch(model, learn, a.given);
-  if (!mismatch.empty()) throw std::invalid_argument("--model " + a.model_path + ": " + mismatch);
+  const ModelFit fit = checkModelFits(model, learn, a.given);
+  if (!fit.ok()) throw std::invalid_argument("--model " + a.model_path + ": " + fit.message);
   return std::make_unique<HyperplaneTracker>(std::move(model), topts);
 }
 

@@ -100,7 +100,7 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
         const auto t0 = Clock::now();
         try {
           if (m == "invjac") {
-            result = inv.warp().imageCorners(inv.align(frame, inv.warp().fromCorners(start)));
+            result = inv.warp().imageCorners(inv.align(frame, inv.warp().fromCorners(start)).state);
           } else {
             const TemplateBaseline& b = m == "ecc" ? static_cast<const TemplateBaseline&>(ecc) : lk;
             int its = 0;

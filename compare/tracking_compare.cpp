@@ -139,11 +139,13 @@ Corners perturbQuad(const Corners& q, double sigma, Rng& rng) {
   throw std::runtime_error("could not draw a valid perturbed quadrilateral");
 }
 
-// One alignment on `frame` from `start`, by whichever kind of tracker this
-// is; `iterations` is left as it is for invjac (its cascade does not count them).
+// One alignment on `frame` from `start`, by whichever kind of tracker this is.
 Corners alignFrom(FrameTracker& tracker, const cv::Mat& frame, const Corners& start, int* iterations) {
-  if (auto* hyper = dynamic_cast<HyperplaneTracker*>(&tracker))
-    return hyper->warp().imageCorners(hyper->align(frame, hyper->warp().fromCorners(start)));
+  if (auto* hyper = dynamic_cast<HyperplaneTracker*>(&tracker)) {
+    const HyperplaneTracker::Alignment a = hyper->align(frame, hyper->warp().fromCorners(start));
+    *iterations = a.iterations;
+    return hyper->warp().imageCorners(a.state);
+  }
   if (auto* visp = dynamic_cast<VispTemplateTracker*>(&tracker)) return visp->alignCorners(frame, start, iterations);
   auto& baseline = dynamic_cast<TemplateBaseline&>(tracker);
   return baseline.corners(baseline.align(frame, baseline.homographyFor(start), iterations));

@@ -257,11 +257,11 @@ TrackerModel loadTrackerModel(const std::string& path) {
   return model;
 }
 
-std::string modelMismatch(const TrackerModel& model, const LearnConfig& req, const ExplicitLearnOptions& given) {
+ModelFit checkModelFits(const TrackerModel& model, const LearnConfig& req, const ExplicitLearnOptions& given) {
   const LearnConfig& c = model.config;
   std::ostringstream os;
   if (given.layout && c.layout != req.layout)
-    return "the model was learned with the " + toString(c.layout) + " sample layout, not " + toString(req.layout);
+    return {ModelMismatch::Layout, "the model was learned with the " + toString(c.layout) + " sample layout, not " + toString(req.layout)};
   if (given.points) {
     // A grid rounds the count to its rows and columns: compare with what
     // the request would have given on the model's template.
@@ -270,36 +270,36 @@ std::string modelMismatch(const TrackerModel& model, const LearnConfig& req, con
                                  : static_cast<std::size_t>(std::max(0, req.points));
     if (want != model.points.size()) {
       os << "the model was learned with " << model.points.size() << " sample points, not " << req.points;
-      return os.str();
+      return {ModelMismatch::Points, os.str()};
     }
   }
   if (given.normalize && c.normalize != req.normalize)
-    return std::string("the model was learned ") + (c.normalize ? "with" : "without") +
-           " normalised intensities (--no-normalize)";
+    return {ModelMismatch::Normalize, std::string("the model was learned ") + (c.normalize ? "with" : "without") +
+                                          " normalised intensities (--no-normalize)"};
   if (given.ranges && c.ranges != req.ranges) {
     os << "the model was learned with cascade ranges ";
     for (std::size_t i = 0; i < c.ranges.size(); ++i) os << (i ? "," : "") << c.ranges[i];
-    return os.str() + ", not the ones asked for (--ranges)";
+    return {ModelMismatch::Ranges, os.str() + ", not the ones asked for (--ranges)"};
   }
   if (given.samples && c.samples_per_level != req.samples_per_level) {
     os << "the model was learned with " << c.samples_per_level << " samples per level, not " << req.samples_per_level;
-    return os.str();
+    return {ModelMismatch::Samples, os.str()};
   }
   if (given.seed && c.seed != req.seed) {
     os << "the model was learned with seed " << c.seed << ", not " << req.seed;
-    return os.str();
+    return {ModelMismatch::Seed, os.str()};
   }
   if (c.warp != req.warp)
-    return "the model was learned for the " + toString(c.warp) + " warp, not " + toString(req.warp);
+    return {ModelMismatch::Warp, "the model was learned for the " + toString(c.warp) + " warp, not " + toString(req.warp)};
   if (req.warp == WarpType::Pose) {
     const PinholeCamera &a = c.camera, &b = req.camera;
     if (std::abs(a.fx - b.fx) > 1e-6 || std::abs(a.fy - b.fy) > 1e-6 || std::abs(a.cx - b.cx) > 1e-6 ||
         std::abs(a.cy - b.cy) > 1e-6 || a.width != b.width || a.height != b.height)
-      return "the model was learned for a different camera";
+      return {ModelMismatch::Camera, "the model was learned for a different camera"};
     if (std::abs(c.target_width_m - req.target_width_m) > 1e-9 || std::abs(c.target_height_m - req.target_height_m) > 1e-9)
-      return "the model was learned for a different target size";
+      return {ModelMismatch::TargetSize, "the model was learned for a different target size"};
   }
-  return "";
+  return {};
 }
 
 }  // namespace invjac

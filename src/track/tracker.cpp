@@ -62,8 +62,9 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   init_ms_ = watch.ms();
 }
 
-WarpState HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start) const {
-  return cascade().run(frame, start).state;
+HyperplaneTracker::Alignment HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start) const {
+  const Cascade::Pass p = cascade().run(frame, start);
+  return {p.state, p.iterations};
 }
 
 TemplateMatch HyperplaneTracker::match(const cv::Mat& frame, const WarpState& s) const {

@@ -39,7 +39,7 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
     const cv::Mat frame = frameWithTexture(truth);
     const WarpState start = t.warp().fromCorners(q0);
     EXPECT_GT(cornerError(t.warp().imageCorners(start), truth), 10.0);
-    const WarpState s = t.align(frame, start);
+    const WarpState s = t.align(frame, start).state;
     EXPECT_LT(cornerError(t.warp().imageCorners(s), truth), 0.5) << "trial " << trial;
   }
 }
@@ -59,7 +59,7 @@ TEST(Cascade, UpdateMovesTowardsTheTruth) {
   Eigen::Matrix<double, 8, 1> d;
   d << 4, -3, 4, -3, 4, -3, 4, -3;
   const Corners truth = offsetQuad(q0, d);
-  const WarpState s = tracker.align(frameWithTexture(truth), tracker.warp().fromCorners(q0));
+  const WarpState s = tracker.align(frameWithTexture(truth), tracker.warp().fromCorners(q0)).state;
   const double before = cornerError(q0, truth);
   const double after = cornerError(tracker.warp().imageCorners(s), truth);
   EXPECT_LT(after, 0.5 * before);
@@ -74,7 +74,7 @@ TEST(Cascade, GainAndBiasDoNotMatterWithNormalisation) {
   const Corners truth = offsetQuad(q0, d);
   cv::Mat frame = frameWithTexture(truth);
   frame.convertTo(frame, CV_8U, 0.6, 40.0);  // darker, lower contrast
-  const WarpState s = tracker.align(frame, tracker.warp().fromCorners(q0));
+  const WarpState s = tracker.align(frame, tracker.warp().fromCorners(q0)).state;
   EXPECT_LT(cornerError(tracker.warp().imageCorners(s), truth), 0.5);
 }
 

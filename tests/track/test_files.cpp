@@ -127,7 +127,7 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
     EXPECT_EQ((back.levels[l].precision - model_->levels[l].precision).norm(), 0.0f);
   }
   EXPECT_EQ((back.reference - model_->reference).norm(), 0.0f);
-  EXPECT_TRUE(modelMismatch(back, model_->config).empty());
+  EXPECT_TRUE(checkModelFits(back, model_->config).ok());
 
   Eigen::Matrix<double, 8, 1> d;
   d << 9, -4, 6, 3, -5, 8, 7, -6;
@@ -175,7 +175,8 @@ TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
   EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/none.bin"); }).find("cannot open"), std::string::npos);
   LearnConfig pose;
   pose.warp = WarpType::Pose;
-  EXPECT_NE(modelMismatch(*model_, pose).find("homography"), std::string::npos);
+  EXPECT_EQ(checkModelFits(*model_, pose).mismatch, ModelMismatch::Warp);
+  EXPECT_NE(checkModelFits(*model_, pose).message.find("homography"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -221,7 +221,7 @@ TEST(PoseWarpTracking, AlignsAtATiltFarFromTheLearnedOne) {
   xi << 0.03, -0.02, 0.04, 0.02, -0.02, 0.03;
   const WarpState start = t.warp().fromCorners(projectCorners(cam, target, applyTwist(c1, xi)));
   ASSERT_GT(cornerError(t.warp().imageCorners(start), truth), 4.0);
-  const WarpState s = t.align(f1, start);
+  const WarpState s = t.align(f1, start).state;
   std::printf("pose warp at a 40 deg tilt: %.3f px from %.1f px\n", cornerError(t.warp().imageCorners(s), truth),
               cornerError(t.warp().imageCorners(start), truth));
   EXPECT_LT(cornerError(t.warp().imageCorners(s), truth), 0.5);

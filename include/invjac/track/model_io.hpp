@@ -32,10 +32,18 @@ struct ExplicitLearnOptions {
   bool points = false, layout = false, normalize = false, ranges = false, samples = false, seed = false;
 };
 
-// Why `model` cannot be used with what the caller asked for ("" when it
-// can): a different warp, for the pose warp a different camera or target
-// size, and any option marked in `given` that differs from the model's.
-std::string modelMismatch(const TrackerModel& model, const LearnConfig& requested,
-                          const ExplicitLearnOptions& given = {});
+// What keeps a model from being used with what the caller asked for.
+enum class ModelMismatch { None, Layout, Points, Normalize, Ranges, Samples, Seed, Warp, Camera, TargetSize };
+
+struct ModelFit {
+  ModelMismatch mismatch = ModelMismatch::None;
+  std::string message;  // what differs, for people ("" when it fits)
+  bool ok() const { return mismatch == ModelMismatch::None; }
+};
+
+// Whether `model` can be used with what the caller asked for: the same
+// warp, for the pose warp the same camera and target size, and every option
+// marked in `given` equal to the model's.
+ModelFit checkModelFits(const TrackerModel& model, const LearnConfig& requested, const ExplicitLearnOptions& given = {});
 
 }  // namespace invjac

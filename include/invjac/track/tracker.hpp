@@ -77,7 +77,11 @@ class HyperplaneTracker : public FrameTracker {
   // refinement or loss test: what a single-frame alignment from a given
   // start reaches (convergence studies). Throws std::logic_error before
   // initialize().
-  WarpState align(const cv::Mat& frame, const WarpState& start) const;
+  struct Alignment {
+    WarpState state;
+    int iterations = 0;  // predictions made
+  };
+  Alignment align(const cv::Mat& frame, const WarpState& start) const;
   // How well state s matches the template on `frame` (the loss test's input).
   TemplateMatch match(const cv::Mat& frame, const WarpState& s) const;
 
