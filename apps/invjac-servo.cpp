@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
@@ -43,7 +44,7 @@ void writeFigures(const std::string& dir, const ServoResult& r, const Scenario& 
   PlotSeries t{"translation (m)", {}, {}}, rot{"rotation (deg)", {}, {}};
   for (const auto& s : r.steps) {
     t.x.push_back(s.iteration), t.y.push_back(s.translation_error_m);
-    rot.x.push_back(s.iteration), rot.y.push_back(s.rotation_error_rad * 180.0 / M_PI);
+    rot.x.push_back(s.iteration), rot.y.push_back(s.rotation_error_rad / kDegree);
   }
   p.series = {t, rot};
   try {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
+
 namespace invjac {
 namespace {
 
@@ -57,7 +59,7 @@ double Rng::normal() {
   const double u1 = 1.0 - uniform();
   const double u2 = uniform();
   const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * M_PI * u2;
+  const double a = 2.0 * kPi * u2;
   spare_ = r * std::sin(a);
   has_spare_ = true;
   return r * std::cos(a);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "invjac/core/angles.hpp"
+
 namespace invjac {
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
@@ -32,7 +34,7 @@ Eigen::Vector3d rotationLog(const Eigen::Matrix3d& R) {
   const Eigen::Vector3d s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
   const double theta = rotationAngle(R);
   if (theta < 1e-8) return 0.5 * s;  // sin(theta)/theta ~ 1
-  if (theta < M_PI - 1e-4) return (theta / (2.0 * std::sin(theta))) * s;
+  if (theta < kPi - 1e-4) return (theta / (2.0 * std::sin(theta))) * s;
   // Near pi the antisymmetric part vanishes: recover the axis from the
   // symmetric part, (R + R^T)/2 = cos(theta) I + (1 - cos(theta)) u u^T.
   // (Only the symmetric part: the antisymmetric one would bias u by

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
@@ -85,13 +86,13 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   for (std::size_t k = 0; k < corners.size(); ++k) corners[k] = projectCorners(opt.camera, target, poses[k]);
 
   Rng photo_rng = Rng::stream(opt.seed, kPhotometric);
-  const Photometric photo{2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI),
-                          2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI)};
+  const Photometric photo{2 * kPi * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * kPi),
+                          2 * kPi * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * kPi)};
   double mean_y = 0;
   for (const auto& c : corners) mean_y += centreOf(c).y() / n;
   Rng occ_rng = Rng::stream(opt.seed, kOccluder);
   const OccluderPath occ{mean_y + occ_rng.uniform(-40, 40), mean_y + occ_rng.uniform(-40, 40),
-                         occ_rng.uniform(0, M_PI), occ_rng.uniform(-1.0, 1.0),
+                         occ_rng.uniform(0, kPi), occ_rng.uniform(-1.0, 1.0),
                          static_cast<float>(occ_rng.uniform(40, 90))};
 
   const SequenceWriter writer(opt.out_dir, opt.camera, target);

@@ -21,8 +21,8 @@ struct SmoothSignal {
     const double lo[2] = {0.7, 1.3}, hi[2] = {1.2, 1.9}, w[2] = {1.0, 0.4};
     for (int j = 0; j < 2; ++j) {
       s.weight[j] = w[j] / 1.4;
-      s.omega[j] = 2 * M_PI * rng.uniform(lo[j], hi[j]) / 4.0;
-      s.phase[j] = rng.uniform(0, 2 * M_PI);
+      s.omega[j] = 2 * kPi * rng.uniform(lo[j], hi[j]) / 4.0;
+      s.phase[j] = rng.uniform(0, 2 * kPi);
     }
     return s;
   }
@@ -123,8 +123,8 @@ std::vector<Pose> generateTrajectory(const PinholeCamera& camera, const PlanarTa
     path.fx = camera.fx;
     path.fy = camera.fy;
     // Speed per frame: a slow random wave through the model's range.
-    const double speed_omega = 2 * M_PI * rng.uniform(1.0, 2.0) / frames;
-    const double speed_phase = rng.uniform(0, 2 * M_PI);
+    const double speed_omega = 2 * kPi * rng.uniform(1.0, 2.0) / frames;
+    const double speed_phase = rng.uniform(0, 2 * kPi);
 
     // Re-time the path: from each frame, walk the path in small steps until
     // the corners have moved by that frame's speed (chord, not arc length,

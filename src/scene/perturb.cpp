@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "invjac/core/angles.hpp"
+
 namespace invjac {
 namespace {
 
@@ -127,7 +129,7 @@ void drawOccluder(cv::Mat& image, const Occluder& o) {
       const double d = std::max(std::abs(u) - o.half_width, std::abs(v) - o.half_height);
       const double cover = std::clamp(0.5 - d, 0.0, 1.0);
       if (cover <= 0) continue;
-      const double patch = static_cast<double>(o.gray) + static_cast<double>(o.stripe_contrast) * std::sin(2 * M_PI * (u + 0.5 * v) / o.stripe_period_px);
+      const double patch = static_cast<double>(o.gray) + static_cast<double>(o.stripe_contrast) * std::sin(2 * kPi * (u + 0.5 * v) / o.stripe_period_px);
       row[x] = static_cast<float>((1 - cover) * static_cast<double>(row[x]) + cover * patch);
     }
   }

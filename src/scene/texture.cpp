@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "invjac/core/random.hpp"
+#include "invjac/core/angles.hpp"
 #include "invjac/scene/target.hpp"
 
 namespace invjac {
@@ -108,7 +109,7 @@ cv::Mat builtinTexture(int size) {
       addDisc(img, size, cx, cy, n * rng.uniform(0.01, 0.06), amplitude);
     } else {
       const double a = n * rng.uniform(0.01, 0.08), b = n * rng.uniform(0.004, 0.03);
-      addBox(img, size, cx, cy, a, b, rng.uniform(0, M_PI), amplitude);
+      addBox(img, size, cx, cy, a, b, rng.uniform(0, kPi), amplitude);
     }
   }
 

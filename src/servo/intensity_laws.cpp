@@ -101,7 +101,7 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     const double unrolled = (stages_[0].features->sample(smoothed[0]) - stages_[0].x_star).squaredNorm();
     double best = roll_preference_ * unrolled;
     for (int h = 1; h < roll_hypotheses_; ++h) {
-      const double roll = 2.0 * M_PI * h / roll_hypotheses_;
+      const double roll = 2.0 * kPi * h / roll_hypotheses_;
       const double e = (stages_[0].features->sample(smoothed[0], roll) - stages_[0].x_star).squaredNorm();
       if (e < best) best = e, roll_ = roll;
     }

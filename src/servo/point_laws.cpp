@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/jacobian.hpp"
 #include "invjac/servo/interaction.hpp"
@@ -41,7 +42,7 @@ DisplacementDistribution defaultPointsDistribution(const ServoContext& context) 
   // One draw in ten also rolls about the optical axis over the full circle:
   // this is what lets the single J⊕ reach the paper's 160° and 180° (see
   // docs/servo.md); a pure ball fails at 180°, a box everywhere.
-  d.max_roll_rad = M_PI;
+  d.max_roll_rad = kPi;
   d.roll_fraction = 0.1;
   d.target_depth_m = planeDepth(context.desired_cMo, 0, 0);
   return d;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/geometry/pose.hpp"
 
@@ -21,11 +22,11 @@ bool isRotation(const Eigen::Matrix3d& R) {
 TEST(Rotation, ExpLogRoundTripOverTheWholeRange) {
   Rng rng(3);
   for (int i = 0; i < 2000; ++i) {
-    const double angle = rng.uniform(0, M_PI * (1 - 1e-9));
+    const double angle = rng.uniform(0, kPi * (1 - 1e-9));
     const Eigen::Vector3d w = angle * randomUnit(rng);
     const Eigen::Matrix3d R = rotationExp(w);
     ASSERT_TRUE(isRotation(R));
-    EXPECT_LT((rotationLog(R) - w).norm(), 1e-8 * std::max(1.0, 1.0 / (M_PI - angle + 1e-3))) << "angle " << angle;
+    EXPECT_LT((rotationLog(R) - w).norm(), 1e-8 * std::max(1.0, 1.0 / (kPi - angle + 1e-3))) << "angle " << angle;
     EXPECT_NEAR(rotationAngle(R), angle, 1e-9);
   }
 }
@@ -37,12 +38,12 @@ TEST(Rotation, LogNearPiRecoversTheRotation) {
   for (double eps : {0.0, 1e-12, 1e-9, 1e-6, 1e-5, 1e-4, 1e-3}) {
     for (int i = 0; i < 50; ++i) {
       const Eigen::Vector3d u = randomUnit(rng);
-      const Eigen::Matrix3d R = rotationExp((M_PI - eps) * u);
+      const Eigen::Matrix3d R = rotationExp((kPi - eps) * u);
       const Eigen::Vector3d w = rotationLog(R);
-      EXPECT_NEAR(w.norm(), M_PI - eps, 1e-7) << "eps " << eps;
+      EXPECT_NEAR(w.norm(), kPi - eps, 1e-7) << "eps " << eps;
       EXPECT_LT((rotationExp(w) - R).norm(), 1e-7) << "eps " << eps;
       if (eps >= 1e-6) {  // the sign is determined
-        EXPECT_LT((w - (M_PI - eps) * u).norm(), 1e-6) << "eps " << eps;
+        EXPECT_LT((w - (kPi - eps) * u).norm(), 1e-6) << "eps " << eps;
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/scene/motion.hpp"
 
 namespace invjac {
@@ -61,7 +62,7 @@ TEST(Motion, VeryFastRotatesAboutTheOpticalAxis) {
   double lo = 1e9, hi = -1e9;
   for (const auto& k : c) {
     const Eigen::Vector2d top = k[1] - k[0];
-    const double a = std::atan2(top.y(), top.x()) * 180 / M_PI;
+    const double a = std::atan2(top.y(), top.x()) / kDegree;
     lo = std::min(lo, a);
     hi = std::max(hi, a);
   }

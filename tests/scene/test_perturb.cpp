@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/scene/perturb.hpp"
 #include "invjac/scene/view.hpp"
 
@@ -59,7 +60,7 @@ TEST(Perturb, MotionBlurSmearsAlongItsDirectionOnly) {
   cv::Mat edge(60, 100, CV_32F, cv::Scalar(0));
   edge(cv::Rect(50, 0, 50, 60)).setTo(200);
   const cv::Mat h = motionBlur(edge, 10.0, 0.0);
-  const cv::Mat v = motionBlur(edge, 10.0, M_PI / 2);
+  const cv::Mat v = motionBlur(edge, 10.0, kPi / 2);
   EXPECT_LT(cv::norm(v, edge, cv::NORM_INF), 1e-3);
   int ramp = 0;
   for (int x = 0; x < 100; ++x) {
@@ -92,7 +93,7 @@ TEST(Perturb, OccluderCoversItsRectangleOnly) {
   EXPECT_FLOAT_EQ(img.at<float>(102, 100), 128.0f);
   // Rotated by 90 degrees, the long side is vertical.
   cv::Mat rot(200, 200, CV_32F, cv::Scalar(128));
-  o.angle_rad = M_PI / 2;
+  o.angle_rad = kPi / 2;
   drawOccluder(rot, o);
   EXPECT_FLOAT_EQ(rot.at<float>(80 + 27, 100), 50.0f);
   EXPECT_FLOAT_EQ(rot.at<float>(80, 100 + 27), 128.0f);

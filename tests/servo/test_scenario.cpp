@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/law.hpp"
 
@@ -26,7 +27,7 @@ TEST(ScenarioFile, MissingFieldsTakeThePaperDefaults) {
   EXPECT_DOUBLE_EQ(s.desired_cMo.translation().z(), 3);
   EXPECT_DOUBLE_EQ(s.lambda, 0.2);
   EXPECT_EQ(s.samples, 1000);
-  EXPECT_NEAR(s.initial_displacement.thetaU().z(), 30 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(s.initial_displacement.thetaU().z(), 30 * kDegree, 1e-12);
   EXPECT_DOUBLE_EQ(s.target->widthMetres(), 1.0);
 }
 
@@ -103,7 +104,7 @@ TEST(Scenario, PaperNamesAndUnknownNames) {
   const Eigen::Vector3d centre = c.initialCMo().translation();
   EXPECT_NEAR(centre.x(), 0, 1e-9);
   EXPECT_NEAR(centre.y(), 0, 1e-9);
-  EXPECT_NEAR(c.initial_displacement.thetaU().norm() * 180 / M_PI, 69.0, 2.0);
+  EXPECT_NEAR(c.initial_displacement.thetaU().norm() / kDegree, 69.0, 2.0);
 }
 
 TEST(Methods, ParseListsAndRejectUnknownNames) {

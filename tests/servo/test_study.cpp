@@ -1,6 +1,7 @@
 // Displacement distributions, study poses and the convergence study itself.
 #include <gtest/gtest.h>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/io/plot.hpp"
 #include "invjac/servo/displacement.hpp"
 #include "invjac/servo/interaction.hpp"
@@ -48,7 +49,7 @@ TEST(Study, DisplacementsHaveTheLevelsSizeAndAreReproducible) {
   const StudyLevel tilt{StudyLevel::Kind::Tilt, 30, 0.2}, roll{StudyLevel::Kind::Roll, 180, 0.1};
   const Pose a = studyDisplacement(tilt, 3, 7, 2, 11), b = studyDisplacement(tilt, 3, 7, 2, 11);
   EXPECT_EQ(a.matrix(), b.matrix());
-  EXPECT_NEAR(rotationAngle(a.rotation()) * 180 / M_PI, 30, 1e-9);
+  EXPECT_NEAR(rotationAngle(a.rotation()) / kDegree, 30, 1e-9);
   double rot = 0, trans = 0;
   displacementSize(a, 3, &rot, &trans);
   EXPECT_NEAR(trans, 0.2, 1e-9);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/geometry/corners.hpp"
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/pose.hpp"
@@ -28,7 +29,7 @@ struct ServoContext {
   double lambda = 0.2;
   // Learning of J⊕ laws (the scenario's "learning" block).
   int samples = 1000;
-  double max_rotation_rad = 50.0 * M_PI / 180.0;
+  double max_rotation_rad = 50.0 * kDegree;
   double max_translation_m = 1.0;
   std::uint64_t seed = 1;
   std::string cache_dir;  // empty: no on-disk cache
