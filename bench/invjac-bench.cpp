@@ -9,7 +9,6 @@
 //     Prints a table and writes it as CSV.
 #include <CLI/CLI.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -20,6 +19,7 @@
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
@@ -30,9 +30,6 @@
 using namespace invjac;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 nlohmann::json speed(const std::string& input, int max_frames, bool quiet) {
   const auto gt = readCornerTrack(input + "/groundtruth.csv");
@@ -102,7 +99,7 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
         for (auto& p : start) p += Eigen::Vector2d(rng.normal(0, sigma), rng.normal(0, sigma));
         if (!isValidQuad(start, 25.0)) return;  // a folded start cannot be aligned by any method: counts as failure
         Corners result = start;
-        const auto t0 = Clock::now();
+        const Stopwatch watch;
         try {
           if (m == "invjac") {
             result = inv.warp().imageCorners(inv.align(frame, inv.warp().fromCorners(start)));
@@ -114,7 +111,7 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
         } catch (const std::exception&) {
           // did not converge
         }
-        ms[k] = msSince(t0);
+        ms[k] = watch.ms();
         ok[k] = cornerError(result, q0) < 1.0;
         progress.tick();
       });

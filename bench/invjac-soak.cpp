@@ -11,7 +11,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -19,6 +18,7 @@
 
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/scene/motion.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/law.hpp"
@@ -30,9 +30,6 @@ using namespace invjac;
 using nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // Resident set size in MB (second field of /proc/self/statm, in pages).
 double residentMB() {
@@ -129,9 +126,9 @@ std::vector<Window> soakTracking(int frames, int window, int loop_frames, bool q
   for (long k = 1; k < frames && !interrupted(); ++k) {
     const Pose cMo = poseAt(k);
     const cv::Mat frame = renderer.render(cMo);
-    const auto t0 = Clock::now();
+    const Stopwatch watch;
     const TrackStep step = tracker.track(frame);
-    const double ms = msSince(t0);
+    const double ms = watch.ms();
     meter.add(ms, !step.ok, cornerError(step.corners, projectCorners(camera, target, cMo)), k + 1 == frames);
   }
   return meter.windows();
@@ -148,10 +145,10 @@ std::vector<Window> soakServo(const std::string& method, int runs, int window, b
   so.max_iterations = sc.max_iterations;
   WindowMeter meter(window, 0, 4, 1);
   for (int r = 0; r < runs && !interrupted(); ++r) {
-    const auto t0 = Clock::now();
+    const Stopwatch watch;
     const ServoResult res = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     // Wall time of the whole run per iteration: the loop's own bookkeeping included.
-    const double ms = msSince(t0) / std::max(1, res.iterations);
+    const double ms = watch.ms() / std::max(1, res.iterations);
     meter.add(ms, !res.converged(), res.iterations, r + 1 == runs);
   }
   return meter.windows();
@@ -178,14 +175,14 @@ int main(int argc, char** argv) {
   if (quiet) Progress::setEnabled(false);
   try {
     const double rss0 = residentMB();
-    const auto t0 = Clock::now();
+    const Stopwatch watch;
     const std::vector<Window> track = soakTracking(frames, window, loop_frames, quiet);
     const std::vector<Window> points = point_runs > 0 ? soakServo("jplus-points", point_runs, servo_window, quiet)
                                                       : std::vector<Window>{};
     const std::vector<Window> intensity =
         intensity_runs > 0 ? soakServo("jplus-intensity", intensity_runs, std::min(servo_window, 5), quiet)
                            : std::vector<Window>{};
-    const double seconds = msSince(t0) / 1000.0;
+    const double seconds = watch.seconds();
     std::printf("soak: %.1f s, RSS %.1f MB at start, %.1f MB at the end%s\n", seconds, rss0, residentMB(),
                 interrupted() ? " (interrupted)" : "");
     if (json_out) {

@@ -10,7 +10,6 @@
 // Writes DIR/compare.json (the summary; also printed with --json), CSV tables,
 // tracks and trajectories, and figures in DIR/img/.
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -23,6 +22,7 @@
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/progress.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/servo/matrix_cache.hpp"
 #include "servo_compare.hpp"
 #include "tracking_compare.hpp"
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   try {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     std::set<std::string> todo;
     for (const std::string& s : splitList(sections)) {
       if (s != "track" && s != "converge" && s != "servo" && s != "study")
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
       so.study_levels = study_levels;
       summary["servo"] = runServoComparison(so);
     }
-    summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["seconds"] = watch.seconds();
     writeTextAtomic(out + "/compare.json", summary.dump(2) + "\n");
     if (json_out) std::cout << summary.dump(2) << std::endl;
     return 0;

@@ -1,7 +1,6 @@
 #include "visp_tracker.hpp"
 
 #include <Eigen/Dense>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <visp3/tt/vpTemplateTrackerSSDESM.h>
@@ -11,6 +10,7 @@
 #include <visp3/tt/vpTemplateTrackerZNCCInverseCompositional.h>
 #include <visp3/tt/vpTemplateTrackerZone.h>
 
+#include "invjac/core/stopwatch.hpp"
 #include "visp_image.hpp"
 
 namespace invjac {
@@ -75,13 +75,13 @@ void VispTemplateTracker::build(const cv::Mat& frame, const Corners& corners) co
 }
 
 void VispTemplateTracker::initialize(const cv::Mat& frame, const Corners& corners) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   TemplateBaseline::initialize(frame, corners);  // validates the corners, builds the loss-test grid
   initial_ = corners;
   initial_frame_ = frame.clone();
   build(initial_frame_, initial_);
   last_H_ = H_;
-  init_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  init_ms_ = watch.ms();
 }
 
 void VispTemplateTracker::rebuild() const {

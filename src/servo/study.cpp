@@ -1,6 +1,5 @@
 #include "invjac/servo/study.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/servo/displacement.hpp"
 #include "invjac/servo/interaction.hpp"
 
@@ -77,7 +77,7 @@ Pose studyDisplacement(const StudyLevel& level, double depth, std::uint64_t seed
 StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*>& laws, const StudyOptions& options) {
   if (options.trials < 1) throw std::invalid_argument("study: trials must be at least 1");
   if (laws.empty()) throw std::invalid_argument("study: no methods");
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   StudyResult result;
   result.levels = options.levels;
   for (const ServoLaw* l : laws) result.methods.push_back(l->name());
@@ -122,7 +122,7 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
       }
       c.mean_iterations = c.successes > 0 ? iters / c.successes : 0.0;
     }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = watch.seconds();
   return result;
 }
 

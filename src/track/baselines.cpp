@@ -1,11 +1,11 @@
 #include "invjac/track/baselines.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <stdexcept>
 
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"
 
@@ -18,7 +18,7 @@ Eigen::Matrix3d TemplateBaseline::homographyFor(const Corners& c) const {
 }
 
 void TemplateBaseline::initialize(const cv::Mat& frame, const Corners& c) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument(method() + ": expected a gray first frame");
   checkInitialCorners(c, frame.cols, frame.rows);
   const Eigen::Vector2i size = templateSizeFor(c, options_.max_template_side);
@@ -29,7 +29,7 @@ void TemplateBaseline::initialize(const cv::Mat& frame, const Corners& c) {
   grid_ = gridPoints(width_, height_, 400);
   sampleWarped(frame, H_, grid_, grid_values_);
   prepare();
-  init_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  init_ms_ = watch.ms();
 }
 
 TrackStep TemplateBaseline::track(const cv::Mat& frame) {
