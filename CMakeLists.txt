@@ -50,6 +50,8 @@ add_library(invjac::invjac ALIAS invjac)
 target_include_directories(invjac PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Private headers shared between modules (src/<module>/*.hpp), never installed.
+target_include_directories(invjac PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(invjac PRIVATE ${INVJAC_WARNINGS})
 target_link_libraries(invjac
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Ceres::ceres Threads::Threads

@@ -1,6 +1,5 @@
 #include "tracking_compare.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -8,10 +7,12 @@
 #include <stdexcept>
 
 #include "compare_plot.hpp"
+#include "core/statistics.hpp"
 #include "figures.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/scene/sequence.hpp"
@@ -193,7 +194,7 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
         const Corners start = perturbQuad(truth, o.sigmas[si], rng);
         Corners result = start;
         int it = 0;
-        const auto t0 = std::chrono::steady_clock::now();
+        const Stopwatch watch;
         try {
           if (hyper) {
             const WarpState s = hyper->align(frame, hyper->warp().fromCorners(start), &it);
@@ -208,7 +209,7 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
           if (errors++ == 0 && Progress::enabled())
             std::fprintf(stderr, "\n  %s, sigma %g: alignment failed: %s\n", m.c_str(), o.sigmas[si], e.what());
         }
-        total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        total_ms += watch.ms();
         total_it += it;
         const bool success = cornerError(result, truth) < o.success_px;
         successes += success;

@@ -1,5 +1,6 @@
 #include "invjac/servo/matrix_cache.hpp"
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hash.hpp"
 #include "invjac/core/atomic_file.hpp"
 
 namespace fs = std::filesystem;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/statistics.hpp"
 #include "invjac/learn/missing_features.hpp"
 #include "invjac/track/features.hpp"
 
@@ -70,9 +71,7 @@ void Cascade::residual(const cv::Mat& frame, const WarpState& s, bool robust, Sa
       for (std::size_t k = 0; k < n; ++k)
         if (r.present[k]) r.scratch.push_back(std::abs(r.dx(static_cast<Eigen::Index>(k))));
       if (r.scratch.size() < 16) break;
-      const std::size_t mid = r.scratch.size() / 2;
-      std::nth_element(r.scratch.begin(), r.scratch.begin() + static_cast<std::ptrdiff_t>(mid), r.scratch.end());
-      const float limit = std::max(0.3f, 3.0f * 1.4826f * r.scratch[mid]);
+      const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(r.scratch));
       bool changed = false;
       for (std::size_t k = 0; k < n; ++k)
         if (r.present[k] && std::abs(r.dx(static_cast<Eigen::Index>(k))) > limit) {

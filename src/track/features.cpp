@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "core/statistics.hpp"
+
 namespace invjac {
 
 std::string toString(SampleLayout layout) { return layout == SampleLayout::Gradient ? "gradient" : "grid"; }
@@ -166,8 +168,7 @@ double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, dou
   if (!normalizeFeatures(na) || !normalizeFeatures(nb)) return 0.0;
   const Eigen::ArrayXf r = (na - nb).array().abs();
   std::vector<float> sorted(r.data(), r.data() + r.size());
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  const float limit = std::max(0.3f, 3.0f * 1.4826f * sorted[sorted.size() / 2]);
+  const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(sorted));
   Eigen::VectorXf ia(a.size()), ib(b.size());
   Eigen::Index n = 0;
   for (Eigen::Index k = 0; k < a.size(); ++k)

@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "core/statistics.hpp"
+
 namespace invjac {
 
 namespace {
@@ -165,8 +167,7 @@ double robustSpread(const cv::Mat& I, const double* h, const std::vector<Eigen::
     abs_r.clear();
     for (std::size_t k = 0; k < m; ++k)
       if (w[k] > 0) abs_r.push_back(std::abs(iv[k] - gb[0] * T[k] - gb[1]));
-    std::nth_element(abs_r.begin(), abs_r.begin() + n / 2, abs_r.end());
-    sigma = std::max(1.4826 * abs_r[n / 2], 0.5);
+    sigma = std::max(kMadToSigma<double> * upperMedianInPlace(abs_r), 0.5);
     const double c = 2.385 * sigma;
     for (std::size_t k = 0; k < m; ++k)
       if (w[k] > 0) {
@@ -196,8 +197,7 @@ std::vector<char> patchOutliers(const std::vector<double>& abs_r, int cols, int 
           if (r >= 0) nb.push_back(r);
         }
       if (nb.empty()) continue;
-      std::nth_element(nb.begin(), nb.begin() + nb.size() / 2, nb.end());
-      out[static_cast<std::size_t>(j * cols + i)] = nb[nb.size() / 2] > c;
+      out[static_cast<std::size_t>(j * cols + i)] = upperMedianInPlace(nb) > c;
     }
   return out;
 }

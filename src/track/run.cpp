@@ -1,24 +1,17 @@
 #include "invjac/track/run.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <numeric>
 #include <stdexcept>
 
+#include "checkpoint.hpp"
+#include "core/statistics.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
+#include "invjac/core/stopwatch.hpp"
 
 namespace invjac {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  const double hi = v[mid];
-  if (v.size() % 2) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
 
 std::size_t nextCheckpoint(std::size_t rows, int every) {
   if (every <= 0) return 0;
@@ -63,9 +56,9 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
       row.corners = init;
       row.ok = true;
     } else {
-      const auto t0 = std::chrono::steady_clock::now();
+      const Stopwatch watch;
       const TrackStep step = tracker.track(frame);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(watch.ms());
       row.corners = step.corners;
       row.ok = step.ok;
     }

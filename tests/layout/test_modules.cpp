@@ -1,9 +1,9 @@
-// The library's modules form layers: the `#include "invjac/<module>/..."`
-// edges between the folders of include/invjac and src have no cycle, and the
-// format-neutral `io` reaches down to `core` only. Domain formats live with
-// the module that owns their type (scenario files in servo, track files in
-// track, sequence folders and target files in scene, camera files in
-// geometry).
+// The library's modules form layers: the include edges between the folders
+// of include/invjac and src (public `"invjac/<module>/..."` and private
+// `"<module>/..."`) have no cycle, and the format-neutral `io` reaches down to
+// `core` only. Domain formats live with the module that owns their type
+// (scenario files in servo, track files in track, sequence folders and target
+// files in scene, camera files in geometry).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,7 +26,8 @@ using Graph = std::map<std::string, std::map<std::string, std::string>>;  // fro
 // Every module-to-module include edge of the library, with one file showing it.
 Graph moduleGraph() {
   const fs::path root(INVJAC_SOURCE_DIR);
-  const std::regex include_re(R"re(^\s*#\s*include\s*"invjac/([a-z_]+)/)re");
+  // Public headers as "invjac/<module>/...", private ones as "<module>/..." (src/).
+  const std::regex include_re(R"re(^\s*#\s*include\s*"(?:invjac/)?([a-z_]+)/)re");
   Graph g;
   for (const fs::path& base : {root / "include" / "invjac", root / "src"}) {
     for (const auto& entry : fs::recursive_directory_iterator(base)) {

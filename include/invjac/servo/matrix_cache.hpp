@@ -4,7 +4,6 @@
 // the result (camera, target texture and size, desired pose, layout,
 // perturbation distribution, sample count, seed, format version).
 #include <Eigen/Core>
-#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -13,10 +12,6 @@
 #include "invjac/scene/target.hpp"
 
 namespace invjac {
-
-// 64-bit FNV-1a, stable across platforms and runs.
-std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t seed = 14695981039346656037ull);
-std::uint64_t fnv1a64(const std::string& text);
 
 // Canonical text of a camera, a target (texture hashed) and a pose.
 std::string describe(const PinholeCamera& camera);

@@ -17,7 +17,7 @@ namespace invjac {
 struct TrackRunOptions {
   std::string output;             // track CSV ("" : not written)
   // Rewrite the CSV (atomically) every this many frames, and once the track
-  // is long every 10 % of its rows (nextCheckpoint): 0 never.
+  // is long every 10 % of its rows: 0 never.
   int checkpoint_every = 100;
   int max_frames = 0;             // 0: all
   bool progress = true;
@@ -54,14 +54,5 @@ struct TrackSummary {
 TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corners& init,
                          const std::vector<TrackRow>* ground_truth, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out = nullptr);
-
-// Row count at which the next checkpoint is written after one at `rows`
-// (0: never): every `every` rows at first, then every 10 % of the track,
-// so the rewrites of a long track total a few times its size instead of
-// growing with its square.
-std::size_t nextCheckpoint(std::size_t rows, int every);
-
-// Median of a copy (0 for empty).
-double median(std::vector<double> values);
 
 }  // namespace invjac

@@ -1,0 +1,37 @@
+#pragma once
+// Medians for robust scales (MAD) and run summaries. Private to the library:
+// users have their own statistics, and the tests reach it through src/.
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace invjac {
+
+// Standard deviations of normal noise per median absolute deviation.
+template <class T>
+inline constexpr T kMadToSigma = static_cast<T>(1.4826);
+
+// The value of rank size/2 (for an even count the upper of the two middle
+// ones), found in place so that hot loops can reuse a buffer: `values` is
+// reordered, nothing is allocated. `values` must not be empty.
+template <class T>
+T upperMedianInPlace(std::vector<T>& values) {
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// The median, the two middle values averaged for an even count (0 when
+// empty); reorders `values`.
+inline double medianInPlace(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const double hi = upperMedianInPlace(values);
+  if (values.size() % 2) return hi;
+  // nth_element leaves the lower half in front: its largest is the other middle value
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  return 0.5 * (hi + *std::max_element(values.begin(), mid));
+}
+
+inline double median(std::vector<double> values) { return medianInPlace(values); }
+
+}  // namespace invjac
