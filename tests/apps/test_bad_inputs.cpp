@@ -16,7 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "../io/temp_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "child_process.hpp"
 #include "../common/datasets.hpp"
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "../io/temp_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "child_process.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/track/track_file.hpp"

@@ -3,7 +3,6 @@
 // recorded parameters reproduces them exactly. Also the leave-view model end
 // to end (generated here, not committed).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/scene/sequence.hpp"
 #include "invjac/scene/dataset.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,18 +24,6 @@ namespace {
 const char* kDatasets[] = {"slow", "fast", "very-fast", "photometric", "blur-occlusion"};
 
 std::string datasetDir(const std::string& name) { return std::string(INVJAC_SOURCE_DIR) + "/datasets/" + name; }
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("invjac_ds_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // Pixels at least 3 px inside the target's image quadrilateral.
 cv::Mat targetMask(const PinholeCamera& cam, const Corners& c) {
@@ -127,9 +115,9 @@ TEST(Datasets, RegenerationReproducesTheCommittedFiles) {
     SCOPED_TRACE(name);
     const SequenceReader r(datasetDir(name));
     const nlohmann::json m = meta(r);
-    TempDir tmp(name);
+    const testing::TempDir tmp(std::string("ds_") + name);
     DatasetOptions opt;
-    opt.out_dir = tmp.path.string();
+    opt.out_dir = tmp.str();
     opt.motion = parseMotionModel(m.at("motion").get<std::string>());
     opt.frames = m.at("frames").get<int>();
     opt.seed = m.at("seed").get<std::uint64_t>();
@@ -165,9 +153,9 @@ TEST(Datasets, RegenerationReproducesTheCommittedFiles) {
 }
 
 TEST(Datasets, LeaveViewSequenceLosesAndRegainsTheTarget) {
-  TempDir tmp("leave_view");
+  const testing::TempDir tmp("ds_leave_view");
   DatasetOptions opt;
-  opt.out_dir = tmp.path.string();
+  opt.out_dir = tmp.str();
   opt.motion = MotionModel::LeaveView;
   opt.frames = std::getenv("INVJAC_SANITIZED") ? 24 : 40;
   opt.seed = 11;
@@ -196,7 +184,7 @@ TEST(Datasets, LeaveViewSequenceLosesAndRegainsTheTarget) {
 }
 
 TEST(Datasets, OutputDoesNotDependOnThreadCount) {
-  TempDir a("threads1"), b("threads2");
+  const testing::TempDir a("ds_threads1"), b("ds_threads2");
   DatasetOptions opt;
   opt.motion = MotionModel::Fast;
   opt.frames = 6;
@@ -204,27 +192,28 @@ TEST(Datasets, OutputDoesNotDependOnThreadCount) {
   opt.photometric = opt.blur = opt.occluder = true;
   opt.noise_sigma = 2;
   opt.progress = false;
-  opt.out_dir = a.path.string();
+  opt.out_dir = a.str();
   opt.threads = 1;
   const DatasetSummary s1 = generateDataset(opt);
-  opt.out_dir = b.path.string();
+  opt.out_dir = b.str();
   opt.threads = 3;
   const DatasetSummary s2 = generateDataset(opt);
   EXPECT_EQ(s1.meta_json, s2.meta_json);
   for (const char* f : {"groundtruth.csv", "poses.csv"})
-    EXPECT_EQ(readText((a.path / f).string()), readText((b.path / f).string()));
+    EXPECT_EQ(readText((a.path() / f).string()), readText((b.path() / f).string()));
   for (std::size_t k = 0; k < 6; ++k) {
     const std::string f = "frames/" + frameFileName(k);
-    const cv::Mat x = cv::imread((a.path / f).string(), cv::IMREAD_UNCHANGED);
-    const cv::Mat y = cv::imread((b.path / f).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat x = cv::imread((a.path() / f).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat y = cv::imread((b.path() / f).string(), cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(x.empty());
     EXPECT_EQ(cv::norm(x, y, cv::NORM_INF), 0.0) << f;
   }
 }
 
 TEST(Datasets, BadOptionsAreRejected) {
+  const testing::TempDir tmp("ds_bad");
   DatasetOptions opt;
-  opt.out_dir = (fs::temp_directory_path() / "invjac_ds_bad").string();
+  opt.out_dir = tmp / "out";
   opt.frames = 1;
   EXPECT_THROW(generateDataset(opt), std::invalid_argument);
   opt.frames = 10;

@@ -3,9 +3,13 @@
 // frame by a homography (OpenCV warpPerspective), so ground truth is exact.
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
+#include "invjac/scene/dataset.hpp"
 #include "invjac/scene/target.hpp"
 #include "invjac/track/homography.hpp"
+#include "invjac/track/track_file.hpp"
 
 namespace invjac::testing {
 
@@ -35,6 +39,27 @@ inline Corners offsetQuad(const Corners& q, const Eigen::Matrix<double, 8, 1>& d
 
 inline Corners defaultQuad() {
   return {Eigen::Vector2d(220, 140), Eigen::Vector2d(420, 140), Eigen::Vector2d(420, 340), Eigen::Vector2d(220, 340)};
+}
+
+// A generated sequence in `dir` whose target leaves the image and comes back
+// (the LeaveView motion, seed 2): what the loss and recovery tests track.
+struct LeaveViewSequence {
+  DatasetSummary made;
+  std::vector<TrackRow> ground_truth;
+};
+
+inline LeaveViewSequence writeLeaveViewSequence(const std::string& dir) {
+  DatasetOptions o;
+  o.out_dir = dir;
+  o.motion = MotionModel::LeaveView;
+  o.frames = sanitized() ? 40 : 80;
+  o.seed = 2;
+  o.progress = false;
+  o.threads = 2;
+  LeaveViewSequence seq;
+  seq.made = generateDataset(o);
+  seq.ground_truth = readCornerTrack(dir + "/groundtruth.csv");
+  return seq;
 }
 
 }  // namespace invjac::testing

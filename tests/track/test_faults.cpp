@@ -19,27 +19,18 @@
 #include "invjac/track/run.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
+#include "track/checkpoint.hpp"
 #include "../common/datasets.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
 
-
 class Faults : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("invjac_faults_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "frames");
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  void SetUp() override { fs::create_directories(dir_.path() / "frames"); }
 
   // dir/frames/0000.png... : frames [0, n) of datasets/slow, except `skip`.
   std::string copySlowFrames(int n, const std::vector<int>& skip = {}) {
@@ -47,14 +38,15 @@ class Faults : public ::testing::Test {
       if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
       char name[16];
       std::snprintf(name, sizeof name, "%04d.png", i);
-      fs::copy_file(testing::datasetDir("slow") / "frames" / name, dir_ / "frames" / name);
+      fs::copy_file(testing::datasetDir("slow") / "frames" / name, dir_.path() / "frames" / name);
     }
-    return (dir_ / "frames" / "%04d.png").string();
+    return dir_ / "frames/%04d.png";
   }
 
-  std::string path(const std::string& rel) const { return (dir_ / rel).string(); }
+  std::string path(const std::string& rel) const { return dir_ / rel; }
 
-  fs::path dir_;
+  const testing::TempDir dir_{"faults_" +
+                             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())};
 };
 
 std::vector<TrackRow> slowTruth() { return readCornerTrack((testing::datasetDir("slow") / "groundtruth.csv").string()); }
@@ -241,16 +233,10 @@ TEST_F(Faults, FullOcclusionForAStretchIsLostThenRecovered) {
 }
 
 TEST_F(Faults, TargetLeavingTheViewAndComingBackIsRecovered) {
-  DatasetOptions o;
-  o.out_dir = path("leave");
-  o.motion = MotionModel::LeaveView;
-  o.frames = testing::sanitized() ? 40 : 80;
-  o.seed = 2;
-  o.progress = false;
-  o.threads = 2;
-  const DatasetSummary made = generateDataset(o);
+  const testing::LeaveViewSequence seq = testing::writeLeaveViewSequence(path("leave"));
+  const DatasetSummary& made = seq.made;
+  const std::vector<TrackRow>& gt = seq.ground_truth;
   ASSERT_GT(made.frames_outside, 0);
-  const auto gt = readCornerTrack(path("leave/groundtruth.csv"));
   FrameSource src(path("leave"));
   HyperplaneTracker tracker(quick());
   std::vector<TrackRow> rows;

@@ -14,6 +14,7 @@
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
 #include "../common/errors.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,15 +23,9 @@ namespace {
 
 using testing::errorOf;
 
-std::string tempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("invjac_track_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
 TEST(TrackFile, RoundTripsAndReadsGroundTruth) {
-  const std::string dir = tempDir("csv");
+  const testing::TempDir tmp("track_csv");
+  const std::string dir = tmp.str();
   std::vector<TrackRow> rows(3);
   for (int i = 0; i < 3; ++i) {
     rows[i].frame = i;
@@ -62,11 +57,11 @@ TEST(TrackFile, RoundTripsAndReadsGroundTruth) {
   EXPECT_FALSE(lost[0].ok);
   EXPECT_TRUE(std::isnan(lost[0].corners[0].x()));
   EXPECT_NE(formatTrackCsv(lost).find("7,,,,,,,,,lost"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(FrameSourceTest, ReadsPatternsAndSequenceFoldersAndExplainsFailures) {
-  const std::string dir = tempDir("frames");
+  const testing::TempDir tmp("track_frames");
+  const std::string dir = tmp.str();
   fs::create_directories(dir + "/seq/frames");
   for (int i = 0; i < 3; ++i) {
     const cv::Mat f(20, 30, CV_8UC1, cv::Scalar(10 * i));
@@ -91,7 +86,6 @@ TEST(FrameSourceTest, ReadsPatternsAndSequenceFoldersAndExplainsFailures) {
   EXPECT_NE(errorOf([&] { FrameSource s(dir + "/nothing.mp4"); }).find("does not exist"), std::string::npos);
   EXPECT_NE(errorOf([&] { FrameSource s(dir); }).find("not a sequence folder"), std::string::npos);
   EXPECT_NE(errorOf([&] { FrameSource s(dir + "/seq/frames/%s.png"); }).find("%d"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 class ModelFiles : public ::testing::Test {
@@ -115,7 +109,8 @@ cv::Mat* ModelFiles::frame_ = nullptr;
 TrackerModel* ModelFiles::model_ = nullptr;
 
 TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
-  const std::string dir = tempDir("model");
+  const testing::TempDir tmp("track_model");
+  const std::string dir = tmp.str();
   saveTrackerModel(dir + "/m.bin", *model_);
   const TrackerModel back = loadTrackerModel(dir + "/m.bin");
   ASSERT_EQ(back.levels.size(), model_->levels.size());
@@ -138,7 +133,6 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
   const TrackStep sa = a.track(moved), sb = b.track(moved);
   EXPECT_TRUE(sa.ok);
   EXPECT_LT(cornerError(sa.corners, sb.corners), 1e-9);
-  fs::remove_all(dir);
 }
 
 // Format-1 files, which carry no precision matrices, still load; such a
@@ -150,15 +144,16 @@ TEST(ModelFilesV1, OldFormatLoadsWithoutPrecision) {
   for (const CascadeLevel& l : v1.levels) EXPECT_EQ(l.precision.size(), 0);
   // And a model saved without them round-trips as such.
   TrackerModel copy = v1;
-  const std::string dir = tempDir("model_v1");
+  const testing::TempDir tmp("track_model_v1");
+  const std::string dir = tmp.str();
   saveTrackerModel(dir + "/m.bin", copy);
   const TrackerModel back = loadTrackerModel(dir + "/m.bin");
   for (const CascadeLevel& l : back.levels) EXPECT_EQ(l.precision.size(), 0);
-  fs::remove_all(dir);
 }
 
 TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
-  const std::string dir = tempDir("model_bad");
+  const testing::TempDir tmp("track_model_bad");
+  const std::string dir = tmp.str();
   const std::string path = dir + "/m.bin";
   saveTrackerModel(path, *model_);
   const std::string bytes = readText(path);
@@ -176,7 +171,6 @@ TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
   LearnConfig pose;
   pose.warp = WarpType::Pose;
   EXPECT_NE(modelMismatch(*model_, pose).find("homography"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 }  // namespace

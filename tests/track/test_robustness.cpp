@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <filesystem>
 
 #include "invjac/core/angles.hpp"
 #include "invjac/io/frame_source.hpp"
@@ -18,8 +17,8 @@
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
 #include "../common/errors.hpp"
+#include "../common/temp_dir.hpp"
 
-namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
@@ -68,20 +67,13 @@ TEST(BadInput, TexturelessTemplateIsRefused) {
 }
 
 TEST(Loss, TargetLeavingTheViewIsReportedLost) {
-  const fs::path dir = fs::temp_directory_path() / ("invjac_track_leave_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  DatasetOptions o;
-  o.out_dir = dir.string();
-  o.motion = MotionModel::LeaveView;
-  o.frames = testing::sanitized() ? 40 : 80;
-  o.seed = 2;
-  o.progress = false;
-  o.threads = 2;
-  const DatasetSummary made = generateDataset(o);
+  const testing::TempDir tmp("track_leave");
+  const testing::LeaveViewSequence seq = testing::writeLeaveViewSequence(tmp.str());
+  const DatasetSummary& made = seq.made;
+  const std::vector<TrackRow>& gt = seq.ground_truth;
   ASSERT_GT(made.frames_outside, 0);
 
-  FrameSource src(dir.string());
-  const auto gt = readCornerTrack((dir / "groundtruth.csv").string());
+  FrameSource src(tmp.str());
   HyperplaneTracker tracker(small());
   TrackRunOptions ro;
   ro.progress = false;
@@ -107,7 +99,6 @@ TEST(Loss, TargetLeavingTheViewIsReportedLost) {
   EXPECT_GT(outside, 0);
   // While the target is fully inside, the first frames are tracked.
   EXPECT_TRUE(rows[1].ok);
-  fs::remove_all(dir);
 }
 
 TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {

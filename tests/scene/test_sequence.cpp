@@ -6,7 +6,7 @@
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/scene/sequence.hpp"
-#include "temp_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "../common/errors.hpp"
 
 namespace fs = std::filesystem;

@@ -1,5 +1,6 @@
 #pragma once
-// A fresh temporary folder per test, removed afterwards.
+// A fresh, empty temporary folder per test (named after it and the process,
+// so parallel ctest runs do not collide), removed afterwards.
 #include <unistd.h>
 
 #include <filesystem>
@@ -21,6 +22,7 @@ class TempDir {
   }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
   std::string str() const { return path_.string(); }
   std::string operator/(const std::string& rel) const { return (path_ / rel).string(); }
 
