@@ -11,7 +11,6 @@
 // tracks and trajectories, and figures in DIR/img/.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -23,6 +22,7 @@
 #include <visp3/core/vpConfig.h>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/servo/matrix_cache.hpp"
 #include "servo_compare.hpp"
@@ -159,7 +159,7 @@ ServoCompareOptions servoOptions(const Args& a, const std::set<std::string>& tod
 }
 
 int run(Args& a) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const std::set<std::string> todo = parseSections(a.sections);
   if (a.visp_images.empty()) {
     const char* env = std::getenv("VISP_INPUT_IMAGE_PATH");
@@ -178,7 +178,7 @@ int run(Args& a) {
                   {"hardware_threads", std::thread::hardware_concurrency()}};
   if (todo.count("track") || todo.count("converge")) summary["tracking"] = runTrackingComparison(trackingOptions(a, todo));
   if (todo.count("servo") || todo.count("study")) summary["servo"] = runServoComparison(servoOptions(a, todo));
-  summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary["seconds"] = watch.seconds();
   writeTextAtomic(a.out + "/compare.json", summary.dump(2) + "\n");
   if (a.json_out) std::cout << summary.dump(2) << std::endl;
   return 0;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "invjac/core/angles.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
@@ -97,12 +98,12 @@ Scene makeScene(const DatasetOptions& opt, const PlanarTarget& target) {
   sc.corners.resize(static_cast<std::size_t>(n));
   for (std::size_t k = 0; k < sc.corners.size(); ++k) sc.corners[k] = projectCorners(opt.camera, target, sc.poses[k]);
   Rng photo_rng = Rng::stream(opt.seed, kPhotometric);
-  sc.photo = {2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI),
-              2 * M_PI * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * M_PI)};
+  sc.photo = {2 * kPi * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * kPi),
+              2 * kPi * photo_rng.uniform(1.2, 1.8) / n, photo_rng.uniform(0, 2 * kPi)};
   double mean_y = 0;
   for (const auto& c : sc.corners) mean_y += centreOf(c).y() / n;
   Rng occ_rng = Rng::stream(opt.seed, kOccluder);
-  sc.occ = {mean_y + occ_rng.uniform(-40, 40), mean_y + occ_rng.uniform(-40, 40), occ_rng.uniform(0, M_PI),
+  sc.occ = {mean_y + occ_rng.uniform(-40, 40), mean_y + occ_rng.uniform(-40, 40), occ_rng.uniform(0, kPi),
             occ_rng.uniform(-1.0, 1.0), static_cast<float>(occ_rng.uniform(40, 90))};
   return sc;
 }
