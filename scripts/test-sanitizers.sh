@@ -14,10 +14,14 @@ generator=()
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINVJAC_SANITIZE=ON \
   -DINVJAC_BUILD_APPS=ON -DINVJAC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_UNITY_BUILD=ON >/dev/null
+t=$SECONDS
 cmake --build "$build" -j "$(nproc)"
+echo "test-sanitizers.sh: build took $((SECONDS - t)) s" >&2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # INVJAC_SANITIZED lets heavy tests shrink their problem sizes (same assertions).
 export INVJAC_SANITIZED=1
+t=$SECONDS
 (cd "$build" && ctest --output-on-failure -j "$(nproc)")
+echo "test-sanitizers.sh: ctest took $((SECONDS - t)) s" >&2
 echo "test-sanitizers.sh: clean" >&2

@@ -4,8 +4,12 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
-"$root/scripts/install-deps.sh"
-BUILD_DIR=$build "$root/scripts/build.sh" -DINVJAC_WERROR=ON
+# Each phase reports its wall time on stderr (CI time is a budget).
+phase() { local t=$SECONDS; "$@"; echo "test.sh: $(basename "$1") took $((SECONDS - t)) s" >&2; }
+phase "$root/scripts/install-deps.sh"
+BUILD_DIR=$build phase "$root/scripts/build.sh" -DINVJAC_WERROR=ON
+t=$SECONDS
 (cd "$build" && ctest --output-on-failure -j "$(nproc)")
-"$root/scripts/check-consumer.sh" "$build"
+echo "test.sh: ctest took $((SECONDS - t)) s" >&2
+phase "$root/scripts/check-consumer.sh" "$build"
 echo "test.sh: all tests passed" >&2
