@@ -9,6 +9,7 @@
 //     Prints a table and writes it as CSV.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -89,7 +90,7 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
       std::vector<double> ms(static_cast<std::size_t>(trials), 0.0);
       parallelFor(static_cast<std::size_t>(trials), [&](std::size_t k) {
         // Same perturbation for every method: stream (seed, trial) at this sigma.
-        Rng rng = Rng::stream(seed + static_cast<std::uint64_t>(sigma * 1000), k);
+        Rng rng = Rng::stream(Rng::deriveSeed(seed, static_cast<std::uint64_t>(std::lround(sigma * 1000))), k);
         Corners start = q0;
         for (auto& p : start) p += Eigen::Vector2d(rng.normal(0, sigma), rng.normal(0, sigma));
         if (!isValidQuad(start, 25.0)) return;  // a folded start cannot be aligned by any method: counts as failure
@@ -132,7 +133,7 @@ int run(int argc, char** argv) {
   bool conv = false, json = false, quiet = false;
   std::string input = "datasets/slow", csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres";
   int max_frames = 0, trials = 100;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1, learn_seed = LearnConfig{}.seed;
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
   app.add_flag("--convergence", conv, "convergence-frequency experiment instead of the speed comparison");
   app.add_option("--input", input, "sequence folder for the speed comparison");
@@ -142,6 +143,7 @@ int run(int argc, char** argv) {
   app.add_option("--methods", methods_text, "comma-separated methods for --convergence");
   app.add_option("--csv", csv, "CSV file for the convergence table");
   app.add_option("--seed", seed, "seed of the perturbations");
+  app.add_option("--learn-seed", learn_seed, "seed of invjac's learning draws (how much the basin owes to one draw)");
   std::vector<double> ranges;
   app.add_option("--ranges", ranges, "invjac cascade ranges (fractions of the template size), coarse to fine")->delimiter(',');
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
@@ -155,6 +157,7 @@ int run(int argc, char** argv) {
     methods.push_back(m);
   }
   LearnConfig learn;
+  learn.seed = learn_seed;
   if (!ranges.empty()) learn.ranges = ranges;
   const nlohmann::json result =
       conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet) : speed(input, max_frames, quiet);

@@ -14,6 +14,7 @@ foreach(dir ${INVJAC_TEST_DIRS})
       target_compile_options(test_${module} PRIVATE ${INVJAC_WARNINGS})
       target_link_libraries(test_${module} PRIVATE invjac::invjac GTest::gtest GTest::gtest_main
         nlohmann_json::nlohmann_json)
+      invjac_use_pch(test_${module} test)
       # Private headers (src/<module>/*.hpp) are reachable from the tests only.
       target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src)
       target_compile_definitions(test_${module} PRIVATE

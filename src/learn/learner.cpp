@@ -15,8 +15,9 @@ namespace invjac {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-// The held-out set gets its own stream family so it never overlaps the learning set.
-constexpr std::uint64_t kHeldoutSeedSalt = 0xC0FFEE5EED5A17ULL;
+// The held-out set is drawn from its own sub-stream of the seed, so it never
+// overlaps the learning set.
+constexpr std::uint64_t kHeldoutStream = 0xC0FFEE5EED5A17ULL;
 
 double defaultTolerance(Eigen::Index rows, Eigen::Index cols, double sigma_max) {
   return static_cast<double>(std::max(rows, cols)) * kEps * sigma_max;
@@ -179,7 +180,7 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
   r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics);
 
   if (o.heldout_samples > 0) {
-    const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, seed ^ kHeldoutSeedSalt);
+    const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, Rng::deriveSeed(seed, kHeldoutStream));
     const Eigen::MatrixXd hX = featureDifferences(f, theta0, r.x0, hTheta, o.threads, false, o.label);
     r.diagnostics.heldout_residual = predictionResidual(r.J, hTheta, hX);
   }

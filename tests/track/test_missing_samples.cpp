@@ -60,7 +60,9 @@ template <typename MakeFrame>
 AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame, bool robust,
                         const Corners& start = defaultQuad()) {
   Rng rng(11);
-  const int trials = testing::sanitized() ? 3 : 8;
+  // The same 8 starts under the sanitizers too: a pass costs milliseconds,
+  // and a median of fewer starts does not measure the same thing.
+  const int trials = 8;
   std::vector<double> errors;
   for (int k = 0; k < trials; ++k) {
     Eigen::Matrix<double, 8, 1> d;
