@@ -17,11 +17,6 @@ option(INVJAC_BUILD_BENCH "Build the benchmarks" ON)
 option(INVJAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INVJAC_WERROR "Treat warnings as errors" OFF)
 option(INVJAC_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
-# The apps, benchmarks and tests parse the same heavy third-party headers
-# (CLI11, nlohmann-json, GoogleTest, Eigen, OpenCV) in every file; one
-# precompiled header per kind saves most of that. The library itself is
-# compiled without, so every source still states its own includes.
-option(INVJAC_PCH "Precompiled third-party headers for the apps, benchmarks and tests" ON)
 if(INVJAC_FUZZ)
   set(INVJAC_SANITIZE ON)
   add_compile_options(-fsanitize=fuzzer-no-link)
@@ -78,23 +73,6 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/invjacConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/invjacConfig.cmake ${PROJECT_BINARY_DIR}/invjacConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/invjac)
-
-# invjac_use_pch(<target> <kind>): the first target of a kind (app, test)
-# precompiles that kind's headers, the others reuse its PCH (same flags).
-set(INVJAC_PCH_app <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core> <opencv2/core.hpp>)
-set(INVJAC_PCH_test <gtest/gtest.h> <nlohmann/json.hpp> <Eigen/Core> <opencv2/core.hpp>)
-function(invjac_use_pch target kind)
-  if(NOT INVJAC_PCH)
-    return()
-  endif()
-  get_property(owner GLOBAL PROPERTY INVJAC_PCH_OWNER_${kind})
-  if(owner)
-    target_precompile_headers(${target} REUSE_FROM ${owner})
-  else()
-    target_precompile_headers(${target} PRIVATE ${INVJAC_PCH_${kind}})
-    set_property(GLOBAL PROPERTY INVJAC_PCH_OWNER_${kind} ${target})
-  endif()
-endfunction()
 
 if(INVJAC_BUILD_APPS)
   find_package(CLI11 REQUIRED)

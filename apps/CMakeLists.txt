@@ -4,7 +4,11 @@ foreach(src ${INVJAC_APP_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
+  # Under the sanitizers the apps only parse command lines and call the
+  # library: unoptimised, their CLI11 code compiles in half the time.
+  if(INVJAC_SANITIZE)
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   target_link_libraries(${name} PRIVATE invjac::invjac CLI11::CLI11 nlohmann_json::nlohmann_json)
-  invjac_use_pch(${name} app)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -11,9 +11,12 @@ generator=()
 # to compile and link than full debug information. A unity build (a few
 # sources per compiler run) halves the time of this stage; the Release
 # build of scripts/test.sh stays file by file, so both ways are checked.
+# The ViSP comparison tools (compare/) are built and tested in the Release
+# stage only: under the sanitizers they would mostly instrument ViSP's
+# calls, for a sixth of this stage's compile time.
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINVJAC_SANITIZE=ON \
   -DINVJAC_BUILD_APPS=ON -DINVJAC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DCMAKE_UNITY_BUILD=ON >/dev/null
+  -DCMAKE_UNITY_BUILD=ON -DINVJAC_WITH_VISP=OFF >/dev/null
 t=$SECONDS
 cmake --build "$build" -j "$(nproc)"
 echo "test-sanitizers.sh: build took $((SECONDS - t)) s" >&2
