@@ -39,6 +39,11 @@ const TrackerModel& HyperplaneTracker::model() const {
   return *model_;
 }
 
+const WarpModel& HyperplaneTracker::warp() const {
+  if (!warp_) throw std::logic_error("tracker: no warp before initialize()");
+  return *warp_;
+}
+
 const Cascade& HyperplaneTracker::cascade() const {
   if (!cascade_) throw std::logic_error("tracker: used before initialize()");
   return *cascade_;

@@ -133,6 +133,7 @@ TEST_F(MissingSamples, AlignBeforeInitializeIsAClearError) {
   const cv::Mat f = frameWithTexture(defaultQuad());
   EXPECT_THROW(t.align(f, WarpState{}), std::logic_error);
   EXPECT_THROW(t.match(f, WarpState{}), std::logic_error);
+  EXPECT_THROW(t.warp(), std::logic_error);
 }
 
 }  // namespace

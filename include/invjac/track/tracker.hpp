@@ -70,7 +70,7 @@ class HyperplaneTracker : public FrameTracker {
   double initializeMs() const override { return init_ms_; }
 
   const TrackerModel& model() const;
-  const WarpModel& warp() const { return *warp_; }
+  const WarpModel& warp() const;  // throws std::logic_error before initialize()
   const WarpState& state() const { return state_; }
 
   // One plain cascade pass from `start` on `frame`, without the robust pass,
