@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
@@ -174,8 +175,8 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
   if (!r.x0.allFinite()) throw std::invalid_argument("learner: f(theta0) contains NaN or Inf");
 
   const std::uint64_t seed = o.drawSeed();
-  const Eigen::MatrixXd dTheta = sampler.draw(o.samples, seed);
-  const Eigen::MatrixXd dX = featureDifferences(f, theta0, r.x0, dTheta, o.threads, o.progress, o.label);
+  Eigen::MatrixXd dTheta = sampler.draw(o.samples, seed);
+  Eigen::MatrixXd dX = featureDifferences(f, theta0, r.x0, dTheta, o.threads, o.progress, o.label);
   const double ridge = o.ridge + o.relative_ridge * dX.squaredNorm() / static_cast<double>(dX.rows());
   r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics);
 
@@ -185,8 +186,8 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
     r.diagnostics.heldout_residual = predictionResidual(r.J, hTheta, hX);
   }
   if (o.keep_samples) {
-    r.dTheta = dTheta;
-    r.dX = dX;
+    r.dTheta = std::move(dTheta);
+    r.dX = std::move(dX);
   }
   return r;
 }

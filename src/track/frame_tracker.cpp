@@ -19,11 +19,18 @@ LossReason lossTest(const LossOptions& options, const Corners& corners, const Te
   LossReason reason = LossReason::None;
   std::string detail;
   const QuadCheck q = checkQuad(corners, options.min_area_px);
-  if (q.defect == QuadDefect::NonFinite) reason = LossReason::NonFiniteWarp;
-  else if (!q.ok()) reason = LossReason::DegenerateWarp, detail = q.message;
-  else if (match.inside < options.min_inside) reason = LossReason::OutOfView;
-  else if (match.inliers < options.min_inliers) reason = LossReason::FewInliers;
-  else if (match.ncc < options.min_correlation) reason = LossReason::LowCorrelation;
+  if (q.defect == QuadDefect::NonFinite) {
+    reason = LossReason::NonFiniteWarp;
+  } else if (!q.ok()) {
+    reason = LossReason::DegenerateWarp;
+    detail = q.message;
+  } else if (match.inside < options.min_inside) {
+    reason = LossReason::OutOfView;
+  } else if (match.inliers < options.min_inliers) {
+    reason = LossReason::FewInliers;
+  } else if (match.ncc < options.min_correlation) {
+    reason = LossReason::LowCorrelation;
+  }
   if (message) *message = reason == LossReason::None ? "" : detail.empty() ? toString(reason) : toString(reason) + ": " + detail;
   return reason;
 }

@@ -85,11 +85,16 @@ WarpState HyperplaneTracker::predict() const {
   }
 }
 
-HyperplaneTracker::Candidate HyperplaneTracker::firstPass(const cv::Mat& frame, const WarpState& start,
-                                                          TrackStep& step) const {
-  const Cascade::Pass p = cascade().run(frame, start);
+HyperplaneTracker::Candidate HyperplaneTracker::pass(const cv::Mat& frame, const WarpState& start, bool robust,
+                                                     std::size_t first_level, TrackStep& step) const {
+  const Cascade::Pass p = cascade().run(frame, start, robust, first_level);
   step.iterations += p.iterations;
   return {p.state, cascade().match(frame, p.state)};
+}
+
+HyperplaneTracker::Candidate HyperplaneTracker::firstPass(const cv::Mat& frame, const WarpState& start,
+                                                          TrackStep& step) const {
+  return pass(frame, start, false, 0, step);
 }
 
 void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step) {
@@ -100,15 +105,10 @@ void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start,
   if (!(options_.robust_below > 0 && (c.match.ncc < options_.robust_below || was_occluded))) return;
   // From the first pass's result only the fine levels are needed; the
   // coarse ones would only risk a blurred frame's extrapolation again.
-  const Cascade& cas = cascade();
-  Cascade::Pass p = cas.run(frame, c.state, true, cas.firstLevelWithin(options_.robust_refine_range));
-  step.iterations += p.iterations;
-  Candidate best{p.state, cas.match(frame, p.state)};
+  Candidate best = pass(frame, c.state, true, cascade().firstLevelWithin(options_.robust_refine_range), step);
   if (c.match.ncc < options_.astray_below) {
     // The first pass went astray: start over from the frame's start too.
-    p = cas.run(frame, start, true);
-    step.iterations += p.iterations;
-    const Candidate restart{p.state, cas.match(frame, p.state)};
+    const Candidate restart = pass(frame, start, true, 0, step);
     if (restart.match.ncc > best.match.ncc) best = restart;
   }
   if (best.match.ncc > c.match.ncc) {
@@ -124,10 +124,7 @@ void HyperplaneTracker::refine(const cv::Mat& frame, Candidate& c) const {
 }
 
 LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) const {
-  if (!c.state.H.allFinite()) {
-    if (message) *message = toString(LossReason::NonFiniteWarp);
-    return LossReason::NonFiniteWarp;
-  }
+  // A non-finite warp gives non-finite corners: the loss test names it.
   return lossTest(options_.loss, warp_->imageCorners(c.state), c.match, message);
 }
 
@@ -153,11 +150,8 @@ bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& s
   }
   bool found = false;
   for (const WarpState& start : starts) {
-    const Cascade::Pass p = cascade().run(frame, start, options_.robust_below > 0);
-    step.iterations += p.iterations;
-    Candidate cand{p.state, {}};
-    if (refiner_ && cand.state.H.allFinite()) cand.state.H = refiner_->align(frame, cand.state.H);
-    cand.match = cascade().match(frame, cand.state);
+    Candidate cand = pass(frame, start, options_.robust_below > 0, 0, step);
+    refine(frame, cand);
     if (verify(cand, nullptr) == LossReason::None && (!found || cand.match.ncc > c.match.ncc)) {
       c = cand;
       found = true;

@@ -95,6 +95,9 @@ class HyperplaneTracker : public FrameTracker {
     WarpState state;
     TemplateMatch match;
   };
+  // One cascade pass from `start`, its iterations counted in step.
+  Candidate pass(const cv::Mat& frame, const WarpState& start, bool robust, std::size_t first_level,
+                 TrackStep& step) const;
   // The phases of track(), in order.
   WarpState predict() const;  // where the search starts
   Candidate firstPass(const cv::Mat& frame, const WarpState& start, TrackStep& step) const;
