@@ -112,6 +112,50 @@ TEST(Learner, RidgeShrinksTowardsZero) {
   EXPECT_GT(ridged.diagnostics.train_residual, plain.diagnostics.train_residual);
 }
 
+// The ridge relative to the data is rho = relative_ridge * |dX|^2 / m: the
+// same solution as that absolute ridge, reported in the diagnostics.
+TEST(Learner, RelativeRidgeScalesWithTheFeatures) {
+  const Eigen::MatrixXd A = 50.0 * randomMatrix(12, 3, 5);
+  LearnOptions o;
+  o.samples = 40;
+  o.relative_ridge = 1e-2;
+  o.keep_samples = true;
+  const UniformBoxSampler box(Eigen::Vector3d(1, 1, 1));
+  const LearnResult rel = learnInverseJacobian(linear(A), Eigen::Vector3d::Zero(), box, o);
+  const double rho = 1e-2 * rel.dX.squaredNorm() / 12.0;
+  EXPECT_NEAR(rel.diagnostics.ridge, rho, 1e-12 * rho);
+  LearnOptions a = o;
+  a.relative_ridge = 0;
+  a.ridge = rho;
+  const LearnResult abs = learnInverseJacobian(linear(A), Eigen::Vector3d::Zero(), box, a);
+  EXPECT_LT((rel.J - abs.J).norm(), 1e-12 * abs.J.norm());
+  // Scaling the features scales rho with them: the shrinkage stays the same.
+  const LearnResult scaled = learnInverseJacobian(linear(10.0 * A), Eigen::Vector3d::Zero(), box, o);
+  EXPECT_LT((10.0 * scaled.J - rel.J).norm(), 1e-9 * rel.J.norm());
+  o.relative_ridge = -1;
+  expectInvalidArgument([&] { learnInverseJacobian(linear(A), Eigen::Vector3d::Zero(), box, o); }, "relative ridge");
+}
+
+// A sub-stream of the seed is a draw of its own, the same every time.
+TEST(Learner, SubStreamsAreDistinctAndReproducible) {
+  const Eigen::MatrixXd A = randomMatrix(6, 2, 3);
+  const UniformBoxSampler box(Eigen::Vector2d(1, 1));
+  LearnOptions o;
+  o.samples = 10;
+  o.keep_samples = true;
+  o.seed = 4;
+  const Eigen::MatrixXd plain = learnInverseJacobian(linear(A), Eigen::Vector2d::Zero(), box, o).dTheta;
+  o.stream = 0;
+  const Eigen::MatrixXd s0 = learnInverseJacobian(linear(A), Eigen::Vector2d::Zero(), box, o).dTheta;
+  o.stream = 1;
+  const Eigen::MatrixXd s1 = learnInverseJacobian(linear(A), Eigen::Vector2d::Zero(), box, o).dTheta;
+  const Eigen::MatrixXd s1_again = learnInverseJacobian(linear(A), Eigen::Vector2d::Zero(), box, o).dTheta;
+  EXPECT_EQ(s1, s1_again);
+  EXPECT_EQ(s0, box.draw(10, Rng::deriveSeed(4, 0)));
+  EXPECT_GT((s0 - plain).norm(), 0.1);
+  EXPECT_GT((s1 - s0).norm(), 0.1);
+}
+
 TEST(Learner, DeterministicWhateverTheThreadCount) {
   const Eigen::MatrixXd A = randomMatrix(30, 5, 5);
   auto f = [A](const Eigen::VectorXd& t) -> Eigen::VectorXd { return (A * t).array().sin().matrix(); };
