@@ -40,4 +40,22 @@ inline CLI::Validator positiveFinite() {
       "POSITIVE");
 }
 
+// A finite number >= 0 (CLI11's NonNegativeNumber lets NaN through).
+inline CLI::Validator nonNegativeFinite() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        double v = 0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(s, &used);
+          if (used != s.size()) return "'" + s + "' is not a number";
+        } catch (const std::exception&) {
+          return "'" + s + "' is not a number";
+        }
+        if (!std::isfinite(v) || !(v >= 0)) return "'" + s + "' must be a finite number >= 0";
+        return "";
+      },
+      "NON-NEGATIVE");
+}
+
 }  // namespace invjac::cli

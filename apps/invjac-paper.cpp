@@ -2,6 +2,8 @@
 // quadratic example's residual tables and the one-step Rosenbrock minimum
 // against Ceres' Levenberg-Marquardt iterations.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -119,6 +121,20 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Refused before allocating: the learning matrices (features x samples,
+  // probes x perturbations) and their SVD factors, about three copies each.
+  double largest_n = qs.fresh_samples;
+  for (int n : qs.N) largest_n = std::max(largest_n, static_cast<double>(n));
+  const double gb = 3.0 * 8.0 *
+                    (static_cast<double>(qs.features) * 2.0 * largest_n +
+                     static_cast<double>(rs.probes) * static_cast<double>(rs.perturbations)) / 1e9;
+  if (gb > 2.0) {
+    std::fprintf(stderr,
+                 "invjac-paper: error: --features %d, --probes %d and --perturbations %d would need %.3g GB of "
+                 "learning matrices (limit 2 GB); lower them\n",
+                 qs.features, rs.probes, rs.perturbations, gb);
+    return 1;
+  }
   try {
     const auto q = invjac::paper::runQuadratic(qs);
     const auto r = invjac::paper::runRosenbrock(rs);

@@ -13,7 +13,9 @@
 
 #include "cli_checks.hpp"
 
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
@@ -51,7 +53,7 @@ struct Args {
   std::string input, init, output, gt_path, overlay, warp_name = "homography", camera_path, target_size, model_path,
       save_model, method = "invjac", layout = "grid", ranges;
   bool refine = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
-  int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4;
+  int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4, start_frame = -1;
   std::uint64_t seed = 1;
   double min_correlation = 0.75;
   ExplicitLearnOptions given;  // learning options set on the command line (checked against --model)
@@ -62,7 +64,7 @@ void addOptions(CLI::App& app, Args& a) {
       ->required();
   app.add_option("--init", a.init,
                  "corners of frame 0: x0,y0,x1,y1,x2,y2,x3,y3 (TL,TR,BR,BL); default: the sequence's ground truth");
-  app.add_option("--output", a.output, "track CSV to write")->required();
+  app.add_option("--output", a.output, "track CSV to write ('-' or /dev/stdout: the standard output)")->required();
   app.add_option("--gt", a.gt_path, "ground-truth CSV (default for a sequence folder: its groundtruth.csv)");
   app.add_option("--overlay", a.overlay, "overlay video (.mp4/.avi/.mkv/.mov) or directory of PNG frames");
   app.add_option("--warp", a.warp_name,
@@ -89,6 +91,9 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_option("--seed", a.seed, "learning seed")->check(invjac::cli::nonNegativeInteger());
   app.add_option("--threads", a.threads, "learning threads (0: all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--max-frames", a.max_frames, "stop after this many frames (0: all)")->check(CLI::Range(0, 1000000000));
+  app.add_option("--start-frame", a.start_frame,
+                 "learn on and track from this frame number (the file's number for images; default: the first)")
+      ->check(CLI::Range(0, 1000000000));
   app.add_flag("--json", a.json, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
 }
@@ -104,31 +109,73 @@ ExplicitLearnOptions givenLearnOptions(const CLI::App& app) {
   return given;
 }
 
-// Fail before learning rather than when the track is written.
-void checkArgs(const Args& a) {
+// Fail before learning rather than when the track is written: every output
+// checked (path, directory, extension) and none of them an input.
+void checkArgs(const Args& a, const CLI::App& app) {
   // CLI11's range checks let NaN through.
   if (!(a.min_correlation >= -1 && a.min_correlation <= 1))
     throw std::invalid_argument("--min-correlation must be in [-1, 1]");
-  const fs::path dir = fs::path(a.output).parent_path();
-  std::error_code ec;
-  if (!dir.empty() && !fs::is_directory(dir, ec))
-    throw std::invalid_argument("--output " + a.output + ": directory '" + dir.string() + "' does not exist");
-  if (fs::is_directory(a.output, ec)) throw std::invalid_argument("--output " + a.output + " is a directory");
+  checkOutputFile("--output", a.output);
+  if (app.count("--overlay")) OverlayWriter::checkTarget("--overlay", a.overlay);
+  if (app.count("--save-model")) checkOutputFile("--save-model", a.save_model);
+  OutputPlan plan;
+  const std::string folder = FrameSource::isSequenceFolder(a.input) ? a.input : "";
+  if (!folder.empty()) {
+    plan.inputFolder("input sequence's frames folder", (fs::path(folder) / "frames").string());
+    for (const char* f : {"groundtruth.csv", "camera.json", "target.json", "texture.png", "poses.csv", "meta.json"})
+      plan.input(std::string("input sequence's ") + f, (fs::path(folder) / f).string());
+  } else if (a.input.find('%') != std::string::npos) {
+    // Overlay frames are NNNN.png: never in the folder of the input images.
+    if (!a.overlay.empty() && !OverlayWriter::isVideoPath(a.overlay) &&
+        resolvedPath(a.overlay) == resolvedPath(fs::path(a.input).parent_path().empty() ? "." : fs::path(a.input).parent_path().string()))
+      throw std::invalid_argument("--overlay " + a.overlay + ": is the folder of the input images " + a.input +
+                                  "; an output never replaces an input");
+  } else {
+    plan.input("input video", a.input);
+  }
+  plan.input("ground truth (--gt)", a.gt_path);
+  plan.input("camera file (--camera)", a.camera_path);
+  plan.input("model (--model)", a.model_path);
+  plan.output("--output", a.output);
+  plan.output("--overlay", a.overlay);
+  plan.output("--save-model", a.save_model);
+  plan.check();
 }
 
-Corners initialCorners(const Args& a, const std::optional<std::vector<TrackRow>>& gt) {
+Corners initialCorners(const Args& a, const std::optional<std::vector<TrackRow>>& gt, int first_frame) {
   if (!a.init.empty()) return parseQuad(a.init);
   if (gt)
-    if (const auto first = firstFrameCorners(*gt)) return *first;
-  throw std::invalid_argument("--init is required (no sequence ground truth to take frame 0's corners from)");
+    if (const auto first = firstFrameCorners(*gt, first_frame)) return *first;
+  throw std::invalid_argument("--init is required (no ground truth row for frame " + std::to_string(first_frame) +
+                              " to take the initial corners from)");
+}
+
+// The ground truth: --gt, else the sequence folder's. A broken default file
+// does not stop a run given --init (a warning says it is not used).
+std::optional<std::vector<TrackRow>> groundTruth(const Args& a, const std::string& folder) {
+  const std::string path = a.gt_path.empty() ? sequenceGroundTruthPath(folder) : a.gt_path;
+  if (path.empty()) return std::nullopt;
+  try {
+    return readCornerTrack(path);
+  } catch (const std::exception& e) {
+    if (!a.gt_path.empty() || a.init.empty()) throw;
+    std::fprintf(stderr, "invjac-track: warning: %s; tracking from --init without ground truth\n", e.what());
+    return std::nullopt;
+  }
 }
 
 // The pose warp's camera and target size, from the options or the sequence folder.
-void setPoseGeometry(const Args& a, const std::string& folder, LearnConfig& learn) {
+void setPoseGeometry(const Args& a, const std::string& folder, const cv::Size& frame_size, LearnConfig& learn) {
   if (a.method != "invjac") throw std::invalid_argument("--warp pose is available with --method invjac only");
   const std::string camera_path = a.camera_path.empty() ? sequenceCameraPath(folder) : a.camera_path;
   if (camera_path.empty()) throw std::invalid_argument("--warp pose needs --camera camera.json");
   learn.camera = loadCameraJson(camera_path);
+  // Intrinsics are in pixels of one image size: another size would be used silently wrong.
+  if (learn.camera.width != frame_size.width || learn.camera.height != frame_size.height)
+    throw std::invalid_argument(camera_path + ": the camera is " + std::to_string(learn.camera.width) + "x" +
+                                std::to_string(learn.camera.height) + " but the frames are " +
+                                std::to_string(frame_size.width) + "x" + std::to_string(frame_size.height) +
+                                "; calibrate at the frames' size or scale the intrinsics");
   std::array<double, 2> wh{};
   if (!a.target_size.empty()) {
     const auto v = parseNumbers(a.target_size, "--target-size");
@@ -143,7 +190,7 @@ void setPoseGeometry(const Args& a, const std::string& folder, LearnConfig& lear
   learn.target_height_m = wh[1];
 }
 
-LearnConfig learnConfig(const Args& a, const std::string& folder) {
+LearnConfig learnConfig(const Args& a, const std::string& folder, const cv::Size& frame_size) {
   LearnConfig learn;
   learn.warp = warpTypeFromString(a.warp_name);
   learn.layout = sampleLayoutFromString(a.layout);
@@ -154,7 +201,7 @@ LearnConfig learnConfig(const Args& a, const std::string& folder) {
   learn.seed = a.seed;
   learn.threads = a.threads;
   learn.progress = !a.quiet;
-  if (learn.warp == WarpType::Pose) setPoseGeometry(a, folder, learn);
+  if (learn.warp == WarpType::Pose) setPoseGeometry(a, folder, frame_size, learn);
   if (a.method != "invjac" && (!a.model_path.empty() || !a.save_model.empty() || a.refine))
     throw std::invalid_argument("--model, --save-model and --refine apply to --method invjac only");
   return learn;
@@ -181,17 +228,17 @@ std::unique_ptr<FrameTracker> baselineTracker(const Args& a) {
   return std::make_unique<LucasKanadeTracker>(b);
 }
 
-void printSummary(const TrackSummary& s, const std::string& output) {
-  std::printf("method %s: %d frames, %d lost", s.method.c_str(), s.frames, s.lost_frames);
-  if (s.first_lost_frame >= 0) std::printf(" (first at frame %d)", s.first_lost_frame);
-  if (s.unreadable_frames > 0) std::printf(", %d unreadable", s.unreadable_frames);
-  std::printf("\nlearning %.1f ms; tracking %.4f ms/frame mean, %.4f median\n", s.learn_ms, s.ms_per_frame_mean,
+void printSummary(std::FILE* out, const TrackSummary& s, const std::string& output) {
+  std::fprintf(out, "method %s: %d frames, %d lost", s.method.c_str(), s.frames, s.lost_frames);
+  if (s.first_lost_frame >= 0) std::fprintf(out, " (first at frame %d)", s.first_lost_frame);
+  if (s.unreadable_frames > 0) std::fprintf(out, ", %d unreadable", s.unreadable_frames);
+  std::fprintf(out, "\nlearning %.1f ms; tracking %.4f ms/frame mean, %.4f median\n", s.learn_ms, s.ms_per_frame_mean,
               s.ms_per_frame_median);
   if (s.has_gt)
-    std::printf("corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px\n",
+    std::fprintf(out, "corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px\n",
                 s.corner_error_mean_px, s.corner_error_median_px, s.corner_error_max_px, 100.0 * s.share_under_5px,
                 s.gt_frames);
-  std::printf("track written to %s\n", output.c_str());
+  std::fprintf(out, "track written to %s\n", isStdoutPath(output) ? "the standard output" : output.c_str());
 }
 
 int run(int argc, char** argv) {
@@ -201,15 +248,13 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   a.given = givenLearnOptions(app);
   if (a.quiet) Progress::setEnabled(false);
-  checkArgs(a);
+  checkArgs(a, app);
 
-  FrameSource source(a.input);
+  FrameSource source(a.input, a.start_frame);
   const std::string folder = source.sequenceFolder();
-  const std::string gt_path = a.gt_path.empty() ? sequenceGroundTruthPath(folder) : a.gt_path;
-  std::optional<std::vector<TrackRow>> gt;
-  if (!gt_path.empty()) gt = readCornerTrack(gt_path);
-  const Corners init_corners = initialCorners(a, gt);
-  const LearnConfig learn = learnConfig(a, folder);
+  const std::optional<std::vector<TrackRow>> gt = groundTruth(a, folder);
+  const Corners init_corners = initialCorners(a, gt, source.firstIndex());
+  const LearnConfig learn = learnConfig(a, folder, source.size());
 
   std::unique_ptr<FrameTracker> tracker;
   HyperplaneTracker* hyper = nullptr;
@@ -238,13 +283,16 @@ int run(int argc, char** argv) {
     if (overlay_writer) overlay_writer->write(frame, row, g);
   };
   const TrackSummary s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts);
+  if (overlay_writer) overlay_writer->finish();  // the video replaces the previous one only now
 
-  printSummary(s, a.output);
+  // With the track on the standard output, everything else goes to stderr.
+  std::FILE* out = isStdoutPath(a.output) ? stderr : stdout;
+  printSummary(out, s, a.output);
   if (a.json) {
     nlohmann::json j = toJson(s);
     j["warp"] = a.warp_name;
     j["refine"] = a.refine;
-    std::cout << j.dump(2) << std::endl;
+    std::fprintf(out, "%s\n", j.dump(2).c_str());
   }
   if (s.interrupted) {
     std::fprintf(stderr, "invjac-track: interrupted after %d frames; %s holds them\n", s.frames, a.output.c_str());

@@ -9,6 +9,8 @@
 //     Prints a table and writes it as CSV.
 #include <CLI/CLI.hpp>
 
+#include "../apps/cli_checks.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -17,6 +19,7 @@
 #include <sstream>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
@@ -137,19 +140,22 @@ int run(int argc, char** argv) {
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
   app.add_flag("--convergence", conv, "convergence-frequency experiment instead of the speed comparison");
   app.add_option("--input", input, "sequence folder for the speed comparison");
-  app.add_option("--max-frames", max_frames, "frames of the sequence to use (0: all)");
-  app.add_option("--sigmas", sigmas, "corner noise sigmas in px")->delimiter(',');
-  app.add_option("--trials", trials, "trials per sigma");
+  app.add_option("--max-frames", max_frames, "frames of the sequence to use (0: all)")->check(CLI::Range(0, 1000000000));
+  app.add_option("--sigmas", sigmas, "corner noise sigmas in px")->delimiter(',')->check(invjac::cli::positiveFinite());
+  app.add_option("--trials", trials, "trials per sigma")->check(CLI::Range(1, 1000000));
   app.add_option("--methods", methods_text, "comma-separated methods for --convergence");
   app.add_option("--csv", csv, "CSV file for the convergence table");
-  app.add_option("--seed", seed, "seed of the perturbations");
-  app.add_option("--learn-seed", learn_seed, "seed of invjac's learning draws (how much the basin owes to one draw)");
+  app.add_option("--seed", seed, "seed of the perturbations")->check(invjac::cli::nonNegativeInteger());
+  app.add_option("--learn-seed", learn_seed, "seed of invjac's learning draws (how much the basin owes to one draw)")
+      ->check(invjac::cli::nonNegativeInteger());
   std::vector<double> ranges;
-  app.add_option("--ranges", ranges, "invjac cascade ranges (fractions of the template size), coarse to fine")->delimiter(',');
+  app.add_option("--ranges", ranges, "invjac cascade ranges (fractions of the template size), coarse to fine")
+      ->delimiter(',')
+      ->check(invjac::cli::positiveFinite());
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
-  if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  if (conv) invjac::checkOutputFile("--csv", csv);  // before hours of trials
   std::vector<std::string> methods;
   std::stringstream ss(methods_text);
   for (std::string m; std::getline(ss, m, ',');) {

@@ -1,6 +1,7 @@
 #include "invjac/io/frame_source.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
@@ -25,9 +26,16 @@ std::string formatPattern(const std::string& pattern, int number) {
     zero = true;
     ++end;
   }
+  // The width is bounded before it is used: %0999999999d would ask for a
+  // gigabyte-long file name (and overflow an int).
+  constexpr int kMaxWidth = 32;
   int width = 0;
-  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end])))
+  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) {
     width = width * 10 + (pattern[end++] - '0');
+    if (width > kMaxWidth)
+      throw std::runtime_error("frame source: image pattern " + pattern + ": field width is above " +
+                               std::to_string(kMaxWidth) + " digits");
+  }
   if (pc == std::string::npos || end >= pattern.size() || pattern[end] != 'd' ||
       pattern.find('%', end + 1) != std::string::npos)
     throw std::runtime_error("frame source: image pattern " + pattern + " must contain one %d or %0Nd");
@@ -42,7 +50,7 @@ FrameSource::Status FrameSource::nextImage(cv::Mat& frame) {
   const std::string path = formatPattern(pattern_, next_number_);
   std::error_code ec;
   if (!fs::exists(path, ec)) return Status::End;
-  ++next_number_;
+  number_ = next_number_++;
   frame = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (frame.empty()) {
     unreadable_ = "frame source: cannot read image " + path + " (corrupt, truncated or not an image)";
@@ -53,17 +61,73 @@ FrameSource::Status FrameSource::nextImage(cv::Mat& frame) {
 
 FrameSource::Status FrameSource::nextRaw(cv::Mat& frame) {
   if (!pattern_.empty()) return nextImage(frame);
-  return capture_.read(frame) && !frame.empty() ? Status::Frame : Status::End;
+  if (!capture_.read(frame) || frame.empty()) return Status::End;
+  ++number_;
+  return Status::Frame;
+}
+
+namespace {
+
+std::string depthName(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_8S: return "8-bit signed";
+    case CV_16U: return "16-bit";
+    case CV_16S: return "16-bit signed";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    default: return "depth " + std::to_string(depth);
+  }
+}
+
+std::string typeName(const cv::Mat& m) {
+  return depthName(m.depth()) + " with " + std::to_string(m.channels()) + " channel" + (m.channels() == 1 ? "" : "s");
+}
+
+}  // namespace
+
+void FrameSource::fixScale(const cv::Mat& first) {
+  // Integer frames use their type's full range (a 16-bit camera's 0..65535
+  // becomes 0..255, not saturated at 255); float frames their range, taken
+  // from the first frame so every frame is scaled alike: [0, 1] when they
+  // lie in it (the usual convention), else the first frame's min..max.
+  const int d = first.depth();
+  if (d == CV_8U) return;
+  double lo = 0, hi = 255;
+  if (d == CV_16U) hi = 65535;
+  else if (d == CV_8S) lo = -128, hi = 127;
+  else if (d == CV_16S) lo = -32768, hi = 32767;
+  else {
+    cv::Mat flat = first.reshape(1);
+    if (d == CV_32S) flat.convertTo(flat, CV_64F);
+    cv::minMaxLoc(flat, &lo, &hi);
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+      throw std::runtime_error("frame source: the first frame of " + description_ + " holds NaN or infinite values");
+    if (d != CV_32S && lo >= 0 && hi <= 1) lo = 0, hi = 1;
+    if (!(hi > lo)) hi = lo + 1;  // a constant frame: anything maps it to a constant
+  }
+  scale_ = 255.0 / (hi - lo);
+  offset_ = -lo * scale_;
 }
 
 void FrameSource::toGray(const cv::Mat& frame, cv::Mat& gray) const {
+  cv::Mat g;
   if (frame.channels() == 3)
-    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(frame, g, cv::COLOR_BGR2GRAY);
   else if (frame.channels() == 4)
-    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+    cv::cvtColor(frame, g, cv::COLOR_BGRA2GRAY);
+  else if (frame.channels() == 1)
+    g = frame.clone();
   else
-    gray = frame.clone();
-  if (gray.depth() != CV_8U) gray.convertTo(gray, CV_8U);
+    throw std::runtime_error("frame source: frame " + std::to_string(number_) + " of " + description_ + " has " +
+                             std::to_string(frame.channels()) + " channels (1, 3 or 4 expected)");
+  if (g.depth() == CV_8U) {
+    gray = g;
+    return;
+  }
+  if (g.depth() == CV_32S || g.depth() == CV_8S || g.depth() == CV_16S) g.convertTo(g, CV_64F);
+  g.convertTo(gray, CV_8U, scale_, offset_);  // saturates what lies outside the first frame's range
 }
 
 bool FrameSource::isSequenceFolder(const std::string& path) {
@@ -71,11 +135,14 @@ bool FrameSource::isSequenceFolder(const std::string& path) {
   return fs::is_directory(path, ec) && fs::is_directory(fs::path(path) / "frames", ec);
 }
 
-FrameSource::FrameSource(const std::string& spec) : description_(spec) {
+FrameSource::FrameSource(const std::string& spec, int start_frame) : description_(spec) {
   if (spec.empty()) throw std::runtime_error("frame source: empty --input");
+  if (start_frame < -1) throw std::runtime_error("frame source: the start frame must be >= 0");
   const bool is_index = spec.find_first_not_of("0123456789") == std::string::npos;
   std::error_code ec;
   if (is_index && !fs::exists(spec, ec)) {
+    if (spec.size() > 4)
+      throw std::runtime_error("frame source: camera index " + spec + " is out of range (0 to 9999)");
     capture_.open(std::stoi(spec));
     description_ = "camera " + spec;
   } else if (isSequenceFolder(spec)) {
@@ -86,11 +153,22 @@ FrameSource::FrameSource(const std::string& spec) : description_(spec) {
     pattern_ = pattern.string();
   } else if (spec.find('%') != std::string::npos) {
     pattern_ = spec;
-    // Numbering starts at 0 or 1.
-    if (!fs::exists(formatPattern(pattern_, 0), ec)) next_number_ = 1;
-    if (!fs::exists(formatPattern(pattern_, next_number_), ec))
-      throw std::runtime_error("frame source: no image matches " + spec + " (tried numbers 0 and 1)");
+    // Numbering starts at 0 or 1 (or at the start frame).
+    if (start_frame >= 0) {
+      next_number_ = start_frame;
+      if (!fs::exists(formatPattern(pattern_, next_number_), ec))
+        throw std::runtime_error("frame source: no image " + formatPattern(pattern_, next_number_) +
+                                 " for the start frame " + std::to_string(start_frame) + " of " + spec);
+    } else {
+      if (!fs::exists(formatPattern(pattern_, 0), ec)) next_number_ = 1;
+      if (!fs::exists(formatPattern(pattern_, next_number_), ec))
+        throw std::runtime_error("frame source: no image matches " + spec + " (tried numbers 0 and 1)");
+    }
   } else {
+    const bool number_like = !spec.empty() && spec.find_first_not_of("+-0123456789.eE") == std::string::npos;
+    if (number_like && !fs::exists(spec, ec))
+      throw std::runtime_error("frame source: '" + spec +
+                               "' is neither a file nor a camera index (a camera index is a non-negative integer)");
     if (!fs::exists(spec, ec)) throw std::runtime_error("frame source: " + spec + " does not exist");
     if (fs::is_directory(spec, ec))
       throw std::runtime_error("frame source: " + spec +
@@ -106,12 +184,27 @@ FrameSource::FrameSource(const std::string& spec) : description_(spec) {
   }
   if (pattern_.empty() && !capture_.isOpened()) throw std::runtime_error("frame source: cannot open " + description_);
   cv::Mat frame;
+  if (!folder_.empty() && start_frame >= 0) {
+    next_number_ = start_frame;
+    if (!fs::exists(formatPattern(pattern_, next_number_), ec))
+      throw std::runtime_error("frame source: sequence folder " + spec + " has no frame " + std::to_string(start_frame));
+  }
+  // Videos and cameras: the frames before the start are read and dropped.
+  if (pattern_.empty())
+    for (int i = 0; i < start_frame; ++i)
+      if (nextRaw(frame) == Status::End)
+        throw std::runtime_error("frame source: " + description_ + " ends at frame " + std::to_string(i) +
+                                 ", before the start frame " + std::to_string(start_frame));
   const Status st = nextRaw(frame);
   // The first frame fixes the geometry: without it there is nothing to track.
   if (st == Status::Unreadable) throw std::runtime_error(unreadable_);
   if (st == Status::End) throw std::runtime_error("frame source: " + description_ + " holds no frame");
+  type_ = frame.type();
+  first_type_name_ = typeName(frame);
+  fixScale(frame);
   toGray(frame, first_);
   size_ = first_.size();
+  first_number_ = number_;
   first_pending_ = true;
 }
 
@@ -120,13 +213,13 @@ FrameSource::Status FrameSource::next(cv::Mat& gray) {
     gray = first_;
     first_pending_ = false;
     first_.release();
-    ++index_;
+    index_ = first_number_;
     return Status::Frame;
   }
   cv::Mat frame;
   const Status st = nextRaw(frame);
   if (st == Status::End) return st;
-  ++index_;
+  index_ = number_;
   if (st == Status::Unreadable) {
     gray.release();
     return st;
@@ -135,6 +228,10 @@ FrameSource::Status FrameSource::next(cv::Mat& gray) {
     throw std::runtime_error("frame source: frame " + std::to_string(index_) + " of " + description_ + " is " +
                              std::to_string(frame.cols) + "x" + std::to_string(frame.rows) + ", the first frame is " +
                              std::to_string(size_.width) + "x" + std::to_string(size_.height));
+  // A change of depth or channels would be scaled wrongly: refused like a size change.
+  if (frame.type() != type_)
+    throw std::runtime_error("frame source: frame " + std::to_string(index_) + " of " + description_ + " is " +
+                             typeName(frame) + ", the first frame is " + first_type_name_);
   toGray(frame, gray);
   return Status::Frame;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -216,10 +217,12 @@ cv::Mat drawLinePlot(const LinePlot& plot) {
   return img;
 }
 
-void saveImage(const std::string& path, const cv::Mat& image) {
-  writeAtomic(path, [&](const std::string& tmp) {
-    if (!cv::imwrite(tmp, image)) throw std::runtime_error("cannot write image '" + path + "'");
-  });
+void saveImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
+  std::string ext = std::filesystem::path(followSymlinks(path)).extension().string();
+  if (ext.empty()) ext = ".png";  // a device or FIFO without extension
+  std::vector<uchar> bytes;
+  if (!cv::imencode(ext, image, bytes, params)) throw std::runtime_error("cannot encode image '" + path + "'");
+  writeTextAtomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
 void saveLinePlot(const std::string& path, const LinePlot& plot) { saveImage(path, drawLinePlot(plot)); }

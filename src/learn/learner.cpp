@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "svd.hpp"
@@ -31,9 +32,55 @@ double filter(double sigma, double tol, double ridge) {
   return sigma / (sigma * sigma + ridge);
 }
 
+// Dense decompositions above this many flops (about 0.1-1 s) run on a
+// helper thread so Ctrl-C stops them at once (runInterruptible); smaller
+// ones run inline, where a thread would only add cost.
+constexpr double kInterruptibleFlops = 2e8;
+
+std::string shape(Eigen::Index r, Eigen::Index c) { return std::to_string(r) + "x" + std::to_string(c); }
+
+ThinSvd interruptibleSvd(const Eigen::MatrixXd& dX) {
+  const double flops = static_cast<double>(dX.rows()) * static_cast<double>(dX.cols()) *
+                       static_cast<double>(std::min(dX.rows(), dX.cols()));
+  if (flops < kInterruptibleFlops) return thinSvd(dX);
+  // The helper owns a copy: an interrupted caller unwinds and frees dX.
+  auto in = std::make_shared<const Eigen::MatrixXd>(dX);
+  auto out = std::make_shared<ThinSvd>();
+  runInterruptible([in, out] { *out = thinSvd(*in); }, "the SVD of dX",
+                   Progress::enabled() ? "learner: SVD of a " + shape(dX.rows(), dX.cols()) + " matrix, seconds" : "");
+  return std::move(*out);
+}
+
+// G = dX dXᵀ (or dXᵀ dX), lower triangle, by blocks of samples (or
+// features) with an interrupt check between blocks: for thousands of points
+// this product alone takes tens of seconds.
+Eigen::MatrixXd gramLower(const Eigen::MatrixXd& dX, bool features_side) {
+  const Eigen::Index k = features_side ? dX.rows() : dX.cols();
+  const Eigen::Index n = features_side ? dX.cols() : dX.rows();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(k, k);
+  const double flops = static_cast<double>(k) * static_cast<double>(k) * static_cast<double>(n);
+  if (flops < kInterruptibleFlops) {
+    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
+    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
+    return G;
+  }
+  constexpr Eigen::Index kBlock = 256;
+  Progress bar("learner: Gram matrix " + shape(k, k) + " over " + std::to_string(n), static_cast<std::size_t>(n),
+               Progress::enabled());
+  for (Eigen::Index b = 0; b < n; b += kBlock) {
+    if (interrupted()) throw Interrupted("interrupted while forming the Gram matrix");
+    const Eigen::Index w = std::min(kBlock, n - b);
+    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX.middleCols(b, w));
+    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.middleRows(b, w).transpose());
+    bar.tick(static_cast<std::size_t>(w));
+  }
+  bar.finish();
+  return G;
+}
+
 Eigen::MatrixXd solveSvd(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
                          LearnDiagnostics& d) {
-  const ThinSvd svd = thinSvd(dX);
+  const ThinSvd svd = interruptibleSvd(dX);
   const Eigen::VectorXd& s = svd.s;
   const double smax = s.size() ? s[0] : 0.0;
   const double tol = tol_in >= 0 ? tol_in : defaultTolerance(dX.rows(), dX.cols(), smax);
@@ -55,11 +102,19 @@ Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& 
   const Eigen::Index m = dX.rows(), N = dX.cols();
   // Decompose the smaller Gram matrix; both give dX⁺ = dXᵀ (dX dXᵀ)⁺ = (dXᵀ dX)⁺ dXᵀ.
   const bool features_side = m <= N;
-  const Eigen::MatrixXd G = features_side ? Eigen::MatrixXd(dX * dX.transpose()) : Eigen::MatrixXd(dX.transpose() * dX);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);
+  // The solver reads the lower triangle only.
+  auto G = std::make_shared<Eigen::MatrixXd>(gramLower(dX, features_side));
+  const Eigen::Index k = G->rows();
+  auto solved = std::make_shared<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>>();
+  const auto decompose = [G, solved] { solved->compute(*G); };
+  if (static_cast<double>(k) * static_cast<double>(k) * static_cast<double>(k) < kInterruptibleFlops)
+    decompose();
+  else
+    runInterruptible(decompose, "the eigen-decomposition of the Gram matrix",
+                     Progress::enabled() ? "learner: eigen-decomposition " + shape(k, k) + ", seconds" : "");
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>& eig = *solved;
   if (eig.info() != Eigen::Success) throw std::runtime_error("learner: eigen-decomposition of dX dXᵀ failed");
   // Eigenvalues ascending -> singular values descending.
-  const Eigen::Index k = G.rows();
   Eigen::VectorXd s(k);
   for (Eigen::Index i = 0; i < k; ++i) s[i] = std::sqrt(std::max(0.0, eig.eigenvalues()[k - 1 - i]));
   const double smax = k ? s[0] : 0.0;

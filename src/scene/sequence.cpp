@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/io/plot.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/scene/target_io.hpp"
@@ -171,10 +172,7 @@ void SequenceWriter::writeFrame(std::size_t index, const cv::Mat& image) const {
     throw std::invalid_argument("SequenceWriter: frame " + std::to_string(index) + " must be 8-bit gray " +
                                 std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
   const std::string path = (fs::path(dir_) / "frames" / frameFileName(index)).string();
-  writeAtomic(path, [&](const std::string& tmp) {
-    if (!cv::imwrite(tmp, image, {cv::IMWRITE_PNG_COMPRESSION, 9}))
-      throw std::runtime_error("cannot write frame '" + path + "'");
-  });
+  saveImage(path, image, {cv::IMWRITE_PNG_COMPRESSION, 9});
 }
 
 void SequenceWriter::finish(const std::vector<Corners>& corners, const std::vector<Pose>& poses,

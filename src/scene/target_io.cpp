@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/io/plot.hpp"
 #include "invjac/io/json.hpp"
 
 namespace fs = std::filesystem;
@@ -45,10 +46,7 @@ PlanarTarget loadTargetJson(const std::string& path) {
 void saveTargetJson(const std::string& dir, const PlanarTarget& target, const std::string& texture_file) {
   const fs::path d(dir);
   const std::string texture_path = (d / texture_file).string();
-  writeAtomic(texture_path, [&](const std::string& tmp) {
-    if (!cv::imwrite(tmp, target.texture()))
-      throw std::runtime_error("cannot write texture '" + texture_path + "'");
-  });
+  saveImage(texture_path, target.texture());
   writeTextAtomic((d / "target.json").string(),
                   targetToJson({texture_file, target.widthMetres(), target.heightMetres()}) + "\n");
 }

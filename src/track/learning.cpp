@@ -60,8 +60,14 @@ void checkObservable(const LearnResult& r, WarpType type, std::size_t level) {
   const Eigen::Index n = r.J.rows();
   if (r.diagnostics.rank < n) {
     std::ostringstream os;
-    os << "tracker: the template has too little texture: dX has numerical rank " << r.diagnostics.rank << " < " << n
-       << " parameters at cascade level " << level + 1;
+    // Few samples explain a low rank better than texture does.
+    if (r.dX.cols() < r.dX.rows())
+      os << "tracker: " << r.dX.cols() << " learning samples for " << r.dX.rows()
+         << " sample points leave dX with numerical rank " << r.diagnostics.rank << " < " << n
+         << " parameters at cascade level " << level + 1 << "; raise --samples (default 3 x points)";
+    else
+      os << "tracker: the template has too little texture: dX has numerical rank " << r.diagnostics.rank << " < "
+         << n << " parameters at cascade level " << level + 1;
     throw std::runtime_error(os.str());
   }
   const double min_explained = type == WarpType::Homography ? 0.5 : 0.1;

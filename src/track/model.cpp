@@ -5,6 +5,9 @@
 #include <stdexcept>
 
 namespace invjac {
+namespace {
+constexpr double kMaxTemplatePixels = 16e6;  // 4096 x 4096
+}  // namespace
 
 void LearnConfig::validate() const {
   if (points < 9) throw std::invalid_argument("tracker: points must be at least 9, got " + std::to_string(points));
@@ -12,6 +15,14 @@ void LearnConfig::validate() const {
   for (double r : ranges)
     if (!(r > 0 && r < 1)) throw std::invalid_argument("tracker: cascade ranges must lie in (0, 1) of the template size");
   if (samples_per_level < 0) throw std::invalid_argument("tracker: samples_per_level must be >= 0");
+  // Fewer perturbations than twice the parameters cannot determine them
+  // (dX would be rank-deficient whatever the texture).
+  const int parameters = warp == WarpType::Pose ? 6 : 8;
+  if (samples_per_level > 0 && samples_per_level < 2 * parameters)
+    throw std::invalid_argument("tracker: " + std::to_string(samples_per_level) +
+                                " learning samples per level cannot determine the " + std::to_string(parameters) +
+                                " parameters of the " + toString(warp) + " warp; at least " +
+                                std::to_string(2 * parameters) + " are needed (--samples)");
   // Learning holds a points x samples matrix of doubles: refuse sizes that
   // would exhaust memory instead of dying in the allocator.
   const double samples = samples_per_level > 0 ? samples_per_level : 3.0 * points;
@@ -25,6 +36,15 @@ void LearnConfig::validate() const {
   if (!(relative_ridge >= 0 && std::isfinite(relative_ridge)))
     throw std::invalid_argument("tracker: relative_ridge must be finite and >= 0");
   if (template_width < 0 || template_height < 0) throw std::invalid_argument("tracker: negative template size");
+  // A model file can claim any template size: refuse one that cannot fit
+  // before the tracker allocates its images.
+  const double template_px = static_cast<double>(template_width) * static_cast<double>(template_height);
+  if (template_px > kMaxTemplatePixels) {
+    std::ostringstream os;
+    os << "tracker: a " << template_width << "x" << template_height << " template would need "
+       << template_px * 4.0 / 1e9 << " GB per image (limit " << kMaxTemplatePixels / 1e6 << " Mpx)";
+    throw std::invalid_argument(os.str());
+  }
   if (max_template_side < 8) throw std::invalid_argument("tracker: max_template_side must be at least 8");
   if (warp == WarpType::Pose) {
     camera.validate();

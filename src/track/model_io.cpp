@@ -234,11 +234,7 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model) {
   }
   for (const CascadeLevel& l : model.levels)
     if (l.precision.size() > 0) putFloats(out, l.precision.data(), m * m);
-  writeAtomic(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp, std::ios::binary);
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!f) throw std::runtime_error("save model: cannot write " + tmp);
-  });
+  writeTextAtomic(path, out);  // checked to the end: a full disk names the file and errno
 }
 
 TrackerModel loadTrackerModel(const std::string& path) {

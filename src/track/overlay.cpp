@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/output_path.hpp"
+#include "invjac/io/plot.hpp"
 
 namespace invjac {
 
@@ -31,19 +33,63 @@ void drawQuad(cv::Mat& img, const Corners& q, const cv::Scalar& colour, int thic
     cv::line(img, pt(q[i]), pt(q[(i + 1) % 4]), colour, i == 0 ? thickness + 1 : thickness, cv::LINE_AA, shift);
 }
 
+bool isFrameName(const fs::path& name) {
+  const std::string stem = name.stem().string();
+  return name.extension() == ".png" && !stem.empty() && stem.find_first_not_of("0123456789") == std::string::npos;
+}
+
+const std::vector<std::string> kVideoExtensions = {".mp4", ".avi", ".mkv", ".mov"};
+
 }  // namespace
 
-OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(target), fps_(fps) {
+bool OverlayWriter::isVideoPath(const std::string& target) {
   const std::string e = lowerExtension(target);
-  video_ = e == ".mp4" || e == ".avi" || e == ".mkv" || e == ".mov";
+  return std::find(kVideoExtensions.begin(), kVideoExtensions.end(), e) != kVideoExtensions.end();
+}
+
+void OverlayWriter::checkTarget(const std::string& option, const std::string& target) {
+  if (target.empty()) throw std::invalid_argument(option + " \"\": empty path");
+  std::error_code ec;
+  const bool is_dir = fs::is_directory(target, ec);
+  if (!is_dir && (isVideoPath(target) || !fs::path(target).extension().empty())) {
+    checkOutputFile(option, target, kVideoExtensions);  // also names an unknown extension
+    return;
+  }
+  checkOutputDirectory(option, target);
+  if (!is_dir) return;
+  for (const auto& e : fs::directory_iterator(target, ec))
+    if (!e.is_regular_file() || !isFrameName(e.path().filename()))
+      throw std::invalid_argument(option + " " + target + ": the directory holds '" + e.path().filename().string() +
+                                  "', which is not an overlay frame (NNNN.png); give an empty or new directory");
+}
+
+OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(target), fps_(fps) {
+  video_ = isVideoPath(target);
   if (video_) {
     const fs::path parent = fs::path(target).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
       throw std::runtime_error("overlay: the directory of " + target + " does not exist");
+    file_ = std::make_unique<AtomicFile>(target);
   } else {
     createDirectories(target, "overlay directory");
+    // The previous run's frames go: a shorter run must not leave its tail.
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(target, ec))
+      if (e.is_regular_file() && isFrameName(e.path().filename())) fs::remove(e.path(), ec);
   }
+}
+
+OverlayWriter::~OverlayWriter() {
+  if (writer_.isOpened()) writer_.release();
+  // file_'s destructor removes an uncommitted temporary video.
+}
+
+void OverlayWriter::finish() {
+  if (!video_ || !file_) return;
+  if (writer_.isOpened()) writer_.release();
+  file_->commit();
+  file_.reset();
 }
 
 cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt) {
@@ -62,7 +108,7 @@ void OverlayWriter::write(const cv::Mat& gray, const TrackRow& row, const TrackR
     if (!writer_.isOpened()) {
       const std::string e = lowerExtension(target_);
       const int fourcc = e == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-      writer_.open(target_, fourcc, fps_, img.size(), true);
+      writer_.open(file_->tempPath(), fourcc, fps_, img.size(), true);
       if (!writer_.isOpened())
         throw std::runtime_error("overlay: cannot open video writer for " + target_ +
                                  " (codec unavailable?); give a directory to write PNG frames instead");
@@ -73,9 +119,7 @@ void OverlayWriter::write(const cv::Mat& gray, const TrackRow& row, const TrackR
   char name[32];
   std::snprintf(name, sizeof name, "%04d.png", row.frame);
   const std::string path = (fs::path(target_) / name).string();
-  writeAtomic(path, [&](const std::string& tmp) {
-    if (!cv::imwrite(tmp, img)) throw std::runtime_error("overlay: cannot write " + tmp);
-  });
+  saveImage(path, img);
 }
 
 }  // namespace invjac

@@ -7,6 +7,7 @@
 
 #include "checkpoint.hpp"
 #include "core/statistics.hpp"
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/stopwatch.hpp"
@@ -30,7 +31,10 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
   s.has_gt = gt != nullptr;
   std::vector<TrackRow> rows;
   std::vector<double> ms;
-  std::size_t checkpoint = nextCheckpoint(0, options.checkpoint_every);
+  // A stream (stdout, a FIFO, a device) takes the track once, at the end:
+  // checkpoints would write it several times over.
+  const bool stream = !options.output.empty() && writesThrough(options.output);
+  std::size_t checkpoint = stream ? 0 : nextCheckpoint(0, options.checkpoint_every);
   cv::Mat frame;
   // The frame count is unknown for videos and cameras: show frames done.
   Progress progress("tracking (" + tracker.method() + ")", gt ? gt->size() : 0, options.progress);

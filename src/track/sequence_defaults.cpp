@@ -14,9 +14,14 @@ std::string sequenceGroundTruthPath(const std::string& folder) {
   return fs::exists(p) ? p.string() : "";
 }
 
-std::optional<Corners> firstFrameCorners(const std::vector<TrackRow>& track) {
-  if (track.empty() || track.front().frame != 0) return std::nullopt;
-  return track.front().corners;
+std::optional<Corners> firstFrameCorners(const std::vector<TrackRow>& track, int frame) {
+  for (const TrackRow& r : track)
+    if (r.frame == frame) {
+      for (const auto& p : r.corners)
+        if (!p.allFinite()) return std::nullopt;
+      return r.corners;
+    }
+  return std::nullopt;
 }
 
 std::string sequenceCameraPath(const std::string& folder) {

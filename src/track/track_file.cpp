@@ -58,6 +58,12 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
     if (frame < 0 || frame > std::numeric_limits<int>::max())
       throw std::runtime_error(where + ": frame " + f[0] + " is out of range");
     r.frame = static_cast<int>(frame);
+    // Rows are matched to frames by number: a repeated or out-of-order frame
+    // would compare a frame with another's corners.
+    if (!rows.empty() && r.frame <= rows.back().frame)
+      throw std::runtime_error(where + ": frame " + std::to_string(r.frame) +
+                               (r.frame == rows.back().frame ? " appears twice" : " comes after frame " + std::to_string(rows.back().frame)) +
+                               " (rows must be in increasing frame order)");
     if (has_status) {
       if (f[9] != "ok" && f[9] != "lost") throw std::runtime_error(where + ": status must be ok or lost, got '" + f[9] + "'");
       r.ok = f[9] == "ok";

@@ -1,18 +1,65 @@
 #pragma once
-// Atomic output: write to a temporary file beside the target, then rename, so
-// an interrupted or failed write never leaves a half-written file behind and
+// Atomic output: write to a temporary file beside the target, check every
+// write to the end (fsync and close included), then rename, so an
+// interrupted or failed write never leaves a half-written file behind and
 // never destroys the previous version.
+//
+// What the target is decides how it is written (docs/design.md, "Outputs"):
+// - a regular file or a new path: temporary file, fsync, rename;
+// - a symbolic link: followed; its final target is replaced atomically and
+//   the link is kept;
+// - "-" or /dev/stdout: streamed to the standard output;
+// - anything else that exists and is not a regular file (a device, a FIFO,
+//   /proc/self/fd/N, /dev/fd/N): written through, never replaced.
 #include <functional>
 #include <string>
 
 namespace invjac {
 
-// Calls `writer(tmp_path)`; tmp_path lives in the target's directory and keeps
-// its extension (so cv::imwrite picks the format). On success renames it over
-// `path`; on any exception removes it and rethrows. Throws std::runtime_error
-// naming the path when the rename or the write fails.
+// "-", /dev/stdout, /proc/self/fd/1 or /dev/fd/1: the process's standard output.
+bool isStdoutPath(const std::string& path);
+
+// True when `path` is written in place rather than replaced: the standard
+// output, a /proc/self/fd/N or /dev/fd/N path, or an existing non-regular
+// file (device, FIFO, socket), symbolic links followed.
+bool writesThrough(const std::string& path);
+
+// `path` with its symbolic links followed (also a dangling link's target, so
+// the file it names is created); the path itself when it is not a link.
+std::string followSymlinks(const std::string& path);
+
+// One atomic output. tempPath() lives in the final target's directory and
+// keeps its extension (so cv::imwrite and cv::VideoWriter pick the format);
+// for a write-through target it is the target itself. commit() fsyncs the
+// temporary file and renames it over the target; the destructor removes an
+// uncommitted temporary file.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  const std::string& tempPath() const { return tmp_; }
+  bool writesThrough() const { return through_; }
+  // Throws std::runtime_error "cannot write '<path>': <errno text>".
+  void commit();
+  void discard();  // removes the temporary file now
+
+ private:
+  std::string path_, target_, tmp_;
+  bool through_ = false, done_ = false;
+};
+
+// Calls `writer(tmp_path)` and commits it (AtomicFile). On any exception
+// removes the temporary file and rethrows. Throws std::runtime_error naming
+// the path when the write, the fsync or the rename fails.
 void writeAtomic(const std::string& path, const std::function<void(const std::string& tmp_path)>& writer);
 
+// Writes `content` (text or bytes) with checked write(2) calls, fsync and
+// close: a short write or a full disk throws "cannot write '<path>': No space
+// left on device". "-" and /dev/stdout stream it to the standard output.
 void writeTextAtomic(const std::string& path, const std::string& content);
 
 // Creates `dir` and its parents when missing. Throws std::runtime_error

@@ -5,6 +5,7 @@
 // app leaves complete files behind or none. A second signal of the same kind
 // takes the default action (terminates at once; atomic writes still leave no
 // half-written file).
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +30,16 @@ int interruptSignal();
 
 // Exit status for an interrupted app: 128 + the signal (130 for SIGINT).
 int interruptExitCode();
+
+// Runs `work` on a helper thread while the calling thread waits, polling
+// interrupted() every 20 ms: for a long step that has no place to poll
+// (a dense eigen-decomposition or SVD). Rethrows what `work` throws. On an
+// interrupt it throws Interrupted("interrupted during <what>") at once and
+// leaves the helper to finish on its own: `work` must own everything it
+// touches (capture shared_ptrs or values, never references to the caller's
+// locals). `progress_label` non-empty shows the elapsed seconds on stderr.
+void runInterruptible(const std::function<void()>& work, const std::string& what,
+                      const std::string& progress_label = "");
 
 // For tests and embedding code: raise or clear the flag by hand.
 void requestInterrupt(int signal_number);

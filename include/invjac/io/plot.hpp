@@ -54,6 +54,9 @@ void saveLinePlot(const std::string& path, const LinePlot& plot);
 cv::Mat drawImageTrajectories(const std::vector<std::array<Eigen::Vector2d, 4>>& corners,
                               const std::array<Eigen::Vector2d, 4>& goal, int image_width, int image_height,
                               const std::string& title);
-void saveImage(const std::string& path, const cv::Mat& image);  // atomic PNG (or any imwrite format)
+// Encodes `image` by the path's extension (PNG, or any cv::imwrite format)
+// and writes it with writeTextAtomic: every write checked, fsync, rename; a
+// full disk names the file and the errno text.
+void saveImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params = {});
 
 }  // namespace invjac

@@ -17,7 +17,8 @@ namespace invjac {
 struct TrackRunOptions {
   std::string output;             // track CSV ("" : not written)
   // Rewrite the CSV (atomically) every this many frames, and once the track
-  // is long every 10 % of its rows: 0 never.
+  // is long every 10 % of its rows: 0 never. An output that is written
+  // through (stdout, a FIFO, a device: writesThrough()) gets no checkpoint.
   int checkpoint_every = 100;
   int max_frames = 0;             // 0: all
   bool progress = true;

@@ -17,8 +17,9 @@ namespace invjac {
 // folder/groundtruth.csv when folder is a sequence folder that has one, else "".
 std::string sequenceGroundTruthPath(const std::string& folder);
 
-// The corners of frame 0 when the track starts with it.
-std::optional<Corners> firstFrameCorners(const std::vector<TrackRow>& track);
+// The corners of frame `frame` (the first tracked one) when the track has
+// that frame with finite corners.
+std::optional<Corners> firstFrameCorners(const std::vector<TrackRow>& track, int frame = 0);
 
 // folder/camera.json ("" when folder is ""); a sequence folder requires it.
 std::string sequenceCameraPath(const std::string& folder);

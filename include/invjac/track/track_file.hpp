@@ -23,8 +23,9 @@ std::string formatTrackCsv(const std::vector<TrackRow>& rows);
 void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows);
 
 // Reads a track or ground-truth CSV. Throws std::runtime_error naming the
-// file and row for a missing file, a bad header, a wrong column count or a
-// value that is not a finite number. Rows without status are `ok`; a lost
+// file and row for a missing file, a bad header, a wrong column count, a
+// value that is not a finite number, or a frame number repeated or smaller
+// than the previous row's. Rows without status are `ok`; a lost
 // row may have empty corners, read back as NaN (no estimate).
 std::vector<TrackRow> readCornerTrack(const std::string& path);
 
