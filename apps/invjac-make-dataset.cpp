@@ -10,6 +10,7 @@
 #include "cli_checks.hpp"
 
 #include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/scene/dataset.hpp"
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    invjac::checkOutputDirectory("--out", opt.out_dir);  // before rendering anything
     opt.motion = invjac::parseMotionModel(motion);
     opt.progress = !quiet;
     invjac::Progress::setEnabled(!quiet);

@@ -21,6 +21,7 @@
 #include "invjac/servo/law.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/matrix_cache.hpp"
+#include "invjac/servo/output_folder.hpp"
 #include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
 
@@ -75,6 +76,7 @@ void writeViews(const std::string& dir, const ServoResult& r) {
 
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                 const std::string& cache, bool video, bool json_out) {
+  clearServoOutputFolder(out);  // the summary must match the method folders
   createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   json summary = {{"scenario", sc.name}, {"methods", json::object()}};
@@ -208,10 +210,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   try {
+    checkServoOutputFolder(out);  // before learning anything
     const Scenario sc = loadScenario(scenario);
     const std::vector<std::string> list = parseMethodList(methods);
-    if (no_cache) cache.clear();
-    else if (cache.empty()) cache = defaultCacheDirectory();
+    if (no_cache) {
+      cache.clear();
+    } else if (cache.empty()) {
+      cache = defaultCacheDirectory();
+      if (cache.empty())
+        std::cerr << "invjac-servo: warning: neither XDG_CACHE_HOME nor HOME is set; no cache, every J⊕ is learned\n";
+    }
     if (study) return runStudyCommand(sc, list, out, cache, trials, levels, study_iterations, json_out);
     return runScenario(sc, list, out, cache, video, json_out);
   } catch (const Interrupted& e) {

@@ -1,6 +1,7 @@
 #include "invjac/servo/matrix_cache.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -62,7 +63,7 @@ std::string describe(const Pose& p) {
 std::string defaultCacheDirectory() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "invjac").string();
   if (const char* h = std::getenv("HOME"); h && *h) return (fs::path(h) / ".cache" / "invjac").string();
-  return ".invjac-cache";
+  return "";
 }
 
 MatrixCache::MatrixCache(std::string directory) : dir_(std::move(directory)) {}
@@ -96,24 +97,28 @@ std::optional<Eigen::MatrixXd> MatrixCache::load(const std::string& name, const 
   return M;
 }
 
-void MatrixCache::store(const std::string& name, const std::string& key, const Eigen::MatrixXd& M) const {
-  if (!enabled()) return;
-  createDirectories(dir_, "cache directory");
+bool MatrixCache::store(const std::string& name, const std::string& key, const Eigen::MatrixXd& M) const {
+  if (!enabled()) return false;
   const std::string file = path(name, key);
-  writeAtomic(file, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write cache file '" + file + "'");
-    const std::uint64_t key_hash = fnv1a64(key), key_len = key.size();
-    const std::int64_t rows = M.rows(), cols = M.cols();
-    out.write(kMagic, 8);
-    out.write(reinterpret_cast<const char*>(&key_hash), sizeof key_hash);
-    out.write(reinterpret_cast<const char*>(&key_len), sizeof key_len);
-    out.write(key.data(), static_cast<std::streamsize>(key.size()));
-    out.write(reinterpret_cast<const char*>(&rows), sizeof rows);
-    out.write(reinterpret_cast<const char*>(&cols), sizeof cols);
-    out.write(reinterpret_cast<const char*>(M.data()), static_cast<std::streamsize>(sizeof(double) * static_cast<std::size_t>(M.size())));
-    if (!out) throw std::runtime_error("cannot write cache file '" + file + "'");
-  });
+  std::string bytes;
+  const auto put = [&bytes](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
+  const std::uint64_t key_hash = fnv1a64(key), key_len = key.size();
+  const std::int64_t rows = M.rows(), cols = M.cols();
+  put(kMagic, 8);
+  put(&key_hash, sizeof key_hash);
+  put(&key_len, sizeof key_len);
+  put(key.data(), key.size());
+  put(&rows, sizeof rows);
+  put(&cols, sizeof cols);
+  put(M.data(), sizeof(double) * static_cast<std::size_t>(M.size()));
+  try {
+    createDirectories(dir_, "cache directory");
+    writeTextAtomic(file, bytes);
+    return true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "invjac: warning: the learned matrix is not cached (%s); the run goes on\n", e.what());
+    return false;
+  }
 }
 
 }  // namespace invjac

@@ -23,6 +23,7 @@ extern char** environ;
 
 namespace invjac::testing {
 
+// NAME under INVJAC_BINARY_DIR/apps; "../bench/NAME" reaches the timing apps.
 inline std::string appPath(const std::string& name) { return std::string(INVJAC_BINARY_DIR) + "/apps/" + name; }
 
 inline std::string slurp(const std::string& path) {
@@ -46,7 +47,8 @@ class ChildProcess {
   // Starts `app` (a name under INVJAC_BINARY_DIR/apps) with `args`; its
   // stdout/stderr go to files under `capture_dir`.
   ChildProcess(const std::string& app, const std::vector<std::string>& args, const std::string& capture_dir)
-      : out_path_(capture_dir + "/" + app + ".stdout"), err_path_(capture_dir + "/" + app + ".stderr") {
+      : out_path_(capture_dir + "/" + std::filesystem::path(app).filename().string() + ".stdout"),
+        err_path_(capture_dir + "/" + std::filesystem::path(app).filename().string() + ".stderr") {
     std::vector<std::string> argv_s = {appPath(app)};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     std::vector<char*> argv;

@@ -6,6 +6,7 @@
 // before, unchanged.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -171,6 +172,37 @@ const std::map<std::string, Builder>& builders() {
       {"corrupt.png", text(noiseBytes())},
       {"tiny.png", [](const fs::path& p) { writeImage(p, cv::Mat(1, 1, CV_8U, cv::Scalar(7))); }},
       {"afile", text(kPrevious)},
+      // Issue 14: outputs onto inputs, devices made here (never the machine's).
+      {"clip.mp4",
+       [](const fs::path& p) {
+         cv::VideoWriter w(p.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25, cv::Size(640, 480), false);
+         ASSERT_TRUE(w.isOpened()) << "no mp4v writer";
+         for (int i = 0; i < 3; ++i)
+           w.write(cv::imread((testing::datasetDir("slow") / "frames" / ("000" + std::to_string(i) + ".png")).string(),
+                              cv::IMREAD_GRAYSCALE));
+       }},
+      {"full", [](const fs::path& p) { ASSERT_EQ(::mknod(p.c_str(), S_IFCHR | 0666, makedev(1, 7)), 0) << "mknod"; }},
+      {"foreign_dir", [](const fs::path& p) { writeFile(p / "notes.txt", "mine\n"); }},
+      {"servo_used", [](const fs::path& p) { writeFile(p / "jplus-points" / "notes.txt", "mine\n"); }},
+      {"gt_duplicate.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n")},
+      {"gt_unordered.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,8\n2,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n")},
+      {"cam_small.json", text(R"({"fx":250,"fy":250,"cx":159.5,"cy":119.5,"width":320,"height":240})")},
+      // A sequence whose ground truth is broken (rows out of order): --init must win.
+      {"brokengt_seq",
+       [](const fs::path& p) {
+         makeSequence(p);
+         writeFile(p / "groundtruth.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n1,1,2,3,4,5,6,7,8\n0,1,2,3,4,5,6,7,8\n");
+       }},
+      // Frames 0 and 1 8-bit, frame 2 the same image in 16 bits.
+      {"depths",
+       [](const fs::path& p) {
+         fs::create_directories(p);
+         fs::copy_file(testing::datasetDir("slow") / "frames" / "0000.png", p / "0000.png");
+         fs::copy_file(testing::datasetDir("slow") / "frames" / "0001.png", p / "0001.png");
+         cv::Mat m = cv::imread((testing::datasetDir("slow") / "frames" / "0002.png").string(), cv::IMREAD_GRAYSCALE), m16;
+         m.convertTo(m16, CV_16U, 257);
+         writeImage(p / "0002.png", m16);
+       }},
   };
   return b;
 }
@@ -191,6 +223,7 @@ const char* T = "invjac-track";
 const char* S = "invjac-servo";
 const char* D = "invjac-make-dataset";
 const char* P = "invjac-paper";
+const char* B = "../bench/invjac-bench";
 
 std::vector<std::string> track(std::vector<std::string> extra, const std::string& input = "@/seq") {
   std::vector<std::string> a = {"--input", input, "--output", "@/out.csv", "--quiet", "--threads", "1"};
@@ -262,7 +295,45 @@ const std::vector<BadInput>& table() {
       {"track_output_is_a_directory", T, {"--input", "@/seq", "--output", "@/notseq", "--quiet"}, "is a directory",
        "@/notseq/.tmp"},
       {"track_overlay_directory_missing", T, track({"--points", "144", "--overlay", "@/nodir/o.mp4"}),
-       "the directory of", "@/out.csv", true},
+       "directory '", "@/out.csv", true},
+      // invjac-track: outputs (issue 14), all refused before learning.
+      {"track_output_empty", T, {"--input", "@/seq", "--output", "", "--quiet"}, "--output \"\": empty path", ""},
+      {"track_overlay_empty", T, track({"--overlay", ""}), "--overlay \"\": empty path", "@/out.csv"},
+      {"track_save_model_empty", T, track({"--save-model", ""}), "--save-model \"\": empty path", "@/out.csv"},
+      {"track_output_is_the_input_video", T, {"--input", "@/clip.mp4", "--output", "@/./clip.mp4", "--quiet", "--init", kInit},
+       "is the input video", "@/clip.mp4"},
+      {"track_overlay_is_the_input_video", T, track({"--init", kInit, "--overlay", "@/clip.mp4"}, "@/clip.mp4"),
+       "is the input video", "@/clip.mp4"},
+      {"track_overlay_in_the_frames_folder", T, track({"--overlay", "@/seq/frames"}),
+       "lies in the input sequence's frames folder", "@/seq/frames/0000.png"},
+      {"track_output_onto_the_ground_truth", T, {"--input", "@/seq", "--output", "@/seq/../seq/groundtruth.csv", "--quiet"},
+       "is the input sequence's groundtruth.csv", "@/seq/groundtruth.csv"},
+      {"track_one_path_for_two_outputs", T, track({"--save-model", "@/./out.csv"}), "is also given to --output",
+       "@/out.csv", true},
+      {"track_overlay_unknown_extension", T, track({"--overlay", "@/o.webm"}), "unknown extension '.webm'", "@/o.webm"},
+      {"track_overlay_folder_of_other_files", T, track({"--overlay", "@/foreign_dir"}), "which is not an overlay frame",
+       "@/out.csv"},
+      {"track_save_model_directory_missing", T, track({"--save-model", "@/nodir/m.bin"}), "directory '", "@/out.csv"},
+      {"track_output_full_device", T, {"--input", "@/seq", "--output", "@/full", "--quiet", "--threads", "1", "--points", "144"},
+       "No space left on device", "@/full"},
+      {"track_save_model_full_device", T, track({"--points", "144", "--save-model", "@/full"}), "No space left on device",
+       "@/out.csv"},
+      // invjac-track: frames and numbering (issue 14).
+      {"track_start_frame_beyond_the_end", T, track({"--start-frame", "99"}), "has no frame 99", "@/out.csv"},
+      {"track_pattern_absurd_width", T, track({"--init", kInit}, "@/notseq/%0999999999d.png"), "field width is above 32",
+       "@/out.csv"},
+      {"track_camera_index_not_a_number", T, track({"--init", kInit}, "-1"), "neither a file nor a camera index",
+       "@/out.csv"},
+      {"track_camera_index_out_of_range", T, track({"--init", kInit}, "99999999999"), "camera index 99999999999 is out of range",
+       "@/out.csv"},
+      {"track_frames_of_changing_depth", T, track({"--init", kInit, "--points", "144"}, "@/depths/%04d.png"),
+       "frame 2 of", "@/out.csv", true},
+      {"track_gt_duplicate_row", T, track({"--gt", "@/gt_duplicate.csv"}), "row 3: frame 1 appears twice", "@/out.csv"},
+      {"track_gt_unordered_rows", T, track({"--gt", "@/gt_unordered.csv"}), "row 3: frame 1 comes after frame 2",
+       "@/out.csv"},
+      {"track_camera_size_mismatch", T, pose({}, "@/cam_small.json"), "the camera is 320x240 but the frames are 640x480",
+       "@/out.csv"},
+      {"track_samples_too_few", T, track({"--samples", "5"}), "cannot determine the 8 parameters", "@/out.csv"},
       // invjac-track: camera and target files of the pose warp.
       {"track_camera_malformed", T, pose({}, "@/cam_malformed.json"), "malformed JSON", "@/out.csv"},
       {"track_camera_truncated", T, pose({}, "@/cam_truncated.json"), "malformed JSON", "@/out.csv"},
@@ -329,7 +400,10 @@ const std::vector<BadInput>& table() {
       {"servo_unknown_method", S, {"--scenario", "paper-rot50", "--out", "@/servo", "--method", "jplus-magic"},
        "unknown servo method 'jplus-magic'", "@/servo"},
       {"servo_output_is_a_file", S, {"--scenario", "paper-rot50", "--out", "@/afile", "--method", "jplus-points"},
-       "cannot create output directory", "@/afile", true},
+       "exists and is not a directory", "@/afile", true},
+      {"servo_out_empty", S, {"--scenario", "paper-rot50", "--out", "", "--method", "jplus-points"}, "empty path", ""},
+      {"servo_out_with_files_of_another_tool", S, {"--scenario", "paper-rot50", "--out", "@/servo_used", "--quiet", "--no-cache", "--method", "jplus-points"},
+       "was not written by invjac-servo", "@/servo_used/jplus-points/notes.txt"},
       {"servo_study_bad_levels", S, servo("paper-rot50", {"--study", "--levels", "tilt:abc"}), "study level",
        "@/servo"},
       {"servo_study_zero_trials", S, servo("paper-rot50", {"--study", "--trials", "0"}), "--trials", "@/servo"},
@@ -347,8 +421,9 @@ const std::vector<BadInput>& table() {
       {"dataset_seed_not_a_number", D, dataset({"--seed", "abc"}), "--seed", "@/ds"},
       {"dataset_seed_negative", D, dataset({"--seed", "-1"}), "'-1' is not a non-negative integer", "@/ds"},
       {"dataset_out_below_a_file", D, {"--out", "@/afile/ds", "--quiet", "--frames", "3"},
-       "cannot create sequence folder", "@/afile", true},
+       "is not a directory", "@/afile", true},
       {"dataset_unknown_option", D, dataset({"--frobnicate"}), "frobnicate", "@/ds"},
+      {"dataset_out_empty", D, {"--out", "", "--quiet", "--frames", "3"}, "empty path", ""},
 
       // invjac-paper (writes no file).
       {"paper_half_range_nan", P, {"--half-range", "nan"}, "'nan' must be a positive finite number", ""},
@@ -358,6 +433,19 @@ const std::vector<BadInput>& table() {
       {"paper_probes_not_a_number", P, {"--probes", "abc"}, "--probes", ""},
       {"paper_seed_negative", P, {"--seed", "-1"}, "'-1' is not a non-negative integer", ""},
       {"paper_unknown_option", P, {"--frobnicate"}, "frobnicate", ""},
+      {"paper_sizes_that_cannot_fit", P, {"--probes", "100000", "--perturbations", "100000"},
+       "GB of learning matrices (limit 2 GB)", ""},
+
+      // invjac-bench (issue 14): every numeric option refuses NaN and negatives.
+      {"bench_sigmas_nan", B, {"--convergence", "--sigmas", "2,nan", "--csv", "@/conv.csv"},
+       "'nan' must be a positive finite number", "@/conv.csv"},
+      {"bench_sigmas_negative", B, {"--convergence", "--sigmas", "-5", "--csv", "@/conv.csv"},
+       "'-5' must be a positive finite number", "@/conv.csv"},
+      {"bench_max_frames_negative", B, {"--max-frames", "-1"}, "--max-frames", ""},
+      {"bench_trials_zero", B, {"--convergence", "--trials", "0", "--csv", "@/conv.csv"}, "--trials", "@/conv.csv"},
+      {"bench_seed_negative", B, {"--convergence", "--seed", "-1", "--csv", "@/conv.csv"},
+       "'-1' is not a non-negative integer", "@/conv.csv"},
+      {"bench_csv_directory_missing", B, {"--convergence", "--csv", "@/nodir/conv.csv"}, "directory '", "@/nodir"},
   };
   return t;
 }
@@ -392,6 +480,10 @@ void runCase(const BadInput& c, const std::string& dir) {
   const std::string output = expand(c.output, dir);
   if (c.existing) writeFile(output, kPrevious);
   const bool existed = !output.empty() && fs::exists(output);
+  // What was there before stays as it was: the same bytes, the same kind of file.
+  struct stat before {};
+  const bool had = !output.empty() && ::lstat(output.c_str(), &before) == 0;
+  const std::string bytes_before = had && S_ISREG(before.st_mode) ? bytesOf(output) : "";
   std::vector<std::string> args;
   for (const auto& a : c.args) args.push_back(expand(a, dir));
 
@@ -411,6 +503,14 @@ void runCase(const BadInput& c, const std::string& dir) {
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "\n" << r.err;
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr:\n" << r.err;
+  if (had) {
+    struct stat after {};
+    ASSERT_EQ(::lstat(output.c_str(), &after), 0) << output << " was removed";
+    EXPECT_EQ(after.st_mode & S_IFMT, before.st_mode & S_IFMT) << output << " was replaced by another kind of file";
+    if (S_ISREG(before.st_mode)) {
+      EXPECT_EQ(bytesOf(output), bytes_before) << output << " was changed";
+    }
+  }
   if (!output.empty()) {
     if (c.existing) {
       ASSERT_TRUE(fs::exists(output));
@@ -425,7 +525,8 @@ void runCase(const BadInput& c, const std::string& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   std::error_code ec;
-  if (!output.empty()) fs::remove_all(output, ec);
+  // An output the row made goes; an input named as an output stays for the next rows.
+  if (!output.empty() && (!had || c.existing)) fs::remove_all(output, ec);
 }
 
 // One test per app (a process each under ctest, not one per row: app and
@@ -459,6 +560,9 @@ TEST(AppBadInputs, TrackCameraTargetAndModelFiles) {
 TEST(AppBadInputs, Servo) { runTable(S); }
 TEST(AppBadInputs, MakeDataset) { runTable(D); }
 TEST(AppBadInputs, Paper) { runTable(P); }
+TEST(AppBadInputs, Bench) {
+  runTable("bench", [](const BadInput& c) { return c.app == B; });
+}
 
 // The same harness on good inputs: every app succeeds and writes its outputs,
 // so the failures above are the inputs' doing.

@@ -19,7 +19,8 @@ std::string describe(const PlanarTarget& target);
 std::string describe(const Pose& pose);
 
 // The default cache directory: $XDG_CACHE_HOME/invjac, else
-// $HOME/.cache/invjac, else ./.invjac-cache.
+// $HOME/.cache/invjac, else "" (no cache: nothing is written to the
+// working directory behind the user's back).
 std::string defaultCacheDirectory();
 
 class MatrixCache {
@@ -31,8 +32,10 @@ class MatrixCache {
   std::string path(const std::string& name, const std::string& key) const;
   // A missing, truncated or mismatching file is a miss (never an error).
   std::optional<Eigen::MatrixXd> load(const std::string& name, const std::string& key) const;
-  // Writes atomically, creating the directory; throws std::runtime_error on failure.
-  void store(const std::string& name, const std::string& key, const Eigen::MatrixXd& M) const;
+  // Writes atomically, creating the directory. A cache that cannot be
+  // written (a file in the way, read-only, full) is not the run's failure:
+  // prints one warning on stderr and returns false.
+  bool store(const std::string& name, const std::string& key, const Eigen::MatrixXd& M) const;
 
  private:
   std::string dir_;

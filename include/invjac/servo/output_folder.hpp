@@ -1,0 +1,20 @@
+#pragma once
+// The --out folder of invjac-servo (docs/design.md): summary.json and one
+// folder per method (trajectory.csv, image_trajectories.png, errors.png,
+// views/NNNN.png). A folder reused from another run must end with a summary
+// that matches its method folders, so the previous run's are cleared first,
+// and a folder holding files invjac-servo did not write is refused.
+#include <string>
+
+namespace invjac {
+
+// Throws std::invalid_argument "--out DIR: ..." when DIR cannot be an output
+// folder (empty path, not a directory, not writable) or a method folder in
+// it holds a file invjac-servo does not write. Changes nothing.
+void checkServoOutputFolder(const std::string& dir);
+
+// Removes what a previous run left in DIR: summary.json and every method
+// folder (after checkServoOutputFolder). Files that are not ours stay.
+void clearServoOutputFolder(const std::string& dir);
+
+}  // namespace invjac
