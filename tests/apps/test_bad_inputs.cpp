@@ -9,6 +9,7 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -591,6 +592,124 @@ TEST(AppGoodInput, EveryAppSucceedsOnValidInput) {
     }
   }
   EXPECT_EQ(testing::slurp(d + "/out.csv").find("frame,x0"), 0u);
+}
+
+}  // namespace
+}  // namespace invjac
+
+namespace invjac {
+namespace {
+
+// Issue 14's good paths, through the real binaries: what must work.
+TEST(AppOutputs, TrackToStdoutSymlinkDeviceAndFromAStartFrame) {
+  const testing::TempDir tmp("apps_outputs");
+  const std::string d = tmp.str();
+  makeInputs(d, {"@/seq"});
+  const std::vector<std::string> base = {"--input", d + "/seq", "--quiet", "--threads", "1", "--points", "144"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  // '-': the CSV alone on stdout, the summary on stderr.
+  testing::AppResult r = testing::runApp(T, with({"--output", "-", "--json"}), d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("frame,x0,y0", 0), 0u) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 6);  // header + 5 frames, written once
+  EXPECT_NE(r.err.find("track written to the standard output"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"frames\": 5"), std::string::npos) << r.err;
+
+  // A symlink is followed and kept; a null-like device is written through.
+  fs::create_directories(d + "/real");
+  writeFile(d + "/real/t.csv", "old\n");
+  fs::create_symlink("real/t.csv", d + "/link.csv");
+  r = testing::runApp(T, with({"--output", d + "/link.csv"}), d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d + "/link.csv")));
+  EXPECT_EQ(bytesOf(d + "/real/t.csv").rfind("frame,x0", 0), 0u);
+  const std::string null_dev = d + "/null";
+  if (::mknod(null_dev.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0) {
+    r = testing::runApp(T, with({"--output", null_dev, "--save-model", null_dev}), d, 60);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    struct stat st {};
+    ASSERT_EQ(::lstat(null_dev.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device node was replaced";
+  }
+
+  // --start-frame 2: learning and the first row at frame 2, numbers kept.
+  r = testing::runApp(T, with({"--output", d + "/from2.csv", "--start-frame", "2"}), d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = bytesOf(d + "/from2.csv");
+  EXPECT_NE(csv.find("\n2,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("\n0,"), std::string::npos) << csv;
+  EXPECT_NE(r.out.find("3 frames"), std::string::npos) << r.out;
+
+  // A frame pattern numbered from 1 keeps its numbers.
+  fs::create_directories(d + "/img");
+  for (int i = 0; i < 3; ++i)
+    fs::copy_file(d + "/seq/frames/000" + std::to_string(i) + ".png", d + "/img/img_000" + std::to_string(i + 1) + ".png");
+  r = testing::runApp(T, {"--input", d + "/img/img_%04d.png", "--output", d + "/img.csv", "--init", kInit, "--quiet",
+                          "--threads", "1", "--points", "144", "--overlay", d + "/ov"},
+                      d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(bytesOf(d + "/img.csv").find("\n1,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d + "/ov/0001.png"));
+  EXPECT_TRUE(fs::exists(d + "/ov/0003.png"));
+  EXPECT_FALSE(fs::exists(d + "/ov/0000.png"));
+}
+
+TEST(AppOutputs, InitWinsOverABrokenGroundTruthAndTheOverlayVideoIsAtomic) {
+  const testing::TempDir tmp("apps_initwins");
+  const std::string d = tmp.str();
+  makeInputs(d, {"@/brokengt_seq"});
+  testing::AppResult r = testing::runApp(
+      T, {"--input", d + "/brokengt_seq", "--output", d + "/t.csv", "--init", kInit, "--quiet", "--threads", "1",
+          "--points", "144"},
+      d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + d + "/brokengt_seq/groundtruth.csv row 2: frame 0 comes after frame 1"),
+            std::string::npos)
+      << r.err;
+  // Without --init the broken file is an error.
+  r = testing::runApp(T, {"--input", d + "/brokengt_seq", "--output", d + "/t2.csv", "--quiet"}, d, 60);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_FALSE(fs::exists(d + "/t2.csv"));
+
+  // A failed run (bad initial corners) leaves the previous overlay video as it was.
+  makeInputs(d, {"@/seq"});
+  writeFile(d + "/o.mp4", kPrevious);
+  r = testing::runApp(T, {"--input", d + "/seq", "--output", d + "/t3.csv", "--quiet", "--overlay", d + "/o.mp4",
+                          "--init", "100,100,200,100,300,100,100,300"},
+                      d, 60);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(bytesOf(d + "/o.mp4"), kPrevious);
+  r = testing::runApp(T, {"--input", d + "/seq", "--output", d + "/t3.csv", "--quiet", "--threads", "1", "--points",
+                          "144", "--overlay", d + "/o.mp4"},
+                      d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(bytesOf(d + "/o.mp4"), kPrevious);
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(AppOutputs, ServoReusedFolderIsClearedAndACacheFileDoesNotStopIt) {
+  const testing::TempDir tmp("apps_servo_out");
+  const std::string d = tmp.str();
+  // A previous run's method folder that this run does not repeat is cleared.
+  fs::create_directories(d + "/servo/ibvs-mean");
+  writeFile(d + "/servo/ibvs-mean/trajectory.csv", "old\n");
+  // The cache a file: a warning, the run goes on.
+  writeFile(d + "/cachefile", "not a folder\n");
+  ::setenv("XDG_CACHE_HOME", (d + "/cachefile").c_str(), 1);
+  const testing::AppResult r = testing::runApp(
+      S, {"--scenario", "paper-rot50", "--out", d + "/servo", "--quiet", "--method", "jplus-points"}, d, 60);
+  ::unsetenv("XDG_CACHE_HOME");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/servo/ibvs-mean"));
+  EXPECT_TRUE(fs::exists(d + "/servo/jplus-points/trajectory.csv"));
+  const std::string summary = bytesOf(d + "/servo/summary.json");
+  EXPECT_NE(summary.find("jplus-points"), std::string::npos);
+  EXPECT_EQ(summary.find("ibvs-mean"), std::string::npos);
 }
 
 }  // namespace
