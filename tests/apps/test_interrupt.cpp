@@ -3,6 +3,7 @@
 // (parseable, consistent) or absent — never a half-written file.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -143,6 +144,31 @@ TEST(Interrupt, DatasetStopsWithCompleteFramesAndNoGroundTruth) {
   }
   EXPECT_GT(frames, 0);
   EXPECT_LT(frames, 5000);
+  expectNoTemporaries(d);
+}
+
+// A dense solve (thousands of points: a Gram matrix and its
+// eigen-decomposition of tens of seconds) stops at Ctrl-C too: the Gram
+// product by blocks, the decomposition on a helper thread (issue 14). The
+// solve would take far longer than the deadline below.
+TEST(Interrupt, TrackerStopsDuringADenseSolve) {
+  const testing::TempDir tmp("interrupt_dense");
+  const std::string d = tmp.str();
+  testing::ChildProcess p("invjac-track",
+                          {"--input", testing::datasetDir("slow").string(), "--output", d + "/track.csv",
+                           "--points", "3000", "--threads", "2", "--max-frames", "2"},
+                          d);
+  ASSERT_TRUE(p.waitForStderr("learner: Gram matrix", 120)) << p.stderrSoFar();
+  const auto sent = std::chrono::steady_clock::now();
+  p.signal(SIGINT);
+  const testing::AppResult r = p.wait(120);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  std::printf("stopped %.2f s after SIGINT during the Gram product\n", after);
+  ASSERT_FALSE(r.timed_out);
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << r.err;
+  EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/track.csv"));
   expectNoTemporaries(d);
 }
 
