@@ -70,7 +70,7 @@ void writeViews(const std::string& dir, const ServoResult& r) {
     }
     char name[32];
     std::snprintf(name, sizeof name, "/%04zu.png", i);
-    saveImage(vdir + name, bgr);
+    saveImage(vdir + name, bgr, {}, false);  // per frame: checked writes, no fsync
   }
 }
 

@@ -125,7 +125,7 @@ void AtomicFile::discard() {
   done_ = true;
 }
 
-void AtomicFile::commit() {
+void AtomicFile::commit(bool sync) {
   if (done_) throw std::logic_error("AtomicFile::commit: already committed or discarded");
   if (through_) {
     done_ = true;
@@ -136,12 +136,12 @@ void AtomicFile::commit() {
     discard();
     fail(path_, "nothing was written");
   }
-  try {
-    syncFile(tmp_, path_);
-  } catch (...) {
-    discard();
-    throw;
-  }
+  if (sync) try {
+      syncFile(tmp_, path_);
+    } catch (...) {
+      discard();
+      throw;
+    }
   // A replaced file keeps its permissions.
   struct stat old {};
   if (::stat(target_.c_str(), &old) == 0) ::chmod(tmp_.c_str(), old.st_mode & 07777);
@@ -151,6 +151,7 @@ void AtomicFile::commit() {
     fail(path_, "rename failed: " + errnoText(e));
   }
   done_ = true;
+  if (!sync) return;
   fs::path dir = fs::path(target_).parent_path();
   syncDirectory(dir.empty() ? fs::path(".") : dir);
 }
@@ -161,7 +162,7 @@ void writeAtomic(const std::string& path, const std::function<void(const std::st
   file.commit();
 }
 
-void writeTextAtomic(const std::string& path, const std::string& content) {
+void writeTextAtomic(const std::string& path, const std::string& content, bool sync) {
   if (isStdoutPath(path)) {
     // Keep the order with what the app printed before.
     std::cout.flush();
@@ -181,8 +182,12 @@ void writeTextAtomic(const std::string& path, const std::string& content) {
     ::close(fd);
     throw;
   }
-  syncAndClose(fd, path, !through);
-  file.commit();
+  if (sync || through) {
+    syncAndClose(fd, path, !through);
+  } else if (::close(fd) != 0 && errno != EINTR) {
+    fail(path, "close: " + errnoText(errno));
+  }
+  file.commit(sync);
 }
 
 void createDirectories(const std::string& dir, const std::string& what) {

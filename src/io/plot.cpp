@@ -217,12 +217,12 @@ cv::Mat drawLinePlot(const LinePlot& plot) {
   return img;
 }
 
-void saveImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
+void saveImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params, bool sync) {
   std::string ext = std::filesystem::path(followSymlinks(path)).extension().string();
   if (ext.empty()) ext = ".png";  // a device or FIFO without extension
   std::vector<uchar> bytes;
   if (!cv::imencode(ext, image, bytes, params)) throw std::runtime_error("cannot encode image '" + path + "'");
-  writeTextAtomic(path, std::string(bytes.begin(), bytes.end()));
+  writeTextAtomic(path, std::string(bytes.begin(), bytes.end()), sync);
 }
 
 void saveLinePlot(const std::string& path, const LinePlot& plot) { saveImage(path, drawLinePlot(plot)); }

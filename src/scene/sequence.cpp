@@ -172,7 +172,7 @@ void SequenceWriter::writeFrame(std::size_t index, const cv::Mat& image) const {
     throw std::invalid_argument("SequenceWriter: frame " + std::to_string(index) + " must be 8-bit gray " +
                                 std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
   const std::string path = (fs::path(dir_) / "frames" / frameFileName(index)).string();
-  saveImage(path, image, {cv::IMWRITE_PNG_COMPRESSION, 9});
+  saveImage(path, image, {cv::IMWRITE_PNG_COMPRESSION, 9}, false);  // per frame: checked writes, no fsync
 }
 
 void SequenceWriter::finish(const std::vector<Corners>& corners, const std::vector<Pose>& poses,

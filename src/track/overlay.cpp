@@ -119,7 +119,7 @@ void OverlayWriter::write(const cv::Mat& gray, const TrackRow& row, const TrackR
   char name[32];
   std::snprintf(name, sizeof name, "%04d.png", row.frame);
   const std::string path = (fs::path(target_) / name).string();
-  saveImage(path, img);
+  saveImage(path, img, {}, false);  // per frame: checked writes, no fsync
 }
 
 }  // namespace invjac

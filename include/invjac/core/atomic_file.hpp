@@ -44,7 +44,9 @@ class AtomicFile {
   const std::string& tempPath() const { return tmp_; }
   bool writesThrough() const { return through_; }
   // Throws std::runtime_error "cannot write '<path>': <errno text>".
-  void commit();
+  // `sync` false skips the fsyncs (file and directory) for bulk per-frame
+  // files, where they cost 3-19 ms a file (docs/hardening.md).
+  void commit(bool sync = true);
   void discard();  // removes the temporary file now
 
  private:
@@ -60,7 +62,7 @@ void writeAtomic(const std::string& path, const std::function<void(const std::st
 // Writes `content` (text or bytes) with checked write(2) calls, fsync and
 // close: a short write or a full disk throws "cannot write '<path>': No space
 // left on device". "-" and /dev/stdout stream it to the standard output.
-void writeTextAtomic(const std::string& path, const std::string& content);
+void writeTextAtomic(const std::string& path, const std::string& content, bool sync = true);
 
 // Creates `dir` and its parents when missing. Throws std::runtime_error
 // "cannot create <what> '<dir>': <reason>" when it is not a directory after.

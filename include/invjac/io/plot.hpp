@@ -56,7 +56,7 @@ cv::Mat drawImageTrajectories(const std::vector<std::array<Eigen::Vector2d, 4>>&
                               const std::string& title);
 // Encodes `image` by the path's extension (PNG, or any cv::imwrite format)
 // and writes it with writeTextAtomic: every write checked, fsync, rename; a
-// full disk names the file and the errno text.
-void saveImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params = {});
+// full disk names the file and the errno text. `sync` false: no fsync (per-frame files).
+void saveImage(const std::string& path, const cv::Mat& image, const std::vector<int>& params = {}, bool sync = true);
 
 }  // namespace invjac
