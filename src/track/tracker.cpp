@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "cascade.hpp"
@@ -53,10 +54,22 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   const Stopwatch watch;
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray first frame");
   checkInitialCorners(corners, frame.cols, frame.rows);
+  const bool loaded = model_ != nullptr;  // from a file: learned on some other frame
   if (!model_) model_ = std::make_unique<TrackerModel>(learnTrackerModel(frame, corners, learn_));
   warp_ = model_->makeWarp();
   cascade_ = std::make_unique<Cascade>(*model_, *warp_, options_);
   state_ = warp_->fromCorners(corners);
+  // A model of another target would only give lost frames: say so at once.
+  if (loaded) {
+    const double ncc = cascade_->match(frame, state_).ncc;
+    if (!(ncc >= options_.loss.min_correlation)) {
+      std::ostringstream os;
+      os << "tracker: the model does not match the first frame: its template correlates " << ncc
+         << " with the image at the initial corners (below the minimum " << options_.loss.min_correlation
+         << "); was it learned on another target, or are the corners wrong?";
+      throw std::runtime_error(os.str());
+    }
+  }
   last_good_ = state_;
   have_previous_ = false;
   occluded_ = false;

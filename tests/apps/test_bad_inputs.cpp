@@ -368,6 +368,9 @@ const std::vector<BadInput>& table() {
        "with normalised intensities", "@/out.csv", false, true},
       {"track_model_other_warp", T, pose({"--model", "@/model.bin"}, "@/seq/camera.json"), "homography warp, not pose",
        "@/out.csv", false, true},
+      {"track_model_not_matching_the_first_frame", T,
+       track({"--model", "@/model.bin", "--init", "20,20,150,20,150,150,20,150"}), "the model does not match the first frame",
+       "@/out.csv", false, true},
       {"track_model_with_a_baseline", T, track({"--model", "@/model.bin", "--method", "ecc"}),
        "apply to --method invjac only", "@/out.csv", false, true},
 
