@@ -34,7 +34,7 @@ void installInterruptHandler() {
   struct sigaction sa {};
   sa.sa_handler = onInterrupt;
   sigemptyset(&sa.sa_mask);
-  // SA_RESETHAND: the second Ctrl-C kills at once (for a stop stuck in a long step).
+  // SA_RESETHAND (and onInterrupt for the other signal): the second signal kills at once.
   sa.sa_flags = SA_RESETHAND | SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

@@ -2,7 +2,7 @@
 // Clean stops on Ctrl-C: a SIGINT/SIGTERM handler that only sets a flag.
 // Long loops (tracking, servoing, dataset rendering, studies) poll it, stop
 // at the next step and write what they have atomically, so an interrupted
-// app leaves complete files behind or none. A second signal of the same kind
+// app leaves complete files behind or none. A second signal (of either kind)
 // takes the default action (terminates at once; atomic writes still leave no
 // half-written file).
 #include <functional>
