@@ -238,7 +238,10 @@ void printSummary(std::FILE* out, const TrackSummary& s, const std::string& outp
     std::fprintf(out, "corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px\n",
                 s.corner_error_mean_px, s.corner_error_median_px, s.corner_error_max_px, 100.0 * s.share_under_5px,
                 s.gt_frames);
-  std::fprintf(out, "track written to %s\n", isStdoutPath(output) ? "the standard output" : output.c_str());
+  if (s.frames == 0)
+    std::fprintf(out, "no track written\n");
+  else
+    std::fprintf(out, "track written to %s\n", isStdoutPath(output) ? "the standard output" : output.c_str());
 }
 
 int run(int argc, char** argv) {
@@ -282,7 +285,18 @@ int run(int argc, char** argv) {
     if (!a.overlay.empty() && !overlay_writer) overlay_writer = std::make_unique<OverlayWriter>(a.overlay);
     if (overlay_writer) overlay_writer->write(frame, row, g);
   };
-  const TrackSummary s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts);
+  TrackSummary s;
+  try {
+    s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts);
+  } catch (const Interrupted& e) {
+    // Stopped while learning: no track and no overlay, but the summary (and
+    // --json) still says what happened, as `timeout -s INT` users expect.
+    std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
+    overlay_writer.reset();
+    s.method = tracker->method();
+    s.interrupted = true;
+    s.has_gt = gt.has_value();
+  }
   if (overlay_writer) overlay_writer->finish();  // the video replaces the previous one only now
 
   // With the track on the standard output, everything else goes to stderr.
@@ -295,7 +309,8 @@ int run(int argc, char** argv) {
     std::fprintf(out, "%s\n", j.dump(2).c_str());
   }
   if (s.interrupted) {
-    std::fprintf(stderr, "invjac-track: interrupted after %d frames; %s holds them\n", s.frames, a.output.c_str());
+    if (s.frames > 0)
+      std::fprintf(stderr, "invjac-track: interrupted after %d frames; %s holds them\n", s.frames, a.output.c_str());
     return interruptExitCode();
   }
   return 0;

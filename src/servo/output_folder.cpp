@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 namespace invjac {
 namespace {
 
-bool isFrameName(const fs::path& name) {
+bool isViewName(const fs::path& name) {
   const std::string stem = name.stem().string();
   return name.extension() == ".png" && !stem.empty() && stem.find_first_not_of("0123456789") == std::string::npos;
 }
@@ -22,7 +22,7 @@ bool ours(const fs::path& entry) {
   std::error_code ec;
   if (name == "views" && fs::is_directory(entry, ec)) {
     for (const auto& v : fs::directory_iterator(entry, ec))
-      if (!v.is_regular_file() || !isFrameName(v.path().filename())) return false;
+      if (!v.is_regular_file() || !isViewName(v.path().filename())) return false;
     return true;
   }
   return fs::is_regular_file(entry, ec) &&

@@ -156,7 +156,7 @@ TEST(Interrupt, TrackerStopsDuringADenseSolve) {
   const std::string d = tmp.str();
   testing::ChildProcess p("invjac-track",
                           {"--input", testing::datasetDir("slow").string(), "--output", d + "/track.csv",
-                           "--points", "3000", "--threads", "2", "--max-frames", "2"},
+                           "--points", "3000", "--threads", "2", "--max-frames", "2", "--json"},
                           d);
   ASSERT_TRUE(p.waitForStderr("learner: Gram matrix", 120)) << p.stderrSoFar();
   const auto sent = std::chrono::steady_clock::now();
@@ -168,6 +168,11 @@ TEST(Interrupt, TrackerStopsDuringADenseSolve) {
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
   EXPECT_EQ(r.exit_code, 128 + SIGINT) << r.err;
   EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
+  // The summary is still printed: no frame, interrupted.
+  ASSERT_NE(r.out.find('{'), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_TRUE(j.at("interrupted").get<bool>());
+  EXPECT_EQ(j.at("frames").get<int>(), 0);
   EXPECT_FALSE(fs::exists(d + "/track.csv"));
   expectNoTemporaries(d);
 }
