@@ -89,6 +89,14 @@ if(INVJAC_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# The Python package (python/): ON when pybind11 and NumPy are found for the
+# system Python. Not under the sanitizers: an instrumented module cannot load
+# into the uninstrumented interpreter without preloading the runtime.
+option(INVJAC_BUILD_PYTHON "Build the Python package when pybind11 and NumPy are found" ON)
+if(INVJAC_BUILD_PYTHON AND NOT INVJAC_SANITIZE)
+  add_subdirectory(python)
+endif()
+
 if(INVJAC_BUILD_BENCH)
   find_package(benchmark QUIET)
   add_subdirectory(bench)
