@@ -7,6 +7,10 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev libeigen3-dev libceres-dev libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libbenchmark-dev
+  # the Python package and its tests (for /usr/bin/python3)
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest
+  # --select / --show tests under a virtual display: synthetic input, screenshots
+  xvfb xdotool python3-pil
 )
 # Extra packages for optional steps (e.g. ffmpeg-less video writing is handled by OpenCV).
 packages+=("$@")

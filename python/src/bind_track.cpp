@@ -305,7 +305,7 @@ void bindTrack(py::module_& m) {
       .def("track", &Tracker::track, py::arg("frame"), "Tracks the next frame from the previous estimate.")
       .def("save", &Tracker::save, py::arg("path"), "Writes the learned model (atomically).")
       .def_property_readonly("warp", [](const Tracker& t) { return toString(t.model().config.warp); })
-      .def_property_readonly("points", [](const Tracker& t) { return t.model().config.points; })
+      .def_property_readonly("points", [](const Tracker& t) { return t.model().points.size(); }, "sample points on the template")
       .def_property_readonly("learn_ms", [](const Tracker& t) { return t.model().learn_ms; })
       .def_property_readonly("template_size", [](const Tracker& t) {
         return py::make_tuple(t.model().config.template_width, t.model().config.template_height);

@@ -39,14 +39,10 @@ py::array_t<double, py::array::c_style> doubles(const py::handle& obj, const std
 }  // namespace
 
 cv::Mat grayImage(const py::handle& obj, py::object& keep, const std::string& what) {
-  py::array a;
-  if (!obj.is_none()) {
-    try {
-      a = py::array::ensure(obj);
-    } catch (const py::error_already_set&) {
-    }
-  }
-  if (!a) throw py::value_error(what + ": expected a NumPy uint8 image array");
+  if (!py::isinstance<py::array>(obj))
+    throw py::value_error(what + ": expected a NumPy uint8 image array, got " +
+                          std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+  const py::array a = py::reinterpret_borrow<py::array>(obj);
   if (!a.dtype().is(py::dtype::of<std::uint8_t>()))
     throw py::value_error(what + ": expected dtype uint8, got " + std::string(py::str(a.dtype())));
   const py::ssize_t nd = a.ndim();
