@@ -4,6 +4,7 @@ foreach(src ${INVJAC_APP_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
+  target_compile_definitions(${name} PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")  # --version
   # Under the sanitizers the apps only parse command lines and call the
   # library: unoptimised, their CLI11 code compiles in half the time.
   if(INVJAC_SANITIZE)

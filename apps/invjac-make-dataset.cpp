@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   invjac::DatasetOptions opt;
   std::string motion = "slow";
   bool json = false, quiet = false;
+  app.option_defaults()->always_capture_default();  // --help shows every default
+  app.set_version_flag("--version", std::string("invjac-make-dataset ") + INVJAC_VERSION);
   app.add_option("--out", opt.out_dir, "output sequence folder (created)")->required();
   app.add_option("--texture", opt.texture_path, "target texture image (default: the built-in texture)")
       ->check(CLI::ExistingFile);

@@ -80,8 +80,14 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
   json summary = {{"scenario", sc.name}, {"methods", json::object()}};
   std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
               "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
+  std::size_t done = 0;
   for (const std::string& m : methods) {
     if (interrupted()) break;
+    ++done;
+    // Which method of how many, on stderr (learning shows its own progress).
+    if (Progress::enabled())
+      std::fprintf(stderr, "invjac-servo: method %zu/%zu: %s (up to %d iterations)\n", done, methods.size(), m.c_str(),
+                   sc.max_iterations);
     std::unique_ptr<ServoLaw> law;
     try {
       law = makeLaw(m, ctx);  // learning stops at Ctrl-C
@@ -143,7 +149,11 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   std::vector<std::unique_ptr<ServoLaw>> owned;
   std::vector<const ServoLaw*> laws;
-  for (const auto& m : methods) owned.push_back(makeLaw(m, ctx)), laws.push_back(owned.back().get());
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    if (Progress::enabled())
+      std::fprintf(stderr, "invjac-servo: preparing method %zu/%zu: %s\n", k + 1, methods.size(), methods[k].c_str());
+    owned.push_back(makeLaw(methods[k], ctx)), laws.push_back(owned.back().get());
+  }
   so.trials = trials;
   so.servo.max_iterations = max_iterations;
   so.servo.max_translation_error_m = 3.0;
@@ -191,19 +201,28 @@ int main(int argc, char** argv) {
   std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
   bool json_out = false, video = false, study = false, no_cache = false, quiet = false;
   int trials = 100, study_iterations = 1000;
-  app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json");
+  app.option_defaults()->always_capture_default();  // --help shows every default
+  app.set_version_flag("--version", std::string("invjac-servo ") + INVJAC_VERSION);
+  app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json")
+      ->type_name("NAME|FILE");
   app.add_option("--method", methods,
                  "comma-separated list of jplus-intensity, jplus-points, ibvs-current, ibvs-desired, ibvs-mean, "
-                 "photometric, or all");
-  app.add_option("--out", out, "output directory")->required();
+                 "photometric, or all")
+      ->type_name("METHODS");
+  app.add_option("--out", out, "output directory")->required()->type_name("DIR");
   app.add_flag("--json", json_out, "print the summary as JSON, last on stdout");
   app.add_flag("--video", video, "also write the rendered views with corners as DIR/M/views/NNNN.png");
-  app.add_option("--cache", cache, "directory of learned J⊕ (default $XDG_CACHE_HOME/invjac or ~/.cache/invjac)");
+  app.add_option("--cache", cache, "directory of learned J⊕ (default $XDG_CACHE_HOME/invjac or ~/.cache/invjac)")
+      ->type_name("DIR");
   app.add_flag("--no-cache", no_cache, "always learn, never read or write the cache");
   app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
-  app.add_option("--trials", trials, "study: trials per level")->check(CLI::Range(1, 100000));
-  app.add_option("--levels", levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: 10 levels)");
-  app.add_option("--study-iterations", study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
+  app.add_option("--trials", trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
+  app.add_option("--levels", levels,
+                 "study: levels as tilt|roll:DEG:METRES[,...], DEG in [0, 180], METRES >= 0 (default: 10 levels)")
+      ->type_name("LEVELS");
+  app.add_option("--study-iterations", study_iterations, "study: iterations per trial")
+      ->check(CLI::Range(1, 100000))
+      ->type_name("N");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);

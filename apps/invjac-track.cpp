@@ -4,17 +4,21 @@
 #include <CLI/CLI.hpp>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_checks.hpp"
+#include "track_gui.hpp"
 
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
+#include "invjac/core/stopwatch.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
@@ -47,10 +51,76 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& wha
   return v;
 }
 
+// Corner text as people write it: commas, semicolons or blanks between the
+// numbers ("10,20;30 40 ...") become the x0,y0,... form parseQuad reads.
+std::string cornerText(const std::string& text) {
+  std::string out, token;
+  for (char c : text + " ") {
+    if (c == ',' || c == ';' || std::isspace(static_cast<unsigned char>(c))) {
+      if (!token.empty()) out += (out.empty() ? "" : ",") + token;
+      token.clear();
+    } else {
+      token += c;
+    }
+  }
+  return out;
+}
+
+// --init-file: the first non-blank line holding 8 corner numbers, or a track
+// / ground-truth CSV (its frame-0 row, else its first row).
+Corners cornersFromFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("--init-file " + path + ": cannot open the file");
+  std::string line;
+  while (std::getline(in, line) && cornerText(line).empty()) {
+  }
+  if (cornerText(line).empty()) throw std::runtime_error("--init-file " + path + ": no corners in the file");
+  if (cornerText(line).rfind("frame,", 0) == 0) {
+    const std::vector<TrackRow> rows = readCornerTrack(path);
+    if (rows.empty()) throw std::runtime_error("--init-file " + path + ": the track has no rows");
+    if (const auto first = firstFrameCorners(rows)) return *first;
+    return rows.front().corners;
+  }
+  std::string text = cornerText(line);
+  // A headerless track row: frame, 8 numbers[, status].
+  std::vector<std::string> fields;
+  std::stringstream ss(text);
+  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+  if (fields.size() == 10 && (fields[9] == "ok" || fields[9] == "lost")) fields.pop_back();
+  if (fields.size() == 9) fields.erase(fields.begin());
+  text.clear();
+  for (const auto& f : fields) text += (text.empty() ? "" : ",") + f;
+  try {
+    return parseQuad(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--init-file " + path + ": " + e.what());
+  }
+}
+
+// Times the wrapped tracker's track() for --show (the loop's own timing
+// stays in the summary).
+class TimedTracker : public FrameTracker {
+ public:
+  explicit TimedTracker(FrameTracker& t) : t_(t) {}
+  std::string method() const override { return t_.method(); }
+  void initialize(const cv::Mat& frame, const Corners& corners) override { t_.initialize(frame, corners); }
+  TrackStep track(const cv::Mat& frame) override {
+    const Stopwatch w;
+    TrackStep s = t_.track(frame);
+    last_ms = w.ms();
+    return s;
+  }
+  double initializeMs() const override { return t_.initializeMs(); }
+  double last_ms = 0;
+
+ private:
+  FrameTracker& t_;
+};
+
 struct Args {
-  std::string input, init, output, gt_path, overlay, warp_name = "homography", camera_path, target_size, model_path,
+  std::string input, init, init_file, output, gt_path, overlay, warp_name = "homography", camera_path, target_size, model_path,
       save_model, method = "invjac", layout = "grid", ranges;
-  bool refine = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
+  bool select = false, show = false, refine = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
   int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4;
   std::uint64_t seed = 1;
   double min_correlation = 0.75;
@@ -58,37 +128,74 @@ struct Args {
 };
 
 void addOptions(CLI::App& app, Args& a) {
+  // --help shows every default ("[...]" after the description).
+  app.option_defaults()->always_capture_default();
+  app.set_version_flag("--version", std::string("invjac-track ") + INVJAC_VERSION);
   app.add_option("--input", a.input, "video file, image pattern (frames/%04d.png), sequence folder or camera index")
-      ->required();
-  app.add_option("--init", a.init,
-                 "corners of frame 0: x0,y0,x1,y1,x2,y2,x3,y3 (TL,TR,BR,BL); default: the sequence's ground truth");
-  app.add_option("--output", a.output, "track CSV to write")->required();
-  app.add_option("--gt", a.gt_path, "ground-truth CSV (default for a sequence folder: its groundtruth.csv)");
-  app.add_option("--overlay", a.overlay, "overlay video (.mp4/.avi/.mkv/.mov) or directory of PNG frames");
+      ->required()
+      ->type_name("SOURCE");
+  auto* init = app.add_option("--init", a.init,
+                              "corners of frame 0, TL,TR,BR,BL: x0,y0,x1,y1,x2,y2,x3,y3 (commas, semicolons or "
+                              "spaces between them), each x in [-0.5, W-0.5], y in [-0.5, H-0.5] (pixel centres at "
+                              "integers); default: the sequence's ground truth")
+                   ->type_name("CORNERS");
+  auto* init_file = app.add_option("--init-file", a.init_file,
+                                   "read the corners from a file: a line x0,y0,...,y3 or a track/ground-truth CSV "
+                                   "(its frame-0 row)")
+                        ->type_name("FILE");
+  auto* select = app.add_flag("--select", a.select,
+                              "choose the corners on the first frame with the mouse (needs a display); prints the "
+                              "--init string to repeat the run");
+  init->excludes(init_file)->excludes(select);
+  init_file->excludes(select);
+  app.add_flag("--show", a.show, "live window with the track, status and frame time (needs a display); q/Esc stops "
+                                 "and still writes the outputs");
+  app.add_option("--output", a.output, "track CSV to write")->required()->type_name("FILE");
+  app.add_option("--gt", a.gt_path, "ground-truth CSV (default for a sequence folder: its groundtruth.csv)")
+      ->type_name("FILE");
+  app.add_option("--overlay", a.overlay,
+                 "overlay video (.mp4/.avi/.mkv/.mov, at the input's frame rate) or directory of PNG frames")
+      ->type_name("FILE|DIR");
   app.add_option("--warp", a.warp_name,
                  "homography (8 corner displacements) or pose (6-DOF; needs --camera and --target-size)")
-      ->check(CLI::IsMember({"homography", "pose"}));
-  app.add_option("--camera", a.camera_path, "camera.json (pose warp; default for a sequence folder: its camera.json)");
+      ->check(CLI::IsMember({"homography", "pose"}))
+      ->type_name("WARP");
+  app.add_option("--camera", a.camera_path, "camera.json (pose warp; default for a sequence folder: its camera.json)")
+      ->type_name("FILE");
   app.add_option("--target-size", a.target_size,
-                 "W_M,H_M target size in metres (pose warp; default: the sequence's target.json)");
-  app.add_option("--model", a.model_path, "load a learned model instead of learning");
-  app.add_option("--save-model", a.save_model, "save the learned model");
-  app.add_option("--method", a.method, "invjac, lk-ceres or ecc")->check(CLI::IsMember({"invjac", "lk-ceres", "ecc"}));
+                 "W_M,H_M target size in metres, both > 0 (pose warp; default: the sequence's target.json)")
+      ->type_name("W_M,H_M");
+  app.add_option("--model", a.model_path, "load a learned model instead of learning")->type_name("FILE");
+  app.add_option("--save-model", a.save_model, "save the learned model")->type_name("FILE");
+  app.add_option("--method", a.method, "invjac, lk-ceres or ecc")
+      ->check(CLI::IsMember({"invjac", "lk-ceres", "ecc"}))
+      ->type_name("METHOD");
   app.add_flag("--refine", a.refine, "Ceres photometric refinement after the cascade (homography)");
-  app.add_option("--points", a.points, "sample points on the template");
-  app.add_option("--layout", a.layout, "grid or gradient sample layout")->check(CLI::IsMember({"grid", "gradient"}));
+  app.add_option("--points", a.points, "sample points on the template, at least 9 (learning holds points x samples doubles, at most 2 GB)")->type_name("N");
+  app.add_option("--layout", a.layout, "grid or gradient sample layout")
+      ->check(CLI::IsMember({"grid", "gradient"}))
+      ->type_name("LAYOUT");
   app.add_flag("--no-normalize", a.no_normalize, "use raw gray levels (no zero-mean unit-variance normalisation)");
   std::ostringstream default_ranges;
   for (double r : LearnConfig{}.ranges) default_ranges << (default_ranges.tellp() > 0 ? "," : "") << r;
   app.add_option("--ranges", a.ranges,
-                 "cascade ranges as fractions of the template size, coarse to fine (default " + default_ranges.str() + ")");
-  app.add_option("--samples", a.samples, "learning perturbations per level (default 3 x points)");
-  app.add_option("--iterations", a.iterations, "predictor iterations per cascade level");
-  app.add_option("--min-correlation", a.min_correlation, "NCC below which a frame is lost");
+                 "cascade ranges as fractions of the template size, each in (0, 1), coarse to fine (default " +
+                     default_ranges.str() + ")")
+      ->type_name("R,...");
+  app.add_option("--samples", a.samples, "learning perturbations per level, >= 0 (0: 3 x points)")->type_name("N");
+  app.add_option("--iterations", a.iterations, "predictor iterations per cascade level, >= 1")->type_name("N");
+  app.add_option("--min-correlation", a.min_correlation, "NCC in [-1, 1] below which a frame is lost")
+      ->type_name("NCC");
   app.add_flag("--constant-velocity", a.constant_velocity, "start each frame from a constant-velocity prediction");
-  app.add_option("--seed", a.seed, "learning seed")->check(invjac::cli::nonNegativeInteger());
-  app.add_option("--threads", a.threads, "learning threads (0: all cores)")->check(CLI::Range(0, 1024));
-  app.add_option("--max-frames", a.max_frames, "stop after this many frames (0: all)")->check(CLI::Range(0, 1000000000));
+  app.add_option("--seed", a.seed, "learning seed, an integer in [0, 2^64-1]")
+      ->check(invjac::cli::nonNegativeInteger())
+      ->type_name("SEED");
+  app.add_option("--threads", a.threads, "learning threads in [0, 1024] (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->type_name("N");
+  app.add_option("--max-frames", a.max_frames, "stop after this many frames, in [0, 10^9] (0: all)")
+      ->check(CLI::Range(0, 1000000000))
+      ->type_name("N");
   app.add_flag("--json", a.json, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
 }
@@ -109,6 +216,8 @@ void checkArgs(const Args& a) {
   // CLI11's range checks let NaN through.
   if (!(a.min_correlation >= -1 && a.min_correlation <= 1))
     throw std::invalid_argument("--min-correlation must be in [-1, 1]");
+  if (a.select) gui::requireDisplay("--select");
+  if (a.show) gui::requireDisplay("--show");
   const fs::path dir = fs::path(a.output).parent_path();
   std::error_code ec;
   if (!dir.empty() && !fs::is_directory(dir, ec))
@@ -116,8 +225,30 @@ void checkArgs(const Args& a) {
   if (fs::is_directory(a.output, ec)) throw std::invalid_argument("--output " + a.output + " is a directory");
 }
 
+// The first frame, for --select (a second reader: the tracking loop reads the source from its start).
+cv::Mat firstFrame(const std::string& input) {
+  FrameSource first(input);
+  cv::Mat frame;
+  if (!first.read(frame)) throw std::runtime_error("frame source: " + input + " holds no frame");
+  return frame;
+}
+
+std::string initString(const Corners& c) {
+  std::ostringstream os;
+  for (std::size_t i = 0; i < 4; ++i) os << (i ? "," : "") << c[i].x() << "," << c[i].y();
+  return os.str();
+}
+
 Corners initialCorners(const Args& a, const std::optional<std::vector<TrackRow>>& gt) {
-  if (!a.init.empty()) return parseQuad(a.init);
+  if (a.select) {
+    const Corners c = gui::selectCorners(firstFrame(a.input));
+    // On stdout, so the run can be repeated without the mouse.
+    std::printf("selected corners: --init %s\n", initString(c).c_str());
+    std::fflush(stdout);
+    return c;
+  }
+  if (!a.init_file.empty()) return cornersFromFile(a.init_file);
+  if (!a.init.empty()) return parseQuad(cornerText(a.init));
   if (gt)
     if (const auto first = firstFrameCorners(*gt)) return *first;
   throw std::invalid_argument("--init is required (no sequence ground truth to take frame 0's corners from)");
@@ -211,15 +342,19 @@ int run(int argc, char** argv) {
   const Corners init_corners = initialCorners(a, gt);
   const LearnConfig learn = learnConfig(a, folder);
 
-  std::unique_ptr<FrameTracker> tracker;
+  std::unique_ptr<FrameTracker> inner;
   HyperplaneTracker* hyper = nullptr;
   if (a.method == "invjac") {
     auto h = hyperplaneTracker(a, learn);
     hyper = h.get();
-    tracker = std::move(h);
+    inner = std::move(h);
   } else {
-    tracker = baselineTracker(a);
+    inner = baselineTracker(a);
   }
+  TimedTracker tracker(*inner);
+  std::unique_ptr<gui::LiveView> live;
+  if (a.show) live = std::make_unique<gui::LiveView>();
+  bool stopped_by_user = false;
 
   // Opened at the first tracked frame, so a run that fails at initialisation
   // (bad corners, textureless template) leaves no overlay behind.
@@ -234,16 +369,30 @@ int run(int argc, char** argv) {
       saveTrackerModel(a.save_model, hyper->model());
       saved = true;
     }
-    if (!a.overlay.empty() && !overlay_writer) overlay_writer = std::make_unique<OverlayWriter>(a.overlay);
+    // The input's frame rate (30 when it has none: image sequences).
+    if (!a.overlay.empty() && !overlay_writer)
+      overlay_writer = std::make_unique<OverlayWriter>(a.overlay, source.fps() > 0 ? source.fps() : 30.0);
     if (overlay_writer) overlay_writer->write(frame, row, g);
+    if (live && !stopped_by_user && !live->update(frame, row, g, row.frame == 0 ? 0.0 : tracker.last_ms)) {
+      // q/Esc: the loop stops as on Ctrl-C and writes the frames so far.
+      stopped_by_user = true;
+      requestInterrupt(SIGINT);
+    }
   };
-  const TrackSummary s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts);
+  TrackSummary s = runTracking(source, tracker, init_corners, gt ? &*gt : nullptr, ropts);
+  live.reset();
+  if (stopped_by_user) {
+    clearInterrupt();
+    s.interrupted = false;
+    std::fprintf(stderr, "invjac-track: stopped from the window after %d frames\n", s.frames);
+  }
 
   printSummary(s, a.output);
   if (a.json) {
     nlohmann::json j = toJson(s);
     j["warp"] = a.warp_name;
     j["refine"] = a.refine;
+    if (a.show) j["stopped_by_user"] = stopped_by_user;
     std::cout << j.dump(2) << std::endl;
   }
   if (s.interrupted) {

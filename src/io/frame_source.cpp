@@ -1,5 +1,7 @@
 #include "invjac/io/frame_source.hpp"
 
+#include <cmath>
+
 #include <cctype>
 #include <filesystem>
 #include <cstdio>
@@ -64,6 +66,12 @@ void FrameSource::toGray(const cv::Mat& frame, cv::Mat& gray) const {
   else
     gray = frame.clone();
   if (gray.depth() != CV_8U) gray.convertTo(gray, CV_8U);
+}
+
+double FrameSource::fps() const {
+  if (!pattern_.empty() || !capture_.isOpened()) return 0;
+  const double f = capture_.get(cv::CAP_PROP_FPS);
+  return std::isfinite(f) && f > 0 && f < 1000 ? f : 0;
 }
 
 bool FrameSource::isSequenceFolder(const std::string& path) {

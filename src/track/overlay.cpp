@@ -50,9 +50,18 @@ cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const Trac
   cv::Mat bgr;
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
   if (gt) drawQuad(bgr, gt->corners, cv::Scalar(255, 80, 0), 1);
-  drawQuad(bgr, row.corners, row.ok ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 0, 255), 1);
-  cv::putText(bgr, std::to_string(row.frame) + (row.ok ? "" : " lost"), cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.6,
-              row.ok ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+  const cv::Scalar ok_colour(0, 220, 0), lost_colour(0, 0, 255), gt_colour(255, 80, 0);
+  drawQuad(bgr, row.corners, row.ok ? ok_colour : lost_colour, 1);
+  // Legend, top left on a dark box: the frame and its status, then what the colours mean.
+  const int lines = gt ? 3 : 2;
+  cv::Mat box = bgr(cv::Rect(0, 0, std::min(bgr.cols, 150), std::min(bgr.rows, 10 + 16 * lines)));
+  box *= 0.35;
+  auto text = [&](const std::string& t, int line, const cv::Scalar& colour) {
+    cv::putText(bgr, t, cv::Point(6, 18 + 16 * line), cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+  };
+  text("frame " + std::to_string(row.frame) + (row.ok ? "  ok" : "  LOST"), 0, row.ok ? ok_colour : lost_colour);
+  text("green ok, red lost", 1, cv::Scalar(230, 230, 230));
+  if (gt) text("blue ground truth", 2, gt_colour);
   return bgr;
 }
 

@@ -34,6 +34,9 @@ class FrameSource {
   // there for groundtruth.csv and camera.json.
   const std::string& sequenceFolder() const { return folder_; }
   const std::string& description() const { return description_; }
+  // Frames per second of a video or camera as its container reports it; 0
+  // when unknown (image patterns and sequence folders have none).
+  double fps() const;
 
   // True when `path` is a sequence folder (a directory with frames/).
   static bool isSequenceFolder(const std::string& path);
