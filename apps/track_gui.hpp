@@ -31,7 +31,8 @@ inline void requireDisplay(const std::string& option) {
 inline void openWindow(const std::string& name, const std::string& option) {
   requireDisplay(option);
   try {
-    cv::namedWindow(name, cv::WINDOW_AUTOSIZE);
+    // No toolbar or status bar (Qt builds): the window is the image, pixel for pixel.
+    cv::namedWindow(name, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(option + ": cannot open a window (" + e.err + ")");
   }

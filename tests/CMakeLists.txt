@@ -26,3 +26,16 @@ foreach(dir ${INVJAC_TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# tests/gui: invjac-track's --select and --show under a virtual display
+# (pytest with the system Python; the test skips itself without Xvfb/xdotool).
+if(INVJAC_BUILD_APPS AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import pytest" RESULT_VARIABLE invjac_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(invjac_no_pytest EQUAL 0)
+    add_test(NAME gui.track_windows
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/gui/test_track_windows.py
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties(gui.track_windows PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONDONTWRITEBYTECODE=1;INVJAC_SOURCE_DIR=${PROJECT_SOURCE_DIR};INVJAC_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  endif()
+endif()

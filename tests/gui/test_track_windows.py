@@ -1,0 +1,178 @@
+"""invjac-track --select and --show under a virtual display (Xvfb), driven by xdotool.
+
+Screenshots go to BUILD/test-output/gui/. Skipped only when Xvfb, xdotool or
+Pillow are missing (scripts/install-deps.sh installs them, so CI runs it).
+"""
+import csv
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import time
+
+import pytest
+
+SOURCE_DIR = pathlib.Path(os.environ.get("INVJAC_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+BINARY_DIR = pathlib.Path(os.environ.get("INVJAC_BINARY_DIR", SOURCE_DIR / "build"))
+TRACK = BINARY_DIR / "apps" / "invjac-track"
+SLOW = SOURCE_DIR / "datasets" / "slow"
+SHOTS = BINARY_DIR / "test-output" / "gui"
+
+try:
+    from PIL import ImageGrab
+except ImportError:  # pragma: no cover
+    ImageGrab = None
+
+pytestmark = pytest.mark.skipif(
+    not (shutil.which("Xvfb") and shutil.which("xdotool") and ImageGrab and TRACK.exists()),
+    reason="needs Xvfb, xdotool, Pillow and a built invjac-track")
+
+
+@pytest.fixture(scope="module")
+def display():
+    r, w = os.pipe()
+    server = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                              pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(w)
+    number = b""
+    while not number.endswith(b"\n"):
+        chunk = os.read(r, 16)
+        if not chunk:
+            break
+        number += chunk
+    os.close(r)
+    assert number.strip(), "Xvfb did not start"
+    yield ":" + number.decode().strip()
+    server.terminate()
+    server.wait(timeout=10)
+
+
+def env_for(display):
+    e = dict(os.environ, DISPLAY=display)
+    e.pop("WAYLAND_DISPLAY", None)
+    return e
+
+
+def xdotool(display, *args):
+    return subprocess.run(["xdotool", *map(str, args)], env=env_for(display), capture_output=True, text=True,
+                          timeout=60)
+
+
+def wait_window(display, name, proc):
+    deadline = time.time() + 120  # learning under the sanitizers is slow
+    while time.time() < deadline:
+        found = xdotool(display, "search", "--name", name).stdout.split()
+        if found:
+            return found[0]
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.2)
+    raise AssertionError(f"no window named {name}")
+
+
+def screenshot(display, name):
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    img = ImageGrab.grab(xdisplay=display)
+    img.save(SHOTS / name)
+    return img
+
+
+def rows(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def first_gt():
+    with open(SLOW / "groundtruth.csv") as fh:
+        row = next(csv.DictReader(fh))
+    return [float(row[k]) for k in ("x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3")]
+
+
+def start(display, *args):
+    return subprocess.Popen([str(TRACK), *map(str, args)], env=env_for(display), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def test_select_by_clicking_four_corners(display, tmp_path):
+    out = tmp_path / "track.csv"
+    p = start(display, "--input", SLOW, "--select", "--output", out, "--max-frames", 5, "--points", 200, "--quiet")
+    win = wait_window(display, "invjac-track --select", p)
+    time.sleep(0.5)  # the first frame drawn
+    clicks = [(round(x), round(y)) for x, y in zip(first_gt()[0::2], first_gt()[1::2])]
+    for x, y in clicks:
+        xdotool(display, "mousemove", "--window", win, x, y)
+        xdotool(display, "click", 1)
+        time.sleep(0.15)
+    time.sleep(0.3)
+    shot = screenshot(display, "select_four_corners.png")
+    assert len(set(shot.convert("L").getdata())) > 50  # the frame, not a blank screen
+    xdotool(display, "key", "--window", win, "Return")
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 0, stderr
+    m = re.search(r"--init (\S+)", stdout)
+    assert m, stdout
+    chosen = [float(v) for v in m.group(1).split(",")]
+    assert chosen == [float(v) for xy in clicks for v in xy]
+    track = rows(out)
+    assert len(track) == 5 and track[0]["status"] == "ok"
+    assert [float(track[0][k]) for k in ("x0", "y0", "x3", "y3")] == chosen[0:2] + chosen[6:8]
+    # The chosen corners are within a pixel of the target: the track follows it.
+    assert all(r["status"] == "ok" for r in track)
+
+
+def test_select_by_dragging_a_rectangle(display, tmp_path):
+    out = tmp_path / "track.csv"
+    p = start(display, "--input", SLOW, "--select", "--output", out, "--max-frames", 3, "--points", 200, "--quiet")
+    win = wait_window(display, "invjac-track --select", p)
+    time.sleep(0.5)
+    # Dragged from the bottom-right to the top-left: still TL, TR, BR, BL.
+    xdotool(display, "mousemove", "--window", win, 400, 300)
+    xdotool(display, "mousedown", 1)
+    for x, y in [(350, 250), (300, 200), (260, 170)]:
+        xdotool(display, "mousemove", "--window", win, x, y)
+        time.sleep(0.1)
+    xdotool(display, "mouseup", 1)
+    time.sleep(0.3)
+    screenshot(display, "select_rectangle.png")
+    xdotool(display, "key", "--window", win, "space")
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 0, stderr
+    m = re.search(r"--init (\S+)", stdout)
+    assert m and [float(v) for v in m.group(1).split(",")] == [260, 170, 400, 170, 400, 300, 260, 300]
+
+
+def test_select_escape_cancels(display, tmp_path):
+    out = tmp_path / "track.csv"
+    p = start(display, "--input", SLOW, "--select", "--output", out, "--quiet")
+    win = wait_window(display, "invjac-track --select", p)
+    time.sleep(0.3)
+    xdotool(display, "key", "--window", win, "Escape")
+    _, stderr = p.communicate(timeout=60)
+    assert p.returncode == 1 and "cancelled" in stderr
+    assert not out.exists()
+
+
+def test_show_and_stop_with_q(display, tmp_path):
+    # A long image sequence (the slow frames back and forth, as links): the
+    # run is still going when q arrives.
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    order = list(range(100)) + list(range(98, 0, -1))
+    for k in range(3000):
+        (frames / f"{k:04d}.png").symlink_to(SLOW / "frames" / f"{order[k % len(order)]:04d}.png")
+    out, overlay = tmp_path / "track.csv", tmp_path / "overlay"
+    init = ",".join(str(v) for v in first_gt())
+    p = start(display, "--input", frames / "%04d.png", "--init", init, "--show", "--output", out, "--overlay", overlay,
+              "--points", 200, "--quiet", "--json")
+    win = wait_window(display, "invjac-track --show", p)
+    time.sleep(1.5)  # learning, then frames shown
+    screenshot(display, "show.png")
+    xdotool(display, "key", "--window", win, "q")
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 0, stderr
+    assert "stopped from the window" in stderr
+    track = rows(out)
+    assert 1 <= len(track) < 3000
+    assert sum(r["status"] == "ok" for r in track) == len(track)
+    assert len(list(overlay.glob("*.png"))) == len(track)  # outputs written up to the stop
+    assert '"stopped_by_user": true' in stdout
