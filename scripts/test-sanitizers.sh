@@ -13,7 +13,11 @@ generator=()
 # build of scripts/test.sh stays file by file, so both ways are checked.
 # The ViSP comparison tools (compare/) are built and tested in the Release
 # stage only: under the sanitizers they would mostly instrument ViSP's
-# calls, for a sixth of this stage's compile time.
+# calls, for a sixth of this stage's compile time. So are the Python
+# package and its tests (an instrumented module cannot load into the
+# uninstrumented /usr/bin/python3 without preloading the ASan runtime) and
+# the Xvfb tests of --select/--show (LeakSanitizer flags the X and Qt
+# libraries' own allocations); CMake leaves them out with INVJAC_SANITIZE.
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINVJAC_SANITIZE=ON \
   -DINVJAC_BUILD_APPS=ON -DINVJAC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_UNITY_BUILD=ON -DINVJAC_WITH_VISP=OFF >/dev/null

@@ -29,7 +29,9 @@ endforeach()
 
 # tests/gui: invjac-track's --select and --show under a virtual display
 # (pytest with the system Python; the test skips itself without Xvfb/xdotool).
-if(INVJAC_BUILD_APPS AND EXISTS /usr/bin/python3)
+# Not under the sanitizers: LeakSanitizer reports the X/Qt libraries' own
+# allocations at exit, which says nothing about invjac.
+if(INVJAC_BUILD_APPS AND NOT INVJAC_SANITIZE AND EXISTS /usr/bin/python3)
   execute_process(COMMAND /usr/bin/python3 -c "import pytest" RESULT_VARIABLE invjac_no_pytest OUTPUT_QUIET ERROR_QUIET)
   if(invjac_no_pytest EQUAL 0)
     add_test(NAME gui.track_windows
