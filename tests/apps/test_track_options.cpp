@@ -1,0 +1,153 @@
+// Command lines that explain themselves: --version and --help on every app,
+// invjac-track's ways of giving the corners (--init separators, --init-file),
+// --select/--show without a display, and the overlay's frame rate and legend.
+// (--select and --show with a display: tests/gui, under Xvfb.)
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "../common/datasets.hpp"
+#include "../common/temp_dir.hpp"
+#include "child_process.hpp"
+#include "invjac/io/frame_source.hpp"
+#include "invjac/track/track_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace invjac {
+namespace {
+
+const std::string kSlow = testing::datasetDir("slow").string();
+
+// Frame 0's ground truth of datasets/slow, as 8 numbers.
+std::vector<std::string> firstCorners() {
+  const auto gt = readCornerTrack(kSlow + "/groundtruth.csv");
+  std::vector<std::string> v;
+  for (const auto& c : gt.front().corners) v.push_back(std::to_string(c.x())), v.push_back(std::to_string(c.y()));
+  return v;
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+testing::AppResult track(const testing::TempDir& tmp, std::vector<std::string> args, const std::string& out = "t.csv") {
+  std::vector<std::string> all = {"--input", kSlow, "--output", tmp / out, "--points", "144", "--max-frames", "3",
+                                  "--quiet"};
+  all.insert(all.end(), args.begin(), args.end());
+  return testing::runApp("invjac-track", all, tmp.str(), 120);
+}
+
+TEST(AppOptions, EveryAppHasVersionAndHelpWithDefaults) {
+  const testing::TempDir tmp("app_version");
+  for (const std::string app : {"invjac-track", "invjac-servo", "invjac-paper", "invjac-make-dataset"}) {
+    const auto v = testing::runApp(app, {"--version"}, tmp.str(), 30);
+    EXPECT_EQ(v.exit_code, 0) << app << v.err;
+    EXPECT_EQ(v.out.rfind(app + " ", 0), 0u) << v.out;
+    EXPECT_NE(v.out.find_first_of("0123456789"), std::string::npos) << v.out;
+    const auto h = testing::runApp(app, {"--help"}, tmp.str(), 30);
+    EXPECT_EQ(h.exit_code, 0) << app;
+    EXPECT_NE(h.out.find("--version"), std::string::npos) << app;
+  }
+  const auto h = testing::runApp("invjac-track", {"--help"}, tmp.str(), 30).out;
+  for (const std::string s : {"--points N=400", "--min-correlation NCC=0.75", "--iterations N=4", "--seed SEED:UINT=1",
+                              "[-0.5, W-0.5]", "--init CORNERS", "--select", "--show", "--init-file FILE"})
+    EXPECT_NE(h.find(s), std::string::npos) << s;
+  const auto s = testing::runApp("invjac-servo", {"--help"}, tmp.str(), 30).out;
+  for (const std::string k : {"=paper-rot50", "=all", "=100", "--out DIR"}) EXPECT_NE(s.find(k), std::string::npos) << k;
+}
+
+TEST(AppOptions, CornersAcceptCommasSemicolonsAndBlanksAndFiles) {
+  const testing::TempDir tmp("app_corners");
+  const auto c = firstCorners();
+  ASSERT_EQ(track(tmp, {"--init", join(c, ",")}, "commas.csv").exit_code, 0);
+  const std::string expected = testing::slurp(tmp / "commas.csv");
+  ASSERT_FALSE(expected.empty());
+  const auto same = [&](const std::string& file) { EXPECT_EQ(testing::slurp(tmp / file), expected) << file; };
+
+  EXPECT_EQ(track(tmp, {"--init", join(c, "; ")}, "semicolons.csv").exit_code, 0);
+  same("semicolons.csv");
+  EXPECT_EQ(track(tmp, {"--init", "  " + join(c, "  ") + " "}, "blanks.csv").exit_code, 0);
+  same("blanks.csv");
+
+  writeText(tmp / "line.txt", "\n  \n" + join(c, " ") + "\n");
+  EXPECT_EQ(track(tmp, {"--init-file", tmp / "line.txt"}, "line.csv").exit_code, 0);
+  same("line.csv");
+  writeText(tmp / "row.txt", "0," + join(c, ",") + ",ok\n");
+  EXPECT_EQ(track(tmp, {"--init-file", tmp / "row.txt"}, "row.csv").exit_code, 0);
+  same("row.csv");
+  // A track file: its frame-0 row (here the run's own output).
+  EXPECT_EQ(track(tmp, {"--init-file", tmp / "commas.csv"}, "trackfile.csv").exit_code, 0);
+  same("trackfile.csv");
+
+  writeText(tmp / "short.txt", "1 2 3\n");
+  auto r = track(tmp, {"--init-file", tmp / "short.txt"}, "bad.csv");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--init-file " + (tmp / "short.txt")), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got 3"), std::string::npos) << r.err;
+  r = track(tmp, {"--init-file", tmp / "none.txt"}, "bad.csv");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
+  r = track(tmp, {"--init", join(c, ","), "--init-file", tmp / "line.txt"}, "bad.csv");
+  EXPECT_EQ(r.exit_code, 108) << r.err;  // CLI11: options that exclude each other
+  EXPECT_FALSE(fs::exists(tmp / "bad.csv"));
+}
+
+TEST(AppOptions, SelectAndShowNeedADisplay) {
+  const testing::TempDir tmp("app_display");
+  // The children inherit this environment: no display at all.
+  ::unsetenv("DISPLAY");
+  ::unsetenv("WAYLAND_DISPLAY");
+  for (const std::string flag : {"--select", "--show"}) {
+    const auto r = track(tmp, {flag}, "none.csv");
+    EXPECT_EQ(r.exit_code, 1) << flag;
+    EXPECT_NE(r.err.find(flag + " needs a display"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp / "none.csv"));
+  }
+}
+
+TEST(AppOptions, OverlayKeepsTheFrameRateAndDrawsALegend) {
+  const testing::TempDir tmp("app_overlay");
+  // A 12 fps video of the first frames of datasets/slow.
+  FrameSource src(kSlow);
+  cv::VideoWriter w(tmp / "in.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 12.0, cv::Size(640, 480), false);
+  ASSERT_TRUE(w.isOpened());
+  cv::Mat f;
+  for (int k = 0; k < 4 && src.read(f); ++k) w.write(f);
+  w.release();
+  const auto c = firstCorners();
+  auto r = testing::runApp("invjac-track",
+                           {"--input", tmp / "in.avi", "--init", join(c, ","), "--output", tmp / "t.csv", "--overlay",
+                            tmp / "out.avi", "--points", "144", "--quiet"},
+                           tmp.str(), 120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  cv::VideoCapture in(tmp / "out.avi");
+  ASSERT_TRUE(in.isOpened());
+  EXPECT_NEAR(in.get(cv::CAP_PROP_FPS), 12.0, 0.01);
+
+  // The legend: a darkened box at the top left with the status in green.
+  r = track(tmp, {"--init", join(c, ","), "--overlay", tmp / "png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat shown = cv::imread(tmp / "png/0000.png", cv::IMREAD_COLOR);
+  const cv::Mat frame = cv::imread(kSlow + "/frames/0000.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(shown.empty());
+  EXPECT_LT(shown.at<cv::Vec3b>(30, 145)[0], frame.at<std::uint8_t>(30, 145) * 0.5);
+  int green = 0;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 140; ++x) {
+      const cv::Vec3b p = shown.at<cv::Vec3b>(y, x);
+      green += p[1] > 150 && p[0] < 100 && p[2] < 100;
+    }
+  EXPECT_GT(green, 20);
+}
+
+}  // namespace
+}  // namespace invjac
