@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "invjac/core/angles.hpp"
+#include "invjac/core/interrupt.hpp"
 #include "invjac/servo/law.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/matrix_cache.hpp"
@@ -75,7 +76,8 @@ py::dict run(const Scenario& sc, const std::string& method, std::optional<int> m
   const std::string cache_dir = !cache ? "" : *cache == "default" ? defaultCacheDirectory() : *cache;
   ServoResult r;
   std::vector<cv::Mat> views;
-  {
+  InterruptibleCall call;
+  try {
     py::gil_scoped_release release;  // learning and the loop are the library's alone
     const ServoContext ctx = sc.context(cache_dir, threads, progress);
     const std::unique_ptr<ServoLaw> law = makeLaw(method, ctx);
@@ -84,7 +86,11 @@ py::dict run(const Scenario& sc, const std::string& method, std::optional<int> m
     so.keep_views = keep_views;
     r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     views = std::move(r.views);
+  } catch (const Interrupted&) {
+    call.raiseIfInterrupted();
+    throw;
   }
+  call.raiseIfInterrupted();  // a run stopped by Ctrl-C (stop reason "interrupted")
   return resultDict(r, views);
 }
 

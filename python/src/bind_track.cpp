@@ -8,6 +8,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
@@ -69,7 +70,8 @@ class Tracker {
     py::object keep;
     const cv::Mat gray = grayImage(frame, keep, "frame");
     const Corners c = toCorners(corners, "corners");
-    {
+    InterruptibleCall call;
+    try {
       py::gil_scoped_release release;  // learning runs on the library's threads
       std::lock_guard<std::mutex> lock(mutex_);
       tracker_->initialize(gray, c);
@@ -78,6 +80,9 @@ class Tracker {
       if (camera_ && size_ && m.config.warp == WarpType::Homography)
         corner_pose_ = std::make_unique<PoseWarp>(m.config.template_width, m.config.template_height, *camera_,
                                                   (*size_)[0], (*size_)[1]);
+    } catch (const Interrupted&) {
+      call.raiseIfInterrupted();
+      throw;
     }
   }
 

@@ -1,12 +1,15 @@
 #include "convert.hpp"
 
 #include <Python.h>
+#include <signal.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
+
+#include "invjac/core/interrupt.hpp"
 
 namespace invjac::python {
 
@@ -158,6 +161,47 @@ void raiseReadError(const std::string& path, const std::string& message) {
   const bool readable = std::filesystem::is_regular_file(path, ec) && std::ifstream(path).good();
   if (!readable) raiseOSError(message);
   throw py::value_error(message);
+}
+
+struct InterruptibleCall::Saved {
+  struct sigaction sigint {}, sigterm {};
+};
+
+InterruptibleCall::InterruptibleCall() {
+  const py::module_ threading = py::module_::import("threading");
+  if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
+  saved_ = new Saved;
+  sigaction(SIGINT, nullptr, &saved_->sigint);
+  sigaction(SIGTERM, nullptr, &saved_->sigterm);
+  clearInterrupt();
+  installInterruptHandler();
+  active_ = true;
+}
+
+void InterruptibleCall::restore() {
+  if (!active_) return;
+  sigaction(SIGINT, &saved_->sigint, nullptr);
+  sigaction(SIGTERM, &saved_->sigterm, nullptr);
+  active_ = false;
+}
+
+InterruptibleCall::~InterruptibleCall() {
+  restore();
+  if (saved_) clearInterrupt();
+  delete saved_;
+}
+
+void InterruptibleCall::raiseIfInterrupted() {
+  restore();
+  if (!saved_ || !interrupted()) return;
+  const int sig = interruptSignal();
+  clearInterrupt();
+  if (sig == SIGTERM) {
+    // Python's default for SIGTERM is to terminate: let it act now.
+    raise(SIGTERM);
+  }
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
 }
 
 }  // namespace invjac::python

@@ -46,4 +46,26 @@ py::array_t<double> toArray(const Eigen::MatrixXd& m);
 // it can and its content is wrong. Python's own readers split them so.
 [[noreturn]] void raiseReadError(const std::string& path, const std::string& message);
 
+// Ctrl-C during a long C++ call (learning, a servo run), which runs with the
+// GIL released and so never reaches Python's own SIGINT handler: on the
+// main thread, the library's handler (core/interrupt.hpp) is installed for
+// the call's duration, the library's loops stop at their next step, and
+// raiseIfInterrupted() turns that into KeyboardInterrupt. Python's handler
+// is put back in the destructor. On other threads it does nothing.
+class InterruptibleCall {
+ public:
+  InterruptibleCall();  // with the GIL held
+  ~InterruptibleCall();
+  InterruptibleCall(const InterruptibleCall&) = delete;
+  InterruptibleCall& operator=(const InterruptibleCall&) = delete;
+  // Raises KeyboardInterrupt when Ctrl-C arrived during the call (with the GIL held).
+  void raiseIfInterrupted();
+
+ private:
+  void restore();
+  bool active_ = false;
+  struct Saved;
+  Saved* saved_ = nullptr;
+};
+
 }  // namespace invjac::python

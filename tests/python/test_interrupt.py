@@ -1,0 +1,38 @@
+"""Ctrl-C during a long C++ call (learning, servoing) raises KeyboardInterrupt promptly."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+from conftest import DATASETS
+
+LONG_CALLS = {
+    # Learning the intensity J⊕ stages takes a minute or more; Ctrl-C arrives a second in.
+    "servo": 'invjac.run_servo("paper-rot50", "jplus-intensity", cache=None)',
+    # 6 levels of 400 points x 30000 samples (100 MB): many seconds of learning.
+    "tracker": textwrap.dedent(f"""
+        frames = invjac.FrameSource("{DATASETS / 'slow'}")
+        gt = invjac.read_track("{DATASETS / 'slow' / 'groundtruth.csv'}")[1]
+        invjac.Tracker(next(frames), gt[0], points=400, samples=30000)"""),
+}
+
+
+@pytest.mark.parametrize("what", sorted(LONG_CALLS))
+def test_ctrl_c_raises_keyboard_interrupt(what):
+    script = "import sys, invjac\nprint('started', flush=True)\n" + LONG_CALLS[what] + \
+        "\nprint('finished', flush=True)\n"
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ))
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.5)  # inside the C++ call
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert "KeyboardInterrupt" in err, err
+    assert "finished" not in out
+    assert p.returncode != 0
+    assert time.time() - t0 < 30  # at the library's next step, not at the end of the work
