@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <array>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -128,7 +129,7 @@ struct Args {
 };
 
 void addOptions(CLI::App& app, Args& a) {
-  // --help shows every default ("[...]" after the description).
+  // --help shows every default ("=VALUE" after the type).
   app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", std::string("invjac-track ") + INVJAC_VERSION);
   app.add_option("--input", a.input, "video file, image pattern (frames/%04d.png), sequence folder or camera index")
@@ -239,14 +240,19 @@ std::string initString(const Corners& c) {
   return os.str();
 }
 
-Corners initialCorners(const Args& a, const std::optional<std::vector<TrackRow>>& gt) {
-  if (a.select) {
-    const Corners c = gui::selectCorners(firstFrame(a.input));
-    // On stdout, so the run can be repeated without the mouse.
-    std::printf("selected corners: --init %s\n", initString(c).c_str());
-    std::fflush(stdout);
-    return c;
-  }
+// --select: the corners chosen on the first frame, printed on stdout so the
+// run can be repeated without the mouse. Done before the tracking loop opens
+// its source (a camera cannot be opened twice at once).
+Corners selectedCorners(const std::string& input) {
+  const Corners c = gui::selectCorners(firstFrame(input));
+  std::printf("selected corners: --init %s\n", initString(c).c_str());
+  std::fflush(stdout);
+  return c;
+}
+
+Corners initialCorners(const Args& a, const std::optional<Corners>& selected,
+                       const std::optional<std::vector<TrackRow>>& gt) {
+  if (selected) return *selected;
   if (!a.init_file.empty()) return cornersFromFile(a.init_file);
   if (!a.init.empty()) return parseQuad(cornerText(a.init));
   if (gt)
@@ -334,12 +340,14 @@ int run(int argc, char** argv) {
   if (a.quiet) Progress::setEnabled(false);
   checkArgs(a);
 
+  std::optional<Corners> selected;
+  if (a.select) selected = selectedCorners(a.input);
   FrameSource source(a.input);
   const std::string folder = source.sequenceFolder();
   const std::string gt_path = a.gt_path.empty() ? sequenceGroundTruthPath(folder) : a.gt_path;
   std::optional<std::vector<TrackRow>> gt;
   if (!gt_path.empty()) gt = readCornerTrack(gt_path);
-  const Corners init_corners = initialCorners(a, gt);
+  const Corners init_corners = initialCorners(a, selected, gt);
   const LearnConfig learn = learnConfig(a, folder);
 
   std::unique_ptr<FrameTracker> inner;
