@@ -1,5 +1,7 @@
 #include "invjac/io/frame_source.hpp"
 
+#include <cmath>
+
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -128,6 +130,12 @@ void FrameSource::toGray(const cv::Mat& frame, cv::Mat& gray) const {
   }
   if (g.depth() == CV_32S || g.depth() == CV_8S || g.depth() == CV_16S) g.convertTo(g, CV_64F);
   g.convertTo(gray, CV_8U, scale_, offset_);  // saturates what lies outside the first frame's range
+}
+
+double FrameSource::fps() const {
+  if (!pattern_.empty() || !capture_.isOpened()) return 0;
+  const double f = capture_.get(cv::CAP_PROP_FPS);
+  return std::isfinite(f) && f > 0 && f < 1000 ? f : 0;
 }
 
 bool FrameSource::isSequenceFolder(const std::string& path) {
