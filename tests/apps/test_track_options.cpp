@@ -40,7 +40,8 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 testing::AppResult track(const testing::TempDir& tmp, std::vector<std::string> args, const std::string& out = "t.csv") {
-  std::vector<std::string> all = {"--input", kSlow, "--output", tmp / out, "--points", "144", "--max-frames", "3",
+  // ECC: no learning, so each run costs milliseconds (the corner options do not depend on the method).
+  std::vector<std::string> all = {"--input", kSlow, "--output", tmp / out, "--method", "ecc", "--max-frames", "3",
                                   "--quiet"};
   all.insert(all.end(), args.begin(), args.end());
   return testing::runApp("invjac-track", all, tmp.str(), 120);
@@ -126,7 +127,7 @@ TEST(AppOptions, OverlayKeepsTheFrameRateAndDrawsALegend) {
   const auto c = firstCorners();
   auto r = testing::runApp("invjac-track",
                            {"--input", tmp / "in.avi", "--init", join(c, ","), "--output", tmp / "t.csv", "--overlay",
-                            tmp / "out.avi", "--points", "144", "--quiet"},
+                            tmp / "out.avi", "--method", "ecc", "--quiet"},
                            tmp.str(), 120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   cv::VideoCapture in(tmp / "out.avi");
