@@ -59,15 +59,33 @@ def xdotool(display, *args):
                           timeout=60)
 
 
+def drawn(display):
+    """True once the screen shows an image (not the blank root window)."""
+    return len(set(ImageGrab.grab(xdisplay=display).convert("L").getdata())) > 50
+
+
 def wait_window(display, name, proc):
-    deadline = time.time() + 120  # learning under the sanitizers is slow
+    """The window's id, once it is mapped and its first image is on the screen."""
+    deadline = time.time() + 120  # a loaded machine
     while time.time() < deadline:
-        found = xdotool(display, "search", "--name", name).stdout.split()
-        if found:
+        found = xdotool(display, "search", "--onlyvisible", "--name", name).stdout.split()
+        if found and drawn(display):
+            time.sleep(0.2)
             return found[0]
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.2)
     raise AssertionError(f"no window named {name}")
+
+
+@pytest.fixture
+def apps():
+    """Started apps, killed if a test fails before they end."""
+    started = []
+    yield started
+    for p in started:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
 
 
 def screenshot(display, name):
@@ -88,16 +106,17 @@ def first_gt():
     return [float(row[k]) for k in ("x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3")]
 
 
-def start(display, *args):
-    return subprocess.Popen([str(TRACK), *map(str, args)], env=env_for(display), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+def start(apps, display, *args):
+    p = subprocess.Popen([str(TRACK), *map(str, args)], env=env_for(display), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    apps.append(p)
+    return p
 
 
-def test_select_by_clicking_four_corners(display, tmp_path):
+def test_select_by_clicking_four_corners(display, tmp_path, apps):
     out = tmp_path / "track.csv"
-    p = start(display, "--input", SLOW, "--select", "--output", out, "--max-frames", 5, "--points", 200, "--quiet")
+    p = start(apps, display, "--input", SLOW, "--select", "--output", out, "--max-frames", 5, "--points", 200, "--quiet")
     win = wait_window(display, "invjac-track --select", p)
-    time.sleep(0.5)  # the first frame drawn
     clicks = [(round(x), round(y)) for x, y in zip(first_gt()[0::2], first_gt()[1::2])]
     for x, y in clicks:
         xdotool(display, "mousemove", "--window", win, x, y)
@@ -120,11 +139,10 @@ def test_select_by_clicking_four_corners(display, tmp_path):
     assert all(r["status"] == "ok" for r in track)
 
 
-def test_select_by_dragging_a_rectangle(display, tmp_path):
+def test_select_by_dragging_a_rectangle(display, tmp_path, apps):
     out = tmp_path / "track.csv"
-    p = start(display, "--input", SLOW, "--select", "--output", out, "--max-frames", 3, "--points", 200, "--quiet")
+    p = start(apps, display, "--input", SLOW, "--select", "--output", out, "--max-frames", 3, "--points", 200, "--quiet")
     win = wait_window(display, "invjac-track --select", p)
-    time.sleep(0.5)
     # Dragged from the bottom-right to the top-left: still TL, TR, BR, BL.
     xdotool(display, "mousemove", "--window", win, 400, 300)
     xdotool(display, "mousedown", 1)
@@ -141,18 +159,17 @@ def test_select_by_dragging_a_rectangle(display, tmp_path):
     assert m and [float(v) for v in m.group(1).split(",")] == [260, 170, 400, 170, 400, 300, 260, 300]
 
 
-def test_select_escape_cancels(display, tmp_path):
+def test_select_escape_cancels(display, tmp_path, apps):
     out = tmp_path / "track.csv"
-    p = start(display, "--input", SLOW, "--select", "--output", out, "--quiet")
+    p = start(apps, display, "--input", SLOW, "--select", "--output", out, "--quiet")
     win = wait_window(display, "invjac-track --select", p)
-    time.sleep(0.3)
     xdotool(display, "key", "--window", win, "Escape")
     _, stderr = p.communicate(timeout=60)
     assert p.returncode == 1 and "cancelled" in stderr
     assert not out.exists()
 
 
-def test_show_and_stop_with_q(display, tmp_path):
+def test_show_and_stop_with_q(display, tmp_path, apps):
     # A long image sequence (the slow frames back and forth, as links): the
     # run is still going when q arrives.
     frames = tmp_path / "frames"
@@ -162,7 +179,7 @@ def test_show_and_stop_with_q(display, tmp_path):
         (frames / f"{k:04d}.png").symlink_to(SLOW / "frames" / f"{order[k % len(order)]:04d}.png")
     out, overlay = tmp_path / "track.csv", tmp_path / "overlay"
     init = ",".join(str(v) for v in first_gt())
-    p = start(display, "--input", frames / "%04d.png", "--init", init, "--show", "--output", out, "--overlay", overlay,
+    p = start(apps, display, "--input", frames / "%04d.png", "--init", init, "--show", "--output", out, "--overlay", overlay,
               "--points", 200, "--quiet", "--json")
     win = wait_window(display, "invjac-track --show", p)
     time.sleep(1.5)  # learning, then frames shown

@@ -22,18 +22,25 @@ def python_track(tracker, frames):
     return np.array([r.corners for r in rows]), np.array([r.ok for r in rows])
 
 
-@pytest.mark.parametrize("dataset", ["very-fast", "blur-occlusion"])
-def test_same_corners_as_invjac_track(tmp_path, dataset):
+# The app's defaults on the fastest motion; options given to both on blur with an occluder.
+@pytest.mark.parametrize("dataset, options", [
+    ("very-fast", {}),
+    ("blur-occlusion", {"points": 200, "seed": 5, "constant_velocity": True}),
+])
+def test_same_corners_as_invjac_track(tmp_path, dataset, options):
     folder = DATASETS / dataset
     out = tmp_path / "track.csv"
-    p = run_app("invjac-track", "--input", folder, "--output", out, "--max-frames", FRAMES, "--quiet")
+    flags = []
+    for k, v in options.items():
+        flags += ["--" + k.replace("_", "-")] + ([] if v is True else [v])
+    p = run_app("invjac-track", "--input", folder, "--output", out, "--max-frames", FRAMES, "--quiet", *flags)
     assert p.returncode == 0, p.stderr
     app_frames, app_corners, app_ok = invjac.read_track(str(out))
     assert len(app_frames) == FRAMES
 
     _, gt, _ = invjac.read_track(str(folder / "groundtruth.csv"))
     frames = first_frames(folder, FRAMES)
-    tracker = invjac.Tracker(frames[0], gt[0])  # the app's defaults
+    tracker = invjac.Tracker(frames[0], gt[0], **options)  # otherwise the app's defaults
     corners, ok = python_track(tracker, frames)
     # The app writes shortest round-trip decimals: the same doubles.
     np.testing.assert_allclose(corners, app_corners[1:], rtol=0, atol=1e-9)
