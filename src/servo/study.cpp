@@ -85,10 +85,7 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
   // outcome[(level * T + trial) * M + method] = iterations if converged, else -1
   std::vector<int> outcome(L * T * M, -1);
   const double depth = planeDepth(scenario.desired_cMo, 0, 0);
-  // Counted in trials (each runs every method from the same pose).
-  Progress progress("convergence study: " + std::to_string(L) + " levels x " + std::to_string(T) + " trials x " +
-                        std::to_string(M) + " methods; trials",
-                    L * T, options.progress);
+  Progress progress("convergence study", L * T, options.progress);
   try {
     parallelFor(
         L * T,

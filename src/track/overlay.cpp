@@ -52,7 +52,8 @@ cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const Trac
   if (gt) drawQuad(bgr, gt->corners, cv::Scalar(255, 80, 0), 1);
   const cv::Scalar ok_colour(0, 220, 0), lost_colour(0, 0, 255), gt_colour(255, 80, 0);
   drawQuad(bgr, row.corners, row.ok ? ok_colour : lost_colour, 1);
-  // Legend, top left on a dark box: the frame and its status, then what the colours mean.
+  // Legend, top left on a dark box: the frame and its status, then what the
+  // colours mean (ok green, lost red, ground truth blue).
   const int lines = gt ? 3 : 2;
   cv::Mat box = bgr(cv::Rect(0, 0, std::min(bgr.cols, 150), std::min(bgr.rows, 10 + 16 * lines)));
   box *= 0.35;

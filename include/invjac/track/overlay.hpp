@@ -1,7 +1,7 @@
 #pragma once
 // Overlay output of invjac-track: each frame with the tracked quadrilateral
-// (green when ok, red when lost; the top edge thicker to show orientation),
-// the ground truth in blue and a legend (frame number, status, colours), written to a video (by extension: .mp4, .avi,
+// (green when ok, red when lost; the top edge thicker to show orientation) and
+// the ground truth in blue, written to a video (by extension: .mp4, .avi,
 // .mkv, .mov) or as DIR/NNNN.png.
 #include <memory>
 #include <opencv2/core.hpp>
