@@ -565,6 +565,8 @@ TEST(AppBadInputs, Servo) { runTable(S); }
 TEST(AppBadInputs, MakeDataset) { runTable(D); }
 TEST(AppBadInputs, Paper) { runTable(P); }
 TEST(AppBadInputs, Bench) {
+  // The timing apps are not built in every configuration (not under the sanitizers).
+  if (!fs::exists(testing::appPath(B))) GTEST_SKIP() << testing::appPath(B) << " is not built";
   runTable("bench", [](const BadInput& c) { return c.app == B; });
 }
 
