@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -64,7 +65,8 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
     const double ncc = cascade_->match(frame, state_).ncc;
     if (!(ncc >= options_.loss.min_correlation)) {
       std::ostringstream os;
-      os << "tracker: the model does not match the first frame: its template correlates " << ncc
+      os << std::fixed << std::setprecision(2)
+         << "tracker: the model does not match the first frame: its template correlates " << ncc
          << " with the image at the initial corners (below the minimum " << options_.loss.min_correlation
          << "); was it learned on another target, or are the corners wrong?";
       throw std::runtime_error(os.str());
