@@ -369,7 +369,8 @@ const std::vector<BadInput>& table() {
       {"track_model_other_warp", T, pose({"--model", "@/model.bin"}, "@/seq/camera.json"), "homography warp, not pose",
        "@/out.csv", false, true},
       {"track_model_not_matching_the_first_frame", T,
-       track({"--model", "@/model.bin", "--init", "20,20,150,20,150,150,20,150"}), "the model does not match the first frame",
+       track({"--model", "@/model.bin", "--init", "263,154,529,157,540,425,264,436"}),
+       "the model does not match the first frame: its template correlates 0.",
        "@/out.csv", false, true},
       {"track_model_with_a_baseline", T, track({"--model", "@/model.bin", "--method", "ecc"}),
        "apply to --method invjac only", "@/out.csv", false, true},
@@ -565,6 +566,8 @@ TEST(AppBadInputs, Servo) { runTable(S); }
 TEST(AppBadInputs, MakeDataset) { runTable(D); }
 TEST(AppBadInputs, Paper) { runTable(P); }
 TEST(AppBadInputs, Bench) {
+  // The timing apps are not built in every configuration (not under the sanitizers).
+  if (!fs::exists(testing::appPath(B))) GTEST_SKIP() << testing::appPath(B) << " is not built";
   runTable("bench", [](const BadInput& c) { return c.app == B; });
 }
 
