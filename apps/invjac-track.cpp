@@ -50,7 +50,7 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& wha
 struct Args {
   std::string input, init, output, gt_path, overlay, warp_name = "homography", camera_path, target_size, model_path,
       save_model, method = "invjac", layout = "grid", ranges;
-  bool refine = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
+  bool refine = false, no_align = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
   int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4;
   std::uint64_t seed = 1;
   double min_correlation = 0.75;
@@ -75,6 +75,7 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_option("--save-model", a.save_model, "save the learned model");
   app.add_option("--method", a.method, "invjac, lk-ceres or ecc")->check(CLI::IsMember({"invjac", "lk-ceres", "ecc"}));
   app.add_flag("--refine", a.refine, "Ceres photometric refinement after the cascade (homography)");
+  app.add_flag("--no-align", a.no_align, "skip the final inverse-compositional alignment after the cascade");
   app.add_option("--points", a.points, "sample points on the template");
   app.add_option("--layout", a.layout, "grid or gradient sample layout")->check(CLI::IsMember({"grid", "gradient"}));
   app.add_flag("--no-normalize", a.no_normalize, "use raw gray levels (no zero-mean unit-variance normalisation)");
@@ -164,6 +165,7 @@ LearnConfig learnConfig(const Args& a, const std::string& folder) {
 std::unique_ptr<HyperplaneTracker> hyperplaneTracker(const Args& a, const LearnConfig& learn) {
   TrackOptions topts;
   topts.refine = a.refine;
+  topts.align = !a.no_align;
   topts.constant_velocity = a.constant_velocity;
   topts.iterations = a.iterations;
   topts.loss.min_correlation = a.min_correlation;

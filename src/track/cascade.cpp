@@ -122,8 +122,9 @@ Cascade::Pass Cascade::run(const cv::Mat& frame, const WarpState& start, bool ro
   for (std::size_t l = first_level; l < m.levels.size(); ++l) {
     const CascadeLevel& level = m.levels[l];
     // A level's job is to bring the estimate well inside the next one's
-    // range; only the last one iterates down to min_update_px.
-    const double exit_px = l + 1 < m.levels.size()
+    // range (the final alignment's, after the last); without the alignment
+    // the last one iterates down to min_update_px.
+    const double exit_px = l + 1 < m.levels.size() || options_.align
                                ? std::max(options_.min_update_px, options_.level_exit * level.range * size)
                                : options_.min_update_px;
     s = best;
@@ -157,11 +158,12 @@ Cascade::Pass Cascade::run(const cv::Mat& frame, const WarpState& start, bool ro
   return {best, count};
 }
 
-TemplateMatch Cascade::match(const cv::Mat& frame, const WarpState& s) const {
+TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
+                           const Eigen::VectorXf& reference_raw) {
   TemplateMatch mt;
   Eigen::VectorXf x;
   std::vector<char> in;
-  mt.inside = sampleWarped(frame, s.H, model_.points, x, &in);
+  mt.inside = sampleWarped(frame, H, points, x, &in);
   // Over the samples inside the frame only: the fill value outside would
   // weaken the correlation of a target partly out of view.
   Eigen::VectorXf a(x.size()), b(x.size());
@@ -169,11 +171,16 @@ TemplateMatch Cascade::match(const cv::Mat& frame, const WarpState& s) const {
   for (Eigen::Index k = 0; k < x.size(); ++k)
     if (in[static_cast<std::size_t>(k)]) {
       a(n) = x(k);
-      b(n) = model_.reference_raw(k);
+      b(n) = reference_raw(k);
       ++n;
     }
   mt.ncc = robustCorrelation(a.head(n), b.head(n), &mt.inliers);
+  mt.salient_inliers = salientAgreement(a.head(n), b.head(n));
   return mt;
+}
+
+TemplateMatch Cascade::match(const cv::Mat& frame, const WarpState& s) const {
+  return matchSamples(frame, s.H, model_.points, model_.reference_raw);
 }
 
 }  // namespace invjac

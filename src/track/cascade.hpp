@@ -28,6 +28,12 @@ struct SampleResidual {
   double cost = 0;               // what a pass minimises over the states it visits
 };
 
+// Robust NCC with the reference gray levels over the samples of `points`
+// (reference coordinates) seen through H that fall inside the frame, the
+// share inside and the share of those that agree.
+TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
+                           const Eigen::VectorXf& reference_raw);
+
 class Cascade {
  public:
   // Keeps references: model and warp must outlive the cascade.

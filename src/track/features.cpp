@@ -30,6 +30,18 @@ std::vector<Eigen::Vector2d> gridPoints(double width, double height, int count) 
   return pts;
 }
 
+std::vector<Eigen::Vector2d> interleavedGridPoints(double width, double height, int count) {
+  const std::vector<Eigen::Vector2d> grid = gridPoints(width, height, count);
+  // gridPoints puts nx x ny points at cell centres (i + 0.5) w / nx.
+  const int nx = std::max(3, static_cast<int>(std::lround(std::sqrt(count * width / height))));
+  const int ny = static_cast<int>(grid.size()) / nx;
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(static_cast<std::size_t>((nx - 1) * (ny - 1)));
+  for (int j = 1; j < ny; ++j)
+    for (int i = 1; i < nx; ++i) pts.emplace_back(i * width / nx, j * height / ny);
+  return pts;
+}
+
 std::vector<Eigen::Vector2d> gradientPoints(const cv::Mat& template_image, int count) {
   if (count < 9) throw std::invalid_argument("sample layout: need at least 9 points, got " + std::to_string(count));
   if (template_image.empty()) throw std::invalid_argument("sample layout: empty template image");
@@ -179,6 +191,22 @@ double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, dou
     }
   if (inlier_share) *inlier_share = static_cast<double>(n) / static_cast<double>(a.size());
   return normalizedCorrelation(ia.head(n), ib.head(n));
+}
+
+double salientAgreement(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
+  if (a.size() != b.size() || a.size() < 16) return 1.0;
+  Eigen::VectorXf na = a, nb = b;
+  if (!normalizeFeatures(na) || !normalizeFeatures(nb)) return 0.0;
+  const Eigen::ArrayXf r = (na - nb).array().abs();
+  std::vector<float> sorted(r.data(), r.data() + r.size());
+  const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(sorted));
+  int salient = 0, agree = 0;
+  for (Eigen::Index k = 0; k < a.size(); ++k)
+    if (std::abs(nb(k)) >= 1.0f) {
+      ++salient;
+      agree += r(k) <= limit;
+    }
+  return salient > 0 ? static_cast<double>(agree) / salient : 1.0;
 }
 
 cv::Mat rectifyTemplate(const cv::Mat& image, const Eigen::Matrix3d& H, int width, int height) {

@@ -11,6 +11,8 @@ std::string toString(LossReason reason) {
     case LossReason::OutOfView: return "target out of view";
     case LossReason::FewInliers: return "too few samples agree with the template";
     case LossReason::LowCorrelation: return "low correlation with the template";
+    case LossReason::ImplausibleMotion: return "implausible motion";
+    case LossReason::HeldOutMismatch: return "held-out samples do not match the template";
   }
   return "unknown";
 }

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "cascade.hpp"
+#include "core/statistics.hpp"
 #include "invjac/core/angles.hpp"
 #include "invjac/core/stopwatch.hpp"
+#include "invjac/track/plausibility.hpp"
 
 namespace invjac {
 namespace {
@@ -60,16 +63,23 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   last_good_ = state_;
   have_previous_ = false;
   occluded_ = false;
-  if (options_.refine) {
-    const cv::Mat tmpl = rectifyTemplate(frame, state_.H, model_->config.template_width, model_->config.template_height);
-    refiner_ = std::make_unique<PhotometricAligner>(tmpl, options_.refinement);
-  }
+  frames_since_good_ = 0;
+  const cv::Mat tmpl = rectifyTemplate(frame, state_.H, model_->config.template_width, model_->config.template_height);
+  if (options_.align)
+    aligner_ = std::make_unique<InverseCompositionalAligner>(frame, state_.H, model_->config.template_width,
+                                                             model_->config.template_height, options_.alignment);
+  if (options_.refine) refiner_ = std::make_unique<PhotometricAligner>(tmpl, options_.refinement);
+  held_out_ = interleavedGridPoints(warp_->width(), warp_->height(), static_cast<int>(model_->points.size()));
+  sampleWarped(frame, state_.H, held_out_, held_out_raw_);
   init_ms_ = watch.ms();
 }
 
 HyperplaneTracker::Alignment HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start) const {
   const Cascade::Pass p = cascade().run(frame, start);
-  return {p.state, p.iterations};
+  Candidate c = examine(frame, p.state);
+  int iterations = p.iterations;
+  finalAlign(frame, c, false, &iterations);
+  return {c.state, iterations};
 }
 
 TemplateMatch HyperplaneTracker::match(const cv::Mat& frame, const WarpState& s) const {
@@ -85,11 +95,15 @@ WarpState HyperplaneTracker::predict() const {
   }
 }
 
+HyperplaneTracker::Candidate HyperplaneTracker::examine(const cv::Mat& frame, const WarpState& s) const {
+  return {s, cascade().match(frame, s), matchSamples(frame, s.H, held_out_, held_out_raw_)};
+}
+
 HyperplaneTracker::Candidate HyperplaneTracker::pass(const cv::Mat& frame, const WarpState& start, bool robust,
                                                      std::size_t first_level, TrackStep& step) const {
   const Cascade::Pass p = cascade().run(frame, start, robust, first_level);
   step.iterations += p.iterations;
-  return {p.state, cascade().match(frame, p.state)};
+  return examine(frame, p.state);
 }
 
 HyperplaneTracker::Candidate HyperplaneTracker::firstPass(const cv::Mat& frame, const WarpState& start,
@@ -117,15 +131,78 @@ void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start,
   }
 }
 
+void HyperplaneTracker::finalAlign(const cv::Mat& frame, Candidate& c, bool robust, int* iterations) const {
+  if (!aligner_ || !c.state.H.allFinite()) return;
+  const Corners before = warp_->imageCorners(c.state);
+  double side = 0;
+  for (std::size_t i = 0; i < 4; ++i) side += 0.25 * (before[(i + 1) % 4] - before[i]).norm();
+  // Least squares always; with outliers about (the robust pass won) the
+  // robust alignment too, and the held-out samples choose: on mire-2, whose
+  // texture is a few blurred discs, the robust weights sometimes reject
+  // the disc edges that carry the geometry.
+  const Candidate start = c;
+  for (const bool robust_weights : {false, true}) {
+    if (robust_weights && !robust) break;
+    const InverseCompositionalAligner::Result r = aligner_->align(frame, start.state.H, robust_weights);
+    if (iterations) *iterations += r.iterations;
+    if (r.iterations == 0) continue;
+    const Candidate aligned = examine(frame, warp_->fromHomography(r.H, start.state));
+    // The cascade brings the estimate within a few pixels: an alignment
+    // that moves a corner much further fell into another minimum.
+    const Corners after = warp_->imageCorners(aligned.state);
+    double move = 0;
+    for (std::size_t i = 0; i < 4; ++i) move = std::max(move, (after[i] - before[i]).norm());
+    if (!(move <= options_.align_max_move * side)) continue;
+    // The alignment fits its own points: the held-out samples judge it.
+    const double bar = c.verification.ncc - (&c == &start || c.state.H == start.state.H ? options_.align_tolerance : 0.0);
+    if (aligned.verification.ncc >= bar) c = aligned;
+  }
+}
+
 void HyperplaneTracker::refine(const cv::Mat& frame, Candidate& c) const {
   if (!refiner_ || !c.state.H.allFinite()) return;
-  c.state.H = refiner_->align(frame, c.state.H);
-  c.match = cascade().match(frame, c.state);
+  c = examine(frame, warp_->fromHomography(refiner_->align(frame, c.state.H), c.state));
+}
+
+double HyperplaneTracker::correlationFloor() const {
+  // How well the template usually matches on this footage: on sharp
+  // synthetic frames 0.9995, on mire-2 0.99. A frame far below the usual
+  // (a warp off by 20 px at NCC 0.80 on very-fast) is not tracked even when
+  // it clears the absolute floor.
+  if (recent_ncc_.empty() || options_.correlation_drop <= 0) return options_.loss.min_correlation;
+  std::vector<double> v(recent_ncc_.begin(), recent_ncc_.end());
+  const double typical = median(v);
+  // Interpolation alone moves a sharp template's NCC by 0.002 between
+  // frames: the floor never rises above 1 - correlation_slack.
+  const double floor = std::min(1.0 - options_.correlation_slack, 1.0 - options_.correlation_drop * (1.0 - typical));
+  return std::max(options_.loss.min_correlation, floor);
 }
 
 LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) const {
   // A non-finite warp gives non-finite corners: the loss test names it.
-  return lossTest(options_.loss, warp_->imageCorners(c.state), c.match, message);
+  const Corners corners = warp_->imageCorners(c.state);
+  const LossReason reason = lossTest(options_.loss, corners, c.match, message);
+  if (reason != LossReason::None) return reason;
+  // Evidence the predictor did not produce: samples it never saw...
+  if (c.verification.ncc < correlationFloor() || c.verification.inliers < options_.loss.min_inliers ||
+      c.verification.salient_inliers < options_.min_salient_agreement) {
+    if (message) {
+      std::ostringstream os;
+      os.precision(3);
+      os << toString(LossReason::HeldOutMismatch) << ": NCC " << c.verification.ncc << ", " << c.verification.inliers
+         << " of them and " << c.verification.salient_inliers << " of the salient ones agree";
+      *message = os.str();
+    }
+    return LossReason::HeldOutMismatch;
+  }
+  // ...and a shape the last good one can have become in the frames since.
+  const std::string motion =
+      implausibleMotion(options_.motion, warp_->imageCorners(last_good_), corners, frames_since_good_ + 1);
+  if (!motion.empty()) {
+    if (message) *message = toString(LossReason::ImplausibleMotion) + ": " + motion;
+    return LossReason::ImplausibleMotion;
+  }
+  return LossReason::None;
 }
 
 bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& step) const {
@@ -137,9 +214,7 @@ bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& s
   const double side_x = 0.5 * ((q[1] - q[0]).norm() + (q[2] - q[3]).norm());
   const double side_y = 0.5 * ((q[3] - q[0]).norm() + (q[2] - q[1]).norm());
   std::vector<WarpState> starts = {last_good_};
-  for (int k = 0; k < options_.recovery_shifts; ++k) {
-    const double a = 2 * kPi * k / std::max(1, options_.recovery_shifts);
-    const Eigen::Vector2d shift(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a));
+  auto addStart = [&](const Eigen::Vector2d& shift) {
     Corners shifted = q;
     for (Eigen::Vector2d& corner : shifted) corner += shift;
     try {
@@ -147,10 +222,24 @@ bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& s
     } catch (const std::invalid_argument&) {
       // no state fits the shifted corners (the pose warp): skip it
     }
+  };
+  for (int k = 0; k < options_.recovery_shifts; ++k) {
+    const double a = 2 * kPi * k / std::max(1, options_.recovery_shifts);
+    addStart(Eigen::Vector2d(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a)));
+  }
+  if (frames_since_good_ > 0 && options_.recovery_grid > 0) {
+    // Lost for a while: the target may be anywhere. The last good
+    // quadrilateral moved to the centres of a grid over the frame.
+    const Eigen::Vector2d centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    const int g = options_.recovery_grid;
+    for (int j = 0; j < g; ++j)
+      for (int i = 0; i < g; ++i)
+        addStart(Eigen::Vector2d((i + 0.5) * frame.cols / g, (j + 0.5) * frame.rows / g) - centre);
   }
   bool found = false;
   for (const WarpState& start : starts) {
     Candidate cand = pass(frame, start, options_.robust_below > 0, 0, step);
+    finalAlign(frame, cand, occluded_, &step.iterations);
     refine(frame, cand);
     if (verify(cand, nullptr) == LossReason::None && (!found || cand.match.ncc > c.match.ncc)) {
       c = cand;
@@ -161,6 +250,9 @@ bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& s
 }
 
 void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
+  frames_since_good_ = 0;
+  recent_ncc_.push_back(c.verification.ncc);
+  if (recent_ncc_.size() > 15) recent_ncc_.pop_front();
   previous_ = state_;
   have_previous_ = true;
   state_ = c.state;
@@ -172,6 +264,7 @@ void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
 }
 
 void HyperplaneTracker::reject(LossReason reason, std::string message, TrackStep& step) {
+  ++frames_since_good_;
   state_ = last_good_;
   have_previous_ = false;
   step.ok = false;
@@ -186,6 +279,7 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   const WarpState start = predict();
   Candidate c = firstPass(frame, start, step);
   robustPass(frame, start, c, step);
+  finalAlign(frame, c, occluded_, &step.iterations);
   refine(frame, c);
   std::string message;
   const LossReason reason = verify(c, &message);

@@ -44,6 +44,12 @@ WarpState HomographyWarp::extrapolate(const WarpState& current, const WarpState&
   return fromCorners(next);
 }
 
+WarpState HomographyWarp::fromHomography(const Eigen::Matrix3d& H, const WarpState& near) const {
+  WarpState s = near;
+  s.H = H / H(2, 2);
+  return s;
+}
+
 WarpState HomographyWarp::perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const {
   WarpState s = reference;
   s.H = reference.H * displacementHomography(dtheta);
@@ -114,6 +120,10 @@ WarpState PoseWarp::fromCorners(const Corners& corners) const {
 
 WarpState PoseWarp::extrapolate(const WarpState& current, const WarpState& previous) const {
   return fromPose(current.cMo * previous.cMo.inverse() * current.cMo);
+}
+
+WarpState PoseWarp::fromHomography(const Eigen::Matrix3d& H, const WarpState& near) const {
+  return fromPose(poseFromHomography(H, near.cMo));
 }
 
 WarpState PoseWarp::perturb(const WarpState& reference, const Eigen::VectorXd& dtheta) const {

@@ -291,7 +291,7 @@ const std::vector<BadInput>& table() {
       {"track_model_other_points", T, track({"--model", "@/model.bin", "--points", "400"}),
        "learned with 144 sample points, not 400", "@/out.csv", true, true},
       {"track_model_other_ranges", T, track({"--model", "@/model.bin", "--ranges", "0.2,0.1"}),
-       "learned with cascade ranges 0.25,0.12,0.06,0.03,0.015,0.0075", "@/out.csv", false, true},
+       "learned with cascade ranges 0.25,0.12,0.06,0.03,", "@/out.csv", false, true},
       {"track_model_other_normalization", T, track({"--model", "@/model.bin", "--no-normalize"}),
        "with normalised intensities", "@/out.csv", false, true},
       {"track_model_other_warp", T, pose({"--model", "@/model.bin"}, "@/seq/camera.json"), "homography warp, not pose",

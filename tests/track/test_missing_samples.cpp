@@ -27,6 +27,9 @@ class MissingSamples : public ::testing::Test {
     LearnConfig c;
     c.progress = false;
     c.threads = 2;
+    // The cascade alone, down to its finest levels (the tracker's final
+    // alignment is off in these passes): what the missing samples cost it.
+    c.ranges = {0.25, 0.12, 0.06, 0.03, 0.015, 0.0075};
     model_ = new TrackerModel(learnTrackerModel(frameWithTexture(defaultQuad()), defaultQuad(), c));
   }
   static void TearDownTestSuite() {
@@ -68,7 +71,9 @@ AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame,
     Eigen::Matrix<double, 8, 1> d;
     for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-6.0, 6.0);
     const auto [frame, truth] = make_frame(d);
-    const WarpState s = Cascade(t.model(), t.warp(), TrackOptions{}).run(frame, t.warp().fromCorners(start), robust).state;
+    TrackOptions cascade_only;
+    cascade_only.align = false;
+    const WarpState s = Cascade(t.model(), t.warp(), cascade_only).run(frame, t.warp().fromCorners(start), robust).state;
     errors.push_back(cornerError(t.warp().imageCorners(s), truth));
   }
   AlignErrors e;

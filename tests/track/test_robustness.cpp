@@ -243,6 +243,7 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
   auto firstBack = [&](int shifts) {
     TrackOptions o;
     o.recovery_shifts = shifts;
+    o.recovery_grid = 0;  // the shifts alone
     HyperplaneTracker t(model, o);
     t.initialize(f0, q0);
     EXPECT_FALSE(t.track(blank).ok);

@@ -20,6 +20,11 @@ SampleLayout sampleLayoutFromString(const std::string& name);  // throws std::in
 // half a cell in from its border. Throws std::invalid_argument for count < 9.
 std::vector<Eigen::Vector2d> gridPoints(double width, double height, int count);
 
+// The points between those of gridPoints(width, height, count): one at each
+// inner corner of its cells ((nx - 1) x (ny - 1) points). Samples no
+// predictor laid on a grid has seen, for verifying its result.
+std::vector<Eigen::Vector2d> interleavedGridPoints(double width, double height, int count);
+
 // `count` points of strongest gradient magnitude of `template_image` (the
 // template rectified to reference coordinates, CV_32F or CV_8U), chosen
 // greedily with a minimum spacing so they do not clump on one edge.
@@ -46,6 +51,12 @@ double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b)
 // wrong alignment the differences are large everywhere, so few are left
 // out and the correlation stays low.
 double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share = nullptr);
+
+// Of the samples where the normalised reference b lies beyond one standard
+// deviation (its texture), the share whose normalised difference to a is
+// within the limit robustCorrelation uses. 1 when there are fewer than 16
+// samples or none is salient.
+double salientAgreement(const Eigen::VectorXf& a, const Eigen::VectorXf& b);
 
 // The template rectified to reference coordinates: a width x height CV_32F
 // image, pixel (u, v) sampled from `image` at H * (u, v).

@@ -18,6 +18,8 @@ enum class LossReason {
   OutOfView,        // too few of the template's samples inside the frame
   FewInliers,       // too few samples agree with the template
   LowCorrelation,   // the agreeing samples correlate too weakly with it
+  ImplausibleMotion,  // the quadrilateral changed shape or size more than a frame allows (hyperplane tracker)
+  HeldOutMismatch,  // the held-out samples (no predictor used them) do not match (hyperplane tracker)
 };
 std::string toString(LossReason reason);  // "tracked", "alignment failed", "non-finite warp", ...
 
@@ -58,6 +60,12 @@ struct LossOptions {
 // of those that agree.
 struct TemplateMatch {
   double ncc = 0, inside = 0, inliers = 0;
+  // The share of the salient samples (normalised reference beyond one
+  // standard deviation: the texture, on a mostly flat template) that agree.
+  // A robust correlation drops the disagreeing samples, and on a template
+  // whose texture is a few blobs those are the only ones that tell a wrong
+  // warp (hyperplane tracker's held-out samples; 1 when not measured).
+  double salient_inliers = 1;
 };
 
 // The loss test shared by all methods: why an estimate with these image

@@ -15,15 +15,18 @@
 namespace invjac {
 
 // How a model is learned. Defaults: a 400-point grid, normalised features,
-// six cascade levels from 25 % down to 0.75 % of the template size (the fine
-// ones bring the error well under 0.1 px), 3 m samples per level, solved
-// through the Gram matrix with a small ridge.
+// four cascade levels from 25 % down to 3 % of the template size (the
+// tracker's final alignment gives the precision), 3 m samples per level,
+// solved through the Gram matrix with a small ridge.
 struct LearnConfig {
   WarpType warp = WarpType::Homography;
   SampleLayout layout = SampleLayout::Grid;
   int points = 400;
   bool normalize = true;
-  std::vector<double> ranges = {0.25, 0.12, 0.06, 0.03, 0.015, 0.0075};  // fractions of the template size, coarse to fine
+  // Fractions of the template size, coarse to fine. The tracker's final
+  // alignment takes over below 3 %; without it (TrackOptions::align off)
+  // add 0.015, 0.0075 for precision.
+  std::vector<double> ranges = {0.25, 0.12, 0.06, 0.03};
   int samples_per_level = 0;  // 0: 3 * points
   // Ridge relative to the mean diagonal of dX dXᵀ (keeps the Gram solve well posed).
   double relative_ridge = 1e-3;

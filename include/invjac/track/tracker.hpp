@@ -15,12 +15,15 @@
 // and NCC with the template), recover (when the verification fails: passes
 // from the last good estimate and from coarse shifts around it), then accept
 // or reject (the frame is lost and the last good estimate kept).
+#include <deque>
 #include <memory>
 
+#include "invjac/track/alignment.hpp"
 #include "invjac/track/frame_tracker.hpp"
 #include "invjac/track/learning.hpp"
 #include "invjac/track/model.hpp"
 #include "invjac/track/photometric.hpp"
+#include "invjac/track/plausibility.hpp"
 
 namespace invjac {
 
@@ -44,9 +47,32 @@ struct TrackOptions {
   // ...and below this NCC the first pass went astray: the robust pass also
   // runs the whole cascade from where the first one started.
   double astray_below = 0.9;
+  // Exact final alignment after the cascade: inverse-compositional
+  // Gauss-Newton with gain and bias on the template's strongest-gradient
+  // points (alignment.hpp). Kept when it does not lower the match of the
+  // held-out samples (neither the predictor's nor the alignment's).
+  bool align = true;
+  double align_tolerance = 0.02;  // held-out NCC the alignment may lose and still be kept
+  double align_max_move = 0.15;   // ... and how far it may move a corner (fraction of the quad's side)
+  AlignmentOptions alignment;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
+  // Once a frame is lost, also starts on a grid x grid over the frame
+  // (the target may come back anywhere). 0: none.
+  int recovery_grid = 3;
   LossOptions loss;
+  // A frame is ok only if its quadrilateral can follow from the last good
+  // one (plausibility.hpp).
+  MotionBounds motion;
+  // ...and at least this share of its salient held-out samples agree with
+  // the template (TemplateMatch::salient_inliers; mire-2: 0.80 or more on
+  // the frames tracked right, 0.65 on a wrong warp with NCC 0.996).
+  double min_salient_agreement = 0.75;
+  // The held-out NCC must also stay within this many times the usual
+  // mismatch (1 - the median NCC of the last 15 good frames) of 1.
+  // 0: only loss.min_correlation.
+  double correlation_drop = 10;
+  double correlation_slack = 0.05;  // ...but it may always drop to 1 - this
   // The refinement is robust: it runs on frames with occluders too.
   PhotometricOptions refinement = [] {
     PhotometricOptions o;
@@ -73,13 +99,13 @@ class HyperplaneTracker : public FrameTracker {
   const WarpModel& warp() const;  // throws std::logic_error before initialize()
   const WarpState& state() const { return state_; }
 
-  // One plain cascade pass from `start` on `frame`, without the robust pass,
-  // refinement or loss test: what a single-frame alignment from a given
-  // start reaches (convergence studies). Throws std::logic_error before
-  // initialize().
+  // One plain cascade pass from `start` on `frame` and the final alignment
+  // (least squares, when on), without the robust pass, refinement or loss
+  // test: what a single-frame alignment from a given start reaches
+  // (convergence studies). Throws std::logic_error before initialize().
   struct Alignment {
     WarpState state;
-    int iterations = 0;  // predictions made
+    int iterations = 0;  // predictions made, and alignment iterations
   };
   Alignment align(const cv::Mat& frame, const WarpState& start) const;
   // How well state s matches the template on `frame` (the loss test's input).
@@ -93,8 +119,10 @@ class HyperplaneTracker : public FrameTracker {
   // An estimate of the frame's state and how well it matches the template.
   struct Candidate {
     WarpState state;
-    TemplateMatch match;
+    TemplateMatch match;         // on the predictor's samples
+    TemplateMatch verification;  // on the held-out samples
   };
+  Candidate examine(const cv::Mat& frame, const WarpState& s) const;
   // One cascade pass from `start`, its iterations counted in step.
   Candidate pass(const cv::Mat& frame, const WarpState& start, bool robust, std::size_t first_level,
                  TrackStep& step) const;
@@ -104,6 +132,9 @@ class HyperplaneTracker : public FrameTracker {
   // Something covers part of the target: a pass that leaves outlying
   // samples out, kept when it matches better.
   void robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step);
+  // robust: the frame has outliers (the robust pass won).
+  // Its iterations are added to *iterations.
+  void finalAlign(const cv::Mat& frame, Candidate& c, bool robust, int* iterations = nullptr) const;
   void refine(const cv::Mat& frame, Candidate& c) const;
   LossReason verify(const Candidate& c, std::string* message) const;
   // Searches from the last good estimate and shifts of it; true when a
@@ -123,7 +154,15 @@ class HyperplaneTracker : public FrameTracker {
   std::unique_ptr<Cascade> cascade_;
   WarpState state_, previous_, last_good_;
   bool have_previous_ = false;
+  int frames_since_good_ = 0;
+  std::deque<double> recent_ncc_;  // held-out NCC of the last good frames
+  double correlationFloor() const;
   bool occluded_ = false;
+  std::unique_ptr<InverseCompositionalAligner> aligner_;
+  // Held-out samples: between the predictor's grid points, with their gray
+  // levels on the first frame.
+  std::vector<Eigen::Vector2d> held_out_;
+  Eigen::VectorXf held_out_raw_;
   std::unique_ptr<PhotometricAligner> refiner_;
   double init_ms_ = 0;
 };

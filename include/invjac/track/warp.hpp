@@ -63,6 +63,10 @@ class WarpModel {
   // `current` moved on from `previous`. Throws std::invalid_argument when no
   // state fits the prediction.
   virtual WarpState extrapolate(const WarpState& current, const WarpState& previous) const = 0;
+  // The state nearest to homography H (reference -> image), e.g. after an
+  // alignment on the homography: H itself, or for the pose warp the nearest
+  // pose (`near` when H is degenerate).
+  virtual WarpState fromHomography(const Eigen::Matrix3d& H, const WarpState& near) const = 0;
 
   double width() const { return width_; }
   double height() const { return height_; }
@@ -88,6 +92,7 @@ class HomographyWarp : public WarpModel {
   double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   // Each image corner moves on by its last displacement.
   WarpState extrapolate(const WarpState& current, const WarpState& previous) const override;
+  WarpState fromHomography(const Eigen::Matrix3d& H, const WarpState& near) const override;
 
   // W(d): reference corners c -> c + d.
   Eigen::Matrix3d displacementHomography(const Eigen::VectorXd& d) const;
@@ -115,6 +120,7 @@ class PoseWarp : public WarpModel {
   double cornerMotion(const WarpState& reference, const Eigen::VectorXd& dtheta) const override;
   // The camera repeats its last motion: cMo (cMo_prev)^-1 cMo.
   WarpState extrapolate(const WarpState& current, const WarpState& previous) const override;
+  WarpState fromHomography(const Eigen::Matrix3d& H, const WarpState& near) const override;
 
   const PinholeCamera& camera() const { return camera_; }
   double widthMetres() const { return width_m_; }

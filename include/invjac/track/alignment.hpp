@@ -1,0 +1,82 @@
+#pragma once
+// The tracker's exact final alignment: inverse-compositional Gauss-Newton
+// (Baker & Matthews, IJCV 2004) on the 8-DOF homography, with a gain and a
+// bias, robust weights, on template points chosen where the gradient is.
+//
+// The template T lives in reference coordinates, normalised to
+// u = (r - c) / s (centre c, half the longer side s) so the 8 parameters are
+// of comparable size. The steepest-descent images SD_k = dT/du dW/dp at
+// p = 0 are computed once, on the template, when the aligner is built; every
+// iteration then only samples the frame I at the current G (u -> image):
+//
+//   min_{dp, a, b} sum_k w_k (T_k + SD_k dp - a I(G u_k) - b)^2,
+//   G <- G W(dp)^-1,
+//
+// W(p) = I + [p1 p2 p3; p4 p5 p6; p7 p8 0]. The problem is linear in
+// (dp, a, b) jointly, so gain and bias are solved exactly at every
+// iteration (a 10 x 10 system); only its last two rows depend on the frame.
+// Weights: Huber on the residuals scaled by their MAD, then Tukey's
+// biweight for the last iterations once the estimate has settled (an
+// occluder then has no pull); points outside the frame have weight 0.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace invjac {
+
+struct AlignmentOptions {
+  // Template points: the strongest-gradient ones of a regular grid of
+  // points x candidates (even coverage of the edges; flat points carry no
+  // geometry). 1600: on a weakly textured real template (mire-2) 400 points
+  // end 3 px from the aligners using all pixels, 1600 within 0.25 px.
+  int points = 1600;
+  int candidates = 2;
+  int max_iterations = 15;   // (4-6 from a cascade that converged)
+  int huber_iterations = 3;     // then Tukey's biweight
+  double huber_k = 2.0;         // robust sigmas
+  double tukey_c = 4.685;       // robust sigmas
+  double min_scale = 2.0;       // gray levels: the robust scale's floor (noise)
+  double min_update_px = 0.01;  // stop when the corners move less (reference px)
+  double min_inside = 0.5;      // fewer points inside the frame: give up
+};
+
+class InverseCompositionalAligner {
+ public:
+  // The template is the width x height reference rectangle seen through H
+  // (reference -> image) on `frame` (CV_8UC1 or CV_32FC1): its gradients
+  // come from its rectified image, its gray levels straight from the frame
+  // (resampling it twice would blur it against the frames it is matched
+  // to). Throws std::invalid_argument for a template smaller than 8 x 8 or
+  // without texture.
+  InverseCompositionalAligner(const cv::Mat& frame, const Eigen::Matrix3d& H, int width, int height,
+                              const AlignmentOptions& options = {});
+
+  struct Result {
+    Eigen::Matrix3d H;       // reference -> image
+    int iterations = 0;
+    bool converged = false;  // the last update moved the corners by less than min_update_px
+    double inside = 0;       // share of the points inside the frame at the end
+    double gain = 1, bias = 0;
+  };
+  // Aligns from H (reference -> image) on `image` (CV_8UC1 or CV_32FC1).
+  // Gives back the start when too few points are inside or the system is
+  // singular.
+  // robust: Huber then Tukey weights (occluders); otherwise least squares.
+  Result align(const cv::Mat& image, const Eigen::Matrix3d& H, bool robust = true) const;
+
+  const std::vector<Eigen::Vector2d>& points() const { return points_; }  // reference coordinates
+
+ private:
+  AlignmentOptions options_;
+  std::vector<Eigen::Vector2d> points_;            // reference coordinates
+  Eigen::VectorXf values_;                          // T at the points
+  Eigen::Matrix<float, Eigen::Dynamic, 8> sd_;      // steepest-descent images
+  Eigen::Matrix3d N_, N_inv_;                       // reference -> normalised, and back
+  double s_ = 1;                                    // normalised unit in reference px
+  // Least squares over all points: SD^T SD, SD^T 1, SD^T T, sum T.
+  Eigen::Matrix<double, 8, 8> sd_gram_;
+  Eigen::Matrix<double, 8, 1> sd_sum_, sd_t_;
+  double t_sum_ = 0;
+};
+
+}  // namespace invjac
