@@ -159,7 +159,7 @@ Cascade::Pass Cascade::run(const cv::Mat& frame, const WarpState& start, bool ro
 }
 
 TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
-                           const Eigen::VectorXf& reference_raw) {
+                           const Eigen::VectorXf& reference_raw, bool salient) {
   TemplateMatch mt;
   Eigen::VectorXf x;
   std::vector<char> in;
@@ -175,7 +175,7 @@ TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const
       ++n;
     }
   mt.ncc = robustCorrelation(a.head(n), b.head(n), &mt.inliers);
-  mt.salient_inliers = salientAgreement(a.head(n), b.head(n));
+  if (salient) mt.salient_inliers = salientAgreement(a.head(n), b.head(n));
   return mt;
 }
 

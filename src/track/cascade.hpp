@@ -31,8 +31,9 @@ struct SampleResidual {
 // Robust NCC with the reference gray levels over the samples of `points`
 // (reference coordinates) seen through H that fall inside the frame, the
 // share inside and the share of those that agree.
+// salient: also measure TemplateMatch::salient_inliers (else left at 1).
 TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
-                           const Eigen::VectorXf& reference_raw);
+                           const Eigen::VectorXf& reference_raw, bool salient = false);
 
 class Cascade {
  public:

@@ -96,7 +96,7 @@ WarpState HyperplaneTracker::predict() const {
 }
 
 HyperplaneTracker::Candidate HyperplaneTracker::examine(const cv::Mat& frame, const WarpState& s) const {
-  return {s, cascade().match(frame, s), matchSamples(frame, s.H, held_out_, held_out_raw_)};
+  return {s, cascade().match(frame, s), matchSamples(frame, s.H, held_out_, held_out_raw_, true)};
 }
 
 HyperplaneTracker::Candidate HyperplaneTracker::pass(const cv::Mat& frame, const WarpState& start, bool robust,

@@ -18,18 +18,27 @@ struct QuadMotion {
   // quadrilateral's mean side.
   double distortion = 0;
   double log_scale = 0;  // |log| of that similarity's scale
+  double rotation = 0;   // |angle| of its rotation, radians
 };
 QuadMotion quadMotion(const Corners& previous, const Corners& current);
 
 struct MotionBounds {
   // Per frame. Measured on the bundled datasets' ground truth and ECC's
-  // track of mire-2: distortion at most 0.07 (very-fast), log scale 0.05.
+  // track of mire-2: distortion at most 0.07 (very-fast), log scale 0.05,
+  // rotation 12 degrees (very-fast).
   double max_distortion = 0.12;
   double max_log_scale = 0.25;
-  // After `frames` frames without a good estimate the bounds grow with
-  // them, up to these.
-  double max_distortion_total = 0.4;
+  double max_rotation = 0.5;  // radians (29 degrees): a flip to a quadrilateral whose corners are relabelled is not
+  // After `frames` frames without a good estimate the bounds grow by these
+  // per extra frame, up to the totals. The shape grows slowly: on mire-2 a
+  // warp 45 px off, 0.35 of the side from the last good one 3 frames
+  // before, was once accepted while the shape bound grew with the frames.
+  double distortion_growth = 0.03;
+  double log_scale_growth = 0.25;
+  double rotation_growth = 0.5;
+  double max_distortion_total = 0.3;
   double max_log_scale_total = 1.0;
+  double max_rotation_total = 1.6;
 };
 
 // "" when the motion from `previous` (the last good estimate, `frames`
