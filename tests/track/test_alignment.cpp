@@ -1,0 +1,98 @@
+// The tracker's final alignment: inverse-compositional Gauss-Newton with
+// gain and bias on the homography (track/alignment.hpp).
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "invjac/core/random.hpp"
+#include "invjac/track/alignment.hpp"
+#include "invjac/track/learning.hpp"
+#include "synthetic.hpp"
+
+namespace invjac {
+namespace {
+
+using testing::defaultQuad;
+using testing::frameWithTexture;
+using testing::offsetQuad;
+
+struct AlignmentFixture {
+  cv::Mat frame0;
+  Corners reference;
+  InverseCompositionalAligner aligner;
+};
+
+AlignmentFixture makeFixture() {
+  const cv::Mat f0 = frameWithTexture(defaultQuad());
+  const Eigen::Vector2i size = templateSizeFor(defaultQuad(), 400);
+  const Corners ref = rectangleQuad(size.x(), size.y());
+  InverseCompositionalAligner a(f0, homographyFromQuads(ref, defaultQuad()), size.x(), size.y());
+  return {f0, ref, std::move(a)};
+}
+
+Eigen::Matrix<double, 8, 1> offsets(Rng& rng, double px) {
+  Eigen::Matrix<double, 8, 1> d;
+  for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-px, px);
+  return d;
+}
+
+// From 3 px off, under a gain and bias change, to a few hundredths of a
+// pixel, in a handful of iterations.
+TEST(Alignment, ConvergesFromAFewPixelsUnderAGainAndBiasChange) {
+  const AlignmentFixture s = makeFixture();
+  EXPECT_EQ(s.aligner.points().size(), 1600u);
+  Rng rng(5);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Corners truth = offsetQuad(defaultQuad(), offsets(rng, 10.0));
+    cv::Mat frame = frameWithTexture(truth);
+    frame.convertTo(frame, CV_8U, 0.7, 30.0);
+    const Corners start = offsetQuad(truth, offsets(rng, 3.0));
+    ASSERT_GT(cornerError(start, truth), 1.0);
+    const auto r = s.aligner.align(frame, homographyFromQuads(s.reference, start), false);
+    const double e = cornerError(applyHomography(r.H, s.reference), truth);
+    EXPECT_LT(e, 0.05) << "trial " << trial;
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(r.iterations, 10);
+    // The frame is 0.7 I + 30: the map back onto the template.
+    EXPECT_NEAR(r.gain, 1 / 0.7, 0.05);
+  }
+}
+
+// A high-contrast striped bar over a quarter of the template: least
+// squares is dragged by it, the robust weights leave it out.
+TEST(Alignment, RobustWeightsIgnoreAnOccluder) {
+  const AlignmentFixture s = makeFixture();
+  Rng rng(7);
+  const Corners truth = offsetQuad(defaultQuad(), offsets(rng, 5.0));
+  cv::Mat frame = frameWithTexture(truth);
+  for (int y = 250; y < 350; ++y)
+    for (int x = 200; x < 330; ++x) frame.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
+  const Corners start = offsetQuad(truth, offsets(rng, 1.0));
+  const Eigen::Matrix3d H = homographyFromQuads(s.reference, start);
+  const double robust = cornerError(applyHomography(s.aligner.align(frame, H, true).H, s.reference), truth);
+  const double plain = cornerError(applyHomography(s.aligner.align(frame, H, false).H, s.reference), truth);
+  std::printf("occluded alignment: robust %.3f px, least squares %.3f px\n", robust, plain);
+  EXPECT_LT(robust, 0.1);
+  EXPECT_LT(robust, 0.5 * plain);
+}
+
+TEST(Alignment, MostPointsOutsideTheFrameGivesBackTheStart) {
+  const AlignmentFixture s = makeFixture();
+  Corners far = defaultQuad();
+  for (auto& c : far) c.x() += 560;  // 80 % of the template right of a 640-wide frame
+  const Eigen::Matrix3d H = homographyFromQuads(s.reference, far);
+  const auto r = s.aligner.align(s.frame0, H, false);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_TRUE(r.H.isApprox(H));
+}
+
+TEST(Alignment, RefusesATexturelessOrTinyTemplate) {
+  const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(90));
+  const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(200, 200), defaultQuad());
+  EXPECT_THROW(InverseCompositionalAligner(flat, H, 200, 200), std::invalid_argument);
+  EXPECT_THROW(InverseCompositionalAligner(frameWithTexture(defaultQuad()), H, 4, 200), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace invjac
