@@ -123,7 +123,8 @@ class TimedTracker : public FrameTracker {
 struct Args {
   std::string input, init, init_file, output, gt_path, overlay, warp_name = "homography", camera_path, target_size, model_path,
       save_model, method = "invjac", layout = "grid", ranges;
-  bool select = false, show = false, refine = false, json = false, no_normalize = false, constant_velocity = false, quiet = false;
+  bool select = false, show = false, refine = false, no_align = false, json = false, no_normalize = false,
+       constant_velocity = false, quiet = false;
   int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4, start_frame = -1;
   std::uint64_t seed = 1;
   double min_correlation = 0.75;
@@ -176,6 +177,7 @@ void addOptions(CLI::App& app, Args& a) {
       ->check(CLI::IsMember({"invjac", "lk-ceres", "ecc"}))
       ->type_name("METHOD");
   app.add_flag("--refine", a.refine, "Ceres photometric refinement after the cascade (homography)");
+  app.add_flag("--no-align", a.no_align, "skip the final inverse-compositional alignment after the cascade");
   app.add_option("--points", a.points, "sample points on the template, at least 9 (learning holds points x samples doubles, at most 2 GB)")->type_name("N");
   app.add_option("--layout", a.layout, "grid or gradient sample layout")
       ->check(CLI::IsMember({"grid", "gradient"}))
@@ -353,6 +355,7 @@ LearnConfig learnConfig(const Args& a, const std::string& folder, const cv::Size
 std::unique_ptr<HyperplaneTracker> hyperplaneTracker(const Args& a, const LearnConfig& learn) {
   TrackOptions topts;
   topts.refine = a.refine;
+  topts.align = !a.no_align;
   topts.constant_velocity = a.constant_velocity;
   topts.iterations = a.iterations;
   topts.loss.min_correlation = a.min_correlation;
