@@ -1,7 +1,10 @@
 // invjac-bench: the tracker against its baselines, measured in the
 // same run.
-//   --speed (default): learning time and per-frame tracking time of invjac,
-//     ECC and LK-Ceres on a sequence folder, with their ratios.
+//   --speed (default): on each sequence folder (and optionally real footage,
+//     with ECC's track as the reference), per method: learning time,
+//     per-frame tracking time with the ratios to invjac, mean / median / max
+//     corner error, silent failures (frames reported ok while more than 5 px
+//     off) and lost frames.
 //   --convergence: Baker & Matthews' convergence frequency. The 4 corners of
 //     a known template are perturbed by Gaussian noise of sigma px (each
 //     coordinate), each method aligns from there on the unperturbed frame,
@@ -9,6 +12,7 @@
 //     Prints a table and writes it as CSV.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -33,32 +37,83 @@ using namespace invjac;
 
 namespace {
 
-nlohmann::json speed(const std::string& input, int max_frames, bool quiet) {
-  const auto gt = readCornerTrack(input + "/groundtruth.csv");
-  nlohmann::json out;
-  std::map<std::string, double> per_frame;
-  for (const std::string method : {"invjac", "ecc", "lk-ceres"}) {
-    std::unique_ptr<FrameTracker> t;
-    if (method == "invjac") t = std::make_unique<HyperplaneTracker>(LearnConfig{});
-    if (method == "ecc") t = std::make_unique<EccTracker>();
-    if (method == "lk-ceres") t = std::make_unique<LucasKanadeTracker>();
-    FrameSource src(input);
-    TrackRunOptions ro;
-    ro.progress = !quiet;
-    ro.max_frames = max_frames;
-    const TrackSummary s = runTracking(src, *t, gt.front().corners, &gt, ro);
-    per_frame[method] = s.ms_per_frame_median;
-    out[method] = toJson(s);
-    std::printf("%-9s learn %8.1f ms  track %9.4f ms/frame (median %.4f)  error %.3f px  %5.1f %% < 5 px  %d lost\n",
-                method.c_str(), s.learn_ms, s.ms_per_frame_mean, s.ms_per_frame_median, s.corner_error_mean_px,
-                100 * s.share_under_5px, s.lost_frames);
+std::unique_ptr<FrameTracker> makeTracker(const std::string& method) {
+  if (method == "invjac") return std::make_unique<HyperplaneTracker>(LearnConfig{});
+  if (method == "ecc") return std::make_unique<EccTracker>();
+  if (method == "lk-ceres") return std::make_unique<LucasKanadeTracker>();
+  throw std::invalid_argument("unknown method " + method);
+}
+
+// One sequence to measure on: a folder with ground truth, or real footage
+// (an image pattern) whose reference is ECC's own track.
+struct SpeedInput {
+  std::string name, spec;
+  Corners init{};
+  std::vector<TrackRow> reference;  // ground truth, or filled by the ECC run
+  bool real = false;
+};
+
+void printRow(const std::string& seq, const std::string& method, const TrackSummary& s, bool is_reference) {
+  std::printf("%-18s %-9s learn %7.1f ms  track %8.4f ms/frame (median %8.4f)  error mean %7.3f median %7.3f max %8.2f px"
+              "  %5.1f %% < 5 px  silent %3s  lost %3d\n",
+              seq.c_str(), method.c_str(), s.learn_ms, s.ms_per_frame_mean, s.ms_per_frame_median,
+              s.corner_error_mean_px, s.corner_error_median_px, s.corner_error_max_px, 100 * s.share_under_5px,
+              is_reference ? "ref" : std::to_string(s.silent_failures).c_str(), s.lost_frames);
+}
+
+// Every method on every input; per frame and per method: corner error
+// against the reference, silent failures (ok while > 5 px off), lost frames,
+// learning and per-frame time; the time ratios against invjac in this run.
+nlohmann::json speed(std::vector<SpeedInput> inputs, const std::vector<std::string>& methods, int max_frames,
+                     bool quiet) {
+  nlohmann::json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::json::object()}};
+  for (SpeedInput& in : inputs) {
+    std::vector<std::string> order = methods;
+    if (in.real) {  // the reference comes first
+      order.erase(std::remove(order.begin(), order.end(), "ecc"), order.end());
+      order.insert(order.begin(), "ecc");
+    }
+    nlohmann::json js = {{"reference", in.real ? "ecc" : "groundtruth"}, {"methods", nlohmann::json::object()}};
+    std::map<std::string, double> per_frame;
+    for (const std::string& method : order) {
+      std::unique_ptr<FrameTracker> t = makeTracker(method);
+      FrameSource src(in.spec);
+      TrackRunOptions ro;
+      ro.progress = !quiet;
+      ro.max_frames = max_frames;
+      const bool is_reference = in.real && method == "ecc";
+      std::vector<TrackRow> rows;
+      const TrackSummary s = runTracking(src, *t, in.init, is_reference ? nullptr : &in.reference, ro, &rows);
+      if (is_reference) in.reference = rows;
+      per_frame[method] = s.ms_per_frame_median;
+      js["methods"][method] = toJson(s);
+      printRow(in.name, method, s, is_reference);
+      std::fflush(stdout);
+    }
+    if (per_frame.count("invjac") && per_frame["invjac"] > 0) {
+      const double inv = per_frame["invjac"];
+      for (const auto& [m, ms] : per_frame)
+        if (m != "invjac") js["ratio_" + m + "_over_invjac"] = ms / inv;
+      std::printf("%-18s per-frame median time ratios:", in.name.c_str());
+      for (const auto& [m, ms] : per_frame)
+        if (m != "invjac") std::printf(" %s / invjac = %.0fx", m.c_str(), ms / inv);
+      std::printf("\n");
+    }
+    out["sequences"][in.name] = js;
   }
-  const double inv = per_frame["invjac"];
-  out["ratio_ecc_over_invjac"] = per_frame["ecc"] / inv;
-  out["ratio_lk_over_invjac"] = per_frame["lk-ceres"] / inv;
-  std::printf("per-frame median time ratios: ECC / invjac = %.0fx, LK-Ceres / invjac = %.0fx\n",
-              per_frame["ecc"] / inv, per_frame["lk-ceres"] / inv);
   return out;
+}
+
+SpeedInput folderInput(const std::string& dir) {
+  SpeedInput in;
+  in.spec = dir;
+  std::string name = dir;
+  while (!name.empty() && name.back() == '/') name.pop_back();
+  in.name = name.substr(name.find_last_of('/') == std::string::npos ? 0 : name.find_last_of('/') + 1);
+  in.reference = readCornerTrack(dir + "/groundtruth.csv");
+  if (in.reference.empty()) throw std::runtime_error(dir + ": empty ground truth");
+  in.init = in.reference.front().corners;
+  return in;
 }
 
 nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::uint64_t seed, const std::string& csv,
@@ -131,16 +186,21 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
 int run(int argc, char** argv) {
   CLI::App app{"Tracker speed and convergence against ECC and LK-Ceres, measured in the same run."};
   bool conv = false, json = false, quiet = false;
-  std::string input = "datasets/slow", csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres";
+  std::vector<std::string> inputs;
+  std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres", real, real_init, real_name;
   int max_frames = 0, trials = 100;
   std::uint64_t seed = 1, learn_seed = LearnConfig{}.seed;
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
   app.add_flag("--convergence", conv, "convergence-frequency experiment instead of the speed comparison");
-  app.add_option("--input", input, "sequence folder for the speed comparison");
+  app.add_option("--input", inputs, "sequence folder(s) for the speed comparison (repeat or comma-separate; "
+                                    "default datasets/slow)")->delimiter(',');
+  app.add_option("--real", real, "real footage (video or image pattern) without ground truth: ECC is the reference");
+  app.add_option("--real-init", real_init, "corners of the real footage's first frame, x0,y0,...,x3,y3");
+  app.add_option("--real-name", real_name, "name of the real footage in the table (default: its folder)");
   app.add_option("--max-frames", max_frames, "frames of the sequence to use (0: all)");
   app.add_option("--sigmas", sigmas, "corner noise sigmas in px")->delimiter(',');
   app.add_option("--trials", trials, "trials per sigma");
-  app.add_option("--methods", methods_text, "comma-separated methods for --convergence");
+  app.add_option("--methods", methods_text, "comma-separated methods (invjac, ecc, lk-ceres)");
   app.add_option("--csv", csv, "CSV file for the convergence table");
   app.add_option("--seed", seed, "seed of the perturbations");
   app.add_option("--learn-seed", learn_seed, "seed of invjac's learning draws (how much the basin owes to one draw)");
@@ -159,8 +219,23 @@ int run(int argc, char** argv) {
   LearnConfig learn;
   learn.seed = learn_seed;
   if (!ranges.empty()) learn.ranges = ranges;
-  const nlohmann::json result =
-      conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet) : speed(input, max_frames, quiet);
+  std::vector<SpeedInput> speed_inputs;
+  if (!conv) {
+    if (inputs.empty() && real.empty()) inputs.push_back("datasets/slow");
+    for (const std::string& dir : inputs) speed_inputs.push_back(folderInput(dir));
+    if (!real.empty()) {
+      if (real_init.empty()) throw std::invalid_argument("--real needs --real-init");
+      SpeedInput in;
+      in.spec = real;
+      in.init = parseQuad(real_init);
+      in.real = true;
+      const std::string parent = real.substr(0, real.find_last_of('/') == std::string::npos ? 0 : real.find_last_of('/'));
+      in.name = !real_name.empty() ? real_name : parent.substr(parent.find_last_of('/') + 1);
+      speed_inputs.push_back(in);
+    }
+  }
+  const nlohmann::json result = conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet)
+                                     : speed(speed_inputs, methods, max_frames, quiet);
   if (json) std::printf("%s\n", result.dump(2).c_str());
   return 0;
 }

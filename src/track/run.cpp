@@ -66,9 +66,23 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
       ++s.lost_frames;
       if (s.first_lost_frame < 0) s.first_lost_frame = row.frame;
     }
+    if (options.pose) {
+      const Pose* previous = nullptr;
+      for (auto it = rows.rbegin(); it != rows.rend() && !previous; ++it)
+        if (it->cMo) previous = &*it->cMo;
+      if (const auto p = options.pose->estimate(row.corners, previous)) {
+        row.cMo = p->cMo;
+        row.reprojection_px = p->reprojection_px;
+      }
+    }
     const auto g = gt_by_frame.find(row.frame);
     const TrackRow* grow = g == gt_by_frame.end() ? nullptr : g->second;
-    if (grow) s.errors.push_back(cornerError(row.corners, grow->corners));
+    if (grow) {
+      s.errors.push_back(cornerError(row.corners, grow->corners));
+      // A non-finite error (no estimate) on an ok row is a failure too; a
+      // reference track that lost the frame (ok false) cannot judge it.
+      if (row.ok && grow->ok && !(s.errors.back() <= kSilentFailurePx)) ++s.silent_failures;
+    }
     rows.push_back(row);
     if (options.on_frame && status == FrameSource::Status::Frame) options.on_frame(frame, row, grow);
     if (!options.output.empty() && checkpoint > 0 && rows.size() >= checkpoint) {

@@ -17,6 +17,7 @@ nlohmann::json toJson(const TrackSummary& s) {
     j["corner_error_median_px"] = s.corner_error_median_px;
     j["corner_error_max_px"] = s.corner_error_max_px;
     j["share_under_5px"] = s.share_under_5px;
+    j["silent_failures"] = s.silent_failures;
   }
   return j;
 }

@@ -11,8 +11,12 @@
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/frame_tracker.hpp"
+#include "invjac/track/pose_from_corners.hpp"
 
 namespace invjac {
+
+// The corner error beyond which a frame reported ok is a silent failure.
+inline constexpr double kSilentFailurePx = 5.0;
 
 struct TrackRunOptions {
   std::string output;             // track CSV ("" : not written)
@@ -21,6 +25,9 @@ struct TrackRunOptions {
   int checkpoint_every = 100;
   int max_frames = 0;             // 0: all
   bool progress = true;
+  // Pose track: every row with finite corners also gets the target's pose
+  // from them (the previous pose breaks IPPE's ambiguity). Not owned.
+  const CornerPoseEstimator* pose = nullptr;
   // Called for every frame after tracking (e.g. overlay): frame, row, gt row
   // or null. Not called for unreadable frames (there is no image to show).
   std::function<void(const cv::Mat&, const TrackRow&, const TrackRow*)> on_frame;
@@ -39,6 +46,10 @@ struct TrackSummary {
   int gt_frames = 0;          // frames compared with ground truth
   double corner_error_mean_px = 0, corner_error_median_px = 0, corner_error_max_px = 0;
   double share_under_5px = 0;  // 0..1
+  // Frames reported ok while more than kSilentFailurePx from the ground truth
+  // (or from the reference track standing in for it): the failures a user
+  // cannot see. Lost frames are not counted here, whatever their error.
+  int silent_failures = 0;
   std::vector<double> errors;  // per compared frame
 };
 
