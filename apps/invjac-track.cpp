@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -21,6 +23,7 @@
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/overlay.hpp"
+#include "invjac/track/pose_from_corners.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/sequence_defaults.hpp"
 #include "invjac/track/summary_io.hpp"
@@ -68,7 +71,9 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_option("--warp", a.warp_name,
                  "homography (8 corner displacements) or pose (6-DOF; needs --camera and --target-size)")
       ->check(CLI::IsMember({"homography", "pose"}));
-  app.add_option("--camera", a.camera_path, "camera.json (pose warp; default for a sequence folder: its camera.json)");
+  app.add_option("--camera", a.camera_path,
+                 "camera.json (pose warp; default for a sequence folder: its camera.json). With a corner track, "
+                 "given with or without --target-size: the track file also gets the pose per frame");
   app.add_option("--target-size", a.target_size,
                  "W_M,H_M target size in metres (pose warp; default: the sequence's target.json)");
   app.add_option("--model", a.model_path, "load a learned model instead of learning");
@@ -123,12 +128,13 @@ Corners initialCorners(const Args& a, const std::optional<std::vector<TrackRow>>
   throw std::invalid_argument("--init is required (no sequence ground truth to take frame 0's corners from)");
 }
 
-// The pose warp's camera and target size, from the options or the sequence folder.
-void setPoseGeometry(const Args& a, const std::string& folder, LearnConfig& learn) {
-  if (a.method != "invjac") throw std::invalid_argument("--warp pose is available with --method invjac only");
+// Camera and target size, from the options or the sequence folder; `what`
+// names the feature that needs them in the error messages.
+std::pair<PinholeCamera, std::array<double, 2>> poseGeometry(const Args& a, const std::string& folder,
+                                                             const std::string& what) {
   const std::string camera_path = a.camera_path.empty() ? sequenceCameraPath(folder) : a.camera_path;
-  if (camera_path.empty()) throw std::invalid_argument("--warp pose needs --camera camera.json");
-  learn.camera = loadCameraJson(camera_path);
+  if (camera_path.empty()) throw std::invalid_argument(what + " needs --camera camera.json");
+  const PinholeCamera camera = loadCameraJson(camera_path);
   std::array<double, 2> wh{};
   if (!a.target_size.empty()) {
     const auto v = parseNumbers(a.target_size, "--target-size");
@@ -137,10 +143,27 @@ void setPoseGeometry(const Args& a, const std::string& folder, LearnConfig& lear
   } else if (const auto from_folder = sequenceTargetSize(folder)) {
     wh = *from_folder;
   } else {
-    throw std::invalid_argument("--warp pose needs --target-size W_M,H_M");
+    throw std::invalid_argument(what + " needs --target-size W_M,H_M");
   }
+  return {camera, wh};
+}
+
+// The pose warp's camera and target size.
+void setPoseGeometry(const Args& a, const std::string& folder, LearnConfig& learn) {
+  if (a.method != "invjac") throw std::invalid_argument("--warp pose is available with --method invjac only");
+  const auto [camera, wh] = poseGeometry(a, folder, "--warp pose");
+  learn.camera = camera;
   learn.target_width_m = wh[0];
   learn.target_height_m = wh[1];
+}
+
+// A corner track (homography warp or a baseline) writes the pose per frame
+// when --camera or --target-size is given (the other may come from the
+// sequence folder).
+std::optional<CornerPoseEstimator> poseOutput(const Args& a, const std::string& folder) {
+  if (a.warp_name == "pose" || (a.camera_path.empty() && a.target_size.empty())) return std::nullopt;
+  const auto [camera, wh] = poseGeometry(a, folder, "the pose output");
+  return CornerPoseEstimator(camera, wh[0], wh[1]);
 }
 
 LearnConfig learnConfig(const Args& a, const std::string& folder) {
@@ -210,6 +233,7 @@ int run(int argc, char** argv) {
   if (!gt_path.empty()) gt = readCornerTrack(gt_path);
   const Corners init_corners = initialCorners(a, gt);
   const LearnConfig learn = learnConfig(a, folder);
+  const std::optional<CornerPoseEstimator> pose_output = poseOutput(a, folder);
 
   std::unique_ptr<FrameTracker> tracker;
   HyperplaneTracker* hyper = nullptr;
@@ -228,6 +252,7 @@ int run(int argc, char** argv) {
   ropts.output = a.output;
   ropts.max_frames = a.max_frames;
   ropts.progress = !a.quiet;
+  ropts.pose = pose_output ? &*pose_output : nullptr;
   bool saved = false;
   ropts.on_frame = [&](const cv::Mat& frame, const TrackRow& row, const TrackRow* g) {
     if (!saved && hyper && !a.save_model.empty()) {  // right after learning, before any tracking
@@ -244,6 +269,7 @@ int run(int argc, char** argv) {
     nlohmann::json j = toJson(s);
     j["warp"] = a.warp_name;
     j["refine"] = a.refine;
+    j["pose_columns"] = pose_output.has_value();
     std::cout << j.dump(2) << std::endl;
   }
   if (s.interrupted) {

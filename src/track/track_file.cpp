@@ -12,6 +12,7 @@ namespace invjac {
 namespace {
 
 const std::vector<std::string> kCornerColumns = {"frame", "x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3"};
+const std::vector<std::string> kPoseColumns = {"tx", "ty", "tz", "ux", "uy", "uz", "reprojection_px"};
 
 bool allFinite(const Corners& q) {
   for (const auto& p : q)
@@ -24,6 +25,8 @@ bool allFinite(const Corners& q) {
 std::string formatTrackCsv(const std::vector<TrackRow>& rows) {
   CsvTable t{kCornerColumns, {}};
   t.header.push_back("status");
+  const bool poses = std::any_of(rows.begin(), rows.end(), [](const TrackRow& r) { return r.cMo.has_value(); });
+  if (poses) t.header.insert(t.header.end(), kPoseColumns.begin(), kPoseColumns.end());
   for (const TrackRow& r : rows) {
     std::vector<std::string> row{std::to_string(r.frame)};
     // A lost frame without a usable estimate is written with empty corners.
@@ -34,6 +37,14 @@ std::string formatTrackCsv(const std::vector<TrackRow>& rows) {
       row.push_back(known ? formatNumber(c.y()) : "");
     }
     row.push_back(r.ok ? "ok" : "lost");
+    if (poses) {
+      if (r.cMo) {
+        const Eigen::Vector3d tr = r.cMo->translation(), u = r.cMo->thetaU();
+        for (double v : {tr.x(), tr.y(), tr.z(), u.x(), u.y(), u.z(), r.reprojection_px}) row.push_back(formatNumber(v));
+      } else {
+        row.insert(row.end(), kPoseColumns.size(), "");
+      }
+    }
     t.rows.push_back(std::move(row));
   }
   return formatCsv(t);
@@ -45,9 +56,12 @@ void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows) {
 
 std::vector<TrackRow> readCornerTrack(const std::string& path) {
   const CsvTable t = parseCsv(readText(path), path);
-  const bool has_status = t.header.size() == 10 && t.header[9] == "status";
-  if (!(t.header.size() == 9 || has_status) || !std::equal(kCornerColumns.begin(), kCornerColumns.end(), t.header.begin()))
-    throw std::runtime_error(path + ": header must be frame,x0,y0,x1,y1,x2,y2,x3,y3[,status]");
+  const bool has_status = t.header.size() >= 10 && t.header[9] == "status";
+  const bool has_pose = has_status && t.header.size() == 10 + kPoseColumns.size() &&
+                        std::equal(kPoseColumns.begin(), kPoseColumns.end(), t.header.begin() + 10);
+  if (!(t.header.size() == 9 || (has_status && (t.header.size() == 10 || has_pose))) ||
+      !std::equal(kCornerColumns.begin(), kCornerColumns.end(), t.header.begin()))
+    throw std::runtime_error(path + ": header must be frame,x0,y0,x1,y1,x2,y2,x3,y3[,status[,tx,ty,tz,ux,uy,uz,reprojection_px]]");
   std::vector<TrackRow> rows;
   rows.reserve(t.rows.size());
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
@@ -71,6 +85,16 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
       for (std::size_t k = 0; k < 4; ++k)
         r.corners[k] = Eigen::Vector2d(parseNumber(f[1 + 2 * k], where + " " + t.header[1 + 2 * k]),
                                        parseNumber(f[2 + 2 * k], where + " " + t.header[2 + 2 * k]));
+    }
+    if (has_pose) {
+      bool none = true;
+      for (std::size_t c = 10; c < 17; ++c) none = none && f[c].empty();
+      if (!none) {
+        double v[7];
+        for (std::size_t c = 0; c < 7; ++c) v[c] = parseNumber(f[10 + c], where + " " + kPoseColumns[c]);
+        r.cMo = Pose::fromThetaU(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]));
+        r.reprojection_px = v[6];
+      }
     }
     rows.push_back(r);
   }

@@ -1,10 +1,14 @@
 #pragma once
 // Track files (docs/design.md): CSV `frame,x0,y0,x1,y1,x2,y2,x3,y3,status`, status
-// `ok` or `lost`. The reader also accepts ground-truth files (same columns
-// without status), so both load through readCornerTrack.
+// `ok` or `lost`, and for a pose track the columns
+// `tx,ty,tz,ux,uy,uz,reprojection_px` after them (cMo from the corners). The
+// reader also accepts ground-truth files (same columns without status), so
+// all load through readCornerTrack.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "invjac/geometry/pose.hpp"
 #include "invjac/track/homography.hpp"
 
 namespace invjac {
@@ -13,6 +17,11 @@ struct TrackRow {
   int frame = 0;
   Corners corners;
   bool ok = true;
+  // Pose track only: the target's pose from the corners (metres, theta-u
+  // radians) and the corners' reprojection RMS (px); empty fields when the
+  // frame has none.
+  std::optional<Pose> cMo;
+  double reprojection_px = 0;
 };
 
 // CSV text of a track (shortest round-trip numbers, header included); a lost
