@@ -38,7 +38,7 @@ specs=(
   "solvay-occluder|--texture $solvay --crop 180,280,900,440 --target-px 180 --exposure 0.5 --occluder-passes 2 --occluder-texture $klimt --seed 12"
   "face-light|--texture $solvay_large --crop 1100,700,170,170 --light-change --noise 1 --seed 13"
   "mire-jumps|--texture $mire --jumps 4 --jump-frames 10 --seed 14"
-  "text-tilt|--texture text --tilt 45 --depth-ratio 0.35 --jumps 2 --jump-frames 6 --seed 15"
+  "text-tilt|--texture text --tilt 30 --depth-ratio 0.3 --speed 0.6 --jumps 2 --jump-frames 6 --seed 15"
 )
 for spec in "${specs[@]}"; do
   name=${spec%%|*}

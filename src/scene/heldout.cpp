@@ -257,9 +257,14 @@ cv::Mat renderFrame(const HeldoutOptions& o, const Scene& sc, int k) {
     return p;
   };
   RaycastLight light;
-  light.reference_distance_m = sc.path.depth;
+  // Far behind the camera by default, so that a tilted target is lit almost
+  // evenly (a point light at the camera makes the near side of a tilted
+  // target up to twice as bright as the far side); with light changes it
+  // comes closer and sweeps sideways.
+  const double back = o.light_change ? 1.0 : 4.0;
   light.position_c = {sc.light.ax * std::sin(sc.light.wx * k + sc.light.px),
-                      sc.light.ay * std::sin(sc.light.wy * k + sc.light.py), 0};
+                      sc.light.ay * std::sin(sc.light.wy * k + sc.light.py), -back * sc.path.depth};
+  light.reference_distance_m = (1 + back) * sc.path.depth;
   RaycastOptions ro;
   ro.supersampling = o.supersampling;
   ro.time_samples = o.exposure > 0 ? 8 : 1;
@@ -325,19 +330,17 @@ std::string metaJson(const HeldoutOptions& o, const Scene& sc, const HeldoutSumm
 }  // namespace
 
 cv::Mat drawTextTexture(int width, int height) {
+  // Big, bold letters: seen ~130 px wide, a stroke stays 2-3 px thick, as
+  // text is when someone tracks it (finer print is aliasing, not texture).
   cv::Mat page(height, width, CV_8UC1, cv::Scalar(235));
-  const char* lines[] = {"Learned inverse Jacobians", "for tracking and visual", "servoing: J+ = dT dX+",
-                         "The hyperplane tracker", "predicts the warp from", "intensity differences in",
-                         "one matrix-vector product.", "Jurie & Dhome, PAMI 2002"};
-  const int fonts[] = {cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_COMPLEX,
+  const char* lines[] = {"invjac", "J+ = dT dX+", "Jurie & Dhome", "PAMI 2002"};
+  const int fonts[] = {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_COMPLEX,
                        cv::FONT_HERSHEY_TRIPLEX};
-  int y = height / 10;
-  for (int i = 0; i < 8; ++i) {
-    const double scale = (i == 0 ? 1.35 : 1.0) * width / 640.0;
-    cv::putText(page, lines[i], cv::Point(width / 32, y), fonts[i % 4], scale, cv::Scalar(20), i == 0 ? 3 : 2,
+  const double s = width / 640.0;
+  for (int i = 0; i < 4; ++i)
+    cv::putText(page, lines[i], cv::Point(static_cast<int>(24 * s), static_cast<int>((100 + 112 * i) * s)), fonts[i],
+                (i == 0 ? 3.2 : 2.0) * s, cv::Scalar(20), static_cast<int>(std::lround((i == 0 ? 12 : 8) * s)),
                 cv::LINE_AA);
-    y += height / 9;
-  }
   return page;
 }
 
