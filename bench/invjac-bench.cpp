@@ -83,7 +83,18 @@ nlohmann::json speed(std::vector<SpeedInput> inputs, const std::vector<std::stri
       ro.max_frames = max_frames;
       const bool is_reference = in.real && method == "ecc";
       std::vector<TrackRow> rows;
-      const TrackSummary s = runTracking(src, *t, in.init, is_reference ? nullptr : &in.reference, ro, &rows);
+      TrackSummary s;
+      try {
+        s = runTracking(src, *t, in.init, is_reference ? nullptr : &in.reference, ro, &rows);
+      } catch (const std::invalid_argument& e) {
+        // A method that refuses the sequence (e.g. a template it cannot
+        // learn) is a result, not the end of the comparison.
+        if (is_reference) throw;
+        js["methods"][method] = {{"method", method}, {"error", e.what()}};
+        std::printf("%-18s %-9s refused: %s\n", in.name.c_str(), method.c_str(), e.what());
+        std::fflush(stdout);
+        continue;
+      }
       if (is_reference) in.reference = rows;
       per_frame[method] = s.ms_per_frame_median;
       js["methods"][method] = toJson(s);
@@ -187,16 +198,18 @@ int run(int argc, char** argv) {
   CLI::App app{"Tracker speed and convergence against ECC and LK-Ceres, measured in the same run."};
   bool conv = false, json = false, quiet = false;
   std::vector<std::string> inputs;
-  std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres", real, real_init, real_name;
+  std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres";
+  std::vector<std::string> reals, real_inits, real_names;
   int max_frames = 0, trials = 100;
   std::uint64_t seed = 1, learn_seed = LearnConfig{}.seed;
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
   app.add_flag("--convergence", conv, "convergence-frequency experiment instead of the speed comparison");
   app.add_option("--input", inputs, "sequence folder(s) for the speed comparison (repeat or comma-separate; "
                                     "default datasets/slow)")->delimiter(',');
-  app.add_option("--real", real, "real footage (video or image pattern) without ground truth: ECC is the reference");
-  app.add_option("--real-init", real_init, "corners of the real footage's first frame, x0,y0,...,x3,y3");
-  app.add_option("--real-name", real_name, "name of the real footage in the table (default: its folder)");
+  app.add_option("--real", reals,
+                 "real footage (video or image pattern) without ground truth, ECC's track as the reference (repeatable)");
+  app.add_option("--real-init", real_inits, "corners of each --real's first frame, x0,y0,...,x3,y3 (one per --real)");
+  app.add_option("--real-name", real_names, "names of the --real footage in the table (default: their folders)");
   app.add_option("--max-frames", max_frames, "frames of the sequence to use (0: all)");
   app.add_option("--sigmas", sigmas, "corner noise sigmas in px")->delimiter(',');
   app.add_option("--trials", trials, "trials per sigma");
@@ -221,16 +234,19 @@ int run(int argc, char** argv) {
   if (!ranges.empty()) learn.ranges = ranges;
   std::vector<SpeedInput> speed_inputs;
   if (!conv) {
-    if (inputs.empty() && real.empty()) inputs.push_back("datasets/slow");
+    if (inputs.empty() && reals.empty()) inputs.push_back("datasets/slow");
     for (const std::string& dir : inputs) speed_inputs.push_back(folderInput(dir));
-    if (!real.empty()) {
-      if (real_init.empty()) throw std::invalid_argument("--real needs --real-init");
+    if (real_inits.size() != reals.size()) throw std::invalid_argument("give one --real-init per --real");
+    if (!real_names.empty() && real_names.size() != reals.size())
+      throw std::invalid_argument("give one --real-name per --real, or none");
+    for (std::size_t i = 0; i < reals.size(); ++i) {
       SpeedInput in;
-      in.spec = real;
-      in.init = parseQuad(real_init);
+      in.spec = reals[i];
+      in.init = parseQuad(real_inits[i]);
       in.real = true;
-      const std::string parent = real.substr(0, real.find_last_of('/') == std::string::npos ? 0 : real.find_last_of('/'));
-      in.name = !real_name.empty() ? real_name : parent.substr(parent.find_last_of('/') + 1);
+      const std::string& r = reals[i];
+      const std::string parent = r.substr(0, r.find_last_of('/') == std::string::npos ? 0 : r.find_last_of('/'));
+      in.name = !real_names.empty() ? real_names[i] : parent.substr(parent.find_last_of('/') + 1);
       speed_inputs.push_back(in);
     }
   }

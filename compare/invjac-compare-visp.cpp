@@ -74,7 +74,7 @@ struct Args {
               scenarios = "paper-rot50,paper-rot160,paper-rot180,paper-complex,visp-klimt";
   std::string sigmas = "2,5,10,15,20,25,30,35,40", cache, study_levels, convergence_dataset = "slow";
   int frames = 0, trials = 100, study_trials = 20, study_iterations = 300;
-  bool json_out = false, quiet = false, no_cache = false;
+  bool json_out = false, quiet = false, no_cache = false, no_real = false;
 };
 
 void addOptions(CLI::App& app, Args& a) {
@@ -84,6 +84,7 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_option("--visp-images", a.visp_images,
                  "ViSP-images folder (default: $VISP_INPUT_IMAGE_PATH/ViSP-images or /usr/share/visp-images-data/ViSP-images)");
   app.add_option("--sections", a.sections, "comma-separated subset of track,converge,servo,study");
+  app.add_flag("--no-real", a.no_real, "tracking: leave out the real mire-2 sequence (e.g. for the held-out set)");
   app.add_option("--real-init", a.real_init, "corners of mire-2's first frame, x0,y0,...,x3,y3 (TL,TR,BR,BL)");
   app.add_option("--frames", a.frames, "at most this many frames per sequence (0: all)")->check(CLI::NonNegativeNumber);
   app.add_option("--trials", a.trials, "convergence frequency: trials per sigma")->check(CLI::Range(1, 100000));
@@ -130,7 +131,9 @@ TrackingCompareOptions trackingOptions(const Args& a, const std::set<std::string
   if (todo.count("track")) {
     to.datasets = sequenceFolders(a);
     const std::string mire = a.visp_images + "/mire-2/image.%04d.pgm";
-    if (fs::exists(a.visp_images + "/mire-2/image.0001.pgm")) {
+    if (a.no_real) {
+      // only the sequence folders
+    } else if (fs::exists(a.visp_images + "/mire-2/image.0001.pgm")) {
       to.real_pattern = mire;
       to.real_init = parseQuad(a.real_init);
     } else {

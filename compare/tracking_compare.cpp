@@ -104,9 +104,9 @@ SequenceRun runSequence(const std::string& name, const std::string& spec, const 
     std::vector<TrackRow> rows;
     run.summaries[m] = runTracking(source, *tracker, init, gt, ro, &rows);
     run.rows[m] = rows;
-    std::fprintf(stderr, "  %-14s %-14s lost %3d  mean err %8.3f px  %.3f ms/frame\n", name.c_str(), m.c_str(),
-                 run.summaries[m].lost_frames, run.summaries[m].corner_error_mean_px,
-                 run.summaries[m].ms_per_frame_mean);
+    std::fprintf(stderr, "  %-14s %-14s lost %3d  silent %3d  mean err %8.3f px  %.3f ms/frame\n", name.c_str(),
+                 m.c_str(), run.summaries[m].lost_frames, run.summaries[m].silent_failures,
+                 run.summaries[m].corner_error_mean_px, run.summaries[m].ms_per_frame_mean);
   }
   return run;
 }
@@ -242,6 +242,7 @@ void addAgreement(json& jm, const std::vector<TrackRow>& rows, const std::vector
   jm["agreement_max_px"] = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
   jm["agreement_share_under_5px"] = d.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(d.size());
   jm["ok_but_over_5px"] = silent;
+  jm["silent_failures"] = silent;  // the name the bench and the sequence tables use
 }
 
 // Overlay panels: the first frame, the frame where a method is farthest
@@ -293,7 +294,8 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
   json j = {{"methods", trackingMethodNames()}, {"sequences", json::object()}};
   CsvTable table;
   table.header = {"sequence", "method", "frames", "lost_frames", "first_lost_frame", "corner_error_mean_px",
-                  "corner_error_median_px", "share_under_5px", "ms_per_frame_mean", "learn_ms"};
+                  "corner_error_median_px", "corner_error_max_px", "share_under_5px", "silent_failures",
+                  "ms_per_frame_mean", "learn_ms"};
   for (const std::string& folder : o.datasets) {
     const std::string name = fs::path(folder).filename().string();
     const std::vector<TrackRow> gt = readCornerTrack(folder + "/groundtruth.csv");
@@ -304,7 +306,8 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
       js[m] = toJson(s);
       table.rows.push_back({name, m, std::to_string(s.frames), std::to_string(s.lost_frames),
                             std::to_string(s.first_lost_frame), formatNumber(s.corner_error_mean_px),
-                            formatNumber(s.corner_error_median_px), formatNumber(s.share_under_5px),
+                            formatNumber(s.corner_error_median_px), formatNumber(s.corner_error_max_px),
+                            formatNumber(s.share_under_5px), std::to_string(s.silent_failures),
                             formatNumber(s.ms_per_frame_mean), formatNumber(s.learn_ms)});
     }
     j["sequences"][name] = js;

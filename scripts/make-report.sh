@@ -31,6 +31,8 @@ img=$root/docs/img
 results=$root/docs/RESULTS.md
 mire_dir=/usr/share/visp-images-data/ViSP-images/mire-2
 mire_init=70,170,235,165,240,265,75,272  # corners inside the black face of the target, chosen on frame 0 by eye
+cube_dir=/usr/share/visp-images-data/ViSP-images/cube
+cube_init=260,20,370,20,370,125,260,125  # part of the comic poster the cube stands on (planar), beside the cube, by eye
 cd "$root"
 
 start=$(date +%s)
@@ -81,6 +83,8 @@ max_frame() { awk 'NR == 1 || $2 > m { m = $2; f = $1 } END { print f }'; }  # f
 put_img() { mkdir -p "$(dirname "$2")" && cp "$1" "$2"; }
 
 datasets=()
+heldout=()
+for d in datasets/heldout/*/; do [ -d "$d/frames" ] && heldout+=("$(basename "$d")"); done
 for d in datasets/*/; do [ -d "$d/frames" ] && datasets+=("$(basename "$d")"); done
 scenarios=(paper-rot50 paper-rot160 paper-rot180 paper-complex)
 
@@ -103,6 +107,15 @@ done
 if [ $have_bench = 1 ]; then
   run "$bench" --convergence --trials "$conv_trials" --csv "$work/bench-convergence.csv" --quiet >"$work/bench-convergence.txt"
   run "$bench" --input datasets/slow --quiet >"$work/bench-speed.txt"
+  # Every method on every sequence: bundled, held-out (ray cast, never tuned
+  # on) and real footage (ECC's track as the reference): errors, silent
+  # failures, lost frames, time.
+  eval_inputs=$(printf 'datasets/%s,' "${datasets[@]}")$(printf 'datasets/heldout/%s,' "${heldout[@]}")
+  real_args=()
+  [ $have_mire = 1 ] && real_args+=(--real "$mire_dir/image.%04d.pgm" --real-init "$mire_init" --real-name mire-2)
+  [ -f "$cube_dir/image.0000.pgm" ] && real_args+=(--real "$cube_dir/image.%04d.pgm" --real-init "$cube_init" --real-name cube)
+  run "$bench" --input "${eval_inputs%,}" "${real_args[@]}" --quiet --json >"$work/bench-eval.txt"
+  json_tail <"$work/bench-eval.txt" >"$work/bench-eval.json"
 fi
 if [ $have_mire = 1 ]; then
   # Real footage: ECC (the most accurate tracker on the synthetic sets) is the
@@ -118,6 +131,8 @@ if [ $have_mire = 1 ]; then
   for k in ecc invjac invjac-refine; do json_tail <"$m/$k.txt" >"$m/$k.json"; done
 fi
 if [ $have_visp = 1 ]; then
+  [ ${#heldout[@]} -gt 0 ] && run "$compare" --out "$work/visp-heldout" --datasets datasets/heldout --sections track --no-real \
+    --frames "$frames" --quiet >"$work/visp-heldout.txt"
   run "$compare" --out "$work/visp" --datasets datasets --trials "$conv_trials" --study-trials "$study_trials" \
     --study-iterations "$study_iterations" --frames "$frames" --no-cache --quiet >"$work/visp.txt"
 else
@@ -177,6 +192,40 @@ J='def num: if . == null then "–" else . end;
    def yn: if . then "yes" else "no" end;
    def fl: if . == null or . < 0 then "–" else . end;
    def mean: if length == 0 then null else add / length end;'
+
+# Every method on every sequence (invjac-bench): bundled, held-out, real.
+eval_section() {
+  local e=$work/bench-eval.json
+  echo "## Tracking: every method on every sequence, silent failures counted (invjac-bench)"
+  echo
+  echo "One run of \`invjac-bench\` (command above) over the bundled datasets, the held-out sequences of"
+  echo "\`datasets/heldout/\` (ray cast by a second renderer, never tuned on; \`datasets/README.md\`) and real footage"
+  echo "from ViSP's data (no ground truth: ECC's own track is the reference, so ECC has no error there)."
+  echo "**Silent failures**: frames reported \`ok\` while more than $(jq .silent_failure_px "$e") px (RMS corner error) from"
+  echo "the reference; lost frames count in the errors with the corners they report. ms/frame: median, tracking alone."
+  echo
+  echo "| sequence | reference | method | error mean / median / max (px) | silent failures | lost | ms/frame | learn (ms) |"
+  echo "|---|---|---|---|---|---|---|---|"
+  jq -r "$J"'.sequences | to_entries[] | .key as $s | .value.reference as $ref | .value.methods | to_entries[]
+    | (($ref == "ecc") and (.key == "ecc")) as $isref
+    | if .value.error then "| \($s) | \($ref) | \(.key) | refused: \(.value.error) | – | – | – | – |" else
+      "| \($s) | \($ref) | \(.key) | \(if $isref then "reference" else "\(.value.corner_error_mean_px | r(2)) / \(.value.corner_error_median_px | r(2)) / \(.value.corner_error_max_px | r(1))" end) | \(if $isref then "–" else .value.silent_failures end) | \(.value.lost_frames) | \(.value.ms_per_frame_median | g) | \(.value.learn_ms | r(0)) |" end' "$e"
+  echo
+  jq -r '.sequences as $q | ($q | to_entries | map(.value.methods | to_entries[] | select(.value.silent_failures != null)) | group_by(.key)
+    | map("\(.[0].key) \(map(.value.silent_failures) | add)") | join(", ")) as $tot
+    | "Silent failures summed over the sequences: " + $tot + "."' "$e"
+  echo
+  if [ -f "$work/visp-heldout/compare.json" ]; then
+    echo "ViSP's template trackers on the held-out sequences (invjac-compare-visp, same loop and loss test):"
+    echo
+    echo "| sequence | method | error mean / median / max (px) | silent failures | lost | ms/frame (mean) |"
+    echo "|---|---|---|---|---|---|"
+    jq -r "$J"'.tracking.sequences | to_entries[] | .key as $s | .value | to_entries[]
+      | "| \($s) | \(.key) | \(.value.corner_error_mean_px | r(2)) / \(.value.corner_error_median_px | r(2)) / \(.value.corner_error_max_px | r(1)) | \(.value.silent_failures) | \(.value.lost_frames) | \(.value.ms_per_frame_mean | g) |"' \
+      "$work/visp-heldout/compare.json"
+    echo
+  fi
+}
 
 mire_section() {
   local m=$work/mire-2
@@ -492,6 +541,7 @@ summary_section() {
     echo '```'
     echo
   fi
+  [ -f "$work/bench-eval.json" ] && eval_section
   [ $have_mire = 1 ] && mire_section
   if [ $have_visp = 0 ]; then
     echo "## Servoing: invjac-servo on the paper's scenarios"

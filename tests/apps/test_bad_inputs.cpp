@@ -337,6 +337,13 @@ const std::vector<BadInput>& table() {
 
       // invjac-make-dataset.
       {"dataset_texture_missing", D, dataset({"--texture", "@/nope.png"}), "File does not exist", "@/ds"},
+      {"heldout_texture_missing", "invjac-make-heldout", dataset({"--texture", "@/nope.png"}), "cannot read texture", "@/ds"},
+      {"heldout_texture_corrupt", "invjac-make-heldout", dataset({"--texture", "@/corrupt.png"}), "cannot read texture",
+       "@/ds"},
+      {"heldout_crop_outside", "invjac-make-heldout", dataset({"--texture", "text", "--crop", "600,0,100,100"}),
+       "crop is not inside", "@/ds"},
+      {"track_pose_output_bad_size", T, track({"--camera", "@/seq/camera.json", "--target-size", "0,1"}),
+       "target size must be positive", "@/out.csv"},
       {"dataset_texture_corrupt", D, dataset({"--texture", "@/corrupt.png"}), "cannot read texture image", "@/ds"},
       {"dataset_texture_one_pixel", D, dataset({"--texture", "@/tiny.png"}), "at least 8x8", "@/ds"},
       {"dataset_one_frame", D, {"--out", "@/ds", "--frames", "1"}, "--frames", "@/ds"},
