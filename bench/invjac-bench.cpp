@@ -86,7 +86,7 @@ nlohmann::json speed(std::vector<SpeedInput> inputs, const std::vector<std::stri
       TrackSummary s;
       try {
         s = runTracking(src, *t, in.init, is_reference ? nullptr : &in.reference, ro, &rows);
-      } catch (const std::invalid_argument& e) {
+      } catch (const std::exception& e) {
         // A method that refuses the sequence (e.g. a template it cannot
         // learn) is a result, not the end of the comparison.
         if (is_reference) throw;

@@ -67,6 +67,7 @@ std::vector<int> overlayIndices(const std::vector<int>& wanted, int n, bool scal
 struct SequenceRun {
   std::map<std::string, std::vector<TrackRow>> rows;  // per method
   std::map<std::string, TrackSummary> summaries;
+  std::map<std::string, std::string> errors;  // methods that refused the sequence, why
   std::vector<cv::Mat> overlay_frames;
   std::vector<int> overlay_numbers;
 };
@@ -102,7 +103,15 @@ SequenceRun runSequence(const std::string& name, const std::string& spec, const 
       ++index;
     };
     std::vector<TrackRow> rows;
-    run.summaries[m] = runTracking(source, *tracker, init, gt, ro, &rows);
+    try {
+      run.summaries[m] = runTracking(source, *tracker, init, gt, ro, &rows);
+    } catch (const std::exception& e) {
+      // A method that cannot start on a sequence (a template it cannot
+      // learn) is a result of the comparison, not its end.
+      run.errors[m] = e.what();
+      std::fprintf(stderr, "  %-14s %-14s refused: %s\n", name.c_str(), m.c_str(), e.what());
+      continue;
+    }
     run.rows[m] = rows;
     std::fprintf(stderr, "  %-14s %-14s lost %3d  silent %3d  mean err %8.3f px  %.3f ms/frame\n", name.c_str(),
                  m.c_str(), run.summaries[m].lost_frames, run.summaries[m].silent_failures,
@@ -118,7 +127,7 @@ void writeOverlay(const std::string& path, const std::string& title, const Seque
     for (int f : run.overlay_numbers) g.quads.push_back((*gt)[static_cast<std::size_t>(f)].corners), g.ok.push_back(true);
   std::vector<QuadLayer> layers;
   for (const std::string& m : trackingMethodNames()) {
-    if (!inOverlay(m)) continue;
+    if (!inOverlay(m) || !run.rows.count(m)) continue;
     QuadLayer l{m, methodStyle(m).color, {}, {}};
     const auto& rows = run.rows.at(m);
     for (int f : run.overlay_numbers) {
@@ -302,6 +311,7 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
     if (gt.empty()) throw std::runtime_error(folder + ": empty ground truth");
     const SequenceRun run = runSequence(name, folder, gt.front().corners, &gt, o, false);
     json js = json::object();
+    for (const auto& [m, why] : run.errors) js[m] = {{"method", m}, {"error", why}};
     for (const auto& [m, s] : run.summaries) {
       js[m] = toJson(s);
       table.rows.push_back({name, m, std::to_string(s.frames), std::to_string(s.lost_frames),

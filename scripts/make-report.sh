@@ -221,7 +221,8 @@ eval_section() {
     echo "| sequence | method | error mean / median / max (px) | silent failures | lost | ms/frame (mean) |"
     echo "|---|---|---|---|---|---|"
     jq -r "$J"'.tracking.sequences | to_entries[] | .key as $s | .value | to_entries[]
-      | "| \($s) | \(.key) | \(.value.corner_error_mean_px | r(2)) / \(.value.corner_error_median_px | r(2)) / \(.value.corner_error_max_px | r(1)) | \(.value.silent_failures) | \(.value.lost_frames) | \(.value.ms_per_frame_mean | g) |"' \
+      | if .value.error then "| \($s) | \(.key) | refused: \(.value.error) | – | – | – |" else
+      "| \($s) | \(.key) | \(.value.corner_error_mean_px | r(2)) / \(.value.corner_error_median_px | r(2)) / \(.value.corner_error_max_px | r(1)) | \(.value.silent_failures) | \(.value.lost_frames) | \(.value.ms_per_frame_mean | g) |" end' \
       "$work/visp-heldout/compare.json"
     echo
   fi
