@@ -64,16 +64,18 @@ void printRow(const std::string& seq, const std::string& method, const TrackSumm
 // Every method on every input; per frame and per method: corner error
 // against the reference, silent failures (ok while > 5 px off), lost frames,
 // learning and per-frame time; the time ratios against invjac in this run.
-nlohmann::json speed(std::vector<SpeedInput> inputs, const std::vector<std::string>& methods, int max_frames,
-                     bool quiet) {
-  nlohmann::json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::json::object()}};
+nlohmann::ordered_json speed(std::vector<SpeedInput> inputs, const std::vector<std::string>& methods, int max_frames,
+                             bool quiet) {
+  // Ordered: sequences and methods stay in the order they ran.
+  nlohmann::ordered_json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::ordered_json::object()}};
   for (SpeedInput& in : inputs) {
     std::vector<std::string> order = methods;
     if (in.real) {  // the reference comes first
       order.erase(std::remove(order.begin(), order.end(), "ecc"), order.end());
       order.insert(order.begin(), "ecc");
     }
-    nlohmann::json js = {{"reference", in.real ? "ecc" : "groundtruth"}, {"methods", nlohmann::json::object()}};
+    nlohmann::ordered_json js = {{"reference", in.real ? "ecc" : "groundtruth"},
+                                 {"methods", nlohmann::ordered_json::object()}};
     std::map<std::string, double> per_frame;
     for (const std::string& method : order) {
       std::unique_ptr<FrameTracker> t = makeTracker(method);
@@ -97,7 +99,7 @@ nlohmann::json speed(std::vector<SpeedInput> inputs, const std::vector<std::stri
       }
       if (is_reference) in.reference = rows;
       per_frame[method] = s.ms_per_frame_median;
-      js["methods"][method] = toJson(s);
+      js["methods"][method] = nlohmann::ordered_json::parse(toJson(s).dump());
       printRow(in.name, method, s, is_reference);
       std::fflush(stdout);
     }
@@ -250,9 +252,9 @@ int run(int argc, char** argv) {
       speed_inputs.push_back(in);
     }
   }
-  const nlohmann::json result = conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet)
-                                     : speed(speed_inputs, methods, max_frames, quiet);
-  if (json) std::printf("%s\n", result.dump(2).c_str());
+  const std::string result = conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet).dump(2)
+                                   : speed(speed_inputs, methods, max_frames, quiet).dump(2);
+  if (json) std::printf("%s\n", result.c_str());
   return 0;
 }
 
