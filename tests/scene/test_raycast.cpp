@@ -104,6 +104,38 @@ TEST(Raycast, NearestPlaneOccludes) {
   EXPECT_NEAR(behind.at<float>(59, 79), 200.0f, 1e-3);
 }
 
+// Temporal motion blur: a bright bar moving sideways during the exposure
+// smears into a ramp of the width it swept, its total light conserved.
+TEST(Raycast, MotionBlurSpreadsTheLightAlongTheMotion) {
+  const cv::Mat white(8, 8, CV_32FC1, cv::Scalar(200));
+  RaycastLight flat;
+  flat.ambient = 1.0;
+  RaycastOptions ro;
+  ro.background = 0;
+  ro.supersampling = 8;
+  const double z = 2.0, w = 10.0 * z / kCam.fx;  // a 10 px wide bar
+  const double sweep = 20.0 * z / kCam.fx;       // moving 20 px during the exposure
+  const auto poses = [&](double s) { return PlanePoses{Pose::fromThetaU({(s - 0.5) * sweep, 0, z}, {0, 0, 0})}; };
+  const auto still = [&](double) { return PlanePoses{Pose::fromThetaU({0, 0, z}, {0, 0, 0})}; };
+  const std::vector<RaycastPlane> bar = {{white, w, 4 * w, true}};
+  ro.time_samples = 16;
+  const cv::Mat blurred = raycastView(kCam, bar, poses, flat, ro);
+  ro.time_samples = 1;
+  const cv::Mat sharp = raycastView(kCam, bar, still, flat, ro);
+  const int y = 59;
+  double sum_b = 0, sum_s = 0;
+  int wide_b = 0;
+  for (int x = 0; x < kCam.width; ++x) {
+    sum_b += static_cast<double>(blurred.at<float>(y, x));
+    sum_s += static_cast<double>(sharp.at<float>(y, x));
+    wide_b += blurred.at<float>(y, x) > 5.0f;
+  }
+  EXPECT_NEAR(sum_b, sum_s, 0.03 * sum_s);  // light is conserved
+  EXPECT_NEAR(wide_b, 30, 2);               // 10 px bar + 20 px sweep
+  // The centre pixel sees the bar during half of the exposure.
+  EXPECT_NEAR(blurred.at<float>(y, 80), 100.0f, 15.0f);
+}
+
 TEST(Raycast, BicubicInterpolatesAndKeepsSamples) {
   cv::Mat img(4, 4, CV_32FC1);
   for (int y = 0; y < 4; ++y)
