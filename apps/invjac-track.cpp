@@ -24,6 +24,7 @@
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/overlay.hpp"
 #include "invjac/track/pose_from_corners.hpp"
+#include "invjac/scene/sequence.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/sequence_defaults.hpp"
 #include "invjac/track/summary_io.hpp"
@@ -262,14 +263,31 @@ int run(int argc, char** argv) {
     if (!a.overlay.empty() && !overlay_writer) overlay_writer = std::make_unique<OverlayWriter>(a.overlay);
     if (overlay_writer) overlay_writer->write(frame, row, g);
   };
-  const TrackSummary s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts);
+  std::vector<TrackRow> rows;
+  const TrackSummary s = runTracking(source, *tracker, init_corners, gt ? &*gt : nullptr, ropts, &rows);
+  // A pose track of a sequence folder with poses.csv: its pose error.
+  std::optional<PoseTrackError> pose_error;
+  if (pose_output && !folder.empty() && fs::exists(fs::path(folder) / "poses.csv"))
+    pose_error = comparePoses(rows, readPosesCsv((fs::path(folder) / "poses.csv").string()));
 
   printSummary(s, a.output);
+  if (pose_error)
+    std::printf("pose error (poses.csv): translation mean %.4f m, max %.4f m; rotation mean %.3f deg, max %.3f deg; "
+                "%d frames without a pose\n",
+                pose_error->translation_mean_m, pose_error->translation_max_m, pose_error->rotation_mean_deg,
+                pose_error->rotation_max_deg, pose_error->without_pose);
   if (a.json) {
     nlohmann::json j = toJson(s);
     j["warp"] = a.warp_name;
     j["refine"] = a.refine;
     j["pose_columns"] = pose_output.has_value();
+    if (pose_error) {
+      j["pose_error_translation_mean_m"] = pose_error->translation_mean_m;
+      j["pose_error_translation_max_m"] = pose_error->translation_max_m;
+      j["pose_error_rotation_mean_deg"] = pose_error->rotation_mean_deg;
+      j["pose_error_rotation_max_deg"] = pose_error->rotation_max_deg;
+      j["frames_without_pose"] = pose_error->without_pose;
+    }
     std::cout << j.dump(2) << std::endl;
   }
   if (s.interrupted) {

@@ -7,6 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "invjac/core/angles.hpp"
+#include "invjac/track/track_file.hpp"
+
 namespace invjac {
 namespace {
 
@@ -85,6 +88,28 @@ std::optional<CornerPose> CornerPoseEstimator::estimate(const Corners& corners, 
   if (!std::isfinite(out.reprojection_px) || out.reprojection_px > cands[pick].err)
     out = {cands[pick].pose, cands[pick].err};
   return out;
+}
+
+PoseTrackError comparePoses(const std::vector<TrackRow>& rows, const std::vector<Pose>& truth) {
+  PoseTrackError e;
+  for (const TrackRow& r : rows) {
+    if (r.frame < 0 || static_cast<std::size_t>(r.frame) >= truth.size()) continue;
+    if (!r.cMo) {
+      ++e.without_pose;
+      continue;
+    }
+    const PoseError d = poseError(*r.cMo, truth[static_cast<std::size_t>(r.frame)]);
+    ++e.compared;
+    e.translation_mean_m += d.translation_m;
+    e.rotation_mean_deg += d.rotation_rad / kDegree;
+    e.translation_max_m = std::max(e.translation_max_m, d.translation_m);
+    e.rotation_max_deg = std::max(e.rotation_max_deg, d.rotation_rad / kDegree);
+  }
+  if (e.compared > 0) {
+    e.translation_mean_m /= e.compared;
+    e.rotation_mean_deg /= e.compared;
+  }
+  return e;
 }
 
 }  // namespace invjac

@@ -101,6 +101,12 @@ TEST(PoseFromCorners, TrackedPosesFollowTheGroundTruthThroughTheTrackFile) {
   }
   std::printf("tracked poses: mean translation error %.5f of the depth, mean rotation %.4f deg, worst %.4f deg\n",
               sum_t / 30, sum_r / 30 / kDegree, worst_r / kDegree);
+  // comparePoses (invjac-track's pose error) sums the same errors.
+  const PoseTrackError pe = comparePoses(rows, seq.poses());
+  EXPECT_EQ(pe.compared, 30);
+  EXPECT_EQ(pe.without_pose, 0);
+  EXPECT_NEAR(pe.rotation_mean_deg, sum_r / 30 / kDegree, 1e-9);
+  EXPECT_NEAR(pe.rotation_max_deg, worst_r / kDegree, 1e-9);
   EXPECT_LT(sum_t / 30, 0.002) << "mean translation error relative to depth";
   EXPECT_LT(sum_r / 30, 0.1 * kDegree) << "mean rotation error";
   EXPECT_LT(worst_r, 0.3 * kDegree);

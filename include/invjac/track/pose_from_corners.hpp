@@ -9,6 +9,7 @@
 // nearest to the previous frame's pose. Levenberg-Marquardt on the
 // reprojection error (cv::solvePnPRefineLM) then refines it.
 #include <optional>
+#include <vector>
 
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/corners.hpp"
@@ -37,5 +38,16 @@ class CornerPoseEstimator {
   PinholeCamera camera_;
   double width_m_, height_m_;
 };
+
+// A pose track against ground-truth poses (poses.csv), matched by frame
+// number (frame i of the track against pose i); rows without a pose are
+// counted apart, not compared.
+struct PoseTrackError {
+  int compared = 0, without_pose = 0;
+  double translation_mean_m = 0, translation_max_m = 0;
+  double rotation_mean_deg = 0, rotation_max_deg = 0;
+};
+struct TrackRow;
+PoseTrackError comparePoses(const std::vector<TrackRow>& rows, const std::vector<Pose>& truth);
 
 }  // namespace invjac
