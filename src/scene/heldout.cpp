@@ -22,6 +22,8 @@
 #include "invjac/geometry/corners.hpp"
 
 namespace invjac {
+// Named, so that a unity build does not merge these helpers with other files' anonymous ones.
+namespace heldout_generation {
 namespace {
 
 // Sub-streams of the seed, one per kind of draw.
@@ -327,24 +329,7 @@ std::string metaJson(const HeldoutOptions& o, const Scene& sc, const HeldoutSumm
   return m.dump(2);
 }
 
-}  // namespace
-
-cv::Mat drawTextTexture(int width, int height) {
-  // Big, bold letters: seen ~130 px wide, a stroke stays 2-3 px thick, as
-  // text is when someone tracks it (finer print is aliasing, not texture).
-  cv::Mat page(height, width, CV_8UC1, cv::Scalar(235));
-  const char* lines[] = {"invjac", "J+ = dT dX+", "Jurie & Dhome", "PAMI 2002"};
-  const int fonts[] = {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_COMPLEX,
-                       cv::FONT_HERSHEY_TRIPLEX};
-  const double s = width / 640.0;
-  for (int i = 0; i < 4; ++i)
-    cv::putText(page, lines[i], cv::Point(static_cast<int>(24 * s), static_cast<int>((100 + 112 * i) * s)), fonts[i],
-                (i == 0 ? 3.2 : 2.0) * s, cv::Scalar(20), static_cast<int>(std::lround((i == 0 ? 12 : 8) * s)),
-                cv::LINE_AA);
-  return page;
-}
-
-HeldoutSummary generateHeldoutSequence(const HeldoutOptions& o) {
+HeldoutSummary generate(const HeldoutOptions& o) {
   validate(o);
   const Scene sc = makeScene(o);
   const PlanarTarget target(sc.texture8, sc.planes[0].width_m, sc.planes[0].height_m);
@@ -383,5 +368,26 @@ HeldoutSummary generateHeldoutSequence(const HeldoutOptions& o) {
   writer.finish(corners, poses, sum.meta_json);
   return sum;
 }
+
+}  // namespace
+}  // namespace heldout_generation
+
+
+cv::Mat drawTextTexture(int width, int height) {
+  // Big, bold letters: seen ~130 px wide, a stroke stays 2-3 px thick, as
+  // text is when someone tracks it (finer print is aliasing, not texture).
+  cv::Mat page(height, width, CV_8UC1, cv::Scalar(235));
+  const char* lines[] = {"invjac", "J+ = dT dX+", "Jurie & Dhome", "PAMI 2002"};
+  const int fonts[] = {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_COMPLEX,
+                       cv::FONT_HERSHEY_TRIPLEX};
+  const double s = width / 640.0;
+  for (int i = 0; i < 4; ++i)
+    cv::putText(page, lines[i], cv::Point(static_cast<int>(24 * s), static_cast<int>((100 + 112 * i) * s)), fonts[i],
+                (i == 0 ? 3.2 : 2.0) * s, cv::Scalar(20), static_cast<int>(std::lround((i == 0 ? 12 : 8) * s)),
+                cv::LINE_AA);
+  return page;
+}
+
+HeldoutSummary generateHeldoutSequence(const HeldoutOptions& o) { return heldout_generation::generate(o); }
 
 }  // namespace invjac

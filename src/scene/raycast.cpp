@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 namespace invjac {
+// Named, so that a unity build does not merge these helpers with other files' anonymous ones.
+namespace raycast_detail {
 namespace {
 
 // A hash of (seed, a, b) to [0, 1): the jitter of one sub-pixel ray. A hash
@@ -75,9 +77,7 @@ double shading(const RaycastLight& light, const Hit& hit) {
   return light.ambient + (1.0 - light.ambient) * cosine * falloff;
 }
 
-}  // namespace
-
-float sampleBicubic(const cv::Mat& image, double x, double y) {
+float bicubic(const cv::Mat& image, double x, double y) {
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   double wx[4], wy[4];
   catmullRom(x - x0, wx);
@@ -93,9 +93,8 @@ float sampleBicubic(const cv::Mat& image, double x, double y) {
   return static_cast<float>(sum);
 }
 
-cv::Mat raycastView(const PinholeCamera& camera, const std::vector<RaycastPlane>& planes,
-                    const std::function<PlanePoses(double)>& poses_at, const RaycastLight& light,
-                    const RaycastOptions& o) {
+cv::Mat render(const PinholeCamera& camera, const std::vector<RaycastPlane>& planes,
+               const std::function<PlanePoses(double)>& poses_at, const RaycastLight& light, const RaycastOptions& o) {
   camera.validate();
   if (o.supersampling < 1 || o.supersampling > 16) throw std::invalid_argument("raycast: supersampling must be in [1, 16]");
   if (o.time_samples < 1 || o.time_samples > 64) throw std::invalid_argument("raycast: time samples must be in [1, 64]");
@@ -137,13 +136,25 @@ cv::Mat raycastView(const PinholeCamera& camera, const std::vector<RaycastPlane>
           continue;
         }
         const RaycastPlane& pl = planes[static_cast<std::size_t>(hit.plane)];
-        const double albedo = sampleBicubic(pl.texture, hit.u, hit.v);
+        const double albedo = bicubic(pl.texture, hit.u, hit.v);
         sum += pl.shaded ? albedo * shading(light, hit) : albedo;
       }
       row[x] = static_cast<float>(sum / rays);
     }
   }
   return out;
+}
+
+}  // namespace
+}  // namespace raycast_detail
+
+
+float sampleBicubic(const cv::Mat& image, double x, double y) { return raycast_detail::bicubic(image, x, y); }
+
+cv::Mat raycastView(const PinholeCamera& camera, const std::vector<RaycastPlane>& planes,
+                    const std::function<PlanePoses(double)>& poses_at, const RaycastLight& light,
+                    const RaycastOptions& options) {
+  return raycast_detail::render(camera, planes, poses_at, light, options);
 }
 
 }  // namespace invjac

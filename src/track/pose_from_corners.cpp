@@ -11,6 +11,8 @@
 #include "invjac/track/track_file.hpp"
 
 namespace invjac {
+// Named, so that a unity build does not merge these helpers with other files' anonymous ones.
+namespace corner_pose_detail {
 namespace {
 
 // Ties between the two IPPE poses: within this factor of reprojection error
@@ -42,6 +44,8 @@ double poseDistance(const Pose& a, const Pose& b) {
 }
 
 }  // namespace
+}  // namespace corner_pose_detail
+
 
 CornerPoseEstimator::CornerPoseEstimator(const PinholeCamera& camera, double width_m, double height_m)
     : camera_(camera), width_m_(width_m), height_m_(height_m) {
@@ -51,6 +55,7 @@ CornerPoseEstimator::CornerPoseEstimator(const PinholeCamera& camera, double wid
 }
 
 std::optional<CornerPose> CornerPoseEstimator::estimate(const Corners& corners, const Pose* previous) const {
+  namespace d = corner_pose_detail;
   for (const auto& p : corners)
     if (!p.allFinite()) return std::nullopt;
   const double hw = 0.5 * width_m_, hh = 0.5 * height_m_;
@@ -69,21 +74,21 @@ std::optional<CornerPose> CornerPoseEstimator::estimate(const Corners& corners, 
   struct Candidate { cv::Mat r, t; Pose pose; double err; };
   std::vector<Candidate> cands;
   for (std::size_t i = 0; i < rvecs.size(); ++i) {
-    const Pose p = toPose(rvecs[i], tvecs[i]);
-    const double err = reprojectionRms(camera_, object, corners, p);
+    const Pose p = d::toPose(rvecs[i], tvecs[i]);
+    const double err = d::reprojectionRms(camera_, object, corners, p);
     if (std::isfinite(err)) cands.push_back({rvecs[i], tvecs[i], p, err});
   }
   if (cands.empty()) return std::nullopt;
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.err < b.err; });
   std::size_t pick = 0;
-  if (previous && cands.size() > 1 && cands[1].err <= kAmbiguityRatio * cands[0].err + kAmbiguityFloorPx &&
-      poseDistance(cands[1].pose, *previous) < poseDistance(cands[0].pose, *previous))
+  if (previous && cands.size() > 1 && cands[1].err <= d::kAmbiguityRatio * cands[0].err + d::kAmbiguityFloorPx &&
+      d::poseDistance(cands[1].pose, *previous) < d::poseDistance(cands[0].pose, *previous))
     pick = 1;
 
   cv::Mat r = cands[pick].r.clone(), t = cands[pick].t.clone();
   cv::solvePnPRefineLM(object, image, K, cv::noArray(), r, t);
-  CornerPose out{toPose(r, t), 0};
-  out.reprojection_px = reprojectionRms(camera_, object, corners, out.cMo);
+  CornerPose out{d::toPose(r, t), 0};
+  out.reprojection_px = d::reprojectionRms(camera_, object, corners, out.cMo);
   // LM never makes the fit worse; if it left the camera's front, keep IPPE's.
   if (!std::isfinite(out.reprojection_px) || out.reprojection_px > cands[pick].err)
     out = {cands[pick].pose, cands[pick].err};
