@@ -103,7 +103,7 @@ nlohmann::ordered_json speed(std::vector<SpeedInput> inputs, const std::vector<s
       printRow(in.name, method, s, is_reference);
       std::fflush(stdout);
     }
-    if (per_frame.count("invjac") && per_frame["invjac"] > 0) {
+    if (per_frame.count("invjac") && per_frame["invjac"] > 0 && per_frame.size() > 1) {
       const double inv = per_frame["invjac"];
       for (const auto& [m, ms] : per_frame)
         if (m != "invjac") js["ratio_" + m + "_over_invjac"] = ms / inv;
