@@ -37,6 +37,8 @@ TEST_P(HeldoutRegression, MeetsRecordedThresholds) {
   const auto gt = readCornerTrack((dir / "groundtruth.csv").string());
   ASSERT_FALSE(gt.empty());
   const int frames = expected.at("frames").get<int>();
+  // Learning is slow under the sanitizers: two sequences stand for the set there.
+  if (testing::sanitized() && !expected.at("under_sanitizers").get<bool>()) GTEST_SKIP() << "not under the sanitizers";
   for (const auto& run : expected.at("runs")) {
     ASSERT_EQ(run.at("method").get<std::string>(), "invjac");
     LearnConfig learn;
