@@ -11,6 +11,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -28,6 +30,8 @@
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/overlay.hpp"
+#include "invjac/track/pose_from_corners.hpp"
+#include "invjac/scene/sequence.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/sequence_defaults.hpp"
 #include "invjac/track/summary_io.hpp"
@@ -166,7 +170,9 @@ void addOptions(CLI::App& app, Args& a) {
                  "homography (8 corner displacements) or pose (6-DOF; needs --camera and --target-size)")
       ->check(CLI::IsMember({"homography", "pose"}))
       ->type_name("WARP");
-  app.add_option("--camera", a.camera_path, "camera.json (pose warp; default for a sequence folder: its camera.json)")
+  app.add_option("--camera", a.camera_path,
+                 "camera.json (pose warp; default for a sequence folder: its camera.json). With a corner track, "
+                 "given with or without --target-size: the track file also gets the pose per frame")
       ->type_name("FILE");
   app.add_option("--target-size", a.target_size,
                  "W_M,H_M target size in metres, both > 0 (pose warp; default: the sequence's target.json)")
@@ -308,16 +314,17 @@ std::optional<std::vector<TrackRow>> groundTruth(const Args& a, const std::strin
   }
 }
 
-// The pose warp's camera and target size, from the options or the sequence folder.
-void setPoseGeometry(const Args& a, const std::string& folder, const cv::Size& frame_size, LearnConfig& learn) {
-  if (a.method != "invjac") throw std::invalid_argument("--warp pose is available with --method invjac only");
+// Camera and target size, from the options or the sequence folder; `what`
+// names the feature that needs them in the error messages.
+std::pair<PinholeCamera, std::array<double, 2>> poseGeometry(const Args& a, const std::string& folder,
+                                                             const cv::Size& frame_size, const std::string& what) {
   const std::string camera_path = a.camera_path.empty() ? sequenceCameraPath(folder) : a.camera_path;
-  if (camera_path.empty()) throw std::invalid_argument("--warp pose needs --camera camera.json");
-  learn.camera = loadCameraJson(camera_path);
+  if (camera_path.empty()) throw std::invalid_argument(what + " needs --camera camera.json");
+  const PinholeCamera camera = loadCameraJson(camera_path);
   // Intrinsics are in pixels of one image size: another size would be used silently wrong.
-  if (learn.camera.width != frame_size.width || learn.camera.height != frame_size.height)
-    throw std::invalid_argument(camera_path + ": the camera is " + std::to_string(learn.camera.width) + "x" +
-                                std::to_string(learn.camera.height) + " but the frames are " +
+  if (camera.width != frame_size.width || camera.height != frame_size.height)
+    throw std::invalid_argument(camera_path + ": the camera is " + std::to_string(camera.width) + "x" +
+                                std::to_string(camera.height) + " but the frames are " +
                                 std::to_string(frame_size.width) + "x" + std::to_string(frame_size.height) +
                                 "; calibrate at the frames' size or scale the intrinsics");
   std::array<double, 2> wh{};
@@ -328,10 +335,27 @@ void setPoseGeometry(const Args& a, const std::string& folder, const cv::Size& f
   } else if (const auto from_folder = sequenceTargetSize(folder)) {
     wh = *from_folder;
   } else {
-    throw std::invalid_argument("--warp pose needs --target-size W_M,H_M");
+    throw std::invalid_argument(what + " needs --target-size W_M,H_M");
   }
+  return {camera, wh};
+}
+
+// The pose warp's camera and target size.
+void setPoseGeometry(const Args& a, const std::string& folder, const cv::Size& frame_size, LearnConfig& learn) {
+  if (a.method != "invjac") throw std::invalid_argument("--warp pose is available with --method invjac only");
+  const auto [camera, wh] = poseGeometry(a, folder, frame_size, "--warp pose");
+  learn.camera = camera;
   learn.target_width_m = wh[0];
   learn.target_height_m = wh[1];
+}
+
+// A corner track (homography warp or a baseline) writes the pose per frame
+// when --camera or --target-size is given (the other may come from the
+// sequence folder).
+std::optional<CornerPoseEstimator> poseOutput(const Args& a, const std::string& folder, const cv::Size& frame_size) {
+  if (a.warp_name == "pose" || (a.camera_path.empty() && a.target_size.empty())) return std::nullopt;
+  const auto [camera, wh] = poseGeometry(a, folder, frame_size, "the pose output");
+  return CornerPoseEstimator(camera, wh[0], wh[1]);
 }
 
 LearnConfig learnConfig(const Args& a, const std::string& folder, const cv::Size& frame_size) {
@@ -380,9 +404,11 @@ void printSummary(std::FILE* out, const TrackSummary& s, const std::string& outp
   std::fprintf(out, "\nlearning %.1f ms; tracking %.4f ms/frame mean, %.4f median\n", s.learn_ms, s.ms_per_frame_mean,
               s.ms_per_frame_median);
   if (s.has_gt)
-    std::fprintf(out, "corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px\n",
-                s.corner_error_mean_px, s.corner_error_median_px, s.corner_error_max_px, 100.0 * s.share_under_5px,
-                s.gt_frames);
+    std::fprintf(out,
+                 "corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px; %d "
+                 "reported ok while over 5 px off\n",
+                 s.corner_error_mean_px, s.corner_error_median_px, s.corner_error_max_px, 100.0 * s.share_under_5px,
+                 s.gt_frames, s.silent_failures);
   if (s.frames == 0)
     std::fprintf(out, "no track written\n");
   else
@@ -405,6 +431,7 @@ int run(int argc, char** argv) {
   const std::optional<std::vector<TrackRow>> gt = groundTruth(a, folder);
   const Corners init_corners = initialCorners(a, selected, gt, source.firstIndex());
   const LearnConfig learn = learnConfig(a, folder, source.size());
+  const std::optional<CornerPoseEstimator> pose_output = poseOutput(a, folder, source.size());
 
   std::unique_ptr<FrameTracker> inner;
   HyperplaneTracker* hyper = nullptr;
@@ -427,6 +454,7 @@ int run(int argc, char** argv) {
   ropts.output = a.output;
   ropts.max_frames = a.max_frames;
   ropts.progress = !a.quiet;
+  ropts.pose = pose_output ? &*pose_output : nullptr;
   bool saved = false;
   ropts.on_frame = [&](const cv::Mat& frame, const TrackRow& row, const TrackRow* g) {
     if (!saved && hyper && !a.save_model.empty()) {  // right after learning, before any tracking
@@ -444,8 +472,9 @@ int run(int argc, char** argv) {
     }
   };
   TrackSummary s;
+  std::vector<TrackRow> rows;
   try {
-    s = runTracking(source, tracker, init_corners, gt ? &*gt : nullptr, ropts);
+    s = runTracking(source, tracker, init_corners, gt ? &*gt : nullptr, ropts, &rows);
   } catch (const Interrupted& e) {
     // Stopped while learning: no track and no overlay, but the summary (and
     // --json) still says what happened, as `timeout -s INT` users expect.
@@ -462,15 +491,33 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "invjac-track: stopped from the window after %d frames\n", s.frames);
   }
   if (overlay_writer) overlay_writer->finish();  // the video replaces the previous one only now
+  // A pose track of a sequence folder with poses.csv: its pose error.
+  std::optional<PoseTrackError> pose_error;
+  if (pose_output && !rows.empty() && !folder.empty() && fs::exists(fs::path(folder) / "poses.csv"))
+    pose_error = comparePoses(rows, readPosesCsv((fs::path(folder) / "poses.csv").string()));
 
   // With the track on the standard output, everything else goes to stderr.
   std::FILE* out = isStdoutPath(a.output) ? stderr : stdout;
   printSummary(out, s, a.output);
+  if (pose_error)
+    std::fprintf(out,
+                 "pose error (poses.csv): translation mean %.4f m, max %.4f m; rotation mean %.3f deg, max %.3f deg; "
+                 "%d frames without a pose\n",
+                 pose_error->translation_mean_m, pose_error->translation_max_m, pose_error->rotation_mean_deg,
+                 pose_error->rotation_max_deg, pose_error->without_pose);
   if (a.json) {
     nlohmann::json j = toJson(s);
     j["warp"] = a.warp_name;
     j["refine"] = a.refine;
     if (a.show) j["stopped_by_user"] = stopped_by_user;
+    j["pose_columns"] = pose_output.has_value();
+    if (pose_error) {
+      j["pose_error_translation_mean_m"] = pose_error->translation_mean_m;
+      j["pose_error_translation_max_m"] = pose_error->translation_max_m;
+      j["pose_error_rotation_mean_deg"] = pose_error->rotation_mean_deg;
+      j["pose_error_rotation_max_deg"] = pose_error->rotation_max_deg;
+      j["frames_without_pose"] = pose_error->without_pose;
+    }
     std::fprintf(out, "%s\n", j.dump(2).c_str());
   }
   if (s.interrupted) {

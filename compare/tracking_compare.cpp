@@ -67,6 +67,7 @@ std::vector<int> overlayIndices(const std::vector<int>& wanted, int n, bool scal
 struct SequenceRun {
   std::map<std::string, std::vector<TrackRow>> rows;  // per method
   std::map<std::string, TrackSummary> summaries;
+  std::map<std::string, std::string> errors;  // methods that refused the sequence, why
   std::vector<cv::Mat> overlay_frames;
   std::vector<int> overlay_numbers;
 };
@@ -102,11 +103,19 @@ SequenceRun runSequence(const std::string& name, const std::string& spec, const 
       ++index;
     };
     std::vector<TrackRow> rows;
-    run.summaries[m] = runTracking(source, *tracker, init, gt, ro, &rows);
+    try {
+      run.summaries[m] = runTracking(source, *tracker, init, gt, ro, &rows);
+    } catch (const std::exception& e) {
+      // A method that cannot start on a sequence (a template it cannot
+      // learn) is a result of the comparison, not its end.
+      run.errors[m] = e.what();
+      std::fprintf(stderr, "  %-14s %-14s refused: %s\n", name.c_str(), m.c_str(), e.what());
+      continue;
+    }
     run.rows[m] = rows;
-    std::fprintf(stderr, "  %-14s %-14s lost %3d  mean err %8.3f px  %.3f ms/frame\n", name.c_str(), m.c_str(),
-                 run.summaries[m].lost_frames, run.summaries[m].corner_error_mean_px,
-                 run.summaries[m].ms_per_frame_mean);
+    std::fprintf(stderr, "  %-14s %-14s lost %3d  silent %3d  mean err %8.3f px  %.3f ms/frame\n", name.c_str(),
+                 m.c_str(), run.summaries[m].lost_frames, run.summaries[m].silent_failures,
+                 run.summaries[m].corner_error_mean_px, run.summaries[m].ms_per_frame_mean);
   }
   return run;
 }
@@ -118,7 +127,7 @@ void writeOverlay(const std::string& path, const std::string& title, const Seque
     for (int f : run.overlay_numbers) g.quads.push_back((*gt)[static_cast<std::size_t>(f)].corners), g.ok.push_back(true);
   std::vector<QuadLayer> layers;
   for (const std::string& m : trackingMethodNames()) {
-    if (!inOverlay(m)) continue;
+    if (!inOverlay(m) || !run.rows.count(m)) continue;
     QuadLayer l{m, methodStyle(m).color, {}, {}};
     const auto& rows = run.rows.at(m);
     for (int f : run.overlay_numbers) {
@@ -242,6 +251,7 @@ void addAgreement(json& jm, const std::vector<TrackRow>& rows, const std::vector
   jm["agreement_max_px"] = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
   jm["agreement_share_under_5px"] = d.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(d.size());
   jm["ok_but_over_5px"] = silent;
+  jm["silent_failures"] = silent;  // the name the bench and the sequence tables use
 }
 
 // Overlay panels: the first frame, the frame where a method is farthest
@@ -293,18 +303,21 @@ json runTrackingComparison(const TrackingCompareOptions& o) {
   json j = {{"methods", trackingMethodNames()}, {"sequences", json::object()}};
   CsvTable table;
   table.header = {"sequence", "method", "frames", "lost_frames", "first_lost_frame", "corner_error_mean_px",
-                  "corner_error_median_px", "share_under_5px", "ms_per_frame_mean", "learn_ms"};
+                  "corner_error_median_px", "corner_error_max_px", "share_under_5px", "silent_failures",
+                  "ms_per_frame_mean", "learn_ms"};
   for (const std::string& folder : o.datasets) {
     const std::string name = fs::path(folder).filename().string();
     const std::vector<TrackRow> gt = readCornerTrack(folder + "/groundtruth.csv");
     if (gt.empty()) throw std::runtime_error(folder + ": empty ground truth");
     const SequenceRun run = runSequence(name, folder, gt.front().corners, &gt, o, false);
     json js = json::object();
+    for (const auto& [m, why] : run.errors) js[m] = {{"method", m}, {"error", why}};
     for (const auto& [m, s] : run.summaries) {
       js[m] = toJson(s);
       table.rows.push_back({name, m, std::to_string(s.frames), std::to_string(s.lost_frames),
                             std::to_string(s.first_lost_frame), formatNumber(s.corner_error_mean_px),
-                            formatNumber(s.corner_error_median_px), formatNumber(s.share_under_5px),
+                            formatNumber(s.corner_error_median_px), formatNumber(s.corner_error_max_px),
+                            formatNumber(s.share_under_5px), std::to_string(s.silent_failures),
                             formatNumber(s.ms_per_frame_mean), formatNumber(s.learn_ms)});
     }
     j["sequences"][name] = js;
