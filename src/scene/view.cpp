@@ -56,6 +56,7 @@ struct ViewMap {
   double tex_w, tex_h;
   const std::vector<cv::Mat>* levels;
   bool antialias;
+  bool continuous;
   float background;
   const cv::Mat* background_image;  // CV_32F or empty
 
@@ -79,15 +80,32 @@ struct ViewMap {
     const double dudy = (g[1] - u * g[7]) * inv, dvdy = (g[4] - v * g[7]) * inv;
     const double lx2 = dudx * dudx + dvdx * dvdx, ly2 = dudy * dudy + dvdy * dvdy;
     const double major2 = std::max(lx2, ly2);
-    if (major2 <= 1.0) return bilinearClamped(lv[0], u, v);  // magnified: no filtering needed
-    // Anisotropic: up to kMaxTaps trilinear taps along the footprint's major
-    // axis, each filtering a square of the minor axis' size.
     const double minor2 = std::max(std::min(lx2, ly2), 1e-300);
-    const int taps = std::min(kMaxTaps, static_cast<int>(std::ceil(std::sqrt(major2 / minor2) - 1e-9)));
+    const double au = lx2 >= ly2 ? dudx : dudy, av = lx2 >= ly2 ? dvdx : dvdy;
+    if (!continuous) {
+      if (major2 <= 1.0) return bilinearClamped(lv[0], u, v);  // magnified: no filtering needed
+      // Anisotropic: up to kMaxTaps trilinear taps along the footprint's major
+      // axis, each filtering a square of the minor axis' size.
+      const int taps = std::min(kMaxTaps, static_cast<int>(std::ceil(std::sqrt(major2 / minor2) - 1e-9)));
+      return alongMajorAxis(taps, major2, u, v, au, av);
+    }
+    // Continuous in the pose: the tap count follows the anisotropy r through
+    // a blend of floor(r) and floor(r) + 1 taps, and magnified footprints go
+    // through the same filter (its levels clamp to the texture itself).
+    const double r = std::sqrt(major2 / minor2);
+    if (r >= kMaxTaps) return alongMajorAxis(kMaxTaps, major2, u, v, au, av);
+    const int n = std::max(1, static_cast<int>(r));
+    const auto w = static_cast<float>(r - n);
+    const float lo = alongMajorAxis(n, major2, u, v, au, av);
+    if (w == 0.0f) return lo;
+    return lo + w * (alongMajorAxis(n + 1, major2, u, v, au, av) - lo);
+  }
+
+  // `taps` trilinear taps spread along the footprint's major axis (au, av).
+  float alongMajorAxis(int taps, double major2, double u, double v, double au, double av) const {
     const double tap2 = major2 / (static_cast<double>(taps) * taps);
     const double lambda = 0.5 * std::log2(tap2) + kLodBias;
     if (taps == 1) return trilinear(lambda, u, v);
-    const double au = lx2 >= ly2 ? dudx : dudy, av = lx2 >= ly2 ? dvdx : dvdy;
     float acc = 0;
     for (int i = 0; i < taps; ++i) {
       const double s = (i + 0.5) / taps - 0.5;
@@ -128,6 +146,7 @@ ViewMap makeViewMap(const PinholeCamera& camera, const PlanarTarget& target, con
   m.tex_h = target.texture().rows;
   m.levels = &levels;
   m.antialias = options.antialias;
+  m.continuous = options.continuous_filter;
   m.background = options.background;
   m.background_image = &options.background_image;
   return m;

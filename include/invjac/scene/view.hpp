@@ -29,6 +29,13 @@ struct RenderOptions {
   float background = 128.0f;   // uniform background gray level
   cv::Mat background_image;    // if set (8-bit gray, camera size): used instead
   bool antialias = true;       // filtered (anisotropic trilinear) lookup when minified
+  // The anisotropic filter's tap count jumps where the footprint's
+  // anisotropy crosses an integer, e.g. between a fronto-parallel view
+  // (1 tap) and one tilted by 1e-7 rad (2 taps): 0.4 gray levels RMS on a
+  // lightly smoothed view. Servoing to a fronto-parallel goal needs views
+  // continuous in the pose; this blends the two tap counts instead (same
+  // result at integer anisotropy, so fronto-parallel views are unchanged).
+  bool continuous_filter = false;
 };
 
 // A renderer for one target: owns the texture's mip-map pyramid so many views
