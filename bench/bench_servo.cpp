@@ -39,7 +39,7 @@ void controlLoop(benchmark::State& state, const std::string& method) {
   auto law = makeLaw(method, scenario().context(cacheDirectory()));
   Observation obs = pointObservation(scenario().initialCMo());
   if (const PinholeCamera* cam = law->viewCamera())
-    obs.view = ViewRenderer(*cam, *scenario().target).renderFloat(scenario().initialCMo());
+    obs.view = ViewRenderer(*cam, *scenario().target, servoRenderOptions()).renderFloat(scenario().initialCMo());
   const Eigen::VectorXd x = law->features(obs);
   for (auto _ : state) benchmark::DoNotOptimize(law->control(x, obs));
 }
@@ -54,17 +54,17 @@ void BM_Features_JPlusIntensity(benchmark::State& state) {
   Progress::setEnabled(false);
   auto law = makeLaw("jplus-intensity", scenario().context(cacheDirectory()));
   Observation obs;
-  obs.view = ViewRenderer(*law->viewCamera(), *scenario().target).renderFloat(scenario().initialCMo());
+  obs.view = ViewRenderer(*law->viewCamera(), *scenario().target, servoRenderOptions()).renderFloat(scenario().initialCMo());
   for (auto _ : state) benchmark::DoNotOptimize(law->features(obs));
 }
 
 void BM_Render_WorkingView(benchmark::State& state) {
-  const ViewRenderer r(downscaledCamera(scenario().camera, 2), *scenario().target);
+  const ViewRenderer r(downscaledCamera(scenario().camera, 2), *scenario().target, servoRenderOptions());
   for (auto _ : state) benchmark::DoNotOptimize(r.renderFloat(scenario().initialCMo()));
 }
 
 void BM_Render_FullView(benchmark::State& state) {
-  const ViewRenderer r(scenario().camera, *scenario().target);
+  const ViewRenderer r(scenario().camera, *scenario().target, servoRenderOptions());
   for (auto _ : state) benchmark::DoNotOptimize(r.renderFloat(scenario().initialCMo()));
 }
 

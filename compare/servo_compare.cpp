@@ -129,8 +129,6 @@ Scenario vispKlimtScenario(const std::string& texture_path) {
   sc.desired_cMo = Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 1.0));
   const Pose initial = Pose::fromThetaU(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(15, -5, 20) * kDegree);
   sc.initial_displacement = sc.desired_cMo * initial.inverse();  // cdMc, so initialCMo() == initial
-  sc.max_rotation_deg = 30;
-  sc.max_translation_m = 0.3;
   sc.validate();
   return sc;
 }

@@ -93,7 +93,7 @@ class VispLuminanceLaw : public ServoLaw {
     d->cam.initPersProjWithoutDistortion(c.fx, c.fy, c.cx, c.cy);
     d->Z = context.desired_cMo.translation().z();
     if (!(d->Z > 0)) throw std::invalid_argument("ViSP photometric law: the target centre is not in front of the camera");
-    const ViewRenderer renderer(c, *context.target);
+    const ViewRenderer renderer(c, *context.target, servoRenderOptions());
     vpImage<unsigned char> Id;
     toVispImage(renderer.render(context.desired_cMo), Id);
     d->sId.init(Id.getHeight(), Id.getWidth(), d->Z);

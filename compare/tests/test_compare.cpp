@@ -138,7 +138,7 @@ TEST(VispServo, PhotometricLawConvergesFromASmallDisplacement) {
   EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " t " << r.final_translation_error_m << " r "
                            << r.final_rotation_error_deg;
   // At the goal the error image is zero and so is the twist.
-  const ViewRenderer renderer(sc.camera, *sc.target);
+  const ViewRenderer renderer(sc.camera, *sc.target, servoRenderOptions());
   Observation at_goal = observe(*sc.target, sc.camera, sc.desired_cMo);
   at_goal.view = renderer.renderFloat(sc.desired_cMo);
   std::unique_ptr<ServoLaw> fresh = law->clone();

@@ -1,5 +1,6 @@
 #include "invjac/servo/intensity_features.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -17,11 +18,48 @@ PinholeCamera downscaledCamera(const PinholeCamera& camera, int downscale) {
                        camera.width / downscale, camera.height / downscale);
 }
 
+namespace {
+
+// Radius (normalized units) of the largest disc about the principal point
+// inside the image, `margin` pixels from its edges: a sample within it stays
+// in the image whatever the roll.
+double rollRadius(const PinholeCamera& c, double margin) {
+  const double left = (c.cx + 0.5 - margin) / c.fx, right = (c.width - 0.5 - margin - c.cx) / c.fx;
+  const double top = (c.cy + 0.5 - margin) / c.fy, bottom = (c.height - 0.5 - margin - c.cy) / c.fy;
+  return std::max(0.0, std::min(std::min(left, right), std::min(top, bottom)));
+}
+
+// Cuts the target-plane box [u0, u1] x [v0, v1] to the bounding box of the
+// image corners back-projected onto the target plane, when every corner's
+// ray meets the plane in front of the camera (otherwise the image sees the
+// plane up to its horizon and the box is kept).
+void visibleTargetBox(const PinholeCamera& c, const Pose& cMo, double* u0, double* u1, double* v0, double* v1) {
+  const Eigen::Matrix3d Rt = cMo.rotation().transpose();
+  const Eigen::Vector3d o = -(Rt * cMo.translation());  // camera centre in target coordinates
+  double bu0 = 1e300, bu1 = -1e300, bv0 = 1e300, bv1 = -1e300;
+  for (const Eigen::Vector2d& px : {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(c.width - 0.5, -0.5),
+                                   Eigen::Vector2d(c.width - 0.5, c.height - 0.5), Eigen::Vector2d(-0.5, c.height - 0.5)}) {
+    const Eigen::Vector2d q = c.pixelToNormalized(px);
+    const Eigen::Vector3d d = Rt * Eigen::Vector3d(q.x(), q.y(), 1.0);  // ray direction in target coordinates
+    if (std::abs(d.z()) < 1e-12) return;
+    const double s = -o.z() / d.z();
+    if (!(s > 0)) return;
+    const Eigen::Vector3d p = o + s * d;
+    bu0 = std::min(bu0, p.x()), bu1 = std::max(bu1, p.x()), bv0 = std::min(bv0, p.y()), bv1 = std::max(bv1, p.y());
+  }
+  // An empty intersection (target out of view) keeps the box: the caller
+  // then finds no sample in the image and says so.
+  if (std::max(*u0, bu0) >= std::min(*u1, bu1) || std::max(*v0, bv0) >= std::min(*v1, bv1)) return;
+  *u0 = std::max(*u0, bu0), *u1 = std::min(*u1, bu1), *v0 = std::max(*v0, bv0), *v1 = std::min(*v1, bv1);
+}
+
+}  // namespace
+
 std::string IntensityLayout::describe() const {
   std::ostringstream s;
   s.precision(17);
   s << "grid=" << grid << ";region=" << region_scale << ";disc=" << disc << ";blur=" << blur_sigma_px
-    << ";normalize=" << normalize;
+    << ";normalize=" << normalize << ";roll_disc=" << roll_disc << ";visible_grid=1";
   return s.str();
 }
 
@@ -33,24 +71,33 @@ IntensityFeatures::IntensityFeatures(const PinholeCamera& camera, const PlanarTa
     throw std::invalid_argument("intensity layout: blur sigma must be finite and non-negative");
   if (!(layout.region_scale > 0) || layout.region_scale > 1)
     throw std::invalid_argument("intensity layout: region_scale must be in (0, 1]");
-  // Grid in target-plane coordinates, projected through the desired pose.
+  // Grid in target-plane coordinates over the visible part of the target
+  // region, projected through the desired pose.
   const double hw = 0.5 * target.widthMetres() * layout.region_scale;
   const double hh = 0.5 * target.heightMetres() * layout.region_scale;
+  double u0 = -hw, u1 = hw, v0 = -hh, v1 = hh;
+  visibleTargetBox(camera, desired_cMo, &u0, &u1, &v0, &v1);
+  const double margin = 1.0;  // pixels from the image edge
+  const double r_roll = rollRadius(camera, margin);
   for (int i = 0; i < layout.grid; ++i) {
     for (int j = 0; j < layout.grid; ++j) {
-      const double u = -1.0 + 2.0 * (j + 0.5) / layout.grid;
-      const double v = -1.0 + 2.0 * (i + 0.5) / layout.grid;
-      if (layout.disc && u * u + v * v > 1.0) continue;
-      const Eigen::Vector3d Xc = desired_cMo * Eigen::Vector3d(u * hw, v * hh, 0.0);
+      const double a = (j + 0.5) / layout.grid, b = (i + 0.5) / layout.grid;
+      const double x = u0 + a * (u1 - u0), y = v0 + b * (v1 - v0);
+      if (layout.disc && (x * x) / (hw * hw) + (y * y) / (hh * hh) > 1.0) continue;
+      const Eigen::Vector3d Xc = desired_cMo * Eigen::Vector3d(x, y, 0.0);
       if (!(Xc.z() > 0)) throw std::invalid_argument("intensity layout: target behind the camera at the desired pose");
       const Eigen::Vector2d p = camera.project(Xc);
-      if (!camera.contains(p, 1.0)) continue;
+      if (!camera.contains(p, margin)) continue;
+      const Eigen::Vector2d q = camera.pixelToNormalized(p);
+      if (layout.roll_disc && q.norm() > r_roll) continue;
       points_.push_back(p);
-      normalized_.push_back(camera.pixelToNormalized(p));
+      normalized_.push_back(q);
     }
   }
   if (points_.size() < 4)
     throw std::invalid_argument("intensity layout: the target is not in view at the desired pose");
+  roll_safe_ = true;
+  for (const auto& q : normalized_) roll_safe_ = roll_safe_ && q.norm() <= r_roll;
 }
 
 cv::Mat IntensityFeatures::smooth(const cv::Mat& view) const {

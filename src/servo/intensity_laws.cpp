@@ -1,5 +1,6 @@
 #include "invjac/servo/intensity_laws.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/interaction.hpp"
 #include "invjac/servo/matrix_cache.hpp"
+#include "invjac/servo/scene_scale.hpp"
 
 namespace invjac {
 namespace {
@@ -53,6 +55,7 @@ IntensityLawOptions defaultIntensityOptions() {
   IntensityStageSpec coarse;
   coarse.layout.grid = 16;
   coarse.layout.blur_sigma_px = 8;
+  coarse.layout.roll_disc = true;  // the roll search reads it rolled
   coarse.max_rotation_deg = 40;
   coarse.max_translation_m = 0.4;
   coarse.samples = 2500;
@@ -69,6 +72,43 @@ IntensityLawOptions defaultIntensityOptions() {
   fine.max_translation_m = 0.05;
   fine.samples = 1500;
   o.stages = {coarse, middle, fine};
+  return o;
+}
+
+IntensityLawOptions intensityOptionsFor(const ServoContext& context) {
+  if (!context.target) throw std::invalid_argument("intensity law: no target");
+  IntensityLawOptions o = defaultIntensityOptions();
+  const IntensityLearningSettings& set = context.intensity;
+  if (set.downscale) o.downscale = *set.downscale;
+  if (set.roll_hypotheses) o.roll_hypotheses = *set.roll_hypotheses;
+  // The paper's ranges and smoothing, scaled to the scene: translations by
+  // depth and apparent size, blur by the visible target's size in working
+  // pixels (image motions scale with it), so every stage meets the same
+  // relative motions and smoothing as on the paper's scene.
+  const SceneScale scale = sceneScale(context.camera, *context.target, context.desired_cMo);
+  const double kt = scale.translationFactor(true);
+  const double kp = scale.pixelFactor(scale.focal_px / o.downscale);
+  for (IntensityStageSpec& st : o.stages) {
+    st.max_translation_m *= kt;
+    st.layout.blur_sigma_px *= kp;
+  }
+  if (!set.stages.empty()) {
+    std::vector<IntensityStageSpec> stages;
+    for (std::size_t k = 0; k < set.stages.size(); ++k) {
+      IntensityStageSpec st = o.stages[std::min(k, o.stages.size() - 1)];
+      st.layout.roll_disc = k == 0;
+      const IntensityStageSettings& g = set.stages[k];
+      if (g.samples) st.samples = *g.samples;
+      if (g.grid) st.layout.grid = *g.grid;
+      if (g.blur_px) st.layout.blur_sigma_px = *g.blur_px;
+      if (g.max_rotation_deg) st.max_rotation_deg = *g.max_rotation_deg;
+      if (g.max_translation_m) st.max_translation_m = *g.max_translation_m;
+      if (g.max_roll_deg) st.max_roll_deg = *g.max_roll_deg;
+      if (g.ridge) st.ridge = *g.ridge;
+      stages.push_back(st);
+    }
+    o.stages = std::move(stages);
+  }
   return o;
 }
 
@@ -97,7 +137,7 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   std::vector<cv::Mat> smoothed(stages_.size());
   for (std::size_t k = 0; k < stages_.size(); ++k) smoothed[k] = stages_[k].features->smooth(obs.view);
   roll_ = 0;
-  if (roll_hypotheses_ > 1) {
+  if (roll_hypotheses_ > 1 && stages_[0].features->rollSafe()) {
     const double unrolled = (stages_[0].features->sample(smoothed[0]) - stages_[0].x_star).squaredNorm();
     double best = roll_preference_ * unrolled;
     for (int h = 1; h < roll_hypotheses_; ++h) {
@@ -111,7 +151,10 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   Eigen::VectorXd x(total);
   Eigen::Index at = 0;
   for (std::size_t k = 0; k < stages_.size(); ++k) {
-    const Eigen::VectorXd xk = stages_[k].features->sample(smoothed[k], roll_);
+    // A grid that would leave the image when rolled is read unrolled; control()
+    // does not use it while a roll hypothesis is in charge.
+    const bool rolled = roll_ != 0 && stages_[k].features->rollSafe();
+    const Eigen::VectorXd xk = stages_[k].features->sample(smoothed[k], rolled ? roll_ : 0.0);
     x.segment(at, xk.size()) = xk;
     at += xk.size();
   }
@@ -123,6 +166,7 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   Vector6d d = Vector6d::Zero();
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const Stage& s = stages_[k];
+    if (k > 0 && roll_ != 0 && !s.features->rollSafe()) break;  // its features are not the rolled camera's
     const Eigen::Index m = s.x_star.size();
     const Eigen::VectorXd e = x.segment(at, m) - s.x_star;
     at += m;
@@ -174,7 +218,7 @@ Prepared prepare(const ServoContext& context, const IntensityLawOptions& options
   if (!context.target) throw std::invalid_argument("intensity law: no target");
   Prepared p;
   p.camera = downscaledCamera(context.camera, options.downscale);
-  p.renderer = std::make_shared<ViewRenderer>(p.camera, *context.target);
+  p.renderer = std::make_shared<ViewRenderer>(p.camera, *context.target, servoRenderOptions());
   p.depth = planeDepth(context.desired_cMo, 0, 0);
   return p;
 }
@@ -199,7 +243,7 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
-    const std::string key = "jplus-intensity-v2;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
+    const std::string key = "jplus-intensity-v3;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
                             describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
                             spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
                             ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(context.seed) +

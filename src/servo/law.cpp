@@ -9,6 +9,12 @@
 
 namespace invjac {
 
+RenderOptions servoRenderOptions() {
+  RenderOptions o;
+  o.continuous_filter = true;
+  return o;
+}
+
 const std::vector<std::string>& methodNames() {
   static const std::vector<std::string> names = {"jplus-intensity", "jplus-points", "ibvs-current",
                                                  "ibvs-desired",    "ibvs-mean",    "photometric"};
@@ -25,17 +31,14 @@ std::string knownMethods() {
 
 std::unique_ptr<ServoLaw> makeLaw(const std::string& method, const ServoContext& context) {
   if (method == "jplus-points") {
-    PointsLearning learning;
-    learning.samples = context.samples;
-    learning.distribution = defaultPointsDistribution(context);
-    return std::make_unique<JPlusPointsLaw>(context, learning);
+    return std::make_unique<JPlusPointsLaw>(context, defaultPointsLearning(context));
   }
   if (method == "ibvs-current") return std::make_unique<IbvsLaw>(context, IbvsLaw::Matrix::Current);
   if (method == "ibvs-desired") return std::make_unique<IbvsLaw>(context, IbvsLaw::Matrix::Desired);
   if (method == "ibvs-mean") return std::make_unique<IbvsLaw>(context, IbvsLaw::Matrix::Mean);
-  if (method == "jplus-intensity") return makeJPlusIntensityLaw(context, defaultIntensityOptions());
+  if (method == "jplus-intensity") return makeJPlusIntensityLaw(context, intensityOptionsFor(context));
   if (method == "photometric") {
-    IntensityLawOptions options = defaultIntensityOptions();
+    IntensityLawOptions options = intensityOptionsFor(context);
     options.roll_hypotheses = 0;
     return makePhotometricLaw(context, options);
   }

@@ -29,9 +29,9 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
   r.learn_ms = law.learnMilliseconds();
   law.reset();
   std::unique_ptr<ViewRenderer> renderer;
-  if (const PinholeCamera* vc = law.viewCamera()) renderer = std::make_unique<ViewRenderer>(*vc, target);
+  if (const PinholeCamera* vc = law.viewCamera()) renderer = std::make_unique<ViewRenderer>(*vc, target, servoRenderOptions());
   std::unique_ptr<ViewRenderer> full_renderer;
-  if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target);
+  if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target, servoRenderOptions());
   const double rot_tol = options.converged_rotation_deg * kDegree;
   Pose cMo = initial_cMo;
   int still = 0;

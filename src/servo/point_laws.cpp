@@ -6,6 +6,7 @@
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/jacobian.hpp"
 #include "invjac/servo/interaction.hpp"
+#include "invjac/servo/scene_scale.hpp"
 
 namespace invjac {
 
@@ -34,18 +35,31 @@ Eigen::VectorXd observedCorners(const PinholeCamera& camera, const Observation& 
 }
 
 DisplacementDistribution defaultPointsDistribution(const ServoContext& context) {
+  if (!context.target) throw std::invalid_argument("jplus-points: no target");
+  const PointsLearningSettings& set = context.points;
+  const SceneScale scale = sceneScale(context.camera, *context.target, context.desired_cMo);
   DisplacementDistribution d;
   d.shape = DisplacementDistribution::Shape::Ball;
   d.centre = DisplacementDistribution::Centre::Target;
-  d.max_rotation_rad = context.max_rotation_rad;
-  d.max_translation_m = context.max_translation_m;
+  // 50° and 1 m on the paper's scene; translations follow the scene (the
+  // corners are seen even outside the image, so the whole target counts).
+  d.max_rotation_rad = set.max_rotation_deg.value_or(50.0) * kDegree;
+  d.max_translation_m = set.max_translation_m.value_or(1.0 * scale.translationFactor(false));
   // One draw in ten also rolls about the optical axis over the full circle:
   // this is what lets the single J⊕ reach the paper's 160° and 180° (see
   // docs/servo.md); a pure ball fails at 180°, a box everywhere.
   d.max_roll_rad = kPi;
-  d.roll_fraction = 0.1;
-  d.target_depth_m = planeDepth(context.desired_cMo, 0, 0);
+  d.roll_fraction = set.roll_fraction.value_or(0.1);
+  d.target_depth_m = scale.depth_m;
   return d;
+}
+
+PointsLearning defaultPointsLearning(const ServoContext& context) {
+  PointsLearning l;
+  l.samples = context.points.samples.value_or(1000);
+  l.distribution = defaultPointsDistribution(context);
+  l.ridge = context.points.ridge.value_or(0.0);
+  return l;
 }
 
 JPlusPointsLaw::JPlusPointsLaw(const ServoContext& context, const PointsLearning& learning)

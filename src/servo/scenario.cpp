@@ -1,6 +1,8 @@
 #include "invjac/servo/scenario.hpp"
 
 #include <cmath>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "invjac/core/angles.hpp"
@@ -19,20 +21,56 @@ void checkPose(const Pose& p, const std::string& what) {
   if (!p.rotation().allFinite() || !p.translation().allFinite())
     throw std::invalid_argument("scenario: " + what + " is not finite");
 }
+template <typename T>
+void checkRange(const std::optional<T>& v, T lo, T hi, const std::string& what) {
+  if (!v) return;
+  if (!std::isfinite(static_cast<double>(*v)) || *v < lo || *v > hi) {
+    std::ostringstream s;
+    s << "scenario: " << what << " must be in [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(s.str());
+  }
+}
+void checkNonNegative(const std::optional<double>& v, const std::string& what) {
+  if (v) checkNonNegative(*v, what);
+}
+
+// Upper bounds catch absurd values that would run for hours or exhaust
+// memory (each learning sample renders a view and stores its features).
+void validateLearning(const PointsLearningSettings& p, const IntensityLearningSettings& in) {
+  checkRange(p.samples, 7, 100000, "learning.samples");
+  checkNonNegative(p.max_rotation_deg, "learning.max_rotation_deg");
+  checkRange(p.max_rotation_deg, 0.0, 360.0, "learning.max_rotation_deg");
+  checkNonNegative(p.max_translation_m, "learning.max_translation_m");
+  checkRange(p.roll_fraction, 0.0, 1.0, "learning.roll_fraction");
+  checkNonNegative(p.ridge, "learning.ridge");
+  checkRange(in.downscale, 1, 16, "learning.intensity.downscale");
+  checkRange(in.roll_hypotheses, 0, 360, "learning.intensity.roll_hypotheses");
+  if (in.stages.size() > 8) throw std::invalid_argument("scenario: learning.intensity.stages: at most 8 stages");
+  for (std::size_t k = 0; k < in.stages.size(); ++k) {
+    const IntensityStageSettings& st = in.stages[k];
+    const std::string at = "learning.intensity.stages[" + std::to_string(k) + "].";
+    checkRange(st.samples, 7, 100000, at + "samples");
+    checkRange(st.grid, 2, 64, at + "grid");
+    checkRange(st.blur_px, 0.0, 100.0, at + "blur_px");
+    checkNonNegative(st.max_rotation_deg, at + "max_rotation_deg");
+    checkRange(st.max_rotation_deg, 0.0, 360.0, at + "max_rotation_deg");
+    checkNonNegative(st.max_translation_m, at + "max_translation_m");
+    checkRange(st.max_roll_deg, 0.0, 180.0, at + "max_roll_deg");
+    checkNonNegative(st.ridge, at + "ridge");
+    if (st.max_rotation_deg.value_or(1) == 0 && st.max_translation_m.value_or(1) == 0 && st.max_roll_deg.value_or(0) == 0)
+      throw std::invalid_argument("scenario: " + at.substr(0, at.size() - 1) + ": all ranges are zero");
+  }
+}
+
 }  // namespace
 
 void Scenario::validate() const {
   camera.validate();
   if (!target) throw std::invalid_argument("scenario: no target");
   checkPositive(lambda, "lambda");
-  // Upper bounds catch absurd values that would run for hours or exhaust
-  // memory (each learning sample renders a view and stores its features).
   if (max_iterations < 1 || max_iterations > 1000000)
     throw std::invalid_argument("scenario: max_iterations must be in [1, 1000000]");
-  if (samples < 7 || samples > 100000) throw std::invalid_argument("scenario: learning.samples must be in [7, 100000]");
-  checkNonNegative(max_rotation_deg, "learning.max_rotation_deg");
-  if (max_rotation_deg > 360) throw std::invalid_argument("scenario: learning.max_rotation_deg must be at most 360");
-  checkNonNegative(max_translation_m, "learning.max_translation_m");
+  validateLearning(points, intensity);
   checkPose(desired_cMo, "desired_cMo");
   checkPose(initial_displacement, "initial_displacement");
   const Pose initial = initialCMo();
@@ -50,9 +88,8 @@ ServoContext Scenario::context(const std::string& cache_dir, int threads, bool p
   c.target = target;
   c.desired_cMo = desired_cMo;
   c.lambda = lambda;
-  c.samples = samples;
-  c.max_rotation_rad = max_rotation_deg * kDegree;
-  c.max_translation_m = max_translation_m;
+  c.points = points;
+  c.intensity = intensity;
   c.seed = seed;
   c.cache_dir = cache_dir;
   c.threads = threads;

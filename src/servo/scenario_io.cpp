@@ -3,7 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "invjac/core/angles.hpp"
 #include "invjac/core/atomic_file.hpp"
@@ -37,6 +39,56 @@ Pose pose(const json& j, const std::string& where, const Pose& fallback) {
   if (j.contains("translation_m")) t = vector3(j["translation_m"], where + ".translation_m");
   if (j.contains("rotation_thetau_deg")) r = vector3(j["rotation_thetau_deg"], where + ".rotation_thetau_deg") * kDegree;
   return Pose::fromThetaU(t, r);
+}
+
+template <typename T>
+void optionalField(const json& j, const char* key, const std::string& where, std::optional<T>& out) {
+  if (!j.contains(key)) return;
+  const std::string what = where + "." + key;
+  if constexpr (std::is_same_v<T, int>) out = integer(j[key], what);
+  else out = number(j[key], what);
+}
+
+IntensityStageSettings stageSettings(const json& j, const std::string& where) {
+  checkKeys(j, where, {"samples", "grid", "blur_px", "max_rotation_deg", "max_translation_m", "max_roll_deg", "ridge"});
+  IntensityStageSettings st;
+  optionalField(j, "samples", where, st.samples);
+  optionalField(j, "grid", where, st.grid);
+  optionalField(j, "blur_px", where, st.blur_px);
+  optionalField(j, "max_rotation_deg", where, st.max_rotation_deg);
+  optionalField(j, "max_translation_m", where, st.max_translation_m);
+  optionalField(j, "max_roll_deg", where, st.max_roll_deg);
+  optionalField(j, "ridge", where, st.ridge);
+  return st;
+}
+
+// The "learning" block: jplus-points at the top level (as before the
+// cascade could be set), the intensity cascade under "intensity". Range
+// checks are Scenario::validate's.
+void readLearning(const json& l, Scenario& s) {
+  checkKeys(l, "learning", {"samples", "max_rotation_deg", "max_translation_m", "roll_fraction", "ridge", "seed", "intensity"});
+  optionalField(l, "samples", "learning", s.points.samples);
+  optionalField(l, "max_rotation_deg", "learning", s.points.max_rotation_deg);
+  optionalField(l, "max_translation_m", "learning", s.points.max_translation_m);
+  optionalField(l, "roll_fraction", "learning", s.points.roll_fraction);
+  optionalField(l, "ridge", "learning", s.points.ridge);
+  if (l.contains("seed")) {
+    const int seed = integer(l["seed"], "learning.seed");
+    if (seed < 0) throw std::invalid_argument("scenario: 'learning.seed' must be non-negative");
+    s.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (!l.contains("intensity")) return;
+  const json& in = l["intensity"];
+  checkKeys(in, "learning.intensity", {"downscale", "roll_hypotheses", "stages"});
+  optionalField(in, "downscale", "learning.intensity", s.intensity.downscale);
+  optionalField(in, "roll_hypotheses", "learning.intensity", s.intensity.roll_hypotheses);
+  if (in.contains("stages")) {
+    const json& st = in["stages"];
+    if (!st.is_array()) throw std::runtime_error("scenario: 'learning.intensity.stages' must be an array of objects");
+    if (st.empty()) throw std::invalid_argument("scenario: 'learning.intensity.stages' must not be empty");
+    for (std::size_t k = 0; k < st.size(); ++k)
+      s.intensity.stages.push_back(stageSettings(st[k], "learning.intensity.stages[" + std::to_string(k) + "]"));
+  }
 }
 
 }  // namespace
@@ -86,18 +138,7 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
     s.initial_displacement = pose(j["initial_displacement"], "initial_displacement", Pose());
   if (j.contains("lambda")) s.lambda = number(j["lambda"], "lambda");
   if (j.contains("max_iterations")) s.max_iterations = integer(j["max_iterations"], "max_iterations");
-  if (j.contains("learning")) {
-    const json& l = j["learning"];
-    checkKeys(l, "learning", {"samples", "max_rotation_deg", "max_translation_m", "seed"});
-    if (l.contains("samples")) s.samples = integer(l["samples"], "learning.samples");
-    if (l.contains("max_rotation_deg")) s.max_rotation_deg = number(l["max_rotation_deg"], "learning.max_rotation_deg");
-    if (l.contains("max_translation_m")) s.max_translation_m = number(l["max_translation_m"], "learning.max_translation_m");
-    if (l.contains("seed")) {
-      const int seed = integer(l["seed"], "learning.seed");
-      if (seed < 0) throw std::invalid_argument("scenario: 'learning.seed' must be non-negative");
-      s.seed = static_cast<std::uint64_t>(seed);
-    }
-  }
+  if (j.contains("learning")) readLearning(j["learning"], s);
   s.validate();
   return s;
 }

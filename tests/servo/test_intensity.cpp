@@ -47,7 +47,7 @@ TEST(JPlusIntensity, ConvergesInEveryPaperScenarioAndStaysAtTheGoal) {
   const Scenario sc = paperScenario("paper-rot50");
   auto law = learnedLaw().clone();
   Observation obs;
-  const ViewRenderer renderer(*law->viewCamera(), *sc.target);
+  const ViewRenderer renderer(*law->viewCamera(), *sc.target, servoRenderOptions());
   obs.view = renderer.renderFloat(sc.desired_cMo);
   const Vector6d xi = law->control(law->features(obs), obs);
   EXPECT_LT(xi.norm(), 1e-9);

@@ -43,7 +43,7 @@ TEST(PlaneDepth, IsTheDepthOfTheTargetPlane) {
 TEST(LuminanceInteraction, MatchesFiniteDifferencesOfRenderedViews) {
   const Scenario sc = paperScenario("paper-rot50");
   const PinholeCamera cam = downscaledCamera(sc.camera, 2);
-  const ViewRenderer renderer(cam, *sc.target);
+  const ViewRenderer renderer(cam, *sc.target, servoRenderOptions());
   IntensityLayout layout;
   layout.grid = 16;
   layout.blur_sigma_px = 3;

@@ -27,7 +27,7 @@ double maxTranslation(const ServoResult& r) {
 
 TEST(JPlusPoints, RankOfFeatureDifferencesIsEightNotSix) {
   const Scenario sc = paperScenario("paper-rot50");
-  JPlusPointsLaw law(sc.context(), PointsLearning{1000, defaultPointsDistribution(sc.context()), 0.0});
+  JPlusPointsLaw law(sc.context(), defaultPointsLearning(sc.context()));
   EXPECT_EQ(law.diagnostics().rank, 8);
   EXPECT_EQ(law.inverseJacobian().rows(), 6);
   EXPECT_EQ(law.inverseJacobian().cols(), 8);

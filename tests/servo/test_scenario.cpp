@@ -26,7 +26,8 @@ TEST(ScenarioFile, MissingFieldsTakeThePaperDefaults) {
   EXPECT_DOUBLE_EQ(s.camera.fx, 500);
   EXPECT_DOUBLE_EQ(s.desired_cMo.translation().z(), 3);
   EXPECT_DOUBLE_EQ(s.lambda, 0.2);
-  EXPECT_EQ(s.samples, 1000);
+  EXPECT_FALSE(s.points.samples);  // the learning follows the scene unless told
+  EXPECT_TRUE(s.intensity.stages.empty());
   EXPECT_NEAR(s.initial_displacement.thetaU().z(), 30 * kDegree, 1e-12);
   EXPECT_DOUBLE_EQ(s.target->widthMetres(), 1.0);
 }
@@ -45,7 +46,8 @@ TEST(ScenarioFile, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(s.lambda, 0.3);
   EXPECT_EQ(s.max_iterations, 50);
   EXPECT_EQ(s.seed, 5u);
-  EXPECT_DOUBLE_EQ(s.max_translation_m, 0.2);
+  EXPECT_EQ(s.points.samples, 200);
+  EXPECT_DOUBLE_EQ(*s.points.max_translation_m, 0.2);
 }
 
 TEST(ScenarioFile, MissingFileNamesThePath) {

@@ -23,8 +23,16 @@ PinholeCamera downscaledCamera(const PinholeCamera& camera, int downscale);
 
 struct IntensityLayout {
   int grid = 24;                 // grid x grid samples
-  double region_scale = 0.9;     // share of the target's half-size the grid spans
+  // Share of the target's half-size the grid spans; the grid covers only the
+  // part of that region the desired camera sees, so a target that fills the
+  // view keeps grid x grid samples.
+  double region_scale = 0.9;
   bool disc = false;             // keep only samples inside the inscribed disc (roll-invariant support)
+  // Keep only samples that stay in the image when the grid is rolled about
+  // the optical axis (inside the disc about the principal point that the
+  // image contains): the roll search then reads every sample of every
+  // rolled grid from the view, even when the target fills the image.
+  bool roll_disc = false;
   double blur_sigma_px = 2.0;    // Gaussian sigma in working-view pixels (0: none)
   bool normalize = false;        // zero mean, unit deviation (times 64) against gain and bias
   std::string describe() const;  // canonical text, for cache keys
@@ -42,6 +50,8 @@ class IntensityFeatures {
   const IntensityLayout& layout() const { return layout_; }
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
   int size() const { return static_cast<int>(points_.size()); }
+  // Every sample stays inside the image when the grid is rolled by any angle.
+  bool rollSafe() const { return roll_safe_; }
 
   // The smoothed view (CV_32F) the samples are read from.
   cv::Mat smooth(const cv::Mat& view) const;
@@ -56,6 +66,7 @@ class IntensityFeatures {
   IntensityLayout layout_;
   std::vector<Eigen::Vector2d> points_;
   std::vector<Eigen::Vector2d> normalized_;
+  bool roll_safe_ = false;
 };
 
 }  // namespace invjac

@@ -13,7 +13,10 @@
 // L_I from the desired view's gradients, so it gets exactly the same
 // smoothing. An optional roll search first tries the grid rotated about the
 // optical axis (the features of the camera rolled by that angle) and keeps
-// the best match, which extends J⊕ to the paper's 160° and 180° rolls.
+// the best match, which extends J⊕ to the paper's 160° and 180° rolls. It
+// runs on the first stage, only when that stage's grid stays in the image
+// at every roll (IntensityLayout::roll_disc), and under a roll hypothesis
+// the cascade descends only through stages whose grids do.
 #include <memory>
 #include <vector>
 
@@ -50,8 +53,16 @@ struct IntensityLawOptions {
   std::string describe() const;
 };
 
-// The cascade docs/servo.md measured (3 stages on a 320x240 working view).
+// The cascade docs/servo.md measured on the paper's scene (3 stages on a
+// 320x240 working view; the coarse grid rolled by the roll search stays in
+// the image).
 IntensityLawOptions defaultIntensityOptions();
+// The same cascade for the context's scene: translation ranges times
+// SceneScale::translationFactor(true), blur times SceneScale::pixelFactor of
+// the working camera; then context.intensity's settings (a "stages" list
+// replaces the cascade, each unset field taking the scaled default of its
+// index, the finest beyond the third).
+IntensityLawOptions intensityOptionsFor(const ServoContext& context);
 
 class IntensityCascadeLaw : public ServoLaw {
  public:

@@ -18,6 +18,8 @@
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/pose.hpp"
 #include "invjac/scene/target.hpp"
+#include "invjac/scene/view.hpp"
+#include "invjac/servo/learning_settings.hpp"
 
 namespace invjac {
 
@@ -27,10 +29,10 @@ struct ServoContext {
   std::shared_ptr<const PlanarTarget> target;
   Pose desired_cMo;
   double lambda = 0.2;
-  // Learning of J⊕ laws (the scenario's "learning" block).
-  int samples = 1000;
-  double max_rotation_rad = 50.0 * kDegree;
-  double max_translation_m = 1.0;
+  // Learning of J⊕ laws (the scenario's "learning" block): unset fields
+  // take the defaults derived from the scene.
+  PointsLearningSettings points;
+  IntensityLearningSettings intensity;
   std::uint64_t seed = 1;
   std::string cache_dir;  // empty: no on-disk cache
   int threads = 0;        // 0: all cores
@@ -61,6 +63,12 @@ class ServoLaw {
   // Wall time spent learning (0 when loaded from the cache or not learned).
   virtual double learnMilliseconds() const { return 0; }
 };
+
+// How the servo loop renders what the camera sees, and the intensity laws
+// the views they learn from: a filter continuous in the pose
+// (RenderOptions::continuous_filter), without which no law on lightly
+// smoothed intensities can hold a fronto-parallel goal.
+RenderOptions servoRenderOptions();
 
 // Method names accepted by makeLaw, in the order "all" runs them.
 const std::vector<std::string>& methodNames();

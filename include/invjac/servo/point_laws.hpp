@@ -17,8 +17,13 @@ struct PointsLearning {
   double ridge = 0.0;
 };
 
-// The distribution jplus-points uses for a context (see docs/servo.md).
+// The distribution jplus-points uses for a context (see docs/servo.md): ball
+// orbit of 50° and 1 m x SceneScale::translationFactor(false), one draw in
+// ten also rolled over ±180°, each overridden by context.points.
 DisplacementDistribution defaultPointsDistribution(const ServoContext& context);
+// The whole training of jplus-points for a context (1000 samples, no ridge,
+// unless context.points says otherwise).
+PointsLearning defaultPointsLearning(const ServoContext& context);
 
 // x = the 8 normalized corner coordinates; J⊕ = dTheta dX⁺ learned from
 // camera displacements around the desired pose; twist = -lambda J⊕ (x - x*).

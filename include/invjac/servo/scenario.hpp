@@ -24,15 +24,16 @@ struct Scenario {
   Pose initial_displacement;
   double lambda = 0.2;
   int max_iterations = 1000;
-  int samples = 1000;
-  double max_rotation_deg = 50;
-  double max_translation_m = 1.0;
+  // How the learned laws are trained; unset fields follow the scene
+  // (defaultPointsLearning, intensityOptionsFor).
+  PointsLearningSettings points;
+  IntensityLearningSettings intensity;
   std::uint64_t seed = 1;
 
   Pose initialCMo() const { return initial_displacement.inverse() * desired_cMo; }
   // Throws std::invalid_argument naming the impossible value (non-positive
   // gain or sizes, a target corner behind or on the camera plane at the
-  // desired or initial pose, ...).
+  // desired or initial pose, a learning setting out of range, ...).
   void validate() const;
   ServoContext context(const std::string& cache_dir = "", int threads = 0, bool progress = false) const;
 };
