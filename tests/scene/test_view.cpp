@@ -109,6 +109,28 @@ TEST(ViewRenderer, FastPathAgreesWithRenderThenSampleAtSubpixelPoints) {
   }
 }
 
+TEST(ViewRenderer, ContinuousFilterIsContinuousAtAFrontoParallelView) {
+  // Minified (512 texels on ~170 px): the anisotropic filter is in use.
+  const PinholeCamera cam;
+  const PlanarTarget target = PlanarTarget::builtin();
+  RenderOptions continuous;
+  continuous.continuous_filter = true;
+  const Pose front = Pose::fromThetaU({0, 0, 3}, {0, 0, 0});
+  const Pose tilted = Pose::fromThetaU({0, 0, 3}, {0, 1e-7, 0});
+  const auto maxDiff = [](const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); };
+  const ViewRenderer legacy(cam, target), smooth(cam, target, continuous);
+  // The tap count jumps from 1 to 2 at an infinitesimal tilt...
+  EXPECT_GT(maxDiff(legacy.renderFloat(front), legacy.renderFloat(tilted)), 1.0);
+  // ...unless the filter blends it; and at the isotropic view both agree.
+  EXPECT_LT(maxDiff(smooth.renderFloat(front), smooth.renderFloat(tilted)), 1e-3);
+  EXPECT_LT(maxDiff(smooth.renderFloat(front), legacy.renderFloat(front)), 1e-3);
+  // Oblique views stay close to the legacy filter (same footprints, blended tap counts).
+  const Pose oblique = Pose::fromThetaU({0, 0, 3}, {0.6, 0.2, 0.1});
+  cv::Mat diff;
+  cv::absdiff(smooth.renderFloat(oblique), legacy.renderFloat(oblique), diff);
+  EXPECT_LT(cv::mean(diff)[0], 2.0);
+}
+
 TEST(ViewRenderer, PointsOutsideImageGetOutsideValue) {
   const PinholeCamera cam;
   const ViewRenderer renderer(cam, PlanarTarget::builtin());

@@ -6,7 +6,9 @@
 
 #include "invjac/core/angles.hpp"
 #include "invjac/servo/scenario_io.hpp"
+#include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/law.hpp"
+#include "invjac/servo/point_laws.hpp"
 
 namespace invjac {
 namespace {
@@ -48,6 +50,70 @@ TEST(ScenarioFile, ReadsEveryField) {
   EXPECT_EQ(s.seed, 5u);
   EXPECT_EQ(s.points.samples, 200);
   EXPECT_DOUBLE_EQ(*s.points.max_translation_m, 0.2);
+}
+
+TEST(ScenarioFile, LearningBlockReachesEveryStageOfBothLaws) {
+  const Scenario s = scenarioFromJson(R"({"learning": {
+      "samples": 300, "max_rotation_deg": 40, "max_translation_m": 0.3, "roll_fraction": 0.2, "ridge": 1e-6,
+      "intensity": {"downscale": 1, "roll_hypotheses": 12,
+                    "stages": [{"samples": 100, "grid": 8, "blur_px": 6, "max_rotation_deg": 30,
+                                "max_translation_m": 0.2, "max_roll_deg": 10, "ridge": 0.01}, {"grid": 10}]}}})",
+                                      ".", "x");
+  EXPECT_EQ(*s.points.samples, 300);
+  EXPECT_DOUBLE_EQ(*s.points.roll_fraction, 0.2);
+  EXPECT_DOUBLE_EQ(*s.points.ridge, 1e-6);
+  const ServoContext ctx = s.context();
+  const PointsLearning pl = defaultPointsLearning(ctx);
+  EXPECT_EQ(pl.samples, 300);
+  EXPECT_DOUBLE_EQ(pl.distribution.max_rotation_rad, 40 * kDegree);
+  EXPECT_DOUBLE_EQ(pl.distribution.max_translation_m, 0.3);
+  EXPECT_DOUBLE_EQ(pl.distribution.roll_fraction, 0.2);
+  EXPECT_DOUBLE_EQ(pl.ridge, 1e-6);
+
+  const IntensityLawOptions o = intensityOptionsFor(ctx);
+  EXPECT_EQ(o.downscale, 1);
+  EXPECT_EQ(o.roll_hypotheses, 12);
+  ASSERT_EQ(o.stages.size(), 2u);  // the list replaces the cascade
+  EXPECT_EQ(o.stages[0].samples, 100);
+  EXPECT_EQ(o.stages[0].layout.grid, 8);
+  EXPECT_DOUBLE_EQ(o.stages[0].layout.blur_sigma_px, 6);
+  EXPECT_DOUBLE_EQ(o.stages[0].max_rotation_deg, 30);
+  EXPECT_DOUBLE_EQ(o.stages[0].max_translation_m, 0.2);
+  EXPECT_DOUBLE_EQ(o.stages[0].max_roll_deg, 10);
+  EXPECT_DOUBLE_EQ(o.stages[0].ridge, 0.01);
+  EXPECT_TRUE(o.stages[0].layout.roll_disc);
+  // Unset fields of stage 2 keep the default middle stage's (paper scene,
+  // working view at full resolution: twice the pixels, twice the blur).
+  const IntensityLawOptions d = defaultIntensityOptions();
+  EXPECT_EQ(o.stages[1].layout.grid, 10);
+  EXPECT_EQ(o.stages[1].samples, d.stages[1].samples);
+  EXPECT_DOUBLE_EQ(o.stages[1].max_translation_m, d.stages[1].max_translation_m);
+  EXPECT_NEAR(o.stages[1].layout.blur_sigma_px, 2 * d.stages[1].layout.blur_sigma_px, 1e-9);
+  EXPECT_FALSE(o.stages[1].layout.roll_disc);
+}
+
+TEST(ScenarioFile, LearningValuesOutOfRangeNameTheField) {
+  EXPECT_NE(errorOf(R"({"learning": {"samples": 3}})").find("learning.samples must be in [7, 100000]"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"roll_fraction": 1.5}})").find("learning.roll_fraction"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"ridge": -1}})").find("learning.ridge"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"downscale": 0}}})").find("learning.intensity.downscale"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": [{}, {"grid": 1}]}}})")
+                .find("learning.intensity.stages[1].grid must be in [2, 64]"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": [{"max_rotation_deg": 0, "max_translation_m": 0}]}}})")
+                .find("learning.intensity.stages[0]: all ranges are zero"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": []}}})").find("must not be empty"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": {}}}})").find("must be an array"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": [{"blur": 2}]}}})")
+                .find("unknown field 'learning.intensity.stages[0].blur'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"grid": 2}}})").find("unknown field 'learning.intensity.grid'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": [{"samples": 1.5}]}}})")
+                .find("'learning.intensity.stages[0].samples' must be an integer"),
+            std::string::npos);
 }
 
 TEST(ScenarioFile, MissingFileNamesThePath) {
