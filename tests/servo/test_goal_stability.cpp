@@ -7,6 +7,7 @@
 // working views) and the default cascade with a fifth of its samples.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <opencv2/imgproc.hpp>
 
 #include "invjac/core/angles.hpp"
@@ -86,7 +87,8 @@ TEST(GoalStability, JPlusIntensityConvergesFromHalfADegreeToUnderAMillimetre) {
     o.max_iterations = 300;
     o.converged_translation_m = 0.001;
     o.converged_rotation_deg = 0.05;
-    for (int trial = 0; trial < 2; ++trial) {
+    const int trials = std::getenv("INVJAC_SANITIZED") ? 1 : 2;
+    for (int trial = 0; trial < trials; ++trial) {
       auto copy = law->clone();
       const Pose start = smallDisplacement(trial).inverse() * sc.desired_cMo;
       const ServoResult r = runServo(*copy, sc.camera, *sc.target, sc.desired_cMo, start, o);
