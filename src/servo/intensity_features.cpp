@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -77,6 +78,7 @@ IntensityFeatures::IntensityFeatures(const PinholeCamera& camera, const PlanarTa
   const double hh = 0.5 * target.heightMetres() * layout.region_scale;
   double u0 = -hw, u1 = hw, v0 = -hh, v1 = hh;
   visibleTargetBox(camera, desired_cMo, &u0, &u1, &v0, &v1);
+  covers_target_ = u0 == -hw && u1 == hw && v0 == -hh && v1 == hh;
   const double margin = 1.0;  // pixels from the image edge
   const double r_roll = rollRadius(camera, margin);
   for (int i = 0; i < layout.grid; ++i) {
@@ -87,9 +89,11 @@ IntensityFeatures::IntensityFeatures(const PinholeCamera& camera, const PlanarTa
       const Eigen::Vector3d Xc = desired_cMo * Eigen::Vector3d(x, y, 0.0);
       if (!(Xc.z() > 0)) throw std::invalid_argument("intensity layout: target behind the camera at the desired pose");
       const Eigen::Vector2d p = camera.project(Xc);
-      if (!camera.contains(p, margin)) continue;
       const Eigen::Vector2d q = camera.pixelToNormalized(p);
-      if (layout.roll_disc && q.norm() > r_roll) continue;
+      if (!camera.contains(p, margin) || (layout.roll_disc && q.norm() > r_roll)) {
+        covers_target_ = false;
+        continue;
+      }
       points_.push_back(p);
       normalized_.push_back(q);
     }
@@ -113,6 +117,43 @@ cv::Mat IntensityFeatures::smooth(const cv::Mat& view) const {
   cv::Mat out;
   cv::GaussianBlur(f, out, cv::Size(0, 0), layout_.blur_sigma_px, layout_.blur_sigma_px, cv::BORDER_REPLICATE);
   return out;
+}
+
+double IntensityFeatures::rollMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, double roll,
+                                    double shift_px) const {
+  const double c = std::cos(roll), s = std::sin(roll);
+  std::vector<Eigen::Vector2d> rotated(normalized_.size()), shifted(normalized_.size());
+  for (std::size_t k = 0; k < normalized_.size(); ++k) {
+    const Eigen::Vector2d& q = normalized_[k];
+    rotated[k] = camera_.normalizedToPixel(Eigen::Vector2d(c * q.x() - s * q.y(), s * q.x() + c * q.y()));
+  }
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXf values;
+  std::vector<bool> inside;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const Eigen::Vector2d d(dx * shift_px, dy * shift_px);
+      for (std::size_t k = 0; k < rotated.size(); ++k) shifted[k] = rotated[k] + d;
+      sampleBilinear(smoothed, shifted, values, 0.0f, &inside);
+      Eigen::VectorXd x = values.cast<double>();
+      int n = 0;
+      for (std::size_t k = 0; k < inside.size(); ++k) n += inside[k] ? 1 : 0;
+      if (2 * n < static_cast<int>(inside.size())) continue;
+      if (layout_.normalize) {
+        double mean = 0, sq = 0;
+        for (Eigen::Index k = 0; k < x.size(); ++k)
+          if (inside[static_cast<std::size_t>(k)]) mean += x(k);
+        mean /= n;
+        for (Eigen::Index k = 0; k < x.size(); ++k)
+          if (inside[static_cast<std::size_t>(k)]) sq += (x(k) - mean) * (x(k) - mean);
+        x = (x.array() - mean) * (64.0 / std::max(std::sqrt(sq / n), 1e-6));
+      }
+      double e = 0;
+      for (Eigen::Index k = 0; k < x.size(); ++k)
+        if (inside[static_cast<std::size_t>(k)]) e += (x(k) - x_star(k)) * (x(k) - x_star(k));
+      best = std::min(best, e / n);
+    }
+  return best;
 }
 
 Eigen::VectorXd IntensityFeatures::sample(const cv::Mat& smoothed, double roll) const {

@@ -138,11 +138,20 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   for (std::size_t k = 0; k < stages_.size(); ++k) smoothed[k] = stages_[k].features->smooth(obs.view);
   roll_ = 0;
   if (roll_hypotheses_ > 1 && stages_[0].features->rollSafe()) {
-    const double unrolled = (stages_[0].features->sample(smoothed[0]) - stages_[0].x_star).squaredNorm();
+    // When the grid sees only texture (the target fills the view), each
+    // hypothesis is scored on the grid shifted by up to one blur sigma, so
+    // that a translation does not hide the right roll (on a painting at 1 m,
+    // 3 cm picked wrong rolls from 135°: 5 of 10 converged, 9 of 10 with
+    // the shifts). A grid that holds the whole target has its outline to
+    // anchor the match; shifts there let wrong rolls win under large tilts
+    // (paper-complex failed).
+    const IntensityFeatures& f0 = *stages_[0].features;
+    const double shift = f0.coversTarget() ? 0.0 : f0.layout().blur_sigma_px;
+    const double unrolled = f0.rollMatch(smoothed[0], stages_[0].x_star, 0.0, shift);
     double best = roll_preference_ * unrolled;
     for (int h = 1; h < roll_hypotheses_; ++h) {
       const double roll = 2.0 * kPi * h / roll_hypotheses_;
-      const double e = (stages_[0].features->sample(smoothed[0], roll) - stages_[0].x_star).squaredNorm();
+      const double e = f0.rollMatch(smoothed[0], stages_[0].x_star, roll, shift);
       if (e < best) best = e, roll_ = roll;
     }
   }

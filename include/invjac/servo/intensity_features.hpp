@@ -52,6 +52,9 @@ class IntensityFeatures {
   int size() const { return static_cast<int>(points_.size()); }
   // Every sample stays inside the image when the grid is rolled by any angle.
   bool rollSafe() const { return roll_safe_; }
+  // The grid covers the whole target region (no sample was dropped by the
+  // image edges or the roll disc): the target's outline is in the features.
+  bool coversTarget() const { return covers_target_; }
 
   // The smoothed view (CV_32F) the samples are read from.
   cv::Mat smooth(const cv::Mat& view) const;
@@ -60,6 +63,12 @@ class IntensityFeatures {
   // camera rolled by `roll` about its optical axis would measure.
   Eigen::VectorXd sample(const cv::Mat& smoothed, double roll = 0.0) const;
   Eigen::VectorXd extract(const cv::Mat& view) const { return sample(smooth(view)); }
+  // How well the grid rolled by `roll` matches x_star: the smallest mean
+  // squared difference over the grid shifted by 0 or ±shift_px in x and y,
+  // over the samples that stay in the image (infinity when fewer than half
+  // do). The shifts let a roll be recognised under a translation of the
+  // order of the blur.
+  double rollMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, double roll, double shift_px) const;
 
  private:
   PinholeCamera camera_;
@@ -67,6 +76,7 @@ class IntensityFeatures {
   std::vector<Eigen::Vector2d> points_;
   std::vector<Eigen::Vector2d> normalized_;
   bool roll_safe_ = false;
+  bool covers_target_ = true;
 };
 
 }  // namespace invjac
