@@ -1,5 +1,6 @@
 #include "invjac/learn/learner.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
@@ -86,6 +87,40 @@ Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& 
   return (((dTheta * Q) * w.asDiagonal()) * Q.transpose()) * dX.transpose();
 }
 
+Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, bool single,
+                            LearnDiagnostics& d, bool* ok) {
+  const Eigen::Index m = dX.rows(), N = dX.cols();
+  const bool features_side = m <= N;
+  const Eigen::Index k = features_side ? m : N;
+  // G = dX dXᵀ (or dXᵀ dX) + rho I and the right-hand side, in the precision asked for.
+  Eigen::MatrixXd G(k, k);
+  Eigen::MatrixXd B;  // features side: B = dTheta dXᵀ (n x m); samples side: dTheta (n x N)
+  if (single) {
+    const Eigen::MatrixXf X = dX.cast<float>();
+    Eigen::MatrixXf g = Eigen::MatrixXf::Zero(k, k);
+    if (features_side) g.selfadjointView<Eigen::Lower>().rankUpdate(X);
+    else g.selfadjointView<Eigen::Lower>().rankUpdate(X.transpose());
+    G = g.selfadjointView<Eigen::Lower>().toDenseMatrix().cast<double>();
+    B = features_side ? Eigen::MatrixXd((dTheta.cast<float>() * X.transpose()).cast<double>()) : dTheta;
+  } else {
+    G.setZero();
+    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
+    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
+    G = G.selfadjointView<Eigen::Lower>().toDenseMatrix();
+    B = features_side ? Eigen::MatrixXd(dTheta * dX.transpose()) : dTheta;
+  }
+  G.diagonal().array() += ridge;
+  const Eigen::LLT<Eigen::MatrixXd> llt(G);
+  *ok = llt.info() == Eigen::Success;
+  if (!*ok) return {};
+  d.singular_values.resize(0);
+  d.rank = static_cast<int>(k);
+  d.rank_tolerance = 0;
+  // J = B G⁻¹ (features side) or dTheta G⁻¹ dXᵀ (samples side); G is symmetric.
+  const Eigen::MatrixXd BGinv = llt.solve(B.transpose()).transpose();
+  return features_side ? BGinv : Eigen::MatrixXd(BGinv * dX.transpose());
+}
+
 void checkFinite(const Eigen::MatrixXd& M, const char* what) {
   if (!M.allFinite()) throw std::invalid_argument(std::string("learner: ") + what + " contains NaN or Inf");
 }
@@ -118,8 +153,13 @@ Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen:
 
   LearnDiagnostics local;
   LearnDiagnostics& d = diag ? *diag : local;
-  Eigen::MatrixXd J = solver == LearnSolver::SVD ? solveSvd(dTheta, dX, ridge, rank_tolerance, d)
-                                                 : solveGram(dTheta, dX, ridge, rank_tolerance, d);
+  Eigen::MatrixXd J;
+  bool factored = false;
+  if (solver == LearnSolver::NormalEquations || solver == LearnSolver::NormalEquationsFloat)
+    J = solveNormal(dTheta, dX, ridge, solver == LearnSolver::NormalEquationsFloat, d, &factored);
+  if (!factored)
+    J = solver == LearnSolver::SVD ? solveSvd(dTheta, dX, ridge, rank_tolerance, d)
+                                   : solveGram(dTheta, dX, ridge, rank_tolerance, d);
   // Finite input and a filtered spectrum cannot produce NaN; guard anyway so
   // no caller ever receives one (e.g. overflow from absurd magnitudes).
   if (!J.allFinite()) throw std::runtime_error("learner: solution overflowed (features or perturbations too large)");

@@ -81,6 +81,10 @@ Eigen::VectorXd IntensityFeatures::sample(const cv::Mat& smoothed, double roll) 
     }
     sampleBilinear(smoothed, rotated, values);
   }
+  return fromSamples(values);
+}
+
+Eigen::VectorXd IntensityFeatures::fromSamples(const Eigen::VectorXf& values) const {
   Eigen::VectorXd x = values.cast<double>();
   if (layout_.normalize) {
     const double mean = x.mean();

@@ -1,5 +1,6 @@
 #include "invjac/servo/intensity_laws.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -35,12 +36,19 @@ DisplacementDistribution stageDistribution(const IntensityLawOptions& o, const I
   return d;
 }
 
+double smallestBlur(const IntensityLawOptions& o) {
+  double b = o.stages.front().layout.blur_sigma_px;
+  for (const auto& s : o.stages) b = std::min(b, s.layout.blur_sigma_px);
+  return b;
+}
+
 }  // namespace
 
 std::string IntensityLawOptions::describe() const {
   std::ostringstream s;
   s.precision(17);
-  s << "downscale=" << downscale << ";shape=" << static_cast<int>(shape) << ";centre=" << static_cast<int>(centre);
+  s << "downscale=" << downscale << ";shape=" << static_cast<int>(shape) << ";centre=" << static_cast<int>(centre)
+    << ";learn=" << toString(learning_render) << ",solver=" << static_cast<int>(learning_solver);
   for (const auto& st : stages)
     s << ";stage(" << st.layout.describe() << ",rot=" << st.max_rotation_deg << ",trans=" << st.max_translation_m
       << ",roll=" << st.max_roll_deg << ",N=" << st.samples << ",ridge=" << st.ridge << ")";
@@ -190,6 +198,7 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
   const cv::Mat desired_view = p.renderer->renderFloat(cdMo);
   std::vector<IntensityCascadeLaw::Stage> stages;
   bool learned = false;
+  std::shared_ptr<const SmoothedPointSampler> sampler;  // built on the first stage that learns, shared
   for (std::size_t k = 0; k < options.stages.size(); ++k) {
     const IntensityStageSpec& spec = options.stages[k];
     IntensityCascadeLaw::Stage stage;
@@ -203,15 +212,16 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
                             describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
                             spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
                             ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(context.seed) +
-                            ";stage=" + std::to_string(k);
+                            ";stage=" + std::to_string(k) + ";learn=" + toString(options.learning_render) +
+                            ",solver=" + std::to_string(static_cast<int>(options.learning_solver));
     if (auto cached = cache.load("jplus-intensity", key); cached && cached->rows() == 6 && cached->cols() == stage.x_star.size()) {
       stage.C = std::make_shared<const Eigen::MatrixXd>(std::move(*cached));
     } else {
-      const std::shared_ptr<ViewRenderer> renderer = p.renderer;
-      const VectorFunction f = [renderer, features, cdMo](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
-        return features->extract(renderer->renderFloat(applyTwist(cdMo, theta)));
-      };
+      if (!sampler && options.learning_render == IntensityLearningRender::Points)
+        sampler = makeLearningSampler(p.camera, *context.target, cdMo, smallestBlur(options));
+      const VectorFunction f = stageFeatureFunction(options.learning_render, p.renderer, sampler, features, cdMo);
       LearnOptions learn;
+      learn.solver = options.learning_solver;
       learn.samples = spec.samples;
       learn.relative_ridge = spec.ridge;
       learn.seed = context.seed;

@@ -50,6 +50,9 @@ class IntensityFeatures {
   // camera rolled by `roll` about its optical axis would measure.
   Eigen::VectorXd sample(const cv::Mat& smoothed, double roll = 0.0) const;
   Eigen::VectorXd extract(const cv::Mat& view) const { return sample(smooth(view)); }
+  // Features from gray levels read at points() by other means (e.g. the
+  // point sampler used for learning): applies the layout's normalisation.
+  Eigen::VectorXd fromSamples(const Eigen::VectorXf& values) const;
 
  private:
   PinholeCamera camera_;

@@ -19,6 +19,7 @@
 
 #include "invjac/servo/displacement.hpp"
 #include "invjac/servo/intensity_features.hpp"
+#include "invjac/servo/intensity_learning.hpp"
 #include "invjac/servo/law.hpp"
 
 namespace invjac {
@@ -47,6 +48,11 @@ struct IntensityLawOptions {
   double mu = 1e-4;                         // photometric: Levenberg-Marquardt damping
   DisplacementDistribution::Shape shape = DisplacementDistribution::Shape::Ball;
   DisplacementDistribution::Centre centre = DisplacementDistribution::Centre::Target;
+  // How J⊕ stages are learned (docs/servo.md, "Learning time"): features
+  // from the point sampler and the single-precision normal equations, or
+  // (the reference) full rendered views and the SVD.
+  IntensityLearningRender learning_render = IntensityLearningRender::Points;
+  LearnSolver learning_solver = LearnSolver::NormalEquationsFloat;
   std::string describe() const;
 };
 

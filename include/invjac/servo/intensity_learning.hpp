@@ -1,0 +1,42 @@
+#pragma once
+// How the intensity cascade's J⊕ stages are learned: the feature function
+// f(theta) = features of the camera at displacement theta, evaluated either
+// by rendering and smoothing the whole working view (exactly what the servo
+// loop does online) or by the point sampler, which reads the smoothed view
+// only at the stage's pixels straight from the texture (scene/point_sampler.hpp):
+// the same features to a tolerance (tests/servo/test_intensity_learning.cpp),
+// an order of magnitude cheaper.
+#include <memory>
+#include <string>
+
+#include "invjac/geometry/camera.hpp"
+#include "invjac/geometry/pose.hpp"
+#include "invjac/learn/learner.hpp"
+#include "invjac/scene/point_sampler.hpp"
+#include "invjac/scene/target.hpp"
+#include "invjac/scene/view.hpp"
+#include "invjac/servo/intensity_features.hpp"
+
+namespace invjac {
+
+enum class IntensityLearningRender {
+  FullView,  // render + GaussianBlur + bilinear, as online
+  Points,    // SmoothedPointSampler at the stage's pixels
+};
+
+// Name for cache keys and reports: "full-view", "points-v1".
+std::string toString(IntensityLearningRender render);
+
+// The point sampler for a cascade on `camera` with stages of the given
+// smallest blur, fine enough for every view the learning perturbations
+// make (texture-space deviation at the goal, halved for closer views).
+std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCamera& camera, const PlanarTarget& target,
+                                                                const Pose& desired_cMo, double min_blur_px);
+
+// f(theta) = stage features seen from applyTwist(desired_cMo, theta).
+// Thread-safe (the learner calls it from several threads).
+VectorFunction stageFeatureFunction(IntensityLearningRender render, std::shared_ptr<const ViewRenderer> renderer,
+                                    std::shared_ptr<const SmoothedPointSampler> sampler,
+                                    std::shared_ptr<const IntensityFeatures> features, const Pose& desired_cMo);
+
+}  // namespace invjac

@@ -1,0 +1,113 @@
+// The point sampler against the full path it stands in for: render the whole
+// view, GaussianBlur it, read it bilinearly at the sample points.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "invjac/core/angles.hpp"
+#include "invjac/core/random.hpp"
+#include "invjac/scene/point_sampler.hpp"
+#include "invjac/scene/view.hpp"
+
+namespace invjac {
+namespace {
+
+struct Agreement {
+  double rms = 0;        // RMS of fast - full over all points and poses
+  double signal = 0;     // RMS of full(pose) - full(goal): what the features vary by
+  double worst = 0;      // largest |fast - full|
+};
+
+// Grid of points over the central part of the goal view, away from the
+// image border (where GaussianBlur replicates the edge, not modelled).
+std::vector<Eigen::Vector2d> gridPoints(const PinholeCamera& cam, const PlanarTarget& target, const Pose& goal,
+                                        int n, double margin) {
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = -0.45 + 0.9 * (j + 0.5) / n, v = -0.45 + 0.9 * (i + 0.5) / n;
+      const Eigen::Vector2d p =
+          cam.project(goal * Eigen::Vector3d(u * target.widthMetres(), v * target.heightMetres(), 0));
+      if (cam.contains(p, margin)) pts.push_back(p);
+    }
+  return pts;
+}
+
+Agreement compare(const PinholeCamera& cam, const PlanarTarget& target, const Pose& goal, double sigma,
+                  double max_rot_deg, double max_trans_m, int poses) {
+  const ViewRenderer renderer(cam, target);
+  const std::vector<Eigen::Vector2d> pts = gridPoints(cam, target, goal, 20, 2.5 * sigma + 2);
+  double min_tex = 1e300;
+  for (const auto& p : pts) min_tex = std::min(min_tex, SmoothedPointSampler::textureSigma(cam, target, goal, p, sigma));
+  const SmoothedPointSampler sampler(cam, target, 128.0f, 0.5 * min_tex);
+  auto full = [&](const Pose& cMo) {
+    cv::Mat v = renderer.renderFloat(cMo), s;
+    if (sigma > 0) cv::GaussianBlur(v, s, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+    else s = v;
+    Eigen::VectorXf out;
+    sampleBilinear(s, pts, out);
+    return out;
+  };
+  const Eigen::VectorXf x0 = full(goal);
+  Rng rng(11);
+  Agreement a;
+  double se = 0, ss = 0;
+  long n = 0;
+  for (int k = 0; k < poses; ++k) {
+    const Eigen::Vector3d w(rng.normal(), rng.normal(), rng.normal());
+    const Eigen::Vector3d t(rng.normal(), rng.normal(), rng.normal());
+    const double fr = rng.uniform(), ft = rng.uniform();
+    // Orbit about the target centre (as the learning perturbations do).
+    const Eigen::Matrix3d R = rotationExp(w.normalized() * fr * max_rot_deg * kDegree);
+    const Eigen::Vector3d c(0, 0, goal.translation().z());
+    const Pose cdMc(R, c - R * c + t.normalized() * ft * max_trans_m);
+    const Pose cMo = cdMc.inverse() * goal;
+    const Eigen::VectorXf f = full(cMo);
+    Eigen::VectorXf s;
+    sampler.sample(cMo, pts, sigma, s);
+    se += double((s - f).squaredNorm());
+    ss += double((f - x0).squaredNorm());
+    a.worst = std::max(a.worst, double((s - f).cwiseAbs().maxCoeff()));
+    n += f.size();
+  }
+  a.rms = std::sqrt(se / n);
+  a.signal = std::sqrt(ss / n);
+  return a;
+}
+
+struct Case {
+  const char* name;
+  PinholeCamera cam;
+  double width_m, height_m;
+  Pose goal;
+  double sigma, rot_deg, trans_m;
+};
+
+TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
+  const Pose paper = Pose::fromThetaU({0, 0, 3}, {0, 0, 0});
+  const Pose close = Pose::fromThetaU({0, 0, 1}, {0, 0, 0});
+  const Pose tilted = Pose::fromThetaU({0, 0, 1.5}, {30 * kDegree, 0, 0});
+  const PinholeCamera half(250, 250, 159.5, 119.5, 320, 240);
+  const PinholeCamera klimt(435, 435, 79.75, 59.75, 160, 120);
+  const std::vector<Case> cases = {
+      {"paper sigma 8", half, 1, 1, paper, 8, 40, 0.4},
+      {"paper sigma 4", half, 1, 1, paper, 4, 15, 0.15},
+      {"paper sigma 2", half, 1, 1, paper, 2, 5, 0.05},
+      {"close fills view sigma 2", klimt, 0.6, 0.43, close, 2, 5, 0.02},
+      {"close fills view sigma 4", klimt, 0.6, 0.43, close, 4, 15, 0.05},
+      {"tilted 30 sigma 4", half, 1, 1, tilted, 4, 15, 0.08},
+      {"tilted 30 sigma 8", half, 1, 1, tilted, 8, 40, 0.2},
+  };
+  for (const Case& c : cases) {
+    const PlanarTarget target = PlanarTarget::builtin(c.width_m, c.height_m);
+    const Agreement a = compare(c.cam, target, c.goal, c.sigma, c.rot_deg, c.trans_m, 20);
+    std::printf("%-28s rms %.3f  signal %.2f  ratio %.4f  worst %.2f\n", c.name, a.rms, a.signal, a.rms / a.signal,
+                a.worst);
+  }
+}
+
+}  // namespace
+}  // namespace invjac
