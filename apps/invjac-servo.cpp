@@ -23,6 +23,7 @@
 #include "invjac/servo/matrix_cache.hpp"
 #include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
+#include "invjac/servo/study_io.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -136,8 +137,10 @@ void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::str
 }
 
 int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
-                    const std::string& cache, int trials, const std::string& levels, int max_iterations, bool json_out) {
+                    const std::string& cache, int trials, const std::string& levels, bool relative, int max_iterations,
+                    bool json_out) {
   StudyOptions so;
+  if (relative) so.levels = defaultRelativeStudyLevels();
   if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
   createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
@@ -150,32 +153,19 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   so.progress = Progress::enabled();
   const StudyResult res = runStudy(sc, laws, so);
 
-  CsvTable t;
-  t.header = {"level", "kind", "rotation_deg", "translation_m", "method", "successes", "trials", "rate",
-              "mean_iterations"};
-  json j = {{"scenario", sc.name}, {"trials", trials}, {"seconds", res.seconds}, {"levels", json::array()}};
-  std::printf("%-20s", "level");
+  const json j = studyToJson(res, sc.name, trials);
+  std::printf("%-22s", "level");
   for (const auto& m : res.methods) std::printf(" %16s", m.c_str());
   std::printf("\n");
   for (std::size_t l = 0; l < res.levels.size(); ++l) {
-    const StudyLevel& lv = res.levels[l];
-    json jl = {{"label", lv.label()}, {"kind", lv.kind == StudyLevel::Kind::Tilt ? "tilt" : "roll"},
-               {"rotation_deg", lv.rotation_deg}, {"translation_m", lv.translation_m}, {"success_rate", json::object()}};
-    std::printf("%-20s", lv.label().c_str());
-    for (std::size_t m = 0; m < res.methods.size(); ++m) {
-      const StudyCell& c = res.cells[l][m];
-      t.rows.push_back({std::to_string(l), jl["kind"].get<std::string>(), formatNumber(lv.rotation_deg),
-                        formatNumber(lv.translation_m), res.methods[m], std::to_string(c.successes),
-                        std::to_string(c.trials), formatNumber(c.rate()), formatNumber(c.mean_iterations)});
-      jl["success_rate"][res.methods[m]] = c.rate();
-      std::printf(" %15.0f%%", 100.0 * c.rate());
-    }
+    std::printf("%-22s", res.levels[l].label().c_str());
+    for (std::size_t m = 0; m < res.methods.size(); ++m) std::printf(" %15.0f%%", 100.0 * res.cells[l][m].rate());
     std::printf("\n");
-    j["levels"].push_back(jl);
   }
-  std::printf("study: %zu levels x %d trials x %zu methods in %.1f s\n", res.levels.size(), trials,
-              res.methods.size(), res.seconds);
-  writeCsv(out + "/study.csv", t);
+  std::printf("study: %zu levels x %d trials x %zu methods in %.1f s (Z* = %.3g m)\n", res.levels.size(), trials,
+              res.methods.size(), res.seconds, res.depth_m);
+  writeStudyTrialsCsv(out + "/study.csv", res);
+  writeStudyRatesCsv(out + "/study_rates.csv", res);
   saveSuccessPlots(sc, res, out);
   writeTextAtomic(out + "/study.json", j.dump(2) + "\n");
   if (json_out) std::cout << j.dump(2) << std::endl;
@@ -189,7 +179,7 @@ int main(int argc, char** argv) {
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
   std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
-  bool json_out = false, video = false, study = false, no_cache = false, quiet = false;
+  bool json_out = false, video = false, study = false, no_cache = false, quiet = false, relative = false;
   int trials = 100, study_iterations = 1000;
   app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json");
   app.add_option("--method", methods,
@@ -202,7 +192,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-cache", no_cache, "always learn, never read or write the cache");
   app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
   app.add_option("--trials", trials, "study: trials per level")->check(CLI::Range(1, 100000));
-  app.add_option("--levels", levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: 10 levels)");
+  app.add_option("--levels", levels,
+                 "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ (times the desired depth)[,...] "
+                 "(default: 10 levels)");
+  app.add_flag("--translation-rel", relative,
+               "study: default levels with translations relative to the desired depth (equal to the default at 3 m)");
   app.add_option("--study-iterations", study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -212,7 +206,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> list = parseMethodList(methods);
     if (no_cache) cache.clear();
     else if (cache.empty()) cache = defaultCacheDirectory();
-    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, study_iterations, json_out);
+    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, relative, study_iterations, json_out);
     return runScenario(sc, list, out, cache, video, json_out);
   } catch (const Interrupted& e) {
     std::cerr << "invjac-servo: " << e.what() << "\n";

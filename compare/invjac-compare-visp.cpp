@@ -73,6 +73,8 @@ struct Args {
   std::string real_init = "70,170,235,165,240,265,75,272",
               scenarios = "paper-rot50,paper-rot160,paper-rot180,paper-complex,visp-klimt";
   std::string sigmas = "2,5,10,15,20,25,30,35,40", cache, study_levels, convergence_dataset = "slow";
+  std::string study_scenario = "paper-rot50", study_methods;
+  bool study_relative = false;
   int frames = 0, trials = 100, study_trials = 20, study_iterations = 300;
   bool json_out = false, quiet = false, no_cache = false;
 };
@@ -93,7 +95,12 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_option("--scenarios", a.scenarios, "servo scenarios (paper names and/or visp-klimt)");
   app.add_option("--study-trials", a.study_trials, "study: trials per level")->check(CLI::Range(1, 100000));
   app.add_option("--study-iterations", a.study_iterations, "study: iterations per trial")->check(CLI::Range(1, 100000));
-  app.add_option("--study-levels", a.study_levels, "study: levels as tilt|roll:DEG:METRES[,...] (default: invjac's)");
+  app.add_option("--study-levels", a.study_levels,
+                 "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ[,...] (default: invjac's)");
+  app.add_option("--study-scenario", a.study_scenario, "study: paper scenario name, visp-klimt or a scenario .json");
+  app.add_flag("--study-translation-rel", a.study_relative,
+               "study: default levels with translations relative to the desired depth");
+  app.add_option("--study-methods", a.study_methods, "study: comma-separated methods (default: all compared)");
   app.add_option("--cache", a.cache, "directory of learned J⊕ (default: invjac's cache directory)");
   app.add_flag("--no-cache", a.no_cache, "always learn");
   app.add_flag("--json", a.json_out, "print the summary as JSON, last on stdout");
@@ -155,6 +162,9 @@ ServoCompareOptions servoOptions(const Args& a, const std::set<std::string>& tod
   so.study_trials = a.study_trials;
   so.study_iterations = a.study_iterations;
   so.study_levels = a.study_levels;
+  so.study_scenario = a.study_scenario;
+  so.study_relative = a.study_relative;
+  so.study_methods = splitList(a.study_methods);
   return so;
 }
 

@@ -16,7 +16,9 @@
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/result_io.hpp"
+#include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/study.hpp"
+#include "invjac/servo/study_io.hpp"
 #include "visp_servo.hpp"
 
 namespace fs = std::filesystem;
@@ -64,41 +66,25 @@ Cell cellOf(const std::string& method, const std::vector<std::string>& invjac_me
 }
 
 json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::string>& methods) {
-  const Scenario sc = paperScenario(o.study_scenario);
+  const Scenario sc = o.study_scenario == "visp-klimt" ? vispKlimtScenario(o.klimt_texture) : loadScenario(o.study_scenario);
   const ServoContext ctx = sc.context(o.cache_dir, 0, Progress::enabled());
   std::vector<std::unique_ptr<ServoLaw>> owned;
   std::vector<const ServoLaw*> laws;
-  for (const std::string& m : methods) owned.push_back(makeAnyLaw(m, ctx)), laws.push_back(owned.back().get());
+  for (const std::string& m : o.study_methods.empty() ? methods : o.study_methods)
+    owned.push_back(makeAnyLaw(m, ctx)), laws.push_back(owned.back().get());
   StudyOptions so;
   so.trials = o.study_trials;
+  if (o.study_relative) so.levels = defaultRelativeStudyLevels();
   if (!o.study_levels.empty()) so.levels = parseStudyLevels(o.study_levels);
   so.servo.max_iterations = o.study_iterations;
   so.servo.max_translation_error_m = 3.0;  // as invjac-servo --study
   so.progress = Progress::enabled();
   const StudyResult res = runStudy(sc, laws, so);
 
-  CsvTable t;
-  t.header = {"level", "kind", "rotation_deg", "translation_m", "method", "successes", "trials", "rate",
-              "mean_iterations"};
-  json j = {{"scenario", sc.name},      {"trials", o.study_trials}, {"max_iterations", o.study_iterations},
-            {"seconds", res.seconds},   {"methods", res.methods},   {"levels", json::array()}};
-  for (std::size_t l = 0; l < res.levels.size(); ++l) {
-    const StudyLevel& lv = res.levels[l];
-    const bool tilt = lv.kind == StudyLevel::Kind::Tilt;
-    json jl = {{"label", lv.label()},        {"kind", tilt ? "tilt" : "roll"},
-               {"rotation_deg", lv.rotation_deg}, {"translation_m", lv.translation_m},
-               {"success_rate", json::object()},  {"mean_iterations", json::object()}};
-    for (std::size_t m = 0; m < res.methods.size(); ++m) {
-      const StudyCell& c = res.cells[l][m];
-      t.rows.push_back({std::to_string(l), tilt ? "tilt" : "roll", formatNumber(lv.rotation_deg),
-                        formatNumber(lv.translation_m), res.methods[m], std::to_string(c.successes),
-                        std::to_string(c.trials), formatNumber(c.rate()), formatNumber(c.mean_iterations)});
-      jl["success_rate"][res.methods[m]] = c.rate();
-      jl["mean_iterations"][res.methods[m]] = c.mean_iterations;
-    }
-    j["levels"].push_back(jl);
-  }
-  writeCsv(o.out_dir + "/study.csv", t);
+  json j = studyToJson(res, sc.name, o.study_trials);
+  j["max_iterations"] = o.study_iterations;
+  writeStudyTrialsCsv(o.out_dir + "/study.csv", res);
+  writeStudyRatesCsv(o.out_dir + "/study_rates.csv", res);
   for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
     const bool tilt = kind == StudyLevel::Kind::Tilt;
     LinePlot p = comparePlot(

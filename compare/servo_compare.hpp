@@ -23,8 +23,10 @@ struct ServoCompareOptions {
   std::string klimt_texture;           // needed for visp-klimt
   std::string cache_dir;               // learned J⊕ cache ("" : learn every time)
   bool study = true;
-  std::string study_scenario = "paper-rot50";
+  std::string study_scenario = "paper-rot50";  // a paper name, visp-klimt or a scenario .json
   std::string study_levels;            // "" : invjac's default levels
+  bool study_relative = false;         // default levels relative to the desired depth
+  std::vector<std::string> study_methods;  // empty: every compared method
   int study_trials = 20;
   int study_iterations = 300;
   std::string out_dir;

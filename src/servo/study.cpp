@@ -1,5 +1,6 @@
 #include "invjac/servo/study.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "invjac/core/random.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/servo/displacement.hpp"
+#include "invjac/scene/view.hpp"
 #include "invjac/servo/interaction.hpp"
 
 namespace invjac {
@@ -26,14 +28,93 @@ Eigen::Vector3d randomUnit(Rng& rng) {
 
 std::string StudyLevel::label() const {
   std::ostringstream s;
-  s << (kind == Kind::Tilt ? "tilt " : "roll ") << rotation_deg << "deg " << translation_m << "m";
+  s.precision(3);
+  s << (kind == Kind::Tilt ? "tilt " : "roll ") << rotation_deg << "deg ";
+  if (translation_m != 0 || translation_rel == 0) s << translation_m << "m";
+  if (translation_m != 0 && translation_rel != 0) s << "+";
+  if (translation_rel != 0) s << translation_rel << "Z";
   return s.str();
+}
+
+std::string toString(TrialOutcome o) {
+  switch (o) {
+    case TrialOutcome::Converged: return "converged";
+    case TrialOutcome::StallNearGoal: return "stall_near_goal";
+    case TrialOutcome::TargetLost: return "target_lost";
+    case TrialOutcome::BehindCamera: return "behind_camera";
+    case TrialOutcome::Diverged: return "diverged";
+    case TrialOutcome::StallFar: return "stall_far";
+  }
+  return "unknown";
+}
+
+double imageCoverage(const PinholeCamera& camera, const Corners& corners) {
+  // Sutherland-Hodgman: clip the quadrilateral against the image's four edges.
+  std::vector<Eigen::Vector2d> poly(corners.begin(), corners.end());
+  const double lo_x = -0.5, lo_y = -0.5, hi_x = camera.width - 0.5, hi_y = camera.height - 0.5;
+  for (int edge = 0; edge < 4 && !poly.empty(); ++edge) {
+    auto inside = [&](const Eigen::Vector2d& p) {
+      switch (edge) {
+        case 0: return p.x() >= lo_x;
+        case 1: return p.x() <= hi_x;
+        case 2: return p.y() >= lo_y;
+        default: return p.y() <= hi_y;
+      }
+    };
+    auto cut = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const double t = edge == 0   ? (lo_x - a.x()) / (b.x() - a.x())
+                       : edge == 1 ? (hi_x - a.x()) / (b.x() - a.x())
+                       : edge == 2 ? (lo_y - a.y()) / (b.y() - a.y())
+                                   : (hi_y - a.y()) / (b.y() - a.y());
+      return Eigen::Vector2d(a + t * (b - a));
+    };
+    std::vector<Eigen::Vector2d> out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Eigen::Vector2d& a = poly[i];
+      const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
+      if (inside(b)) {
+        if (!inside(a)) out.push_back(cut(a, b));
+        out.push_back(b);
+      } else if (inside(a)) {
+        out.push_back(cut(a, b));
+      }
+    }
+    poly = std::move(out);
+  }
+  double area = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
+    area += a.x() * b.y() - a.y() * b.x();
+  }
+  const double share = 0.5 * std::abs(area) / (static_cast<double>(camera.width) * camera.height);
+  return std::isfinite(share) ? std::min(share, 1.0) : 0.0;
+}
+
+TrialOutcome classifyTrial(const ServoResult& r, const PinholeCamera& camera, double goal_coverage, double depth,
+                           double t0, double r0_deg) {
+  if (r.converged()) return TrialOutcome::Converged;
+  if (r.stop_reason == StopReason::BehindCamera) return TrialOutcome::BehindCamera;
+  if (!r.steps.empty() && imageCoverage(camera, r.steps.back().corners_px) < 0.25 * goal_coverage)
+    return TrialOutcome::TargetLost;
+  if (r.stop_reason == StopReason::Diverged) return TrialOutcome::Diverged;
+  const double t = r.final_translation_error_m, rd = r.final_rotation_error_deg;
+  if (t < 0.05 * depth && rd < 5.0) return TrialOutcome::StallNearGoal;
+  // Farther than it started, in the same units (depth-relative translation and radians).
+  if (t / depth + rd * kDegree > t0 / depth + r0_deg * kDegree) return TrialOutcome::Diverged;
+  return TrialOutcome::StallFar;
 }
 
 std::vector<StudyLevel> defaultStudyLevels() {
   using K = StudyLevel::Kind;
   return {{K::Tilt, 10, 0.05}, {K::Tilt, 20, 0.1},  {K::Tilt, 30, 0.2},  {K::Tilt, 45, 0.3},  {K::Tilt, 60, 0.4},
           {K::Tilt, 90, 0.5},  {K::Roll, 45, 0.1},  {K::Roll, 90, 0.1},  {K::Roll, 135, 0.1}, {K::Roll, 180, 0.1}};
+}
+
+std::vector<StudyLevel> defaultRelativeStudyLevels() {
+  std::vector<StudyLevel> levels = defaultStudyLevels();
+  for (StudyLevel& l : levels) l.translation_rel = l.translation_m / 3.0, l.translation_m = 0;
+  return levels;
 }
 
 std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
@@ -45,18 +126,23 @@ std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
     std::string kind, rot, trans;
     if (!std::getline(is, kind, ':') || !std::getline(is, rot, ':') || !std::getline(is, trans) ||
         (kind != "tilt" && kind != "roll"))
-      throw std::invalid_argument("study level '" + item + "': expected tilt|roll:DEG:METRES");
+      throw std::invalid_argument("study level '" + item + "': expected tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ");
     StudyLevel l;
     l.kind = kind == "tilt" ? StudyLevel::Kind::Tilt : StudyLevel::Kind::Roll;
     try {
       std::size_t n1 = 0, n2 = 0;
+      // A trailing Z: the translation is that fraction of the desired depth.
+      const bool relative = !trans.empty() && (trans.back() == 'Z' || trans.back() == 'z');
+      if (relative) trans.pop_back();
       l.rotation_deg = std::stod(rot, &n1);
-      l.translation_m = std::stod(trans, &n2);
+      const double t = std::stod(trans, &n2);
       if (n1 != rot.size() || n2 != trans.size()) throw std::invalid_argument("trailing characters");
+      (relative ? l.translation_rel : l.translation_m) = t;
     } catch (const std::exception&) {
       throw std::invalid_argument("study level '" + item + "': angle and translation must be numbers");
     }
-    if (!(l.rotation_deg >= 0 && l.rotation_deg <= 180) || !(l.translation_m >= 0) || !std::isfinite(l.translation_m))
+    if (!(l.rotation_deg >= 0 && l.rotation_deg <= 180) || !(l.translation_m >= 0) || !std::isfinite(l.translation_m) ||
+        !(l.translation_rel >= 0) || !std::isfinite(l.translation_rel))
       throw std::invalid_argument("study level '" + item + "': angle must be in [0, 180], translation >= 0");
     out.push_back(l);
   }
@@ -70,7 +156,7 @@ Pose studyDisplacement(const StudyLevel& level, double depth, std::uint64_t seed
   double angle = level.rotation_deg * kDegree;
   if (level.kind == StudyLevel::Kind::Tilt) axis = randomUnit(rng);
   else if (rng.uniform() < 0.5) angle = -angle;
-  const Eigen::Vector3d t = level.translation_m * randomUnit(rng);
+  const Eigen::Vector3d t = level.translation(depth) * randomUnit(rng);
   return orbitDisplacement(rotationExp(angle * axis), t, depth);
 }
 
@@ -82,9 +168,12 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
   result.levels = options.levels;
   for (const ServoLaw* l : laws) result.methods.push_back(l->name());
   const std::size_t L = options.levels.size(), M = laws.size(), T = static_cast<std::size_t>(options.trials);
-  // outcome[(level * T + trial) * M + method] = iterations if converged, else -1
-  std::vector<int> outcome(L * T * M, -1);
+  // trials[(level * T + trial) * M + method]
+  result.trials.assign(L * T * M, StudyTrial{});
   const double depth = planeDepth(scenario.desired_cMo, 0, 0);
+  result.depth_m = depth;
+  const double goal_coverage =
+      imageCoverage(scenario.camera, projectCorners(scenario.camera, *scenario.target, scenario.desired_cMo));
   Progress progress("convergence study", L * T, options.progress);
   try {
     parallelFor(
@@ -95,11 +184,21 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
           const Pose cdMc =
               studyDisplacement(options.levels[l], depth, options.seed, static_cast<int>(l), static_cast<int>(t));
           const Pose initial = cdMc.inverse() * scenario.desired_cMo;
+          const PoseError e0 = poseError(scenario.desired_cMo, initial);
           for (std::size_t m = 0; m < M; ++m) {
             std::unique_ptr<ServoLaw> law = laws[m]->clone();
             const ServoResult r =
                 runServo(*law, scenario.camera, *scenario.target, scenario.desired_cMo, initial, options.servo);
-            outcome[job * M + m] = r.converged() ? r.iterations : -1;
+            StudyTrial& tr = result.trials[job * M + m];
+            tr.level = static_cast<int>(l), tr.trial = static_cast<int>(t), tr.method = static_cast<int>(m);
+            tr.initial_translation_m = e0.translation_m;
+            tr.initial_rotation_deg = e0.rotation_rad / kDegree;
+            tr.iterations = r.iterations;
+            tr.final_translation_error_m = r.final_translation_error_m;
+            tr.final_rotation_error_deg = r.final_rotation_error_deg;
+            tr.stop_reason = r.stop_reason;
+            tr.outcome = classifyTrial(r, scenario.camera, goal_coverage, depth, e0.translation_m,
+                                       e0.rotation_rad / kDegree);
           }
           progress.tick();
         },
@@ -116,9 +215,9 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
       StudyCell& c = result.cells[l][m];
       double iters = 0;
       for (std::size_t t = 0; t < T; ++t) {
-        const int it = outcome[(l * T + t) * M + m];
+        const StudyTrial& tr = result.trials[(l * T + t) * M + m];
         ++c.trials;
-        if (it >= 0) ++c.successes, iters += it;
+        if (tr.outcome == TrialOutcome::Converged) ++c.successes, iters += tr.iterations;
       }
       c.mean_iterations = c.successes > 0 ? iters / c.successes : 0.0;
     }

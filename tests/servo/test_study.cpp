@@ -87,6 +87,87 @@ TEST(Study, SameResultWhateverTheThreadCount) {
     }
   EXPECT_EQ(one.cells[0][0].successes, 6);  // small tilts: IBVS always converges
   EXPECT_EQ(one.cells[1][1].successes, 0);  // J⁺ at the goal fails near 180°
+
+  // One row per (level, trial, method), the same whatever the threads, and
+  // the rates are the converged outcomes.
+  ASSERT_EQ(one.trials.size(), 2u * 6u * 2u);
+  for (std::size_t k = 0; k < one.trials.size(); ++k) {
+    const StudyTrial &a = one.trials[k], &b = two.trials[k];
+    EXPECT_EQ(a.level, b.level);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.outcome, b.outcome);
+    EXPECT_EQ(a.final_translation_error_m, b.final_translation_error_m);
+    EXPECT_EQ(static_cast<int>(k), (a.level * 6 + a.trial) * 2 + a.method);
+    EXPECT_EQ(a.outcome == TrialOutcome::Converged, a.stop_reason == StopReason::Converged);
+    if (a.outcome == TrialOutcome::Converged) {
+      EXPECT_LT(a.final_translation_error_m, 0.01);
+      EXPECT_LT(a.final_rotation_error_deg, 1.0);
+    }
+    // Initial errors: the level's rotation, and at least the translation drawn.
+    EXPECT_NEAR(a.initial_rotation_deg, a.level == 0 ? 20.0 : 170.0, 1e-6);
+  }
+  // J⁺ at 170°: the classic law's known failure, told apart from a stall.
+  for (const StudyTrial& t : one.trials) {
+    if (t.level == 1 && t.method == 1) {
+      EXPECT_NE(t.outcome, TrialOutcome::StallNearGoal);
+    }
+  }
+}
+
+TEST(Study, RelativeLevelsScaleWithTheDesiredDepth) {
+  const auto l = parseStudyLevels("tilt:30:0.05Z,roll:90:0.1");
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_DOUBLE_EQ(l[0].translation_rel, 0.05);
+  EXPECT_DOUBLE_EQ(l[0].translation_m, 0.0);
+  EXPECT_DOUBLE_EQ(l[0].translation(0.4), 0.02);
+  EXPECT_DOUBLE_EQ(l[1].translation(0.4), 0.1);
+  EXPECT_EQ(l[0].label(), "tilt 30deg 0.05Z");
+  for (const char* bad : {"tilt:30:Z", "tilt:30:-0.1Z", "tilt:30:0.1ZZ"})
+    EXPECT_THROW(parseStudyLevels(bad), std::invalid_argument) << bad;
+  // The relative defaults are the metric defaults at the paper's 3 m.
+  const auto metric = defaultStudyLevels(), relative = defaultRelativeStudyLevels();
+  ASSERT_EQ(metric.size(), relative.size());
+  for (std::size_t k = 0; k < metric.size(); ++k) {
+    EXPECT_NEAR(relative[k].translation(3.0), metric[k].translation(3.0), 1e-12);
+    const Pose a = studyDisplacement(metric[k], 3.0, 7, 1, 2), b = studyDisplacement(relative[k], 3.0, 7, 1, 2);
+    EXPECT_LT((a.matrix() - b.matrix()).norm(), 1e-12);
+  }
+  // At 1 m the translation is a third.
+  double rot = 0, trans = 0;
+  displacementSize(studyDisplacement(relative[2], 1.0, 7, 2, 3), 1.0, &rot, &trans);
+  EXPECT_NEAR(trans, 0.2 / 3.0, 1e-9);
+}
+
+TEST(Study, ImageCoverageAndOutcomes) {
+  const PinholeCamera cam(500, 500, 319.5, 239.5, 640, 480);
+  // The whole image, half of it, a quarter outside, nothing.
+  const Corners full = {Eigen::Vector2d(-0.5, -0.5), {639.5, -0.5}, {639.5, 479.5}, {-0.5, 479.5}};
+  EXPECT_NEAR(imageCoverage(cam, full), 1.0, 1e-12);
+  const Corners big = {Eigen::Vector2d(-100, -100), {800, -100}, {800, 600}, {-100, 600}};
+  EXPECT_NEAR(imageCoverage(cam, big), 1.0, 1e-12);
+  const Corners left = {Eigen::Vector2d(-0.5, -0.5), {319.5, -0.5}, {319.5, 479.5}, {-0.5, 479.5}};
+  EXPECT_NEAR(imageCoverage(cam, left), 0.5, 1e-12);
+  const Corners straddle = {Eigen::Vector2d(-320.5, -0.5), {319.5, -0.5}, {319.5, 479.5}, {-320.5, 479.5}};
+  EXPECT_NEAR(imageCoverage(cam, straddle), 0.5, 1e-12);
+  const Corners away = {Eigen::Vector2d(1000, 0), {1100, 0}, {1100, 100}, {1000, 100}};
+  EXPECT_EQ(imageCoverage(cam, away), 0.0);
+
+  ServoResult r;
+  r.steps.resize(1);
+  r.steps[0].corners_px = left;
+  r.stop_reason = StopReason::Converged;
+  EXPECT_EQ(classifyTrial(r, cam, 0.5, 1.0, 0.2, 20), TrialOutcome::Converged);
+  r.stop_reason = StopReason::MaxIterations;
+  r.final_translation_error_m = 0.03, r.final_rotation_error_deg = 1.5;  // 3 % of Z* = 1 m
+  EXPECT_EQ(classifyTrial(r, cam, 0.5, 1.0, 0.2, 20), TrialOutcome::StallNearGoal);
+  r.final_translation_error_m = 0.1, r.final_rotation_error_deg = 10;  // halfway
+  EXPECT_EQ(classifyTrial(r, cam, 0.5, 1.0, 0.2, 20), TrialOutcome::StallFar);
+  r.final_translation_error_m = 0.5, r.final_rotation_error_deg = 30;  // farther than the start
+  EXPECT_EQ(classifyTrial(r, cam, 0.5, 1.0, 0.2, 20), TrialOutcome::Diverged);
+  r.steps[0].corners_px = away;
+  EXPECT_EQ(classifyTrial(r, cam, 0.5, 1.0, 0.2, 20), TrialOutcome::TargetLost);
+  r.stop_reason = StopReason::BehindCamera;
+  EXPECT_EQ(classifyTrial(r, cam, 0.5, 1.0, 0.2, 20), TrialOutcome::BehindCamera);
 }
 
 TEST(Plot, DrawsSeriesAndRejectsEmptyPlots) {
