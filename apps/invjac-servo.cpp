@@ -3,6 +3,7 @@
 // intensities and points, classic IBVS and photometric servoing; and a
 // Monte-Carlo convergence-domain study (--study).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +25,8 @@
 #include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
 #include "invjac/servo/study_io.hpp"
+#include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/symmetry.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -74,11 +77,30 @@ void writeViews(const std::string& dir, const ServoResult& r) {
   }
 }
 
+// Rolls the intensity laws cannot tell from the goal (a symmetric texture):
+// a warning on stderr and the list for the summary (empty: none, or no
+// intensity law asked for).
+json rollSymmetry(const Scenario& sc, const std::vector<std::string>& methods) {
+  json rolls = json::array();
+  const bool intensity = std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
+    return m == "jplus-intensity" || m == "photometric";
+  });
+  if (!intensity) return rolls;
+  const RollSymmetry s =
+      detectRollSymmetry(downscaledCamera(sc.camera, defaultIntensityOptions().downscale), *sc.target, sc.desired_cMo);
+  if (!s.symmetric()) return rolls;
+  std::string list;
+  for (double r : s.rolls_deg) list += (list.empty() ? "" : ", ") + formatNumber(r) + "°", rolls.push_back(r);
+  std::cerr << "invjac-servo: warning: the goal view looks the same after a roll of " << list
+            << " about the optical axis; the intensity laws cannot tell these rolls from the goal\n";
+  return rolls;
+}
+
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                 const std::string& cache, bool video, bool json_out) {
   createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
-  json summary = {{"scenario", sc.name}, {"methods", json::object()}};
+  json summary = {{"scenario", sc.name}, {"methods", json::object()}, {"roll_symmetry_deg", rollSymmetry(sc, methods)}};
   std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
               "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
   for (const std::string& m : methods) {
@@ -143,6 +165,7 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   if (relative) so.levels = defaultRelativeStudyLevels();
   if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
   createDirectories(out, "output directory");
+  const json symmetry = rollSymmetry(sc, methods);
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   std::vector<std::unique_ptr<ServoLaw>> owned;
   std::vector<const ServoLaw*> laws;
@@ -153,7 +176,8 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   so.progress = Progress::enabled();
   const StudyResult res = runStudy(sc, laws, so);
 
-  const json j = studyToJson(res, sc.name, trials);
+  json j = studyToJson(res, sc.name, trials);
+  j["roll_symmetry_deg"] = symmetry;
   std::printf("%-22s", "level");
   for (const auto& m : res.methods) std::printf(" %16s", m.c_str());
   std::printf("\n");

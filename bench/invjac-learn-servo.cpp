@@ -6,7 +6,8 @@
 //   rendering, GaussianBlur and the bilinear read; the point sampler), and
 //   the solve (SVD, Gram, normal equations in double and single precision).
 //   Then makeJPlusIntensityLaw end to end, no cache: "before" = full views
-//   + SVD (the previous default), "after" = the current default.
+//   + SVD (the previous default), "after" = the current default; with
+//   --study-trials N, both laws' convergence study from the same poses.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include "invjac/servo/intensity_learning.hpp"
 #include "invjac/servo/interaction.hpp"
 #include "invjac/servo/scenario_io.hpp"
+#include "invjac/servo/study.hpp"
 
 using namespace invjac;
 using nlohmann::json;
@@ -65,13 +67,16 @@ json profileFullView(const ViewRenderer& renderer, const IntensityFeatures& f, c
 int main(int argc, char** argv) {
   CLI::App app{"Learning time of the jplus-intensity cascade: profile and before/after ratio in one process."};
   std::string scenario = "paper-rot50", json_path;
-  int threads = 0, repeats = 1;
+  int threads = 0, repeats = 1, study_trials = 0;
   bool profile = true;
   app.add_option("--scenario", scenario, "paper scenario name or scenario .json");
   app.add_option("--threads", threads, "learning threads (0: all cores)");
   app.add_option("--repeats", repeats, "end-to-end repeats (the fastest is kept)")->check(CLI::Range(1, 100));
   app.add_flag("!--no-profile", profile, "skip the per-stage profile");
   app.add_option("--json", json_path, "write the numbers as JSON");
+  app.add_option("--study-trials", study_trials,
+                 "also run the study (relative default levels, 300 iterations) with both learned laws")
+      ->check(CLI::Range(0, 100000));
   CLI11_PARSE(app, argc, argv);
   try {
     Progress::setEnabled(false);
@@ -153,12 +158,13 @@ int main(int argc, char** argv) {
     before.learning_render = IntensityLearningRender::FullView;
     before.learning_solver = LearnSolver::SVD;
     double ms_before = 1e300, ms_after = 1e300;
+    std::unique_ptr<IntensityCascadeLaw> law_before, law_after;
     for (int r = 0; r < repeats; ++r) {
       Stopwatch w;
-      makeJPlusIntensityLaw(ctx, before);
+      law_before = makeJPlusIntensityLaw(ctx, before);
       ms_before = std::min(ms_before, w.ms());
       w.restart();
-      makeJPlusIntensityLaw(ctx, opts);
+      law_after = makeJPlusIntensityLaw(ctx, opts);
       ms_after = std::min(ms_after, w.ms());
     }
     std::printf("learning the default cascade (%s, %s): before (full views, svd) %.0f ms, after (%s, %s) %.0f ms, "
@@ -168,6 +174,26 @@ int main(int argc, char** argv) {
     out["learn_ms_before"] = ms_before;
     out["learn_ms_after"] = ms_after;
     out["ratio"] = ms_before / ms_after;
+    if (study_trials > 0) {
+      // Same poses for both laws: the learning change must not cost convergence.
+      StudyOptions so;
+      so.trials = study_trials;
+      so.levels = defaultRelativeStudyLevels();
+      so.servo.max_iterations = 300;
+      so.servo.max_translation_error_m = 3.0;
+      so.progress = false;
+      const StudyResult res = runStudy(sc, {law_before.get(), law_after.get()}, so);
+      std::printf("%-24s %12s %12s   (%d trials per level, same poses)\n", "level", "before", "after", study_trials);
+      json levels = json::array();
+      for (std::size_t l = 0; l < res.levels.size(); ++l) {
+        std::printf("%-24s %11.0f%% %11.0f%%\n", res.levels[l].label().c_str(), 100 * res.cells[l][0].rate(),
+                    100 * res.cells[l][1].rate());
+        levels.push_back({{"label", res.levels[l].label()},
+                          {"before", res.cells[l][0].rate()},
+                          {"after", res.cells[l][1].rate()}});
+      }
+      out["study"] = levels;
+    }
     if (!json_path.empty()) writeTextAtomic(json_path, out.dump(2) + "\n");
     return 0;
   } catch (const std::exception& e) {
