@@ -19,6 +19,7 @@ struct Agreement {
   double rms = 0;        // RMS of fast - full over all points and poses
   double signal = 0;     // RMS of full(pose) - full(goal): what the features vary by
   double worst = 0;      // largest |fast - full|
+  double rms_change = 0; // RMS of (fast(pose) - fast(goal)) - (full(pose) - full(goal)): what learning sees
 };
 
 // Grid of points over the central part of the goal view, away from the
@@ -52,6 +53,9 @@ Agreement compare(const PinholeCamera& cam, const PlanarTarget& target, const Po
     return out;
   };
   const Eigen::VectorXf x0 = full(goal);
+  Eigen::VectorXf s0;
+  sampler.sample(goal, pts, sigma, s0);
+  double sc = 0;
   Rng rng(11);
   Agreement a;
   double se = 0, ss = 0;
@@ -69,17 +73,21 @@ Agreement compare(const PinholeCamera& cam, const PlanarTarget& target, const Po
     Eigen::VectorXf s;
     sampler.sample(cMo, pts, sigma, s);
     se += double((s - f).squaredNorm());
+    sc += double(((s - s0) - (f - x0)).squaredNorm());
     ss += double((f - x0).squaredNorm());
     a.worst = std::max(a.worst, double((s - f).cwiseAbs().maxCoeff()));
     n += f.size();
   }
   a.rms = std::sqrt(se / n);
+  a.rms_change = std::sqrt(sc / n);
   a.signal = std::sqrt(ss / n);
   return a;
 }
 
 struct Case {
   const char* name;
+  const char* texture;  // under datasets/servo-heldout, or nullptr: builtin
+  double tolerance;     // on the RMS differences over the RMS feature change
   PinholeCamera cam;
   double width_m, height_m;
   Pose goal;
@@ -92,20 +100,35 @@ TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
   const Pose tilted = Pose::fromThetaU({0, 0, 1.5}, {30 * kDegree, 0, 0});
   const PinholeCamera half(250, 250, 159.5, 119.5, 320, 240);
   const PinholeCamera klimt(435, 435, 79.75, 59.75, 160, 120);
+  const PinholeCamera wide(160, 160, 159.5, 119.5, 320, 240);
   const std::vector<Case> cases = {
-      {"paper sigma 8", half, 1, 1, paper, 8, 40, 0.4},
-      {"paper sigma 4", half, 1, 1, paper, 4, 15, 0.15},
-      {"paper sigma 2", half, 1, 1, paper, 2, 5, 0.05},
-      {"close fills view sigma 2", klimt, 0.6, 0.43, close, 2, 5, 0.02},
-      {"close fills view sigma 4", klimt, 0.6, 0.43, close, 4, 15, 0.05},
-      {"tilted 30 sigma 4", half, 1, 1, tilted, 4, 15, 0.08},
-      {"tilted 30 sigma 8", half, 1, 1, tilted, 8, 40, 0.2},
+      {"paper sigma 8", nullptr, 0.05, half, 1, 1, paper, 8, 40, 0.4},
+      {"paper sigma 2", nullptr, 0.05, half, 1, 1, paper, 2, 5, 0.05},
+      {"close fills view sigma 2", nullptr, 0.05, klimt, 0.6, 0.43, close, 2, 5, 0.02},
+      {"tilted 30 sigma 8", nullptr, 0.05, half, 1, 1, tilted, 8, 40, 0.2},
+      {"klimt fills view sigma 2", "klimt.jpg", 0.05, klimt, 0.6, 0.43, close, 2, 5, 0.02},
+      {"solvay tilted 30 sigma 4", "solvay.jpg", 0.05, half, 0.6, 0.4125, tilted, 4, 15, 0.08},
+      // Thin strokes minified 6x: ViewRenderer switches from 1 to 2 mip-map taps
+      // (one level finer) as a fronto-parallel view tilts by a hair, so its
+      // features jump by several gray levels near such views; the sampler is
+      // smooth there (measured 13-15 %, docs/servo.md).
+      {"text wide view sigma 2", "text.png", 0.2, wide, 0.8, 0.6, Pose::fromThetaU({0, 0, 1.5}, {0, 0, 0}), 2, 5, 0.05},
+      {"dots sigma 8", "dots.png", 0.05, half, 1, 1, paper, 8, 40, 0.4},
   };
   for (const Case& c : cases) {
-    const PlanarTarget target = PlanarTarget::builtin(c.width_m, c.height_m);
-    const Agreement a = compare(c.cam, target, c.goal, c.sigma, c.rot_deg, c.trans_m, 20);
-    std::printf("%-28s rms %.3f  signal %.2f  ratio %.4f  worst %.2f\n", c.name, a.rms, a.signal, a.rms / a.signal,
-                a.worst);
+    const PlanarTarget target =
+        c.texture ? PlanarTarget::fromImageFile(std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + c.texture,
+                                                c.width_m, c.height_m)
+                  : PlanarTarget::builtin(c.width_m, c.height_m);
+    const Agreement a = compare(c.cam, target, c.goal, c.sigma, c.rot_deg, c.trans_m, 8);
+    std::printf("%-28s rms %.3f  signal %.2f  ratio %.4f  worst %.2f  change ratio %.4f\n", c.name, a.rms, a.signal,
+                a.rms / a.signal, a.worst, a.rms_change / a.signal);
+    // Measured: ratios 0.011-0.028 (changes 0.024-0.039), worst 1.1-4.8 gray
+    // levels, except on text (0.13 / 0.15 / 18).
+    EXPECT_LT(a.rms / a.signal, c.tolerance) << c.name;
+    EXPECT_LT(a.rms_change / a.signal, c.tolerance) << c.name;
+    EXPECT_LT(a.worst, c.tolerance == 0.05 ? 8.0 : 25.0) << c.name;
+    EXPECT_GT(a.signal, 5.0) << c.name;  // the poses do change the features
   }
 }
 
