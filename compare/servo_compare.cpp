@@ -19,6 +19,8 @@
 #include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/study.hpp"
 #include "invjac/servo/study_io.hpp"
+#include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/symmetry.hpp"
 #include "visp_servo.hpp"
 
 namespace fs = std::filesystem;
@@ -83,6 +85,9 @@ json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::str
 
   json j = studyToJson(res, sc.name, o.study_trials);
   j["max_iterations"] = o.study_iterations;
+  const RollSymmetry sym = detectRollSymmetry(downscaledCamera(sc.camera, defaultIntensityOptions().downscale),
+                                              *sc.target, sc.desired_cMo);
+  j["roll_symmetry_deg"] = sym.rolls_deg;
   writeStudyTrialsCsv(o.out_dir + "/study.csv", res);
   writeStudyRatesCsv(o.out_dir + "/study_rates.csv", res);
   for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {

@@ -50,6 +50,7 @@ targets=$(cmake --build "$build" --target help)
 want=(invjac-track invjac-servo)
 have_bench=0; have_visp=0
 grep -q invjac-bench <<<"$targets" && { want+=(invjac-bench); have_bench=1; }
+grep -q invjac-learn-servo <<<"$targets" && want+=(invjac-learn-servo)
 grep -q invjac-compare-visp <<<"$targets" && { want+=(invjac-compare-visp invjac-compare-montage); have_visp=1; }
 echo "make-report: building ${want[*]} (-j $jobs)" >&2
 cmake --build "$build" --target "${want[@]}" -j "$jobs" >/dev/null
@@ -127,6 +128,25 @@ else
   run "$servo" --study --scenario paper-rot50 --method all --trials "$study_trials" --study-iterations "$study_iterations" \
     --out "$work/study" --quiet >"$work/study.txt"
 fi
+# Held-out scenes (datasets/servo-heldout): the study with depth-relative
+# levels for invjac's laws and, with ViSP, ViSP's photometric law too; the
+# learning time of the default cascade before/after (invjac-learn-servo).
+heldout_methods=jplus-intensity,photometric,jplus-points,ibvs-current,ibvs-desired,ibvs-mean
+mkdir -p "$work/heldout"
+for f in datasets/servo-heldout/*.json; do
+  h=$(basename "$f" .json)
+  if [ $have_visp = 1 ]; then
+    run "$compare" --sections study --study-scenario "$f" --study-translation-rel --study-trials "$study_trials" \
+      --study-iterations "$study_iterations" --study-methods "$heldout_methods,visp-photometric" \
+      --out "$work/heldout/$h" --no-cache --quiet >"$work/heldout/$h.txt"
+    jq '.servo.study' "$work/heldout/$h/compare.json" >"$work/heldout/$h/study.json"
+  else
+    run "$servo" --study --scenario "$f" --method "$heldout_methods" --translation-rel --trials "$study_trials" \
+      --study-iterations "$study_iterations" --out "$work/heldout/$h" --no-cache --quiet >"$work/heldout/$h.txt"
+  fi
+done
+[ -x "$build/bench/invjac-learn-servo" ] &&
+  run "$build/bench/invjac-learn-servo" --json "$work/learn-servo.json" >"$work/learn-servo.txt"
 echo "$(( $(date +%s) - start )) $started_utc" >"$work/run.txt"
 fi  # report_only
 read -r run_seconds started_utc <"$work/run.txt"
@@ -177,6 +197,38 @@ J='def num: if . == null then "–" else . end;
    def yn: if . then "yes" else "no" end;
    def fl: if . == null or . < 0 then "–" else . end;
    def mean: if length == 0 then null else add / length end;'
+
+# Held-out servo scenes: success rate per level and method, and the failures by outcome.
+heldout_section() {
+  echo "## Held-out servo scenes (datasets/servo-heldout)"
+  echo
+  echo "Scenes nobody tuned on (textures, depths 0.3-3 m, a 30° desired tilt, fields of view 20-90°; see"
+  echo "datasets/servo-heldout/README.md). Depth-relative study levels (translations in units of Z*, equal to the"
+  echo "default levels at 3 m), $study_trials trials per level, $study_iterations iterations, the same starts for every method."
+  echo "Cells: success rate; failures by outcome in study_rates.csv / study.json (stall near the goal, target lost,"
+  echo "behind the camera, diverged, stopped far)."
+  for f in "$work"/heldout/*/study.json; do
+    [ -f "$f" ] || continue
+    local h
+    h=$(basename "$(dirname "$f")")
+    echo
+    echo "### $h (Z* = $(jq -r .depth_m "$f") m)"
+    if [ "$(jq '.roll_symmetry_deg // [] | length' "$f")" != 0 ]; then
+      echo
+      echo "The goal view repeats after rolls of $(jq -r '.roll_symmetry_deg | map(tostring + "°") | join(", ")' "$f"): no intensity law can tell those rolls from the goal."
+    fi
+    echo
+    echo "| level | $(jq -r '.methods | join(" | ")' "$f") |"
+    echo "|---|$(jq -r '.methods | map("---") | join("|")' "$f")|"
+    jq -r "$J"'. as $st | $st.levels[] | . as $l | "| \($l.label) | \($st.methods | map($l.success_rate[.] | pct) | join(" | ")) |"' "$f"
+  done
+  if [ -f "$work/learn-servo.json" ]; then
+    echo
+    echo "Learning the default jplus-intensity cascade (invjac-learn-servo, paper-rot50, no cache, one process):"
+    echo "$(jq -r "$J"'"before (full views, SVD) \(.learn_ms_before | r(0)) ms, after (point sampler, single-precision normal equations) \(.learn_ms_after | r(0)) ms, ratio \(.ratio | r(1))x"' "$work/learn-servo.json")."
+  fi
+  echo
+}
 
 mire_section() {
   local m=$work/mire-2
@@ -526,6 +578,7 @@ summary_section() {
     visp_section "$work/visp/compare.json"
     summary_section "$work/visp/compare.json"
   fi
+  heldout_section
 } >"$results.tmp"
 mv "$results.tmp" "$results"
 echo "make-report: wrote $results and $(ls "$img" | wc -l) figures ($(du -sh "$img" | cut -f1)) in $(( $(date +%s) - start )) s" >&2
