@@ -155,7 +155,9 @@ Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen:
   LearnDiagnostics& d = diag ? *diag : local;
   Eigen::MatrixXd J;
   bool factored = false;
-  if (solver == LearnSolver::NormalEquations || solver == LearnSolver::NormalEquationsFloat)
+  // Without a ridge a rank-deficient dX could pass the factorisation with a
+  // tiny pivot: the spectral solvers truncate instead.
+  if ((solver == LearnSolver::NormalEquations || solver == LearnSolver::NormalEquationsFloat) && ridge > 0)
     J = solveNormal(dTheta, dX, ridge, solver == LearnSolver::NormalEquationsFloat, d, &factored);
   if (!factored)
     J = solver == LearnSolver::SVD ? solveSvd(dTheta, dX, ridge, rank_tolerance, d)

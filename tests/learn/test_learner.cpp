@@ -68,13 +68,46 @@ TEST(Learner, GramSolverAgreesWithSvd) {
               1e-9 * svd.diagnostics.singular_values[0]);
 }
 
+TEST(Learner, NormalEquationsAgreeWithTheSvdUnderARidge) {
+  const Eigen::MatrixXd A = randomMatrix(40, 6, 5);
+  auto f = [A](const Eigen::VectorXd& t) -> Eigen::VectorXd {
+    Eigen::VectorXd x = A * t;  // plus a mild non-linearity, so the fit has a residual
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += 0.2 * t[i % 6] * t[i % 6];
+    return x;
+  };
+  LearnOptions o;
+  o.samples = 300;
+  o.relative_ridge = 1e-3;
+  const GaussianSampler sampler(Eigen::VectorXd::Constant(6, 0.3));
+  const auto svd = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), sampler, o);
+  o.solver = LearnSolver::NormalEquations;
+  const auto normal = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), sampler, o);
+  o.solver = LearnSolver::NormalEquationsFloat;
+  const auto single = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), sampler, o);
+  EXPECT_LT((normal.J - svd.J).norm() / svd.J.norm(), 1e-9);
+  // Measured 7.4e-4 here, 2.4e-3 on the servo stages (invjac-learn-servo).
+  EXPECT_LT((single.J - svd.J).norm() / svd.J.norm(), 5e-3);
+  EXPECT_GT((single.J - svd.J).norm(), 0.0);  // the products really are in single precision
+  EXPECT_EQ(normal.diagnostics.singular_values.size(), 0);
+  EXPECT_NEAR(normal.diagnostics.train_residual, svd.diagnostics.train_residual, 1e-9);
+  // More features than samples: the samples side gives the same answer.
+  o.samples = 30;
+  o.solver = LearnSolver::SVD;
+  const auto few_svd = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), sampler, o);
+  o.solver = LearnSolver::NormalEquations;
+  const auto few = learnInverseJacobian(f, Eigen::VectorXd::Zero(6), sampler, o);
+  EXPECT_LT((few.J - few_svd.J).norm() / few_svd.J.norm(), 1e-9);
+}
+
 TEST(Learner, RankDeficientFeaturesGiveFiniteMinimumNormSolution) {
   // Features depend on t0 + t1 only: dX has rank 1 whatever N is.
   auto f = [](const Eigen::VectorXd& t) -> Eigen::VectorXd {
     const double s = t[0] + t[1];
     return Eigen::Vector3d(s, 2 * s, -s);
   };
-  for (LearnSolver solver : {LearnSolver::SVD, LearnSolver::Gram}) {
+  // Without a ridge the normal-equation solvers are Gram: the same truncation.
+  for (LearnSolver solver : {LearnSolver::SVD, LearnSolver::Gram, LearnSolver::NormalEquations,
+                             LearnSolver::NormalEquationsFloat}) {
     LearnOptions o;
     o.samples = 20;
     o.solver = solver;
@@ -90,7 +123,8 @@ TEST(Learner, RankDeficientFeaturesGiveFiniteMinimumNormSolution) {
 
 TEST(Learner, AllZeroFeaturesGiveZeroJacobianNotNaN) {
   auto f = [](const Eigen::VectorXd&) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(5, 3.0); };
-  for (LearnSolver solver : {LearnSolver::SVD, LearnSolver::Gram}) {
+  for (LearnSolver solver : {LearnSolver::SVD, LearnSolver::Gram, LearnSolver::NormalEquations,
+                             LearnSolver::NormalEquationsFloat}) {
     LearnOptions o;
     o.samples = 10;
     o.solver = solver;

@@ -28,10 +28,10 @@ enum class LearnSolver {
   // N >> m, but squares the condition number; use with a ridge term.
   Gram,
   // Cholesky factorisation of the ridge-regularised normal equations
-  // (dX dXᵀ + rho I) (the smaller side): no spectrum, the fastest; needs a
-  // ridge (rho > 0) or a full-rank dX, and falls back to Gram when the
-  // factorisation fails. Diagnostics then have no singular values (rank =
-  // the side's size, rank_tolerance = 0).
+  // (dX dXᵀ + rho I) (the smaller side): no spectrum, the fastest. Needs a
+  // ridge: with rho = 0, or if the factorisation fails, it is Gram.
+  // Diagnostics then have no singular values (rank = the side's size,
+  // rank_tolerance = 0).
   NormalEquations,
   // The same with dX dXᵀ and dTheta dXᵀ accumulated in single precision (the
   // factorisation stays in double): half the time of the products, accurate

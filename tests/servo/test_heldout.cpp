@@ -1,0 +1,67 @@
+// The held-out scenes (datasets/servo-heldout): scenes nobody tuned the
+// intensity laws on. A few trials only (learning a cascade takes about a
+// second, each run a few hundred rendered views); the full study is in
+// scripts/make-report.sh. Thresholds are measured (docs/servo.md, "Held-out
+// scenes").
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/loop.hpp"
+#include "invjac/servo/scenario_io.hpp"
+#include "invjac/servo/study.hpp"
+
+namespace invjac {
+namespace {
+
+Scenario heldout(const std::string& name) {
+  return loadScenarioFile(std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + name + ".json");
+}
+
+ServoResult runFrom(ServoLaw& law, const Scenario& sc, const Pose& initial, int iterations) {
+  ServoOptions o;
+  o.max_iterations = iterations;
+  o.max_translation_error_m = 3.0;
+  return runServo(law, sc.camera, *sc.target, sc.desired_cMo, initial, o);
+}
+
+// ViSP's photometric-servoing example: the Klimt painting filling the view,
+// its start (15°, -5°, 20° and 20 cm back). Measured: jplus-intensity 39
+// iterations, photometric 41.
+TEST(HeldOut, KlimtConvergesFromVispsExampleStart) {
+  const Scenario sc = heldout("klimt-visp");
+  for (const char* method : {"jplus-intensity", "photometric"}) {
+    auto law = makeLaw(method, sc.context());
+    const ServoResult r = runFrom(*law, sc, sc.initialCMo(), 300);
+    EXPECT_TRUE(r.converged()) << method << ": " << toString(r.stop_reason) << ", " << r.final_translation_error_m
+                               << " m, " << r.final_rotation_error_deg << " deg";
+  }
+}
+
+// Small tilts (10° and 1/60 of the depth) on a postcard at 30 cm and on text
+// seen with a 90° field of view: the counts of converged trials out of 3.
+TEST(HeldOut, SmallTiltsOnAPostcardAndOnText) {
+  struct Expect {
+    const char* scene;
+    int jplus_min, photometric_min;  // measured: see below
+  };
+  const Expect cases[] = {{"solvay-postcard", JPLUS_POSTCARD, 3}, {"text-wide", JPLUS_TEXT, PHOTO_TEXT}};
+  for (const Expect& c : cases) {
+    const Scenario sc = heldout(c.scene);
+    auto jplus = makeLaw("jplus-intensity", sc.context());
+    auto photo = makeLaw("photometric", sc.context());
+    StudyOptions o;
+    o.trials = 3;
+    o.levels = parseStudyLevels("tilt:10:0.016667Z");
+    o.servo.max_iterations = 200;
+    o.servo.max_translation_error_m = 3.0;
+    o.progress = false;
+    const StudyResult r = runStudy(sc, {jplus.get(), photo.get()}, o);
+    EXPECT_GE(r.cells[0][0].successes, c.jplus_min) << c.scene;
+    EXPECT_GE(r.cells[0][1].successes, c.photometric_min) << c.scene;
+  }
+}
+
+}  // namespace
+}  // namespace invjac
