@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <ctime>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -157,20 +158,31 @@ int main(int argc, char** argv) {
     IntensityLawOptions before = opts;
     before.learning_render = IntensityLearningRender::FullView;
     before.learning_solver = LearnSolver::SVD;
-    double ms_before = 1e300, ms_after = 1e300;
+    // Wall time, and the process's CPU time (all threads): on a shared
+    // machine CPU time / threads estimates the wall time when idle.
+    double ms_before = 1e300, ms_after = 1e300, cpu_before = 1e300, cpu_after = 1e300;
+    auto cpuMs = [] { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
     std::unique_ptr<IntensityCascadeLaw> law_before, law_after;
     for (int r = 0; r < repeats; ++r) {
       Stopwatch w;
+      double c = cpuMs();
       law_before = makeJPlusIntensityLaw(ctx, before);
       ms_before = std::min(ms_before, w.ms());
+      cpu_before = std::min(cpu_before, cpuMs() - c);
       w.restart();
+      c = cpuMs();
       law_after = makeJPlusIntensityLaw(ctx, opts);
       ms_after = std::min(ms_after, w.ms());
+      cpu_after = std::min(cpu_after, cpuMs() - c);
     }
     std::printf("learning the default cascade (%s, %s): before (full views, svd) %.0f ms, after (%s, %s) %.0f ms, "
                 "ratio %.1fx\n",
                 sc.name.c_str(), "no cache", ms_before, toString(opts.learning_render).c_str(),
                 solverName(opts.learning_solver), ms_after, ms_before / ms_after);
+    std::printf("CPU time (all threads): before %.0f ms, after %.0f ms (ratio %.1fx)\n", cpu_before, cpu_after,
+                cpu_before / cpu_after);
+    out["cpu_ms_before"] = cpu_before;
+    out["cpu_ms_after"] = cpu_after;
     out["learn_ms_before"] = ms_before;
     out["learn_ms_after"] = ms_after;
     out["ratio"] = ms_before / ms_after;
