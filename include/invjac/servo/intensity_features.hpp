@@ -69,6 +69,9 @@ class IntensityFeatures {
   // do). The shifts let a roll be recognised under a translation of the
   // order of the blur.
   double rollMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, double roll, double shift_px) const;
+  // Features from gray levels read at points() by other means (e.g. the
+  // point sampler used for learning): applies the layout's normalisation.
+  Eigen::VectorXd fromSamples(const Eigen::VectorXf& values) const;
 
  private:
   PinholeCamera camera_;
