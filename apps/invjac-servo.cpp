@@ -3,6 +3,7 @@
 // intensities and points, classic IBVS and photometric servoing; and a
 // Monte-Carlo convergence-domain study (--study).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +25,9 @@
 #include "invjac/servo/output_folder.hpp"
 #include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
+#include "invjac/servo/study_io.hpp"
+#include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/symmetry.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -74,12 +78,31 @@ void writeViews(const std::string& dir, const ServoResult& r) {
   }
 }
 
+// Rolls the intensity laws cannot tell from the goal (a symmetric texture):
+// a warning on stderr and the list for the summary (empty: none, or no
+// intensity law asked for).
+json rollSymmetry(const Scenario& sc, const std::vector<std::string>& methods) {
+  json rolls = json::array();
+  const bool intensity = std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
+    return m == "jplus-intensity" || m == "photometric";
+  });
+  if (!intensity) return rolls;
+  const RollSymmetry s =
+      detectRollSymmetry(downscaledCamera(sc.camera, defaultIntensityOptions().downscale), *sc.target, sc.desired_cMo);
+  if (!s.symmetric()) return rolls;
+  std::string list;
+  for (double r : s.rolls_deg) list += (list.empty() ? "" : ", ") + formatNumber(r) + "°", rolls.push_back(r);
+  std::cerr << "invjac-servo: warning: the goal view looks the same after a roll of " << list
+            << " about the optical axis; the intensity laws cannot tell these rolls from the goal\n";
+  return rolls;
+}
+
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
                 const std::string& cache, bool video, bool json_out) {
   clearServoOutputFolder(out);  // the summary must match the method folders
   createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
-  json summary = {{"scenario", sc.name}, {"methods", json::object()}};
+  json summary = {{"scenario", sc.name}, {"methods", json::object()}, {"roll_symmetry_deg", rollSymmetry(sc, methods)}};
   std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
               "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
   std::size_t done = 0;
@@ -144,10 +167,13 @@ void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::str
 }
 
 int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
-                    const std::string& cache, int trials, const std::string& levels, int max_iterations, bool json_out) {
+                    const std::string& cache, int trials, const std::string& levels, bool relative, int max_iterations,
+                    bool json_out) {
   StudyOptions so;
+  if (relative) so.levels = defaultRelativeStudyLevels();
   if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
   createDirectories(out, "output directory");
+  const json symmetry = rollSymmetry(sc, methods);
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
   std::vector<std::unique_ptr<ServoLaw>> owned;
   std::vector<const ServoLaw*> laws;
@@ -162,32 +188,20 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   so.progress = Progress::enabled();
   const StudyResult res = runStudy(sc, laws, so);
 
-  CsvTable t;
-  t.header = {"level", "kind", "rotation_deg", "translation_m", "method", "successes", "trials", "rate",
-              "mean_iterations"};
-  json j = {{"scenario", sc.name}, {"trials", trials}, {"seconds", res.seconds}, {"levels", json::array()}};
-  std::printf("%-20s", "level");
+  json j = studyToJson(res, sc.name, trials);
+  j["roll_symmetry_deg"] = symmetry;
+  std::printf("%-22s", "level");
   for (const auto& m : res.methods) std::printf(" %16s", m.c_str());
   std::printf("\n");
   for (std::size_t l = 0; l < res.levels.size(); ++l) {
-    const StudyLevel& lv = res.levels[l];
-    json jl = {{"label", lv.label()}, {"kind", lv.kind == StudyLevel::Kind::Tilt ? "tilt" : "roll"},
-               {"rotation_deg", lv.rotation_deg}, {"translation_m", lv.translation_m}, {"success_rate", json::object()}};
-    std::printf("%-20s", lv.label().c_str());
-    for (std::size_t m = 0; m < res.methods.size(); ++m) {
-      const StudyCell& c = res.cells[l][m];
-      t.rows.push_back({std::to_string(l), jl["kind"].get<std::string>(), formatNumber(lv.rotation_deg),
-                        formatNumber(lv.translation_m), res.methods[m], std::to_string(c.successes),
-                        std::to_string(c.trials), formatNumber(c.rate()), formatNumber(c.mean_iterations)});
-      jl["success_rate"][res.methods[m]] = c.rate();
-      std::printf(" %15.0f%%", 100.0 * c.rate());
-    }
+    std::printf("%-22s", res.levels[l].label().c_str());
+    for (std::size_t m = 0; m < res.methods.size(); ++m) std::printf(" %15.0f%%", 100.0 * res.cells[l][m].rate());
     std::printf("\n");
-    j["levels"].push_back(jl);
   }
-  std::printf("study: %zu levels x %d trials x %zu methods in %.1f s\n", res.levels.size(), trials,
-              res.methods.size(), res.seconds);
-  writeCsv(out + "/study.csv", t);
+  std::printf("study: %zu levels x %d trials x %zu methods in %.1f s (Z* = %.3g m)\n", res.levels.size(), trials,
+              res.methods.size(), res.seconds, res.depth_m);
+  writeStudyTrialsCsv(out + "/study.csv", res);
+  writeStudyRatesCsv(out + "/study_rates.csv", res);
   saveSuccessPlots(sc, res, out);
   writeTextAtomic(out + "/study.json", j.dump(2) + "\n");
   if (json_out) std::cout << j.dump(2) << std::endl;
@@ -201,7 +215,7 @@ int main(int argc, char** argv) {
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
   std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
-  bool json_out = false, video = false, study = false, no_cache = false, quiet = false;
+  bool json_out = false, video = false, study = false, no_cache = false, quiet = false, relative = false;
   int trials = 100, study_iterations = 1000;
   app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("invjac-servo ") + INVJAC_VERSION);
@@ -220,8 +234,11 @@ int main(int argc, char** argv) {
   app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
   app.add_option("--trials", trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
   app.add_option("--levels", levels,
-                 "study: levels as tilt|roll:DEG:METRES[,...], DEG in [0, 180], METRES >= 0 (default: 10 levels)")
+                 "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ (times the desired depth)[,...], "
+                 "DEG in [0, 180], METRES >= 0 (default: 10 levels)")
       ->type_name("LEVELS");
+  app.add_flag("--translation-rel", relative,
+               "study: default levels with translations relative to the desired depth (equal to the default at 3 m)");
   app.add_option("--study-iterations", study_iterations, "study: iterations per trial")
       ->check(CLI::Range(1, 100000))
       ->type_name("N");
@@ -239,7 +256,7 @@ int main(int argc, char** argv) {
       if (cache.empty())
         std::cerr << "invjac-servo: warning: neither XDG_CACHE_HOME nor HOME is set; no cache, every J⊕ is learned\n";
     }
-    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, study_iterations, json_out);
+    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, relative, study_iterations, json_out);
     return runScenario(sc, list, out, cache, video, json_out);
   } catch (const Interrupted& e) {
     std::cerr << "invjac-servo: " << e.what() << "\n";

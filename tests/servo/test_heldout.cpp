@@ -1,0 +1,61 @@
+// The held-out scenes (datasets/servo-heldout): scenes nobody tuned the
+// intensity laws on. A few trials only (learning a cascade takes about a
+// second, each run a few hundred rendered views); the full study is in
+// scripts/make-report.sh. Thresholds are measured (docs/servo.md, "Held-out
+// scenes").
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/loop.hpp"
+#include "invjac/servo/scenario_io.hpp"
+#include "invjac/servo/study.hpp"
+
+namespace invjac {
+namespace {
+
+Scenario heldout(const std::string& name) {
+  return loadScenarioFile(std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + name + ".json");
+}
+
+ServoResult runFrom(ServoLaw& law, const Scenario& sc, const Pose& initial, int iterations) {
+  ServoOptions o;
+  o.max_iterations = iterations;
+  o.max_translation_error_m = 3.0;
+  return runServo(law, sc.camera, *sc.target, sc.desired_cMo, initial, o);
+}
+
+// ViSP's photometric-servoing example: the Klimt painting filling the view,
+// its start (15°, -5°, 20° and 20 cm back). Measured: jplus-intensity 39
+// iterations, photometric 41.
+TEST(HeldOut, KlimtConvergesFromVispsExampleStart) {
+  const Scenario sc = heldout("klimt-visp");
+  for (const char* method : {"jplus-intensity", "photometric"}) {
+    auto law = makeLaw(method, sc.context());
+    const ServoResult r = runFrom(*law, sc, sc.initialCMo(), 300);
+    EXPECT_TRUE(r.converged()) << method << ": " << toString(r.stop_reason) << ", " << r.final_translation_error_m
+                               << " m, " << r.final_rotation_error_deg << " deg";
+  }
+}
+
+// Small tilts (10° and 1/60 of the depth) on a postcard at 30 cm: the
+// converged trials out of 3. Measured over 10 trials: photometric 10/10;
+// jplus-intensity 0/10 (it charges the target: its translation ranges are
+// metres fitted to a target at 3 m), not asserted.
+TEST(HeldOut, SmallTiltsOnAPostcard) {
+  const Scenario sc = heldout("solvay-postcard");
+  auto photo = makeLaw("photometric", sc.context());
+  StudyOptions o;
+  o.trials = 3;
+  o.levels = parseStudyLevels("tilt:10:0.016667Z");
+  o.servo.max_iterations = 200;
+  o.servo.max_translation_error_m = 3.0;
+  o.progress = false;
+  const StudyResult r = runStudy(sc, {photo.get()}, o);
+  EXPECT_EQ(r.cells[0][0].successes, 3);
+  for (const StudyTrial& t : r.trials) EXPECT_NEAR(t.initial_rotation_deg, 10.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace invjac
