@@ -38,8 +38,10 @@ std::vector<Eigen::Vector2d> gridPoints(const PinholeCamera& cam, const PlanarTa
 }
 
 Agreement compare(const PinholeCamera& cam, const PlanarTarget& target, const Pose& goal, double sigma,
-                  double max_rot_deg, double max_trans_m, int poses) {
-  const ViewRenderer renderer(cam, target);
+                  double max_rot_deg, double max_trans_m, int poses, bool continuous) {
+  RenderOptions ro;
+  ro.continuous_filter = continuous;
+  const ViewRenderer renderer(cam, target, ro);
   const std::vector<Eigen::Vector2d> pts = gridPoints(cam, target, goal, 20, 2.5 * sigma + 2);
   double min_tex = 1e300;
   for (const auto& p : pts) min_tex = std::min(min_tex, SmoothedPointSampler::textureSigma(cam, target, goal, p, sigma));
@@ -108,10 +110,10 @@ TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
       {"tilted 30 sigma 8", nullptr, 0.05, half, 1, 1, tilted, 8, 40, 0.2},
       {"klimt fills view sigma 2", "klimt.jpg", 0.05, klimt, 0.6, 0.43, close, 2, 5, 0.02},
       {"solvay tilted 30 sigma 4", "solvay.jpg", 0.05, half, 0.6, 0.4125, tilted, 4, 15, 0.08},
-      // Thin strokes minified 6x: ViewRenderer switches from 1 to 2 mip-map taps
-      // (one level finer) as a fronto-parallel view tilts by a hair, so its
-      // features jump by several gray levels near such views; the sampler is
-      // smooth there (measured 13-15 %, docs/servo.md).
+      // Thin strokes minified 6x: the renderer's mip-map filter is far from a
+      // Gaussian there and aliases (and without the continuous filter its tap
+      // count also jumps at fronto-parallel views); the sampler is alias-free
+      // (measured 11-13 %, 13-15 % with the legacy filter: docs/servo.md).
       {"text wide view sigma 2", "text.png", 0.2, wide, 0.8, 0.6, Pose::fromThetaU({0, 0, 1.5}, {0, 0, 0}), 2, 5, 0.05},
       {"dots sigma 8", "dots.png", 0.05, half, 1, 1, paper, 8, 40, 0.4},
   };
@@ -120,11 +122,12 @@ TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
         c.texture ? PlanarTarget::fromImageFile(std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + c.texture,
                                                 c.width_m, c.height_m)
                   : PlanarTarget::builtin(c.width_m, c.height_m);
-    const Agreement a = compare(c.cam, target, c.goal, c.sigma, c.rot_deg, c.trans_m, 8);
+    // The servo's renderer (continuous filter), which learning stands in for.
+    const Agreement a = compare(c.cam, target, c.goal, c.sigma, c.rot_deg, c.trans_m, 8, true);
     std::printf("%-28s rms %.3f  signal %.2f  ratio %.4f  worst %.2f  change ratio %.4f\n", c.name, a.rms, a.signal,
                 a.rms / a.signal, a.worst, a.rms_change / a.signal);
-    // Measured: ratios 0.011-0.028 (changes 0.024-0.039), worst 1.1-4.8 gray
-    // levels, except on text (0.13 / 0.15 / 18).
+    // Measured (continuous filter): ratios 0.009-0.028 (changes 0.021-0.039),
+    // worst 0.9-4.4 gray levels, except on text (0.11 / 0.13 / 14).
     EXPECT_LT(a.rms / a.signal, c.tolerance) << c.name;
     EXPECT_LT(a.rms_change / a.signal, c.tolerance) << c.name;
     EXPECT_LT(a.worst, c.tolerance == 0.05 ? 8.0 : 25.0) << c.name;

@@ -28,7 +28,7 @@ ServoResult runFrom(ServoLaw& law, const Scenario& sc, const Pose& initial, int 
 
 // ViSP's photometric-servoing example: the Klimt painting filling the view,
 // its start (15°, -5°, 20° and 20 cm back). Measured: jplus-intensity 39
-// iterations, photometric 41.
+// iterations with fixed ranges, 32 with scene ranges; photometric 41-46.
 TEST(HeldOut, KlimtConvergesFromVispsExampleStart) {
   const Scenario sc = heldout("klimt-visp");
   for (const char* method : {"jplus-intensity", "photometric"}) {
@@ -41,10 +41,12 @@ TEST(HeldOut, KlimtConvergesFromVispsExampleStart) {
 
 // Small tilts (10° and 1/60 of the depth) on a postcard at 30 cm: the
 // converged trials out of 3. Measured over 10 trials: photometric 10/10;
-// jplus-intensity 0/10 (it charges the target: its translation ranges are
-// metres fitted to a target at 3 m), not asserted.
+// jplus-intensity 0/10 with the fixed metric ranges (it charged the target:
+// 0.4 m of coarse range at 0.3 m), 8/8 once the ranges follow the scene
+// (issue13-law merged): the jplus-intensity threshold is from that code.
 TEST(HeldOut, SmallTiltsOnAPostcard) {
   const Scenario sc = heldout("solvay-postcard");
+  auto jplus = makeLaw("jplus-intensity", sc.context());
   auto photo = makeLaw("photometric", sc.context());
   StudyOptions o;
   o.trials = 3;
@@ -52,9 +54,14 @@ TEST(HeldOut, SmallTiltsOnAPostcard) {
   o.servo.max_iterations = 200;
   o.servo.max_translation_error_m = 3.0;
   o.progress = false;
-  const StudyResult r = runStudy(sc, {photo.get()}, o);
+  const StudyResult r = runStudy(sc, {jplus.get(), photo.get()}, o);
   EXPECT_EQ(r.cells[0][0].successes, 3);
-  for (const StudyTrial& t : r.trials) EXPECT_NEAR(t.initial_rotation_deg, 10.0, 1e-6);
+  EXPECT_EQ(r.cells[0][1].successes, 3);
+  for (const StudyTrial& t : r.trials) {
+    EXPECT_NEAR(t.initial_rotation_deg, 10.0, 1e-6);
+    EXPECT_EQ(t.outcome, TrialOutcome::Converged) << r.methods[static_cast<std::size_t>(t.method)] << " trial "
+                                                  << t.trial << ": " << toString(t.outcome);
+  }
 }
 
 }  // namespace
