@@ -110,7 +110,9 @@ void bindServo(py::module_& m) {
       .def_property_readonly("initial_cMo", [](const Scenario& s) { return toArray(s.initialCMo()); })
       .def_readonly("lambda_", &Scenario::lambda, "the gain (the scenario file's 'lambda')")
       .def_readonly("max_iterations", &Scenario::max_iterations)
-      .def_readonly("samples", &Scenario::samples)
+      .def_property_readonly(
+          "points_samples", [](const Scenario& s) { return s.points.samples; },
+          "jplus-points learning draws set by the scenario's learning block (None: derived from the scene)")
       .def_readonly("seed", &Scenario::seed)
       .def("__repr__", [](const Scenario& s) { return "Scenario('" + s.name + "')"; });
 
