@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -262,7 +263,19 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     } else {
       if (!sampler && options.learning_render == IntensityLearningRender::Points)
         sampler = makeLearningSampler(p.camera, *context.target, cdMo, smallestBlur(options));
-      const VectorFunction f = stageFeatureFunction(options.learning_render, p.renderer, sampler, features, cdMo);
+      // Thin strokes and the like: where the sampler strays from the views the
+      // servo sees, this stage learns from rendered views (decided from the
+      // key's inputs alone, so the cache key need not say which).
+      IntensityLearningRender render = options.learning_render;
+      if (render == IntensityLearningRender::Points) {
+        const double gap = samplerDisagreement(*p.renderer, *sampler, *features, cdMo,
+                                               displacementSampler(dist).draw(8, Rng::deriveSeed(context.seed, 0xA6EE0000 + k)));
+        if (gap > kMaxSamplerDisagreement) render = IntensityLearningRender::FullView;
+        if (context.progress)
+          std::fprintf(stderr, "jplus-intensity stage %zu: point sampler within %.1f %% of the views, learning from %s\n",
+                       k + 1, 100 * gap, render == IntensityLearningRender::Points ? "points" : "rendered views");
+      }
+      const VectorFunction f = stageFeatureFunction(render, p.renderer, sampler, features, cdMo);
       LearnOptions learn;
       learn.solver = options.learning_solver;
       learn.samples = spec.samples;

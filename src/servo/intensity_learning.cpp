@@ -26,6 +26,26 @@ std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCam
   return std::make_shared<const SmoothedPointSampler>(camera, target, 128.0f, 0.5 * smallest);
 }
 
+double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
+                           const IntensityFeatures& features, const Pose& cdMo, const Eigen::MatrixXd& poses) {
+  const double sigma = features.layout().blur_sigma_px;
+  auto full = [&](const Pose& cMo) { return features.extract(renderer.renderFloat(cMo)); };
+  auto points = [&](const Pose& cMo) {
+    Eigen::VectorXf v;
+    sampler.sample(cMo, features.points(), sigma, v);
+    return features.fromSamples(v);
+  };
+  const Eigen::VectorXd f0 = full(cdMo), s0 = points(cdMo);
+  double diff = 0, change = 0;
+  for (Eigen::Index k = 0; k < poses.cols(); ++k) {
+    const Pose cMo = applyTwist(cdMo, Vector6d(poses.col(k)));
+    const Eigen::VectorXd df = full(cMo) - f0;
+    diff += (points(cMo) - s0 - df).squaredNorm();
+    change += df.squaredNorm();
+  }
+  return change > 0 ? std::sqrt(diff / change) : 0.0;
+}
+
 VectorFunction stageFeatureFunction(IntensityLearningRender render, std::shared_ptr<const ViewRenderer> renderer,
                                     std::shared_ptr<const SmoothedPointSampler> sampler,
                                     std::shared_ptr<const IntensityFeatures> features, const Pose& desired_cMo) {

@@ -33,6 +33,16 @@ std::string toString(IntensityLearningRender render);
 std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCamera& camera, const PlanarTarget& target,
                                                                 const Pose& desired_cMo, double min_blur_px);
 
+// How far the sampler's features are from the rendered views' on `poses`
+// perturbations (columns, twists): RMS over samples of the difference of
+// their changes from the goal, over the RMS change of the rendered ones.
+// Measured 0.02-0.04 on photographs and the builtin texture, 0.13 on thin
+// text strokes (docs/servo.md).
+double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
+                           const IntensityFeatures& features, const Pose& desired_cMo, const Eigen::MatrixXd& poses);
+// Learning falls back to full views for a stage above this disagreement.
+constexpr double kMaxSamplerDisagreement = 0.06;
+
 // f(theta) = stage features seen from applyTwist(desired_cMo, theta).
 // Thread-safe (the learner calls it from several threads).
 VectorFunction stageFeatureFunction(IntensityLearningRender render, std::shared_ptr<const ViewRenderer> renderer,
