@@ -11,8 +11,15 @@ import pytest
 from conftest import DATASETS
 
 LONG_CALLS = {
-    # Learning the intensity J⊕ stages takes a minute or more; Ctrl-C arrives a second in.
-    "servo": 'invjac.run_servo("paper-rot50", "jplus-intensity", cache=None)',
+    # The default cascade learns in under a second now: three stages of 100000 draws each take
+    # tens of seconds, so Ctrl-C arrives during learning.
+    "servo": textwrap.dedent("""
+        import json, os, tempfile
+        path = os.path.join(tempfile.mkdtemp(), "long.json")
+        stages = [{"samples": 100000, "grid": 16}] * 3
+        with open(path, "w") as f:
+            json.dump({"learning": {"intensity": {"stages": stages}}}, f)
+        invjac.run_servo(invjac.load_scenario(path), "jplus-intensity", cache=None)"""),
     # 6 levels of 400 points x 30000 samples (100 MB): many seconds of learning.
     "tracker": textwrap.dedent(f"""
         frames = invjac.FrameSource("{DATASETS / 'slow'}")
