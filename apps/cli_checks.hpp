@@ -22,10 +22,11 @@ inline CLI::Validator nonNegativeInteger() {
       "UINT");
 }
 
-// A finite number > 0.
-inline CLI::Validator positiveFinite() {
+// A finite number for which `ok` holds; `requirement` completes "'x' must be ...".
+template <typename Predicate>
+CLI::Validator finiteNumber(Predicate ok, const std::string& requirement, const std::string& tag) {
   return CLI::Validator(
-      [](std::string& s) -> std::string {
+      [ok, requirement](std::string& s) -> std::string {
         double v = 0;
         try {
           std::size_t used = 0;
@@ -34,28 +35,20 @@ inline CLI::Validator positiveFinite() {
         } catch (const std::exception&) {
           return "'" + s + "' is not a number";
         }
-        if (!std::isfinite(v) || !(v > 0)) return "'" + s + "' must be a positive finite number";
+        if (!std::isfinite(v) || !ok(v)) return "'" + s + "' must be " + requirement;
         return "";
       },
-      "POSITIVE");
+      tag);
+}
+
+// A finite number > 0.
+inline CLI::Validator positiveFinite() {
+  return finiteNumber([](double v) { return v > 0; }, "a positive finite number", "POSITIVE");
 }
 
 // A finite number >= 0 (CLI11's NonNegativeNumber lets NaN through).
 inline CLI::Validator nonNegativeFinite() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        double v = 0;
-        try {
-          std::size_t used = 0;
-          v = std::stod(s, &used);
-          if (used != s.size()) return "'" + s + "' is not a number";
-        } catch (const std::exception&) {
-          return "'" + s + "' is not a number";
-        }
-        if (!std::isfinite(v) || !(v >= 0)) return "'" + s + "' must be a finite number >= 0";
-        return "";
-      },
-      "NON-NEGATIVE");
+  return finiteNumber([](double v) { return v >= 0; }, "a finite number >= 0", "NON-NEGATIVE");
 }
 
 }  // namespace invjac::cli

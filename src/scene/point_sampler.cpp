@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "invjac/scene/view.hpp"
+#include "bilinear.hpp"
 
 namespace invjac {
 namespace {
@@ -26,18 +27,7 @@ const double kBilinearVariance = 1.0 / 6.0;
 const double kPixelFilterVariance = 1.0 / 8.0;
 const int kMaxTaps = 8;
 
-inline float bilinearClamped(const cv::Mat& img, double x, double y) {
-  x = std::clamp(x, 0.0, static_cast<double>(img.cols - 1));
-  y = std::clamp(y, 0.0, static_cast<double>(img.rows - 1));
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const int x1 = std::min(x0 + 1, img.cols - 1), y1 = std::min(y0 + 1, img.rows - 1);
-  const auto fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const float* r0 = img.ptr<float>(y0);
-  const float* r1 = img.ptr<float>(y1);
-  const float top = r0[x0] + fx * (r0[x1] - r0[x0]);
-  const float bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
-  return top + fy * (bottom - top);
-}
+using scene_detail::bilinearClamped;
 
 // Standard normal quantiles Φ⁻¹((i + 0.5) / n), scaled to unit mean square:
 // equal-weight taps at these offsets along the major axis have the variance

@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "bilinear.hpp"
+
 namespace invjac {
 
 Eigen::Matrix3d homographyFromPose(const PinholeCamera& camera, const PlanarTarget& target, const Pose& cMo) {
@@ -29,19 +31,7 @@ Corners projectCorners(const PinholeCamera& camera, const PlanarTarget& target,
 
 namespace {
 
-// Bilinear lookup with edge texels repeated outside the image.
-inline float bilinearClamped(const cv::Mat& img, double x, double y) {
-  x = std::clamp(x, 0.0, static_cast<double>(img.cols - 1));
-  y = std::clamp(y, 0.0, static_cast<double>(img.rows - 1));
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);  // non-negative: truncation is floor
-  const int x1 = std::min(x0 + 1, img.cols - 1), y1 = std::min(y0 + 1, img.rows - 1);
-  const auto fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const float* r0 = img.ptr<float>(y0);
-  const float* r1 = img.ptr<float>(y1);
-  const float top = r0[x0] + fx * (r0[x1] - r0[x0]);
-  const float bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
-  return top + fy * (bottom - top);
-}
+using scene_detail::bilinearClamped;
 
 // Mip-map level offset: a box-filtered level plus bilinear lookup blurs more
 // than a pixel's footprint; half a level finer brings views closest to the

@@ -13,11 +13,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "../common/errors.hpp"
 #include "../common/temp_dir.hpp"
 #include "invjac/core/atomic_file.hpp"
 
@@ -45,14 +45,7 @@ void expectOnly(const std::string& dir, std::size_t count) {
   EXPECT_EQ(n, count);
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::errorOf;
 
 // A character device node in the temp folder; false when this user may not make one.
 bool makeDevice(const std::string& path, unsigned major_number, unsigned minor_number) {

@@ -8,9 +8,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <stdexcept>
 
+#include "../common/errors.hpp"
 #include "../common/temp_dir.hpp"
 #include "invjac/core/output_path.hpp"
 
@@ -19,13 +19,10 @@ namespace fs = std::filesystem;
 namespace invjac {
 namespace {
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+// The message of the std::invalid_argument a check throws ("" when none).
+template <typename F>
+std::string refusal(F f) {
+  return testing::errorOf<std::invalid_argument>(f);
 }
 
 TEST(OutputPath, RefusesEmptyMissingDirectoryAndDirectoryPaths) {

@@ -5,11 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "../common/errors.hpp"
 #include "../common/temp_dir.hpp"
 #include "invjac/io/frame_source.hpp"
 
@@ -26,14 +26,7 @@ cv::Mat image8(int shift) {
   return m;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::errorOf;
 
 double maxDiff(const cv::Mat& a, const cv::Mat& b) {
   double m = 0;
