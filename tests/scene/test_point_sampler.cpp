@@ -86,7 +86,7 @@ Agreement compare(const PinholeCamera& cam, const PlanarTarget& target, const Po
   return a;
 }
 
-struct Case {
+struct SamplerCase {
   const char* name;
   const char* texture;  // under datasets/servo-heldout, or nullptr: builtin
   double tolerance;     // on the RMS differences over the RMS feature change
@@ -103,7 +103,7 @@ TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
   const PinholeCamera half(250, 250, 159.5, 119.5, 320, 240);
   const PinholeCamera klimt(435, 435, 79.75, 59.75, 160, 120);
   const PinholeCamera wide(160, 160, 159.5, 119.5, 320, 240);
-  const std::vector<Case> cases = {
+  const std::vector<SamplerCase> cases = {
       {"paper sigma 8", nullptr, 0.05, half, 1, 1, paper, 8, 40, 0.4},
       {"paper sigma 2", nullptr, 0.05, half, 1, 1, paper, 2, 5, 0.05},
       {"close fills view sigma 2", nullptr, 0.05, klimt, 0.6, 0.43, close, 2, 5, 0.02},
@@ -117,7 +117,7 @@ TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
       {"text wide view sigma 2", "text.png", 0.2, wide, 0.8, 0.6, Pose::fromThetaU({0, 0, 1.5}, {0, 0, 0}), 2, 5, 0.05},
       {"dots sigma 8", "dots.png", 0.05, half, 1, 1, paper, 8, 40, 0.4},
   };
-  for (const Case& c : cases) {
+  for (const SamplerCase& c : cases) {
     const PlanarTarget target =
         c.texture ? PlanarTarget::fromImageFile(std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + c.texture,
                                                 c.width_m, c.height_m)
