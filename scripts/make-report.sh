@@ -191,8 +191,12 @@ if [ $have_mire = 1 ]; then
   track_distance "$m/ecc.csv" "$m/invjac.csv" >"$m/invjac-vs-ecc.txt"
   track_distance "$m/ecc.csv" "$m/invjac-refine.csv" >"$m/invjac-refine-vs-ecc.txt"
   worst=$(max_frame <"$m/invjac-vs-ecc.txt")
-  last=$(( $(jq .frames "$m/invjac.json") - 1 ))
-  mire_frames=$(printf '%s\n' 0 $((last / 4)) "$worst" $((last / 2)) $((3 * last / 4)) "$last" | sort -n -u | paste -sd,)
+  # Frame numbers follow the files (image.0001.pgm is frame 1), as the overlay's do.
+  first=$(awk -F, 'NR == 2 { print $1 }' "$m/invjac.csv")
+  last=$((first + $(jq .frames "$m/invjac.json") - 1))
+  span=$((last - first))
+  mire_frames=$(printf '%s\n' "$first" $((first + span / 4)) "$worst" $((first + span / 2)) $((first + 3 * span / 4)) "$last" |
+    sort -n -u | paste -sd,)
   if [ -x "$montage" ]; then
     "$montage" --dir "$m/invjac-overlay" --label default --dir "$m/invjac-refine-overlay" --label "--refine" \
       --frames "$mire_frames" --panel-width 160 --out "$img/invjac_track_mire-2.png" \
@@ -312,7 +316,12 @@ mire_section() {
   if [ -n "$ranges" ]; then
     echo "**What the overlays show.** With its defaults invjac follows the target from frame 0 to the last frame,"
     echo "but it is more than 5 px from ECC on frames $ranges (worst: frame $worst, in the montage below,"
-    echo "green invjac against blue ECC), while reporting $(jq .lost_frames "$m/invjac.json") frames lost: the loss test accepts those warps."
+    # Of those frames, the ones reported ok: the silent failures.
+    local silent
+    silent=$(awk -F, 'NR == FNR { if ($2 >= 5) far[$1] = 1; next } FNR > 1 && ($1 in far) && $10 == "ok"' \
+      FS=' ' "$m/invjac-vs-ecc.txt" FS=',' "$m/invjac.csv" | wc -l)
+    echo "green invjac against blue ECC); $silent of them reported \`ok\` (silent failures), the others reported lost"
+    echo "($(jq .lost_frames "$m/invjac.json") lost frames in all)."
     echo "The largest inter-frame motion of ECC's corners on this sequence is $(awk -F, 'NR > 2 && $2 != "" { s = 0; for (k = 2; k <= 9; ++k) s += ($k - p[k])^2; d = sqrt(s / 4); if (d > mx) mx = d } $2 != "" { for (k = 2; k <= 9; ++k) p[k] = $k } END { printf "%.1f", mx }' "$m/ecc.csv") px RMS per frame,"
     echo "against a mean of $(jq -r '.corner_motion_px.mean | . * 10 | round / 10' datasets/very-fast/meta.json 2>/dev/null || echo "?") px on \`datasets/very-fast\`, which invjac holds, so this is not a speed"
     echo "limit: the template's black face carries little texture (most of the 20x20 grid samples see flat black and only the"
