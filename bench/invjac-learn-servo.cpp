@@ -108,13 +108,7 @@ int main(int argc, char** argv) {
         const IntensityStageSpec& spec = opts.stages[k];
         auto features = std::make_shared<const IntensityFeatures>(cam, *sc.target, cdMo, spec.layout);
         const json per_view = profileFullView(*renderer, *features, cdMo, 20);
-        DisplacementDistribution dist;
-        dist.shape = opts.shape;
-        dist.centre = opts.centre;
-        dist.max_rotation_rad = spec.max_rotation_deg * kDegree;
-        dist.max_translation_m = spec.max_translation_m;
-        dist.max_roll_rad = spec.max_roll_deg * kDegree;
-        dist.target_depth_m = depth;
+        const DisplacementDistribution dist = stageDistribution(opts, spec, depth);
         const Eigen::MatrixXd dTheta = displacementSampler(dist).draw(spec.samples, Rng::deriveSeed(ctx.seed, k));
         const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
         json st = {{"stage", k}, {"samples", spec.samples}, {"features", features->size()}, {"full_view", per_view}};

@@ -27,6 +27,15 @@ void checkOptions(const IntensityLawOptions& o) {
       throw std::invalid_argument("intensity law: a stage needs >= 7 samples and non-negative ranges and ridge");
 }
 
+
+double smallestBlur(const IntensityLawOptions& o) {
+  double b = o.stages.front().layout.blur_sigma_px;
+  for (const auto& s : o.stages) b = std::min(b, s.layout.blur_sigma_px);
+  return b;
+}
+
+}  // namespace
+
 DisplacementDistribution stageDistribution(const IntensityLawOptions& o, const IntensityStageSpec& s, double depth) {
   DisplacementDistribution d;
   d.shape = o.shape;
@@ -37,14 +46,6 @@ DisplacementDistribution stageDistribution(const IntensityLawOptions& o, const I
   d.target_depth_m = depth;
   return d;
 }
-
-double smallestBlur(const IntensityLawOptions& o) {
-  double b = o.stages.front().layout.blur_sigma_px;
-  for (const auto& s : o.stages) b = std::min(b, s.layout.blur_sigma_px);
-  return b;
-}
-
-}  // namespace
 
 std::string IntensityLawOptions::describe() const {
   std::ostringstream s;

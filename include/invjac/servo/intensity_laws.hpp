@@ -63,6 +63,10 @@ struct IntensityLawOptions {
 // 320x240 working view; the coarse grid rolled by the roll search stays in
 // the image).
 IntensityLawOptions defaultIntensityOptions();
+
+// The perturbations stage `s` of the cascade is learned on, for a target at
+// `depth` metres (the bench profiles the same draws the law learns on).
+DisplacementDistribution stageDistribution(const IntensityLawOptions& o, const IntensityStageSpec& s, double depth);
 // The same cascade for the context's scene: translation ranges times
 // SceneScale::translationFactor(true), blur times SceneScale::pixelFactor of
 // the working camera; then context.intensity's settings (a "stages" list
