@@ -13,6 +13,8 @@
 # because noise dominates PNG size. Total about 35 MB.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=dataset-check.sh
+. "$root/scripts/dataset-check.sh"
 build=${BUILD_DIR:-$root/build}
 app=${MAKE_DATASET:-$build/apps/invjac-make-dataset}
 check=0
@@ -44,19 +46,7 @@ if [[ $check == 1 ]]; then
   status=0
   for spec in "${specs[@]}"; do
     name=${spec%%|*}
-    for f in groundtruth.csv poses.csv camera.json target.json meta.json; do
-      cmp -s "$out/$name/$f" "$root/datasets/$name/$f" || { echo "differs: $name/$f" >&2; status=1; }
-    done
-    # PNG bytes may differ between zlib builds; compare pixels where ImageMagick is present.
-    for f in "$out/$name"/frames/*.png "$out/$name/texture.png"; do
-      rel=${f#"$out/$name/"}
-      if ! cmp -s "$f" "$root/datasets/$name/$rel"; then
-        if command -v compare >/dev/null &&
-           [[ $(compare -metric AE "$f" "$root/datasets/$name/$rel" null: 2>&1) == 0 ]]; then continue; fi
-        echo "differs: $name/$rel" >&2
-        status=1
-      fi
-    done
+    same_sequence "$out/$name" "$root/datasets/$name" "$name" || status=1
   done
   [[ $status == 0 ]] && echo "make-datasets.sh: regenerated datasets match the committed ones" >&2
   exit $status

@@ -12,6 +12,8 @@
 #   scripts/make-heldout.sh --check     # regenerate into a temporary folder and compare
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=dataset-check.sh
+. "$root/scripts/dataset-check.sh"
 build=${BUILD_DIR:-$root/build}
 app=${MAKE_HELDOUT:-$build/apps/invjac-make-heldout}
 images=${VISP_IMAGES:-/usr/share/visp-images-data/ViSP-images}
@@ -52,13 +54,7 @@ if [[ $check == 1 ]]; then
   status=0
   for spec in "${specs[@]}"; do
     name=${spec%%|*}
-    for f in groundtruth.csv poses.csv camera.json target.json meta.json; do
-      cmp -s "$out/$name/$f" "$root/datasets/heldout/$name/$f" || { echo "differs: $name/$f" >&2; status=1; }
-    done
-    for f in "$out/$name"/frames/*.png "$out/$name/texture.png"; do
-      rel=${f#"$out/$name/"}
-      cmp -s "$f" "$root/datasets/heldout/$name/$rel" || { echo "differs: $name/$rel" >&2; status=1; }
-    done
+    same_sequence "$out/$name" "$root/datasets/heldout/$name" "$name" || status=1
   done
   [[ $status == 0 ]] && echo "make-heldout.sh: regenerated sequences match the committed ones" >&2
   exit $status

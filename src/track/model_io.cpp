@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/geometry/camera_io.hpp"
 #include "invjac/track/features.hpp"
 
 namespace invjac {
@@ -46,8 +47,7 @@ nlohmann::json configJson(const TrackerModel& m) {
   j["parameters"] = m.parameters();
   j["learn_ms"] = m.learn_ms;
   if (c.warp == WarpType::Pose) {
-    j["camera"] = {{"fx", c.camera.fx}, {"fy", c.camera.fy}, {"cx", c.camera.cx},
-                   {"cy", c.camera.cy}, {"width", c.camera.width}, {"height", c.camera.height}};
+    j["camera"] = nlohmann::json::parse(cameraToJson(c.camera));  // the camera file's own format
     j["target_width_m"] = c.target_width_m;
     j["target_height_m"] = c.target_height_m;
     const Eigen::Vector3d t = m.reference_pose.translation(), u = m.reference_pose.thetaU();
@@ -120,9 +120,7 @@ void readConfig(const nlohmann::json& j, TrackerModel& model, PayloadShape& shap
   shape.parameters = j.at("parameters").get<std::size_t>();
   model.learn_ms = j.value("learn_ms", 0.0);
   if (c.warp != WarpType::Pose) return;
-  const auto& cam = j.at("camera");
-  c.camera = PinholeCamera(cam.at("fx").get<double>(), cam.at("fy").get<double>(), cam.at("cx").get<double>(),
-                           cam.at("cy").get<double>(), cam.at("width").get<int>(), cam.at("height").get<int>());
+  c.camera = parseCameraJson(j.at("camera").dump(), "the model's camera");
   c.target_width_m = j.at("target_width_m").get<double>();
   c.target_height_m = j.at("target_height_m").get<double>();
   const auto t = j.at("reference_pose").at("translation_m").get<std::vector<double>>();
