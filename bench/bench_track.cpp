@@ -6,6 +6,7 @@
 #include <string>
 
 #include "invjac/track/baselines.hpp"
+#include "invjac/track/redetect.hpp"
 #include "invjac/track/tracker.hpp"
 #include "track_scene.hpp"
 
@@ -42,6 +43,31 @@ void BM_TrackFrameInvjac(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(t.align(f1, start));
 }
 BENCHMARK(BM_TrackFrameInvjac)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
+
+// A frame without the target, once it is lost: the first pass, the
+// recovery from the last good estimate and its 8 shifts, and (Arg 1) the
+// global re-detection with its verified starts. What a lost frame costs.
+void BM_LostFrameInvjac(benchmark::State& state) {
+  const cv::Mat f0 = bench::benchFrame(bench::benchQuad());
+  const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
+  TrackOptions o;
+  o.redetect = state.range(0) != 0;
+  HyperplaneTracker t(LearnConfig{}, o);
+  t.initialize(f0, bench::benchQuad());
+  for (auto _ : state) benchmark::DoNotOptimize(t.track(blank));
+  state.SetLabel(o.redetect ? "with re-detection" : "shifts only");
+}
+BENCHMARK(BM_LostFrameInvjac)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The coarse global search alone, on a frame showing the target elsewhere.
+void BM_RedetectSearch(benchmark::State& state) {
+  const Redetector r(bench::benchFrame(bench::benchQuad()), bench::benchQuad());
+  Corners away = bench::benchQuad();
+  for (Eigen::Vector2d& c : away) c += Eigen::Vector2d(-180, 110);
+  const cv::Mat f = bench::benchFrame(away);
+  for (auto _ : state) benchmark::DoNotOptimize(r.search(f));
+}
+BENCHMARK(BM_RedetectSearch)->Unit(benchmark::kMicrosecond);
 
 template <typename Tracker>
 void BM_TrackFrameBaseline(benchmark::State& state) {

@@ -10,6 +10,7 @@
 
 #include "core/statistics.hpp"
 #include "invjac/track/features.hpp"
+#include "invjac/track/learning.hpp"
 
 namespace invjac {
 
@@ -61,7 +62,30 @@ InverseCompositionalAligner::InverseCompositionalAligner(const cv::Mat& frame, c
   // Central differences across, smoothed along (Sobel / 8: a derivative per pixel).
   cv::Sobel(t, gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
   cv::Sobel(t, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
-  points_ = alignmentPoints(gx, gy, options.points, options.candidates);
+  // A template across the frame's border: the rectified template is a fill
+  // value outside the frame, with a false edge along it. Points whose 3 x 3
+  // gradient support reaches outside carry no gradient and are left out.
+  {
+    std::vector<Eigen::Vector2d> centres;
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) centres.emplace_back(u + 0.5, v + 0.5);
+    const std::vector<char> in = insideFrame(H_template, centres, frame.cols, frame.rows, 0.0);
+    cv::Mat outside(height, width, CV_8U);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) outside.at<unsigned char>(v, u) = in[static_cast<std::size_t>(v * width + u)] ? 0 : 255;
+    if (cv::countNonZero(outside) > 0) {
+      cv::dilate(outside, outside, cv::Mat(), cv::Point(-1, -1), 2);
+      gx.setTo(0.0f, outside);
+      gy.setTo(0.0f, outside);
+    }
+    points_ = alignmentPoints(gx, gy, options.points, options.candidates);
+    const std::vector<char> kept = insideFrame(H_template, points_, frame.cols, frame.rows, 1.0);
+    std::vector<Eigen::Vector2d> inside_points;
+    for (std::size_t k = 0; k < points_.size(); ++k)
+      if (kept[k]) inside_points.push_back(points_[k]);
+    points_.swap(inside_points);
+  }
+  if (points_.size() < 9) throw std::invalid_argument("alignment: fewer than 9 template points inside the frame");
 
   const double W = width, H = height;
   s_ = 0.5 * std::max(W, H);

@@ -201,10 +201,14 @@ double salientAgreement(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
   std::vector<float> sorted(r.data(), r.data() + r.size());
   const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(sorted));
   int salient = 0, agree = 0;
+  // A salient sample agrees when its difference is within the limit or
+  // within half its own contrast: on a sharp, mostly flat template matched
+  // right, the limit falls to its floor and edge samples differ by more
+  // than that from interpolation alone (a disc missed differs by all of it).
   for (Eigen::Index k = 0; k < a.size(); ++k)
     if (std::abs(nb(k)) >= 1.0f) {
       ++salient;
-      agree += r(k) <= limit;
+      agree += r(k) <= std::max(limit, 0.5f * std::abs(nb(k)));
     }
   return salient > 0 ? static_cast<double>(agree) / salient : 1.0;
 }

@@ -13,6 +13,7 @@ std::string toString(LossReason reason) {
     case LossReason::LowCorrelation: return "low correlation with the template";
     case LossReason::ImplausibleMotion: return "implausible motion";
     case LossReason::HeldOutMismatch: return "held-out samples do not match the template";
+    case LossReason::AmbiguousMatch: return "ambiguous: several places match the template";
   }
   return "unknown";
 }

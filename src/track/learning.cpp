@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
 
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/learner.hpp"
@@ -21,29 +24,78 @@ Eigen::Vector2i templateSizeFor(const Corners& c, int max_side) {
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
+double insideShare(const Corners& corners, int image_width, int image_height) {
+  // A 32 x 32 grid over the template, mapped through the quadrilateral's
+  // homography: the share of it that lands on the image's pixels.
+  const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(1, 1), corners);
+  int inside = 0;
+  const int n = 32;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d p = applyHomography(H, Eigen::Vector2d((i + 0.5) / n, (j + 0.5) / n));
+      inside += p.x() >= -0.5 && p.y() >= -0.5 && p.x() <= image_width - 0.5 && p.y() <= image_height - 0.5;
+    }
+  return static_cast<double>(inside) / (n * n);
+}
+
 void checkInitialCorners(const Corners& corners, int image_width, int image_height) {
   const QuadCheck q = checkQuad(corners, 64.0);
   if (!q.ok()) throw std::invalid_argument("initial corners: " + q.message);
-  for (std::size_t i = 0; i < 4; ++i) {
-    const auto& c = corners[i];
-    if (c.x() < -0.5 || c.y() < -0.5 || c.x() > image_width - 0.5 || c.y() > image_height - 0.5) {
-      std::ostringstream os;
-      os << "initial corners: corner " << i << " (" << c.x() << ", " << c.y() << ") lies outside the "
-         << image_width << " x " << image_height << " image";
-      throw std::invalid_argument(os.str());
-    }
+  // A template may cross the border (its samples outside the frame are
+  // missing, as they are online), but it must be mostly there to learn from.
+  const double share = insideShare(corners, image_width, image_height);
+  if (!(share >= 0.5)) {
+    std::ostringstream os;
+    os << "initial corners: less than half of the template lies inside the " << image_width << " x " << image_height
+       << " image (" << std::lround(100 * share) << " %); nothing to learn from outside it";
+    throw std::invalid_argument(os.str());
   }
+}
+
+std::vector<char> insideFrame(const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points, int image_width,
+                              int image_height, double margin) {
+  std::vector<char> in(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Vector3d q = H * Eigen::Vector3d(points[k].x(), points[k].y(), 1.0);
+    const double x = q.x() / q.z(), y = q.y() / q.z();
+    in[k] = q.z() > 0 && x >= margin && y >= margin && x <= image_width - 1 - margin && y <= image_height - 1 - margin;
+  }
+  return in;
 }
 
 namespace {
 
+bool allInside(const std::vector<char>& in) { return std::all_of(in.begin(), in.end(), [](char c) { return c != 0; }); }
+
+std::vector<Eigen::Vector2d> convexHullOf(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<cv::Point2f> p, h;
+  for (const Eigen::Vector2d& q : points) p.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+  cv::convexHull(p, h);
+  std::vector<Eigen::Vector2d> out;
+  for (const cv::Point2f& q : h) out.emplace_back(q.x, q.y);
+  return out;
+}
+
 // The template's samples and their reference values on the first frame.
+// Only samples whose reference position is on the frame (a pixel in from
+// its border, where the bilinear read is exact) are kept: what lies outside
+// the first frame is unknown, and a sample there would be learned from the
+// fill value.
 void placeTemplate(const cv::Mat& frame, const WarpState& ref, TrackerModel& model) {
   const LearnConfig& cfg = model.config;
-  if (cfg.layout == SampleLayout::Gradient)
-    model.points = gradientPoints(rectifyTemplate(frame, ref.H, cfg.template_width, cfg.template_height), cfg.points);
-  else
-    model.points = gridPoints(cfg.template_width, cfg.template_height, cfg.points);
+  std::vector<Eigen::Vector2d> points =
+      cfg.layout == SampleLayout::Gradient
+          ? gradientPoints(rectifyTemplate(frame, ref.H, cfg.template_width, cfg.template_height), cfg.points)
+          : gridPoints(cfg.template_width, cfg.template_height, cfg.points);
+  // The gradient layout reads the rectified template around a point: the
+  // fill outside the frame makes a false edge there, kept off by a wider margin.
+  const double margin = cfg.layout == SampleLayout::Gradient ? 3.0 : 1.0;
+  const std::vector<char> in = insideFrame(ref.H, points, frame.cols, frame.rows, margin);
+  model.points.clear();
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (in[k]) model.points.push_back(points[k]);
+  if (model.points.size() < 16)
+    throw std::invalid_argument("tracker: fewer than 16 of the template's samples lie inside the first frame");
   sampleWarped(frame, ref.H, model.points, model.reference_raw);
   model.reference = model.reference_raw;
   const bool textureless = cfg.normalize ? !normalizeFeatures(model.reference)
@@ -86,13 +138,18 @@ void checkObservable(const LearnResult& r, WarpType type, std::size_t level) {
 
 // Perturbations of one level, redrawn while the perturbed template would
 // fold (the tracker would never be in such a state).
-FunctionSampler levelSampler(const WarpModel& warp, const WarpState& ref, double fraction) {
+// inside (a template crossing the frame's border): also redrawn while a
+// sample would leave the frame, whose gray level there is unknown.
+FunctionSampler levelSampler(const WarpModel& warp, const WarpState& ref, double fraction,
+                             const std::function<bool(const WarpState&)>& inside = {}) {
   const WarpModel* w = &warp;
-  return FunctionSampler(warp.dimension(), [w, ref, fraction](Rng& rng) {
+  return FunctionSampler(warp.dimension(), [w, ref, fraction, inside](Rng& rng) {
     Eigen::VectorXd d;
     for (int attempt = 0;; ++attempt) {
       d = w->drawPerturbation(ref, fraction, rng);
-      if (attempt >= 100 || isValidQuad(w->imageCorners(w->perturb(ref, d)), 1.0)) break;
+      if (attempt >= (inside ? 1000 : 100)) break;
+      const WarpState s = w->perturb(ref, d);
+      if (isValidQuad(w->imageCorners(s), 1.0) && (!inside || inside(s))) break;
     }
     return d;
   });
@@ -118,6 +175,13 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, con
   const WarpState ref = warp->fromCorners(corners);
   model.reference_pose = ref.cMo;
   placeTemplate(frame, ref, model);
+  // Learning never reads a sample outside the frame (a template across or
+  // near the border; docs/tracker.md, "Templates at the border"). A
+  // homography keeps convex hulls, so the hull of the samples decides.
+  const std::vector<Eigen::Vector2d> hull = convexHullOf(model.points);
+  const std::function<bool(const WarpState&)> inside = [&frame, hull](const WarpState& s) {
+    return allInside(insideFrame(s.H, hull, frame.cols, frame.rows, 0.0));
+  };
 
   // x(dtheta): features of the first frame seen through the perturbed warp.
   const std::vector<Eigen::Vector2d>& pts = model.points;
@@ -142,7 +206,7 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, con
     options.stream = level;
     options.label = "learning tracker level " + std::to_string(level + 1) + "/" + std::to_string(cfg.ranges.size());
     const LearnResult r =
-        learnInverseJacobian(features, Eigen::VectorXd::Zero(warp->dimension()), levelSampler(*warp, ref, cfg.ranges[level]), options);
+        learnInverseJacobian(features, Eigen::VectorXd::Zero(warp->dimension()), levelSampler(*warp, ref, cfg.ranges[level], inside), options);
     checkObservable(r, cfg.warp, level);
     CascadeLevel lv;
     lv.range = cfg.ranges[level];

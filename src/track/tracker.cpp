@@ -11,6 +11,7 @@
 #include "invjac/core/angles.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/track/plausibility.hpp"
+#include "invjac/track/learning.hpp"
 
 namespace invjac {
 namespace {
@@ -78,13 +79,30 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   have_previous_ = false;
   occluded_ = false;
   frames_since_good_ = 0;
+  // The refinement compares every template pixel: it needs them all.
+  if (options_.refine && insideShare(corners, frame.cols, frame.rows) < 1.0)
+    throw std::invalid_argument(
+        "tracker: --refine needs the whole template inside the first frame (this one crosses the image border)");
   const cv::Mat tmpl = rectifyTemplate(frame, state_.H, model_->config.template_width, model_->config.template_height);
   if (options_.align)
     aligner_ = std::make_unique<InverseCompositionalAligner>(frame, state_.H, model_->config.template_width,
                                                              model_->config.template_height, options_.alignment);
   if (options_.refine) refiner_ = std::make_unique<PhotometricAligner>(tmpl, options_.refinement);
-  held_out_ = interleavedGridPoints(warp_->width(), warp_->height(), static_cast<int>(model_->points.size()));
+  // Held-out samples: between the cells of a 20 x 20 grid (the predictor's
+  // default layout), those on the first frame only (a template across the
+  // border has no gray levels outside it).
+  const LearnConfig& cfg = model_->config;
+  const int cells = cfg.layout == SampleLayout::Grid
+                        ? static_cast<int>(gridPoints(warp_->width(), warp_->height(), cfg.points).size())
+                        : cfg.points;
+  std::vector<Eigen::Vector2d> held_out = interleavedGridPoints(warp_->width(), warp_->height(), cells);
+  const std::vector<char> in = insideFrame(state_.H, held_out, frame.cols, frame.rows, 1.0);
+  held_out_.clear();
+  for (std::size_t k = 0; k < held_out.size(); ++k)
+    if (in[k]) held_out_.push_back(held_out[k]);
   sampleWarped(frame, state_.H, held_out_, held_out_raw_);
+  redetector_.reset();
+  if (options_.redetect) redetector_ = std::make_unique<Redetector>(frame, corners, options_.redetection);
   init_ms_ = watch.ms();
 }
 
@@ -219,7 +237,8 @@ LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) c
   return LossReason::None;
 }
 
-bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& step) const {
+HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& step,
+                                                             double* ambiguity) const {
   // The last good estimate, then coarse shifts of it across the image by
   // 1.5 times the coarsest range. The shifted corners give the start, so it
   // works for any warp.
@@ -228,39 +247,73 @@ bool HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& s
   const double side_x = 0.5 * ((q[1] - q[0]).norm() + (q[2] - q[3]).norm());
   const double side_y = 0.5 * ((q[3] - q[0]).norm() + (q[2] - q[1]).norm());
   std::vector<WarpState> starts = {last_good_};
+  auto addCorners = [&](const Corners& corners) {
+    try {
+      starts.push_back(warp_->fromCorners(corners));
+    } catch (const std::invalid_argument&) {
+      // no state fits these corners (the pose warp): skip them
+    }
+  };
   auto addStart = [&](const Eigen::Vector2d& shift) {
     Corners shifted = q;
     for (Eigen::Vector2d& corner : shifted) corner += shift;
-    try {
-      starts.push_back(warp_->fromCorners(shifted));
-    } catch (const std::invalid_argument&) {
-      // no state fits the shifted corners (the pose warp): skip it
-    }
+    addCorners(shifted);
   };
   for (int k = 0; k < options_.recovery_shifts; ++k) {
     const double a = 2 * kPi * k / std::max(1, options_.recovery_shifts);
     addStart(Eigen::Vector2d(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a)));
   }
-  if (frames_since_good_ > 0 && options_.recovery_grid > 0) {
-    // Lost for a while: the target may be anywhere. The last good
-    // quadrilateral moved to the centres of a grid over the frame.
+  if (redetector_) {
+    // The target may come back anywhere: where the whole frame looks like
+    // the template as it was learned, with the learned quadrilateral and
+    // with the last good one moved there.
     const Eigen::Vector2d centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-    const int g = options_.recovery_grid;
-    for (int j = 0; j < g; ++j)
-      for (int i = 0; i < g; ++i)
-        addStart(Eigen::Vector2d((i + 0.5) * frame.cols / g, (j + 0.5) * frame.rows / g) - centre);
+    for (const Redetector::Place& p : redetector_->search(frame)) {
+      addCorners(p.corners);
+      addStart(0.25 * (p.corners[0] + p.corners[1] + p.corners[2] + p.corners[3]) - centre);
+    }
   }
-  bool found = false;
+  // Every start that passes the verification is kept: when two of them
+  // are far apart, two places match the template as well as the evidence
+  // can tell, and picking one by its correlation is a guess (on mire-2, a
+  // learning draw once gave a warp 13 px off a better NCC than the right
+  // one). The frame is then lost, not guessed.
+  std::vector<Candidate> verified;
   for (const WarpState& start : starts) {
     Candidate cand = pass(frame, start, options_.robust_below > 0, 0, step);
     finalAlign(frame, cand, occluded_, &step.iterations);
     refine(frame, cand);
-    if (verify(cand, nullptr) == LossReason::None && (!found || cand.match.ncc > c.match.ncc)) {
-      c = cand;
-      found = true;
-    }
+    if (verify(cand, nullptr) == LossReason::None && settles(frame, cand, step)) verified.push_back(std::move(cand));
   }
-  return found;
+  if (verified.empty()) return RecoveryResult::NotFound;
+  const auto best = std::max_element(verified.begin(), verified.end(),
+                                     [](const Candidate& a, const Candidate& b) { return a.match.ncc < b.match.ncc; });
+  const Corners best_corners = warp_->imageCorners(best->state);
+  for (const Candidate& v : verified)
+    if (cornerError(warp_->imageCorners(v.state), best_corners) > options_.ambiguity_px) {
+      if (ambiguity) *ambiguity = cornerError(warp_->imageCorners(v.state), best_corners);
+      return RecoveryResult::Ambiguous;
+    }
+  c = *best;
+  return RecoveryResult::Found;
+}
+
+bool HyperplaneTracker::settles(const cv::Mat& frame, Candidate& c, TrackStep& step) const {
+  // A recovery pass starts far from where it ends and may stop on the way
+  // (on a held-out sequence, 6.9 px short after an occluder had passed,
+  // at a held-out NCC just over the floor). The tracker's fixed point is
+  // where another pass from the estimate stays put: passes from it until
+  // one moves the corners by less than settle_px, each verified again.
+  for (int round = 0; round < 3; ++round) {
+    Candidate again = pass(frame, c.state, options_.robust_below > 0, 0, step);
+    finalAlign(frame, again, occluded_, &step.iterations);
+    refine(frame, again);
+    const double moved = cornerError(warp_->imageCorners(again.state), warp_->imageCorners(c.state));
+    if (verify(again, nullptr) != LossReason::None) return false;
+    c = std::move(again);
+    if (moved < options_.settle_px) return true;
+  }
+  return false;
 }
 
 void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
@@ -298,10 +351,18 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   std::string message;
   const LossReason reason = verify(c, &message);
   step.correlation = c.match.ncc;
-  if (reason == LossReason::None || recover(frame, c, step))
+  double apart = 0;
+  const RecoveryResult recovered = reason == LossReason::None ? RecoveryResult::Found : recover(frame, c, step, &apart);
+  if (recovered == RecoveryResult::Found) {
     accept(c, step);
-  else
+  } else if (recovered == RecoveryResult::Ambiguous) {
+    std::ostringstream os;
+    os.precision(3);
+    os << toString(LossReason::AmbiguousMatch) << ": two verified estimates " << apart << " px apart";
+    reject(LossReason::AmbiguousMatch, os.str(), step);
+  } else {
     reject(reason, std::move(message), step);
+  }
   step.corners = warp_->imageCorners(state_);
   return step;
 }

@@ -35,9 +35,11 @@ LearnConfig small() {
 TEST(BadInput, CornersOutsideTheImageOrCollinear) {
   const cv::Mat frame = testing::frameWithTexture(testing::defaultQuad());
   HyperplaneTracker t(small());
+  // A template may cross the border, but not lie mostly outside it.
   Corners outside = testing::defaultQuad();
-  outside[1].x() = 700;
-  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, outside); }).find("outside"), std::string::npos);
+  for (Eigen::Vector2d& c : outside) c.x() += 330;  // 90 of its 200 px inside
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, outside); }).find("less than half of the template"),
+            std::string::npos);
   const Corners line = {Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(300, 100), Eigen::Vector2d(100, 300)};
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, line); }).find("collinear"), std::string::npos);
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(cv::Mat(), testing::defaultQuad()); }).find("gray"),
@@ -243,7 +245,7 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
   auto firstBack = [&](int shifts) {
     TrackOptions o;
     o.recovery_shifts = shifts;
-    o.recovery_grid = 0;  // the shifts alone
+    o.redetect = false;  // the shifts alone
     HyperplaneTracker t(model, o);
     t.initialize(f0, q0);
     EXPECT_FALSE(t.track(blank).ok);

@@ -40,6 +40,10 @@ class TemplateBaseline : public FrameTracker {
   virtual void prepare() = 0;  // after the template is extracted
   BaselineOptions options_;
   cv::Mat template_;  // CV_32F, reference coordinates
+  // The part of template_ that was inside the first frame: the whole of it,
+  // or for a template across the border the largest rectangle found by
+  // trimming the rows and columns that reach outside.
+  cv::Rect inside_;
   int width_ = 0, height_ = 0;
   Eigen::Matrix3d H_ = Eigen::Matrix3d::Identity();
   std::vector<Eigen::Vector2d> grid_;

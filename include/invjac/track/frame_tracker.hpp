@@ -20,6 +20,7 @@ enum class LossReason {
   LowCorrelation,   // the agreeing samples correlate too weakly with it
   ImplausibleMotion,  // the quadrilateral changed shape or size more than a frame allows (hyperplane tracker)
   HeldOutMismatch,  // the held-out samples (no predictor used them) do not match (hyperplane tracker)
+  AmbiguousMatch,   // recovery found several places that pass the checks, far apart (hyperplane tracker)
 };
 std::string toString(LossReason reason);  // "tracked", "alignment failed", "non-finite warp", ...
 

@@ -18,13 +18,24 @@ namespace invjac {
 Eigen::Vector2i templateSizeFor(const Corners& corners, int max_side);
 
 // Throws std::invalid_argument for unusable corners (degenerate, not convex,
-// outside `frame`) or configuration, std::runtime_error when the template
+// mostly outside `frame`) or configuration, std::runtime_error when the template
 // has too little texture to learn from (constant gray level, or dX of rank
 // below the number of parameters).
 TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const LearnConfig& config);
 
 // Throws std::invalid_argument saying why these corners cannot start a
-// track in an image of this size (degenerate, not convex, outside it).
+// track in an image of this size (degenerate, not convex, less than half of
+// the template inside it). A template may cross the border: its samples
+// outside the first frame are left out.
 void checkInitialCorners(const Corners& corners, int image_width, int image_height);
+
+// The share of the template (the quadrilateral's area, sampled on a 32 x 32
+// grid) that lies on the image's pixels.
+double insideShare(const Corners& corners, int image_width, int image_height);
+
+// For each reference point, whether H maps it on the image at least
+// `margin` px in from its border (pixel centres at integers).
+std::vector<char> insideFrame(const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points, int image_width,
+                              int image_height, double margin);
 
 }  // namespace invjac

@@ -13,8 +13,9 @@
 // (when the match is imperfect: occluders), refinement (optional), verify
 // (the loss test: a valid quadrilateral, share inside the image, agreement
 // and NCC with the template), recover (when the verification fails: passes
-// from the last good estimate and from coarse shifts around it), then accept
-// or reject (the frame is lost and the last good estimate kept).
+// from the last good estimate, coarse shifts around it and the places a
+// global search of the frame finds the template at), then accept or reject
+// (the frame is lost and the last good estimate kept).
 #include <deque>
 #include <memory>
 
@@ -24,6 +25,7 @@
 #include "invjac/track/model.hpp"
 #include "invjac/track/photometric.hpp"
 #include "invjac/track/plausibility.hpp"
+#include "invjac/track/redetect.hpp"
 
 namespace invjac {
 
@@ -57,9 +59,17 @@ struct TrackOptions {
   AlignmentOptions alignment;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
-  // Once a frame is lost, also starts on a grid x grid over the frame
-  // (the target may come back anywhere). 0: none.
-  int recovery_grid = 3;
+  // When a frame fails, also search the whole frame for the template as it
+  // was learned (redetect.hpp) and start the verified cascade at the best
+  // places found there: the target may come back anywhere.
+  bool redetect = true;
+  RedetectOptions redetection;
+  // Recovery candidates that pass the verification but lie further apart
+  // than this (RMS corner px) make the frame ambiguous: lost, not guessed.
+  double ambiguity_px = 3;
+  // ...and each must settle: another pass from it moves the corners by
+  // less than this (RMS px).
+  double settle_px = 0.5;
   LossOptions loss;
   // A frame is ok only if its quadrilateral can follow from the last good
   // one (plausibility.hpp).
@@ -137,9 +147,16 @@ class HyperplaneTracker : public FrameTracker {
   void finalAlign(const cv::Mat& frame, Candidate& c, bool robust, int* iterations = nullptr) const;
   void refine(const cv::Mat& frame, Candidate& c) const;
   LossReason verify(const Candidate& c, std::string* message) const;
-  // Searches from the last good estimate and shifts of it; true when a
-  // candidate passes the loss test.
-  bool recover(const cv::Mat& frame, Candidate& c, TrackStep& step) const;
+  // Searches from the last good estimate, shifts of it and the places the
+  // re-detection finds; Found when candidates pass the verification and agree.
+  // Ambiguous: verified candidates disagree by more than ambiguity_px
+  // (*ambiguity receives by how much).
+  enum class RecoveryResult { NotFound, Found, Ambiguous };
+  RecoveryResult recover(const cv::Mat& frame, Candidate& c, TrackStep& step, double* ambiguity) const;
+  // Whether a verified recovery candidate is where the tracker settles:
+  // passes from it until one moves it less than settle_px (c becomes the
+  // last), each verified again.
+  bool settles(const cv::Mat& frame, Candidate& c, TrackStep& step) const;
   void accept(const Candidate& c, TrackStep& step);
   void reject(LossReason reason, std::string message, TrackStep& step);
 
@@ -164,6 +181,7 @@ class HyperplaneTracker : public FrameTracker {
   std::vector<Eigen::Vector2d> held_out_;
   Eigen::VectorXf held_out_raw_;
   std::unique_ptr<PhotometricAligner> refiner_;
+  std::unique_ptr<Redetector> redetector_;
   double init_ms_ = 0;
 };
 

@@ -1,0 +1,89 @@
+#include "invjac/track/redetect.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace invjac {
+
+Redetector::Redetector(const cv::Mat& first_frame, const Corners& corners, const RedetectOptions& options)
+    : options_(options), corners_(corners) {
+  if (options.coarse_side < 4 || options.peaks < 1)
+    throw std::invalid_argument("redetection: coarse_side must be >= 4 and peaks >= 1");
+  if (first_frame.empty() || first_frame.type() != CV_8UC1)
+    throw std::invalid_argument("redetection: expected a gray first frame");
+  double x0 = corners[0].x(), x1 = x0, y0 = corners[0].y(), y1 = y0;
+  for (const Eigen::Vector2d& c : corners) {
+    x0 = std::min(x0, c.x());
+    x1 = std::max(x1, c.x());
+    y0 = std::min(y0, c.y());
+    y1 = std::max(y1, c.y());
+  }
+  const cv::Rect whole(0, 0, first_frame.cols, first_frame.rows);
+  box_ = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0))),
+                  cv::Point(static_cast<int>(std::ceil(x1)) + 1, static_cast<int>(std::ceil(y1)) + 1)) &
+         whole;
+  if (box_.width < 2 || box_.height < 2) throw std::invalid_argument("redetection: the template is outside the frame");
+  // The quadrilateral's pixels (those outside the frame are outside the box).
+  cv::Mat mask(box_.size(), CV_8U, cv::Scalar(0));
+  std::vector<cv::Point> poly;
+  for (const Eigen::Vector2d& c : corners)
+    poly.emplace_back(static_cast<int>(std::lround(c.x())) - box_.x, static_cast<int>(std::lround(c.y())) - box_.y);
+  cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+  scale_ = std::min(1.0, options.coarse_side / static_cast<double>(std::min(box_.width, box_.height)));
+  const cv::Size coarse(std::max(2, static_cast<int>(std::lround(box_.width * scale_))),
+                        std::max(2, static_cast<int>(std::lround(box_.height * scale_))));
+  cv::Mat t, m;
+  first_frame(box_).convertTo(t, CV_32F);
+  cv::resize(t, template_, coarse, 0, 0, cv::INTER_AREA);
+  mask.convertTo(m, CV_32F, 1.0 / 255);
+  cv::resize(m, m, coarse, 0, 0, cv::INTER_AREA);
+  // A coarse pixel counts when it is mostly the template's.
+  cv::threshold(m, mask_, 0.5, 1.0, cv::THRESH_BINARY);
+  if (cv::countNonZero(mask_) < 4) throw std::invalid_argument("redetection: the template is too small");
+}
+
+std::vector<Redetector::Place> Redetector::search(const cv::Mat& frame) const {
+  std::vector<Place> places;
+  if (frame.empty() || frame.type() != CV_8UC1) throw std::invalid_argument("redetection: expected a gray frame");
+  // The frame at the template's coarse scale (both shrunk the same way).
+  const cv::Size coarse(static_cast<int>(std::lround(frame.cols * scale_)), static_cast<int>(std::lround(frame.rows * scale_)));
+  if (coarse.width < template_.cols || coarse.height < template_.rows) return places;
+  cv::Mat f, small, score;
+  frame.convertTo(f, CV_32F);
+  cv::resize(f, small, coarse, 0, 0, cv::INTER_AREA);
+  cv::matchTemplate(small, template_, score, cv::TM_CCOEFF_NORMED, mask_);
+  // Flat windows divide by zero (OpenCV then gives 0, 1 or NaN): no
+  // evidence there. A window counts as flat when its gray levels spread by
+  // less than 2 levels (its bounding box; the masked part is inside it).
+  cv::patchNaNs(score, -1.0);
+  cv::Mat mean, mean_sq;
+  cv::boxFilter(small, mean, CV_32F, template_.size(), cv::Point(0, 0), true, cv::BORDER_CONSTANT);
+  cv::boxFilter(small.mul(small), mean_sq, CV_32F, template_.size(), cv::Point(0, 0), true, cv::BORDER_CONSTANT);
+  const cv::Rect valid(0, 0, score.cols, score.rows);
+  const cv::Mat flat = (mean_sq(valid) - mean(valid).mul(mean(valid))) < 4.0f;
+  score.setTo(-1.0, flat);
+  cv::threshold(score, score, 1.0, 1.0, cv::THRESH_TRUNC);
+  const int rx = std::max(1, template_.cols / 2), ry = std::max(1, template_.rows / 2);
+  for (int k = 0; k < options_.peaks; ++k) {
+    double best = 0;
+    cv::Point at;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    if (!(best >= options_.min_score)) break;
+    // The template's box on the first frame starts at box_.tl(); here at
+    // `at` coarse px, i.e. at / scale_ image px (pixel centres: a coarse
+    // pixel i covers image px [i / s, (i + 1) / s)).
+    const Eigen::Vector2d shift(at.x / scale_ - box_.x, at.y / scale_ - box_.y);
+    Place p;
+    p.score = best;
+    for (std::size_t i = 0; i < 4; ++i) p.corners[i] = corners_[i] + shift;
+    places.push_back(p);
+    // Peaks closer than half the template are the same place.
+    const cv::Rect around(at.x - rx, at.y - ry, 2 * rx + 1, 2 * ry + 1);
+    score(around & cv::Rect(0, 0, score.cols, score.rows)).setTo(-1.0);
+  }
+  return places;
+}
+
+}  // namespace invjac
