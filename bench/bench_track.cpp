@@ -44,12 +44,16 @@ void BM_TrackFrameInvjac(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackFrameInvjac)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
 
-// A frame without the target, once it is lost: the first pass, the
-// recovery from the last good estimate and its 8 shifts, and (Arg 1) the
-// global re-detection with its verified starts. What a lost frame costs.
+// A frame without the target but with texture (the target's texture
+// upside down, elsewhere), once it is lost: the first pass, the recovery
+// from the last good estimate and its 8 shifts, and (Arg 1) the global
+// re-detection with the passes from its places. What a lost frame costs.
 void BM_LostFrameInvjac(benchmark::State& state) {
   const cv::Mat f0 = bench::benchFrame(bench::benchQuad());
-  const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
+  Corners away = bench::benchQuad();
+  for (Eigen::Vector2d& c : away) c += Eigen::Vector2d(-150, 60);
+  cv::Mat blank;
+  cv::flip(bench::benchFrame(away), blank, 0);
   TrackOptions o;
   o.redetect = state.range(0) != 0;
   HyperplaneTracker t(LearnConfig{}, o);

@@ -50,9 +50,9 @@ std::vector<Redetector::Place> Redetector::search(const cv::Mat& frame) const {
   // The frame at the template's coarse scale (both shrunk the same way).
   const cv::Size coarse(static_cast<int>(std::lround(frame.cols * scale_)), static_cast<int>(std::lround(frame.rows * scale_)));
   if (coarse.width < template_.cols || coarse.height < template_.rows) return places;
-  cv::Mat f, small, score;
-  frame.convertTo(f, CV_32F);
-  cv::resize(f, small, coarse, 0, 0, cv::INTER_AREA);
+  cv::Mat small8, small, score;
+  cv::resize(frame, small8, coarse, 0, 0, cv::INTER_AREA);  // 8-bit: several times faster than in float
+  small8.convertTo(small, CV_32F);
   cv::matchTemplate(small, template_, score, cv::TM_CCOEFF_NORMED, mask_);
   // Flat windows divide by zero (OpenCV then gives 0, 1 or NaN): no
   // evidence there. A window counts as flat when its gray levels spread by

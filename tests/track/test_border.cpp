@@ -90,8 +90,8 @@ TEST(BorderTemplate, CroppedSlowSequenceTracksAgainstGroundTruth) {
   }
   EXPECT_LT(t.model().points.size(), 400u);
   EXPECT_GT(t.model().points.size(), 280u);
-  std::printf("border template (slow, %d px wide): mean %.3f px, worst %.3f px, lost %d of %d\n", width, r.mean,
-              r.worst, r.lost, r.frames);
+  std::printf("border template (slow, %d px wide, %zu samples): mean %.3f px, worst %.3f px, lost %d of %d\n", width,
+              t.model().points.size(), r.mean, r.worst, r.lost, r.frames);
   EXPECT_EQ(r.silent, 0);
   EXPECT_EQ(r.lost, 0);
   EXPECT_LT(r.mean, 0.15);
