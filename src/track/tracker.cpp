@@ -283,7 +283,14 @@ HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& fram
     Candidate cand = pass(frame, start, options_.robust_below > 0, 0, step);
     finalAlign(frame, cand, occluded_, &step.iterations);
     refine(frame, cand);
-    if (verify(cand, nullptr) == LossReason::None && settles(frame, cand, step)) verified.push_back(std::move(cand));
+    if (verify(cand, nullptr) != LossReason::None) continue;
+    // Starts that end where a verified one settled add nothing.
+    const Corners at = warp_->imageCorners(cand.state);
+    if (std::any_of(verified.begin(), verified.end(), [&](const Candidate& v) {
+          return cornerError(warp_->imageCorners(v.state), at) < options_.settle_px;
+        }))
+      continue;
+    if (settles(frame, cand, step)) verified.push_back(std::move(cand));
   }
   if (verified.empty()) return RecoveryResult::NotFound;
   const auto best = std::max_element(verified.begin(), verified.end(),
