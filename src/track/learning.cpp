@@ -93,7 +93,8 @@ void placeTemplate(const cv::Mat& frame, const WarpState& ref, TrackerModel& mod
   const std::vector<char> in = insideFrame(ref.H, points, frame.cols, frame.rows, margin);
   model.points.clear();
   for (std::size_t k = 0; k < points.size(); ++k)
-    if (in[k]) model.points.push_back(points[k]);
+    if (in[k])  // in single precision, as the model file keeps them
+      model.points.emplace_back(static_cast<float>(points[k].x()), static_cast<float>(points[k].y()));
   if (model.points.size() < 16)
     throw std::invalid_argument("tracker: fewer than 16 of the template's samples lie inside the first frame");
   sampleWarped(frame, ref.H, model.points, model.reference_raw);

@@ -62,12 +62,9 @@ def test_save_load_tracks_the_same(tmp_path):
     assert loaded.template_size == learned.template_size
     a, _ = python_track(learned, frames)
     b, _ = python_track(loaded, frames)
-    # The loaded model tracks like the learned one. Not to the last bit: the
-    # learned tracker differs from its saved model in ~1e-4 px on the first
-    # frame (the file itself round-trips byte for byte), and very-fast's
-    # large motions amplify that over the frames.
-    np.testing.assert_allclose(a[0], b[0], rtol=0, atol=1e-3)
-    np.testing.assert_allclose(a, b, rtol=0, atol=0.5)
+    # The loaded model tracks exactly like the learned one (the learner
+    # places its points in the file's single precision).
+    np.testing.assert_array_equal(a, b)
     again = tmp_path / "again.bin"
     loaded.save(str(again))
     assert again.read_bytes() == path.read_bytes()

@@ -95,6 +95,8 @@ class ModelFiles : public ::testing::Test {
     c.points = 100;
     c.samples_per_level = 300;
     c.threads = 2;
+    c.template_width = 151;  // grid coordinates that single precision rounds
+    c.template_height = 127;
     frame_ = new cv::Mat(testing::frameWithTexture(testing::defaultQuad()));
     model_ = new TrackerModel(learnTrackerModel(*frame_, testing::defaultQuad(), c));
   }
@@ -114,7 +116,9 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
   saveTrackerModel(dir + "/m.bin", *model_);
   const TrackerModel back = loadTrackerModel(dir + "/m.bin");
   ASSERT_EQ(back.levels.size(), model_->levels.size());
-  EXPECT_EQ(back.points.size(), model_->points.size());
+  ASSERT_EQ(back.points.size(), model_->points.size());
+  // The file keeps points in single precision; the learner places them so.
+  for (std::size_t k = 0; k < back.points.size(); ++k) EXPECT_EQ(back.points[k], model_->points[k]) << k;
   EXPECT_EQ(back.config.template_width, model_->config.template_width);
   for (std::size_t l = 0; l < back.levels.size(); ++l) {
     EXPECT_EQ((back.levels[l].J - model_->levels[l].J).norm(), 0.0f);
