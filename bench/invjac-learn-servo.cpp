@@ -2,9 +2,16 @@
 // cascade goes, and the learning time before/after the point sampler and the
 // fast solve, measured in one process (ratios stay meaningful on a busy
 // machine).
-//   Profile, per stage: the feature evaluations (full-view path split into
-//   rendering, GaussianBlur and the bilinear read; the point sampler), and
-//   the solve (SVD, Gram, normal equations in double and single precision).
+//   Profile, per stage of the scene's cascade (intensityOptionsFor): the
+//   feature evaluations (full-view path split into rendering, GaussianBlur
+//   and the bilinear read; the point sampler with and without its model of
+//   the image border), the sampler's disagreement with the views as the
+//   law checks it (and whether that stage falls back to rendered views),
+//   and the solve (SVD, Gram, normal equations in double and single
+//   precision). "stage time" adds the dX of the path the law takes to the
+//   single-precision solve: before = the sampler without its border model,
+//   whole rendered views where it strays; after = with the border model,
+//   rendered crops (IntensityLearningRender::Crop) where it strays.
 //   Then makeJPlusIntensityLaw end to end, no cache: "before" = full views
 //   + SVD (the previous default), "after" = the current default; with
 //   --study-trials N, both laws' convergence study from the same poses.
@@ -83,9 +90,9 @@ int main(int argc, char** argv) {
     Progress::setEnabled(false);
     const Scenario sc = loadScenario(scenario);
     ServoContext ctx = sc.context("", threads, false);
-    const IntensityLawOptions opts = defaultIntensityOptions();
+    const IntensityLawOptions opts = intensityOptionsFor(ctx);
     const PinholeCamera cam = downscaledCamera(sc.camera, opts.downscale);
-    auto renderer = std::make_shared<const ViewRenderer>(cam, *sc.target);
+    auto renderer = std::make_shared<const ViewRenderer>(cam, *sc.target, servoRenderOptions());  // as the law
     const Pose cdMo = sc.desired_cMo;
     const double depth = planeDepth(cdMo, 0, 0);
     json out = {{"scenario", sc.name}, {"threads", resolveThreads(threads)}};
@@ -99,28 +106,54 @@ int main(int argc, char** argv) {
       const double sampler_ms = sw.ms();
       std::printf("point sampler: scale space built in %.1f ms (once per target, shared by the stages)\n", sampler_ms);
       out["sampler_build_ms"] = sampler_ms;
-      std::printf("%-6s %6s %5s | %9s %9s %9s | %10s %10s | %8s %8s %8s %8s\n", "stage", "N", "m", "render", "blur",
-                  "read", "full dX", "points dX", "svd", "gram", "normal", "nfloat");
-      std::printf("%-6s %6s %5s | %9s %9s %9s | %10s %10s | %8s %8s %8s %8s\n", "", "", "", "ms/view", "ms/view",
-                  "ms/view", "ms (all)", "ms (all)", "ms", "ms", "ms", "ms");
+      // The same scale space without the border model: the sampler before it.
+      auto sampler_no_border = makeLearningSampler(cam, *sc.target, cdMo, min_blur, false);
+      std::printf("%-5s %5s %4s %5s | %7s %7s %7s | %8s %8s | %3s %3s | %8s %8s %8s | %7s %7s %7s | %8s %8s\n", "stage",
+                  "N", "m", "sigma", "render", "blur", "read", "gap", "gap", "fb", "fb", "full dX", "pts dX", "pts dX",
+                  "svd", "normal", "nfloat", "stage", "stage");
+      std::printf("%-5s %5s %4s %5s | %7s %7s %7s | %8s %8s | %3s %3s | %8s %8s %8s | %7s %7s %7s | %8s %8s\n", "", "",
+                  "", "px", "ms/view", "ms/view", "ms/view", "before", "after", "bef", "aft", "ms", "no bord", "border",
+                  "ms", "ms", "ms", "ms bef", "ms aft");
       json stages = json::array();
+      double total_before = 0, total_after = 0;
       for (std::size_t k = 0; k < opts.stages.size(); ++k) {
         const IntensityStageSpec& spec = opts.stages[k];
         auto features = std::make_shared<const IntensityFeatures>(cam, *sc.target, cdMo, spec.layout);
         const json per_view = profileFullView(*renderer, *features, cdMo, 20);
         const DisplacementDistribution dist = stageDistribution(opts, spec, depth);
+        // The law's own check: 8 draws of the stage's distribution.
+        const Eigen::MatrixXd check = displacementSampler(dist).draw(8, Rng::deriveSeed(ctx.seed, 0xA6EE0000 + k));
+        const double gap_before = samplerDisagreement(*renderer, *sampler_no_border, *features, cdMo, check);
+        const double gap_after = samplerDisagreement(*renderer, *sampler, *features, cdMo, check);
+        const bool fb_before = gap_before > kMaxSamplerDisagreement, fb_after = gap_after > kMaxSamplerDisagreement;
         const Eigen::MatrixXd dTheta = displacementSampler(dist).draw(spec.samples, Rng::deriveSeed(ctx.seed, k));
         const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
-        json st = {{"stage", k}, {"samples", spec.samples}, {"features", features->size()}, {"full_view", per_view}};
-        Eigen::MatrixXd dX_full, dX_points;
-        for (const auto render : {IntensityLearningRender::FullView, IntensityLearningRender::Points}) {
-          const VectorFunction f = stageFeatureFunction(render, renderer, sampler, features, cdMo);
+        json st = {{"stage", k},
+                   {"samples", spec.samples},
+                   {"features", features->size()},
+                   {"sigma_px", spec.layout.blur_sigma_px},
+                   {"full_view", per_view},
+                   {"disagreement_no_border", gap_before},
+                   {"disagreement", gap_after},
+                   {"fallback_no_border", fb_before},
+                   {"fallback", fb_after}};
+        Eigen::MatrixXd dX_full, dX_points, dX_nb;
+        auto timeDX = [&](const VectorFunction& f, Eigen::MatrixXd* dX) {
           Stopwatch w;
           const Eigen::VectorXd x0 = f(zero);
-          Eigen::MatrixXd dX = featureDifferences(f, zero, x0, dTheta, threads);
-          st[toString(render) + "_dX_ms"] = w.ms();
-          (render == IntensityLearningRender::FullView ? dX_full : dX_points) = std::move(dX);
-        }
+          *dX = featureDifferences(f, zero, x0, dTheta, threads);
+          return w.ms();
+        };
+        st["full-view_dX_ms"] =
+            timeDX(stageFeatureFunction(IntensityLearningRender::FullView, renderer, sampler, features, cdMo), &dX_full);
+        Eigen::MatrixXd dX_crop;
+        st["crop_dX_ms"] =
+            timeDX(stageFeatureFunction(IntensityLearningRender::Crop, renderer, sampler, features, cdMo), &dX_crop);
+        st["crop_vs_full_max_abs"] = (dX_crop - dX_full).cwiseAbs().maxCoeff();
+        st["points-no-border_dX_ms"] = timeDX(
+            stageFeatureFunction(IntensityLearningRender::Points, renderer, sampler_no_border, features, cdMo), &dX_nb);
+        st["points_dX_ms"] =
+            timeDX(stageFeatureFunction(IntensityLearningRender::Points, renderer, sampler, features, cdMo), &dX_points);
         const double rho = spec.ridge * dX_points.squaredNorm() / static_cast<double>(dX_points.rows());
         Eigen::MatrixXd J_ref;
         for (const auto solver : {LearnSolver::SVD, LearnSolver::Gram, LearnSolver::NormalEquations,
@@ -131,21 +164,39 @@ int main(int argc, char** argv) {
           if (solver == LearnSolver::SVD) J_ref = J;
           else st[std::string(solverName(solver)) + "_relative_difference"] = (J - J_ref).norm() / J_ref.norm();
         }
-        // How far the point-sampled features are from the full views'.
+        // How far the point-sampled features are from the full views', on all N draws.
         st["points_vs_full_relative_rms"] = (dX_points - dX_full).norm() / dX_full.norm();
-        std::printf("%-6zu %6d %5d | %9.3f %9.3f %9.3f | %10.1f %10.1f | %8.1f %8.1f %8.1f %8.1f\n", k + 1,
-                    spec.samples, features->size(), per_view["render_ms"].get<double>(),
-                    per_view["blur_ms"].get<double>(), per_view["read_ms"].get<double>(),
-                    st["full-view_dX_ms"].get<double>(), st["points-v1_dX_ms"].get<double>(),
-                    st["svd_ms"].get<double>(), st["gram_ms"].get<double>(), st["normal-double_ms"].get<double>(),
-                    st["normal-float_ms"].get<double>());
-        std::printf("       |dX_points - dX_full| / |dX_full| = %.4f; |J - J_svd| / |J_svd|: gram %.2g, normal %.2g, "
-                    "float %.2g\n",
+        st["points_no_border_vs_full_relative_rms"] = (dX_nb - dX_full).norm() / dX_full.norm();
+        const double solve = st["normal-float_ms"].get<double>();
+        const double t_before = (fb_before ? st["full-view_dX_ms"] : st["points-no-border_dX_ms"]).get<double>() + solve;
+        const double t_after = (fb_after ? st["crop_dX_ms"] : st["points_dX_ms"]).get<double>() + solve;
+        st["stage_ms_before"] = t_before;
+        st["stage_ms_after"] = t_after;
+        total_before += t_before, total_after += t_after;
+        std::printf("%-5zu %5d %4d %5.1f | %7.3f %7.3f %7.3f | %7.1f%% %7.1f%% | %3s %3s | %8.1f %8.1f %8.1f | %7.1f %7.1f "
+                    "%7.1f | %8.1f %8.1f\n",
+                    k + 1, spec.samples, features->size(), spec.layout.blur_sigma_px, per_view["render_ms"].get<double>(),
+                    per_view["blur_ms"].get<double>(), per_view["read_ms"].get<double>(), 100 * gap_before,
+                    100 * gap_after, fb_before ? "yes" : "no", fb_after ? "yes" : "no",
+                    st["full-view_dX_ms"].get<double>(), st["points-no-border_dX_ms"].get<double>(),
+                    st["points_dX_ms"].get<double>(), st["svd_ms"].get<double>(),
+                    st["normal-double_ms"].get<double>(), solve, t_before, t_after);
+        std::printf("      crop %s px: dX in %.1f ms (max |dX_crop - dX_full| = %.2g)\n",
+                    (std::to_string(stageCrop(*features).width) + "x" + std::to_string(stageCrop(*features).height)).c_str(),
+                    st["crop_dX_ms"].get<double>(), st["crop_vs_full_max_abs"].get<double>());
+        std::printf("      over the N draws |dX_points - dX_full| / |dX_full|: %.4f without the border model, %.4f with "
+                    "it; |J - J_svd| / |J_svd|: gram %.2g, normal %.2g, float %.2g\n",
+                    st["points_no_border_vs_full_relative_rms"].get<double>(),
                     st["points_vs_full_relative_rms"].get<double>(), st["gram_relative_difference"].get<double>(),
                     st["normal-double_relative_difference"].get<double>(),
                     st["normal-float_relative_difference"].get<double>());
         stages.push_back(st);
       }
+      std::printf("stages (dX of the path the law takes + float solve): before the border model %.0f ms, with it %.0f "
+                  "ms, ratio %.1fx\n",
+                  total_before, total_after, total_before / total_after);
+      out["stages_ms_before"] = total_before;
+      out["stages_ms_after"] = total_after;
       out["stages"] = stages;
     }
     // End to end, no cache, the fastest of `repeats` runs of each.

@@ -259,8 +259,10 @@ heldout_section() {
   echo "Scenes nobody tuned on (textures, depths 0.3-3 m, a 30° desired tilt, fields of view 20-90°; see"
   echo "datasets/servo-heldout/README.md). Depth-relative study levels (translations in units of Z*, equal to the"
   echo "default levels at 3 m), $study_trials trials per level, $study_iterations iterations, the same starts for every method."
-  echo "Cells: success rate; failures by outcome in study_rates.csv / study.json (stall near the goal, target lost,"
-  echo "behind the camera, diverged, stopped far)."
+  echo "Cells: success rate, then the failures by outcome (study.csv has one row per trial): **stall** = stopped"
+  echo "within 5 % of Z* and 5° of the goal, **lost** = under a quarter of the goal's image coverage left,"
+  echo "**behind** = the target went behind the camera, **div.** = diverged or ended farther than it started,"
+  echo "**far** = stopped (no motion or out of iterations) farther from the goal."
   for f in "$work"/heldout/*/study.json; do
     [ -f "$f" ] || continue
     local h
@@ -274,7 +276,12 @@ heldout_section() {
     echo
     echo "| level | $(jq -r '.methods | join(" | ")' "$f") |"
     echo "|---|$(jq -r '.methods | map("---") | join("|")' "$f")|"
-    jq -r "$J"'. as $st | $st.levels[] | . as $l | "| \($l.label) | \($st.methods | map($l.success_rate[.] | pct) | join(" | ")) |"' "$f"
+    jq -r "$J"'def why: to_entries | map(select(.key != "converged"))
+                 | map("\(.value) \({"stall_near_goal": "stall", "target_lost": "lost", "behind_camera": "behind",
+                                     "diverged": "div.", "stall_far": "far"}[.key] // .key)")
+                 | if length == 0 then "" else " (" + join(", ") + ")" end;
+               . as $st | $st.levels[] | . as $l
+               | "| \($l.label) | \($st.methods | map(($l.success_rate[.] | pct) + (($l.outcomes[.] // {}) | why)) | join(" | ")) |"' "$f"
   done
   if [ -f "$work/learn-servo.json" ]; then
     echo

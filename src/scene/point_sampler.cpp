@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -77,8 +78,8 @@ Eigen::Matrix3d inverseHomography(const PinholeCamera& camera, const PlanarTarge
 }  // namespace
 
 SmoothedPointSampler::SmoothedPointSampler(const PinholeCamera& camera, const PlanarTarget& target, float background,
-                                           double min_texture_sigma)
-    : camera_(camera), background_(background), texture_to_plane_(target.textureToPlane()) {
+                                           double min_texture_sigma, bool model_border)
+    : camera_(camera), background_(background), border_(model_border), texture_to_plane_(target.textureToPlane()) {
   camera_.validate();
   if (!std::isfinite(background)) throw std::invalid_argument("point sampler: background must be finite");
   if (!(min_texture_sigma > 0) || !std::isfinite(min_texture_sigma))
@@ -179,6 +180,103 @@ double SmoothedPointSampler::textureSigma(const PinholeCamera& camera, const Pla
   return std::sqrt(std::max(0.0, m - d));
 }
 
+namespace {
+
+// One Gaussian of the image-space kernel along an axis: weight, mean, variance.
+struct AxisTerm {
+  double weight, mean, variance;
+};
+
+double normalPdf(double z) { return 0.3989422804014327 * std::exp(-0.5 * z * z); }
+double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+// Mass, mean and variance (in deviations) of the standard normal on [lo, hi].
+AxisTerm normalPiece(double lo, double hi) {
+  const double plo = std::isinf(lo) ? 0.0 : normalPdf(lo), phi = std::isinf(hi) ? 0.0 : normalPdf(hi);
+  const double zlo = std::isinf(lo) ? 0.0 : lo * plo, zhi = std::isinf(hi) ? 0.0 : hi * phi;
+  const double m = normalCdf(hi) - normalCdf(lo);
+  const double mean = (plo - phi) / m;
+  return {m, mean, std::max(0.0, 1.0 + (zlo - zhi) / m - mean * mean)};
+}
+
+// The 1-D kernel that GaussianBlur with BORDER_REPLICATE applies at x in a
+// row of n pixels: the Gaussian N(x, s2) over the whole (unbounded) view,
+// minus its mass beyond each edge (pixel centres < 0 or > n - 1, i.e. past
+// -0.5 and n - 0.5), plus that mass put on the edge pixel, which the border
+// repeats. Each tail is replaced by the Gaussian of the truncated normal's
+// mean and variance, so every term is again a Gaussian (or a point: the
+// edge pixel) that the sampler evaluates from the texture. (Cutting each
+// tail in two pieces lowered the disagreement by 0.1-1.1 points on the
+// border cases of tests/scene/test_point_sampler.cpp, for up to 16 terms a
+// sample instead of 9.) Far from the edges (tail mass < 1e-3: under 0.26
+// gray level whatever the edge contrast) only the first term is left.
+int axisTerms(double x, double s2, int n, std::array<AxisTerm, 5>& t) {
+  int k = 0;
+  t[k++] = {1.0, x, s2};
+  if (!(s2 > 0)) return k;
+  const double sd = std::sqrt(s2);
+  const double inf = std::numeric_limits<double>::infinity();
+  // In deviations from x: the left tail is z < lo, the right one z > hi.
+  const double lo = (-0.5 - x) / sd, hi = (n - 0.5 - x) / sd;
+  const double kCut = 3.090232;  // Φ(-kCut) = 1e-3
+  if (lo > -kCut) {
+    const AxisTerm p = normalPiece(-inf, lo);
+    t[k++] = {-p.weight, x + sd * p.mean, s2 * p.variance};
+    t[k++] = {p.weight, 0.0, 0.0};
+  }
+  if (hi < kCut) {
+    const AxisTerm p = normalPiece(hi, inf);
+    t[k++] = {-p.weight, x + sd * p.mean, s2 * p.variance};
+    t[k++] = {p.weight, n - 1.0, 0.0};
+  }
+  return k;
+}
+
+}  // namespace
+
+float SmoothedPointSampler::gaussian(const double* g, double x, double y, double vx, double vy) const {
+  const double a = g[0] * x + g[1] * y + g[2];
+  const double b = g[3] * x + g[4] * y + g[5];
+  const double c = g[6] * x + g[7] * y + g[8];
+  if (!(c > 0)) return background_;
+  const double inv = 1.0 / c;
+  const double u = a * inv, v = b * inv;
+  const double dudx = (g[0] - u * g[6]) * inv, dvdx = (g[3] - v * g[6]) * inv;
+  const double dudy = (g[1] - u * g[7]) * inv, dvdy = (g[4] - v * g[7]) * inv;
+  const bool minified = std::max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy) > 1.0;
+  // Image covariance: the caller's Gaussian plus the renderer's pixel filter.
+  const double pix = minified ? kPixelFilterVariance : 0.0;
+  const double sx = vx + pix, sy = vy + pix;
+  // Texture covariance A diag(sx, sy) Aᵀ (+ the renderer's bilinear
+  // reconstruction when magnified), in base texels.
+  const double U = upsample_;
+  const double tex = minified ? 0.0 : kBilinearVariance;
+  const double saa = U * U * (sx * dudx * dudx + sy * dudy * dudy + tex);
+  const double sab = U * U * (sx * dudx * dvdx + sy * dudy * dvdy);
+  const double sbb = U * U * (sx * dvdx * dvdx + sy * dvdy * dvdy + tex);
+  const double mean = 0.5 * (saa + sbb);
+  const double dev = std::sqrt(0.25 * (saa - sbb) * (saa - sbb) + sab * sab);
+  const double l1 = mean + dev, l2 = std::max(mean - dev, 1e-12);
+  const double ub = (u + 0.5) * U - 0.5, vb = (v + 0.5) * U - 0.5;
+  const double r = l1 - l2;
+  if (r <= 0.02 * l2) return isotropic(ub, vb, mean);
+  // Major axis: eigenvector of the larger eigenvalue.
+  double ex = sab, ey = l1 - saa;
+  if (std::abs(ex) + std::abs(ey) < 1e-300 * (1 + l1)) ex = l1 - sbb, ey = sab;
+  const double en = std::hypot(ex, ey);
+  if (!(en > 0)) ex = 1, ey = 0;
+  else ex /= en, ey /= en;
+  const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(3.0 * r / l2))), 2, kMaxTaps);
+  const double spread = std::sqrt(r);
+  const TapTable& table = taps();
+  float acc = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = spread * table.offset[static_cast<std::size_t>(n)][static_cast<std::size_t>(i)];
+    acc += isotropic(ub + t * ex, vb + t * ey, l2);
+  }
+  return acc / static_cast<float>(n);
+}
+
 void SmoothedPointSampler::sample(const Pose& cMo, const std::vector<Eigen::Vector2d>& points, double sigma_px,
                                   Eigen::VectorXf& out, float outside_value) const {
   if (!(sigma_px >= 0) || !std::isfinite(sigma_px))
@@ -189,10 +287,12 @@ void SmoothedPointSampler::sample(const Pose& cMo, const std::vector<Eigen::Vect
   P.col(0) = cMo.rotation().col(0);
   P.col(1) = cMo.rotation().col(1);
   P.col(2) = cMo.translation();
-  const Eigen::Matrix3d g = (camera_.K() * P * texture_to_plane_).inverse();
-  const double U = upsample_;
+  const Eigen::Matrix3d G = (camera_.K() * P * texture_to_plane_).inverse();
+  double g[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g[3 * r + c] = G(r, c);
   const double s2 = sigma_px * sigma_px;
-  const TapTable& table = taps();
+  std::array<AxisTerm, 5> tx, ty;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Eigen::Vector2d& p = points[k];
     float& o = out[static_cast<Eigen::Index>(k)];
@@ -201,52 +301,23 @@ void SmoothedPointSampler::sample(const Pose& cMo, const std::vector<Eigen::Vect
       continue;
     }
     const double x = p.x(), y = p.y();
-    const double a = g(0, 0) * x + g(0, 1) * y + g(0, 2);
-    const double b = g(1, 0) * x + g(1, 1) * y + g(1, 2);
-    const double c = g(2, 0) * x + g(2, 1) * y + g(2, 2);
-    if (!(c > 0)) {
-      o = background_;
-      continue;
-    }
-    const double inv = 1.0 / c;
-    const double u = a * inv, v = b * inv;
-    const double dudx = (g(0, 0) - u * g(2, 0)) * inv, dvdx = (g(1, 0) - v * g(2, 0)) * inv;
-    const double dudy = (g(0, 1) - u * g(2, 1)) * inv, dvdy = (g(1, 1) - v * g(2, 1)) * inv;
-    const bool minified = std::max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy) > 1.0;
-    // Image covariance: the Gaussian, the renderer's pixel filter, the
-    // bilinear read of the smoothed view between pixel centres.
+    // The Gaussian plus the bilinear read of the smoothed view between pixel centres.
     const double fx = x - std::floor(x), fy = y - std::floor(y);
-    const double pix = minified ? kPixelFilterVariance : 0.0;
-    const double sx = s2 + pix + fx * (1 - fx), sy = s2 + pix + fy * (1 - fy);
-    // Texture covariance A diag(sx, sy) Aᵀ (+ the renderer's bilinear
-    // reconstruction when magnified), in base texels.
-    const double tex = minified ? 0.0 : kBilinearVariance;
-    const double saa = U * U * (sx * dudx * dudx + sy * dudy * dudy + tex);
-    const double sab = U * U * (sx * dudx * dvdx + sy * dudy * dvdy);
-    const double sbb = U * U * (sx * dvdx * dvdx + sy * dvdy * dvdy + tex);
-    const double mean = 0.5 * (saa + sbb);
-    const double dev = std::sqrt(0.25 * (saa - sbb) * (saa - sbb) + sab * sab);
-    const double l1 = mean + dev, l2 = std::max(mean - dev, 1e-12);
-    const double ub = (u + 0.5) * U - 0.5, vb = (v + 0.5) * U - 0.5;
-    const double r = l1 - l2;
-    if (r <= 0.02 * l2) {
-      o = isotropic(ub, vb, mean);
+    const double vx = s2 + fx * (1 - fx), vy = s2 + fy * (1 - fy);
+    if (!border_) {
+      o = gaussian(g, x, y, vx, vy);
       continue;
     }
-    // Major axis: eigenvector of the larger eigenvalue.
-    double ex = sab, ey = l1 - saa;
-    if (std::abs(ex) + std::abs(ey) < 1e-300 * (1 + l1)) ex = l1 - sbb, ey = sab;
-    const double en = std::hypot(ex, ey);
-    if (!(en > 0)) ex = 1, ey = 0;
-    else ex /= en, ey /= en;
-    const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(3.0 * r / l2))), 2, kMaxTaps);
-    const double spread = std::sqrt(r);
-    float acc = 0;
-    for (int i = 0; i < n; ++i) {
-      const double t = spread * table.offset[static_cast<std::size_t>(n)][static_cast<std::size_t>(i)];
-      acc += isotropic(ub + t * ex, vb + t * ey, l2);
-    }
-    o = acc / static_cast<float>(n);
+    // The blur's kernel is separable and so is its border: the 2-D kernel is
+    // the product of the two axes' terms (one term each away from the edges).
+    const int nx = axisTerms(x, vx, camera_.width, tx), ny = axisTerms(y, vy, camera_.height, ty);
+    double acc = 0;
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j)
+        acc += tx[static_cast<std::size_t>(i)].weight * ty[static_cast<std::size_t>(j)].weight *
+               double(gaussian(g, tx[static_cast<std::size_t>(i)].mean, ty[static_cast<std::size_t>(j)].mean,
+                               tx[static_cast<std::size_t>(i)].variance, ty[static_cast<std::size_t>(j)].variance));
+    o = static_cast<float>(acc);
   }
 }
 

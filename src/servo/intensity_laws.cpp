@@ -274,13 +274,14 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
       if (!sampler && options.learning_render == IntensityLearningRender::Points)
         sampler = makeLearningSampler(p.camera, *context.target, cdMo, smallestBlur(options));
       // Thin strokes and the like: where the sampler strays from the views the
-      // servo sees, this stage learns from rendered views (decided from the
-      // key's inputs alone, so the cache key need not say which).
+      // servo sees, this stage learns from rendered views, only the part its
+      // samples read (decided from the key's inputs alone, so the cache key
+      // need not say which).
       IntensityLearningRender render = options.learning_render;
       if (render == IntensityLearningRender::Points) {
         const double gap = samplerDisagreement(*p.renderer, *sampler, *features, cdMo,
                                                displacementSampler(dist).draw(8, Rng::deriveSeed(context.seed, 0xA6EE0000 + k)));
-        if (gap > kMaxSamplerDisagreement) render = IntensityLearningRender::FullView;
+        if (gap > kMaxSamplerDisagreement) render = IntensityLearningRender::Crop;
         if (context.progress)
           std::fprintf(stderr, "jplus-intensity stage %zu: point sampler within %.1f %% of the views, learning from %s\n",
                        k + 1, 100 * gap, render == IntensityLearningRender::Points ? "points" : "rendered views");

@@ -2,16 +2,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace invjac {
 
 std::string toString(IntensityLearningRender render) {
-  return render == IntensityLearningRender::FullView ? "full-view" : "points-v1";
+  switch (render) {
+    case IntensityLearningRender::FullView: return "full-view";
+    case IntensityLearningRender::Points: return "points-v2";
+    case IntensityLearningRender::Crop: return "crop";
+  }
+  return "?";
+}
+
+cv::Rect stageCrop(const IntensityFeatures& features) {
+  const PinholeCamera& c = features.camera();
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const Eigen::Vector2d& p : features.points())
+    x0 = std::min(x0, p.x()), y0 = std::min(y0, p.y()), x1 = std::max(x1, p.x()), y1 = std::max(y1, p.y());
+  // GaussianBlur's float kernel has ksize = round(8 sigma + 1) | 1 taps: radius ksize / 2.
+  const double sigma = features.layout().blur_sigma_px;
+  const int radius = sigma > 0 ? (static_cast<int>(std::lround(8 * sigma + 1)) | 1) / 2 : 0;
+  const int pad = radius + 2;  // + the bilinear read's neighbour, + rounding
+  const int left = std::max(0, static_cast<int>(std::floor(x0)) - pad);
+  const int top = std::max(0, static_cast<int>(std::floor(y0)) - pad);
+  const int right = std::min(c.width - 1, static_cast<int>(std::ceil(x1)) + pad);
+  const int bottom = std::min(c.height - 1, static_cast<int>(std::ceil(y1)) + pad);
+  return {left, top, right - left + 1, bottom - top + 1};
 }
 
 std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCamera& camera, const PlanarTarget& target,
-                                                                const Pose& desired_cMo, double min_blur_px) {
+                                                                const Pose& desired_cMo, double min_blur_px,
+                                                                bool model_border) {
   // Smallest texture-space deviation over a coarse grid of the goal view;
   // learning views come closer (up to about half the depth), so halve it.
   const double blur = std::max(min_blur_px, 0.5);
@@ -23,7 +46,7 @@ std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCam
       if (s > 0) smallest = std::min(smallest, s);
     }
   if (!(smallest < 1e300)) smallest = 1.5;
-  return std::make_shared<const SmoothedPointSampler>(camera, target, 128.0f, 0.5 * smallest);
+  return std::make_shared<const SmoothedPointSampler>(camera, target, 128.0f, 0.5 * smallest, model_border);
 }
 
 double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
@@ -54,6 +77,28 @@ VectorFunction stageFeatureFunction(IntensityLearningRender render, std::shared_
     if (!renderer) throw std::invalid_argument("stage features: no renderer");
     return [renderer, features, desired_cMo](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
       return features->extract(renderer->renderFloat(applyTwist(desired_cMo, theta)));
+    };
+  }
+  if (render == IntensityLearningRender::Crop) {
+    if (!renderer) throw std::invalid_argument("stage features: no renderer");
+    // Where the crop's edge is the image's, BORDER_REPLICATE repeats the
+    // same pixels as on the whole view; elsewhere no sample's kernel reaches it.
+    const cv::Rect box = stageCrop(*features);
+    auto pixels = std::make_shared<std::vector<Eigen::Vector2d>>();
+    for (int y = box.y; y < box.y + box.height; ++y)
+      for (int x = box.x; x < box.x + box.width; ++x) pixels->emplace_back(x, y);
+    auto local = std::make_shared<std::vector<Eigen::Vector2d>>(features->points());
+    for (Eigen::Vector2d& p : *local) p -= Eigen::Vector2d(box.x, box.y);
+    const double sigma = features->layout().blur_sigma_px;
+    return [renderer, features, desired_cMo, box, pixels, local, sigma](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
+      Eigen::VectorXf shade;
+      renderer->sample(applyTwist(desired_cMo, theta), *pixels, shade);
+      const cv::Mat crop(box.height, box.width, CV_32FC1, shade.data());  // row-major, as the pixels were listed
+      cv::Mat smoothed = crop;
+      if (sigma > 0) cv::GaussianBlur(crop, smoothed, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+      Eigen::VectorXf values;
+      sampleBilinear(smoothed, *local, values);
+      return features->fromSamples(values);
     };
   }
   if (!sampler) throw std::invalid_argument("stage features: no point sampler");

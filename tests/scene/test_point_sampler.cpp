@@ -22,8 +22,8 @@ struct Agreement {
   double rms_change = 0; // RMS of (fast(pose) - fast(goal)) - (full(pose) - full(goal)): what learning sees
 };
 
-// Grid of points over the central part of the goal view, away from the
-// image border (where GaussianBlur replicates the edge, not modelled).
+// Grid of points over the central part of the target in the goal view,
+// at least `margin` pixels inside the image.
 std::vector<Eigen::Vector2d> gridPoints(const PinholeCamera& cam, const PlanarTarget& target, const Pose& goal,
                                         int n, double margin) {
   std::vector<Eigen::Vector2d> pts;
@@ -38,14 +38,15 @@ std::vector<Eigen::Vector2d> gridPoints(const PinholeCamera& cam, const PlanarTa
 }
 
 Agreement compare(const PinholeCamera& cam, const PlanarTarget& target, const Pose& goal, double sigma,
-                  double max_rot_deg, double max_trans_m, int poses, bool continuous) {
+                  double max_rot_deg, double max_trans_m, int poses, bool continuous, double margin = -1,
+                  bool model_border = true) {
   RenderOptions ro;
   ro.continuous_filter = continuous;
   const ViewRenderer renderer(cam, target, ro);
-  const std::vector<Eigen::Vector2d> pts = gridPoints(cam, target, goal, 20, 2.5 * sigma + 2);
+  const std::vector<Eigen::Vector2d> pts = gridPoints(cam, target, goal, 20, margin < 0 ? 2.5 * sigma + 2 : margin);
   double min_tex = 1e300;
   for (const auto& p : pts) min_tex = std::min(min_tex, SmoothedPointSampler::textureSigma(cam, target, goal, p, sigma));
-  const SmoothedPointSampler sampler(cam, target, 128.0f, 0.5 * min_tex);
+  const SmoothedPointSampler sampler(cam, target, 128.0f, 0.5 * min_tex, model_border);
   auto full = [&](const Pose& cMo) {
     cv::Mat v = renderer.renderFloat(cMo), s;
     if (sigma > 0) cv::GaussianBlur(v, s, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
@@ -132,6 +133,52 @@ TEST(SmoothedPointSampler, AgreesWithRenderBlurAndBilinearRead) {
     EXPECT_LT(a.rms_change / a.signal, c.tolerance) << c.name;
     EXPECT_LT(a.worst, c.tolerance == 0.05 ? 8.0 : 25.0) << c.name;
     EXPECT_GT(a.signal, 5.0) << c.name;  // the poses do change the features
+  }
+}
+
+// Samples up to 1 px from the image border, as the servo's grids have on a
+// target that fills the view: GaussianBlur repeats the edge pixels there
+// (BORDER_REPLICATE), which the sampler models as tails of the kernel moved
+// onto the edge pixel.
+struct BorderCase {
+  const char* name;
+  const char* texture;
+  double sigma, rot_deg, trans_m;
+};
+
+TEST(SmoothedPointSampler, ModelsTheImageBorder) {
+  const PinholeCamera klimt(435, 435, 79.75, 59.75, 160, 120);
+  const Pose close = Pose::fromThetaU({0, 0, 1}, {0, 0, 0});
+  const Pose tilted = Pose::fromThetaU({0, 0, 1}, {0, 30 * kDegree, 0});
+  // Klimt's scene-scaled stages (sigma 13 / 6.6 / 3.3 px, docs/servo.md).
+  const std::vector<BorderCase> cases = {{"klimt sigma 13", "klimt.jpg", 13, 40, 0.127},
+                                         {"klimt sigma 6.6", "klimt.jpg", 6.6, 15, 0.048},
+                                         {"klimt sigma 3.3", "klimt.jpg", 3.3, 5, 0.016},
+                                         {"solvay sigma 6.6", "solvay.jpg", 6.6, 15, 0.048}};
+  for (const BorderCase& c : cases) {
+    const PlanarTarget target = PlanarTarget::fromImageFile(
+        std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + c.texture, 0.6, 0.43);
+    for (int oblique = 0; oblique < 2; ++oblique) {
+      const Pose& goal = oblique ? tilted : close;
+      const Agreement with = compare(klimt, target, goal, c.sigma, c.rot_deg, c.trans_m, 8, true, 1.0, true);
+      const Agreement without = compare(klimt, target, goal, c.sigma, c.rot_deg, c.trans_m, 8, true, 1.0, false);
+      const Agreement inner = compare(klimt, target, goal, c.sigma, c.rot_deg, c.trans_m, 8, true, -1, true);
+      std::printf("%-18s %s  change ratio: border model %.4f, without %.4f, %.1f px inside %.4f; worst %.2f / %.2f\n",
+                  c.name, oblique ? "tilted" : "fronto", with.rms_change / with.signal,
+                  without.rms_change / without.signal, 2.5 * c.sigma + 2, inner.rms_change / inner.signal, with.worst,
+                  without.worst);
+      EXPECT_GT(with.signal, 5.0) << c.name;
+      EXPECT_LT(with.rms_change / with.signal, 0.07) << c.name;
+      EXPECT_LT(with.rms / with.signal, 0.07) << c.name;
+      // With the border samples the ratio stays within 3.5x the interior
+      // samples' (measured 1.0-3.1x; without the model 1.1-7.9x)...
+      EXPECT_LT(with.rms_change / with.signal, 3.5 * inner.rms_change / inner.signal) << c.name;
+      // ...and the model is what brings them there where the blur reaches far
+      // past the edge (at sigma 3.3 the interior's own 6-7 % dominates).
+      if (c.sigma > 6) {
+        EXPECT_LT(with.rms_change, 0.6 * without.rms_change) << c.name;
+      }
+    }
   }
 }
 

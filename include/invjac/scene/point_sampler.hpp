@@ -13,9 +13,13 @@
 // what ViewRenderer + GaussianBlur + bilinear sampling add beyond the
 // Gaussian: the renderer's pixel filter and the bilinear read between pixel
 // centres. The result agrees with ViewRenderer → GaussianBlur → bilinear
-// sampling to a tolerance measured in tests/scene/test_point_sampler.cpp
-// (the image border, where GaussianBlur replicates edge pixels, is not
-// modelled). Cost: a few dozen texture taps per point, whatever the view size.
+// sampling to a tolerance measured in tests/scene/test_point_sampler.cpp.
+// Near the image border GaussianBlur repeats the edge pixels
+// (BORDER_REPLICATE): the sampler models that as the Gaussian over the
+// unbounded view, minus its tails past the edges, plus the tails' mass on
+// the edge pixels (each tail a Gaussian of the truncated normal's moments).
+// Cost: a few dozen texture taps per point, whatever the view size (up to
+// 9 times that within ~4 sigma of a corner).
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -32,9 +36,11 @@ class SmoothedPointSampler {
   // texels) the caller will ask for; below ~1.5 texels the texture is
   // upsampled (bilinearly, as the renderer magnifies) so the scale space
   // reaches it. Throws std::invalid_argument for a non-finite background or
-  // a non-positive min_texture_sigma.
+  // a non-positive min_texture_sigma. model_border = false reads the
+  // smoothed unbounded view even near the image border (the sampler before
+  // the border model; kept to measure what the model brings).
   SmoothedPointSampler(const PinholeCamera& camera, const PlanarTarget& target, float background = 128.0f,
-                       double min_texture_sigma = 1.5);
+                       double min_texture_sigma = 1.5, bool model_border = true);
 
   const PinholeCamera& camera() const { return camera_; }
 
@@ -58,10 +64,14 @@ class SmoothedPointSampler {
 
  private:
   float isotropic(double u, double v, double variance) const;
+  // The view (g: image -> texture, row-major) smoothed by an axis-aligned
+  // image Gaussian of variances (vx, vy) at (x, y), the pixel filter added.
+  float gaussian(const double* g, double x, double y, double vx, double vy) const;
   float readLevel(const Level& level, double u, double v) const;
 
   PinholeCamera camera_;
   float background_;
+  bool border_ = true;
   int upsample_ = 1;            // base texels per texture texel
   double base_w_ = 0, base_h_ = 0;
   Eigen::Matrix3d texture_to_plane_;  // texture texels -> plane metres

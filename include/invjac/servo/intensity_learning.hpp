@@ -22,16 +22,24 @@ namespace invjac {
 enum class IntensityLearningRender {
   FullView,  // render + GaussianBlur + bilinear, as online
   Points,    // SmoothedPointSampler at the stage's pixels
+  // Render + GaussianBlur + bilinear on the part of the view the stage's
+  // samples read (their bounding box plus the blur's reach, cut to the
+  // image): the same values as FullView, cheaper when the target covers
+  // a part of the view. What a stage falls back to when the sampler strays.
+  Crop,
 };
 
-// Name for cache keys and reports: "full-view", "points-v1".
+// Name for cache keys and reports: "full-view", "points-v2" (v2: the
+// sampler models the image border), "crop".
 std::string toString(IntensityLearningRender render);
 
 // The point sampler for a cascade on `camera` with stages of the given
 // smallest blur, fine enough for every view the learning perturbations
 // make (texture-space deviation at the goal, halved for closer views).
+// model_border = false: without the image-border model (for measurements).
 std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCamera& camera, const PlanarTarget& target,
-                                                                const Pose& desired_cMo, double min_blur_px);
+                                                                const Pose& desired_cMo, double min_blur_px,
+                                                                bool model_border = true);
 
 // How far the sampler's features are from the rendered views' on `poses`
 // perturbations (columns, twists): RMS over samples of the difference of
@@ -40,8 +48,13 @@ std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCam
 // text strokes (docs/servo.md).
 double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
                            const IntensityFeatures& features, const Pose& desired_cMo, const Eigen::MatrixXd& poses);
-// Learning falls back to full views for a stage above this disagreement.
-constexpr double kMaxSamplerDisagreement = 0.06;
+// Learning falls back to rendered views for a stage above this disagreement.
+constexpr double kMaxSamplerDisagreement = 0.08;
+
+// The pixels Crop renders for `features`: the samples' bounding box grown
+// by the blur's kernel radius (OpenCV's, about 4 sigma) and the bilinear
+// read's neighbour, cut to the image.
+cv::Rect stageCrop(const IntensityFeatures& features);
 
 // f(theta) = stage features seen from applyTwist(desired_cMo, theta).
 // Thread-safe (the learner calls it from several threads).
