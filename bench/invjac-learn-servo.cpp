@@ -125,7 +125,8 @@ int main(int argc, char** argv) {
         const Eigen::MatrixXd check = displacementSampler(dist).draw(8, Rng::deriveSeed(ctx.seed, 0xA6EE0000 + k));
         const double gap_before = samplerDisagreement(*renderer, *sampler_no_border, *features, cdMo, check);
         const double gap_after = samplerDisagreement(*renderer, *sampler, *features, cdMo, check);
-        const bool fb_before = gap_before > kMaxSamplerDisagreement, fb_after = gap_after > kMaxSamplerDisagreement;
+        // Before: the threshold was 6 % (raised to 8 % with the border model, docs/servo.md).
+        const bool fb_before = gap_before > 0.06, fb_after = gap_after > kMaxSamplerDisagreement;
         const Eigen::MatrixXd dTheta = displacementSampler(dist).draw(spec.samples, Rng::deriveSeed(ctx.seed, k));
         const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
         json st = {{"stage", k},
