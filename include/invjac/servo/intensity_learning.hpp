@@ -44,11 +44,15 @@ std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCam
 // How far the sampler's features are from the rendered views' on `poses`
 // perturbations (columns, twists): RMS over samples of the difference of
 // their changes from the goal, over the RMS change of the rendered ones.
-// Measured 0.02-0.04 on photographs and the builtin texture, 0.13 on thin
-// text strokes (docs/servo.md).
+// Measured 0.01-0.05 on the paper scene and coarse stages, 0.054-0.066 on
+// photographs' fine stages and Klimt filling the view (border modelled),
+// 0.089 on the tilted Solvay fine stage, 0.095-0.2 on thin text strokes
+// (docs/servo.md, "Learning time per held-out scene").
 double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
                            const IntensityFeatures& features, const Pose& desired_cMo, const Eigen::MatrixXd& poses);
-// Learning falls back to rendered views for a stage above this disagreement.
+// Learning falls back to rendered crops for a stage above this disagreement
+// (at 0.054-0.066 learning from the sampler converged as often as from
+// full views; at 0.095-0.2 on text it did not).
 constexpr double kMaxSamplerDisagreement = 0.08;
 
 // The pixels Crop renders for `features`: the samples' bounding box grown
