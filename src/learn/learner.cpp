@@ -12,6 +12,7 @@
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
+#include "invjac/learn/missing_features.hpp"
 #include "svd.hpp"
 
 namespace invjac {
@@ -142,12 +143,30 @@ Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& 
   return (((dTheta * Q) * w.asDiagonal()) * Q.transpose()) * dX.transpose();
 }
 
-Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, bool single,
-                            LearnDiagnostics& d, bool* ok) {
+// Numerical rank of the PSD Gram matrix G (lower triangle) from the pivots
+// of its pivoted LDLT: pivots above max(m, N) * eps * the largest (eps of the
+// precision G was accumulated in; a given tolerance on the singular values
+// is squared). Rank-revealing in practice, at a tenth of the eigenvalues' cost.
+int pivotedRank(const Eigen::MatrixXd& G, Eigen::Index other_side, double eps, double tol_in, double* tol_out) {
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
+  const Eigen::VectorXd& d = ldlt.vectorD();
+  const double dmax = d.size() ? std::max(0.0, d.maxCoeff()) : 0.0;
+  const double tol = tol_in >= 0 ? tol_in * tol_in
+                                 : static_cast<double>(std::max(G.rows(), other_side)) * eps * dmax;
+  int rank = 0;
+  for (Eigen::Index i = 0; i < d.size(); ++i)
+    if (d[i] > tol && d[i] > 0) ++rank;
+  *tol_out = std::sqrt(tol);
+  return rank;
+}
+
+Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
+                            bool single, LearnDiagnostics& d, bool* ok, Eigen::MatrixXd* precision) {
   const Eigen::Index m = dX.rows(), N = dX.cols();
   const bool features_side = m <= N;
   const Eigen::Index k = features_side ? m : N;
-  // G = dX dXᵀ (or dXᵀ dX) + rho I and the right-hand side, in the precision asked for.
+  // G = dX dXᵀ (or dXᵀ dX) and the right-hand side, in the precision asked
+  // for; lower triangles only (both factorisations read no more).
   Eigen::MatrixXd G(k, k);
   Eigen::MatrixXd B;  // features side: B = dTheta dXᵀ (n x m); samples side: dTheta (n x N)
   if (single) {
@@ -155,25 +174,43 @@ Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd
     Eigen::MatrixXf g = Eigen::MatrixXf::Zero(k, k);
     if (features_side) g.selfadjointView<Eigen::Lower>().rankUpdate(X);
     else g.selfadjointView<Eigen::Lower>().rankUpdate(X.transpose());
-    G = g.selfadjointView<Eigen::Lower>().toDenseMatrix().cast<double>();
+    G = g.cast<double>();
     B = features_side ? Eigen::MatrixXd((dTheta.cast<float>() * X.transpose()).cast<double>()) : dTheta;
   } else {
     G.setZero();
     if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
     else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
-    G = G.selfadjointView<Eigen::Lower>().toDenseMatrix();
     B = features_side ? Eigen::MatrixXd(dTheta * dX.transpose()) : dTheta;
   }
+  const double eps = single ? static_cast<double>(std::numeric_limits<float>::epsilon()) : kEps;
+  double tol = 0;
+  const int rank = pivotedRank(G, features_side ? N : m, eps, tol_in, &tol);
   G.diagonal().array() += ridge;
-  const Eigen::LLT<Eigen::MatrixXd> llt(G);
+  // In place: these matrices are megabytes, and fresh pages cost.
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G);
   *ok = llt.info() == Eigen::Success;
   if (!*ok) return {};
   d.singular_values.resize(0);
-  d.rank = static_cast<int>(k);
-  d.rank_tolerance = 0;
+  d.rank = rank;
+  d.rank_tolerance = tol;
+  if (features_side && precision) {
+    // P = G⁻¹ is wanted anyway (missing features): J = B P from it.
+    precision->setIdentity(k, k);
+    llt.solveInPlace(*precision);
+    return B * *precision;
+  }
   // J = B G⁻¹ (features side) or dTheta G⁻¹ dXᵀ (samples side); G is symmetric.
   const Eigen::MatrixXd BGinv = llt.solve(B.transpose()).transpose();
   return features_side ? BGinv : Eigen::MatrixXd(BGinv * dX.transpose());
+}
+
+// J dX - dTheta, row by row: the RMS training residual and the share of
+// each parameter's variance J explains.
+void trainingFit(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX,
+                 LearnDiagnostics& d) {
+  const Eigen::VectorXd sq = (J * dX - dTheta).rowwise().squaredNorm();
+  d.train_residual = std::sqrt(sq.sum() / static_cast<double>(dX.cols()));
+  d.explained = Eigen::VectorXd::Ones(J.rows()) - sq.cwiseQuotient(dTheta.rowwise().squaredNorm());
 }
 
 void checkFinite(const Eigen::MatrixXd& M, const char* what) {
@@ -194,7 +231,8 @@ double predictionResidual(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dThet
 }
 
 Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge,
-                                     double rank_tolerance, LearnSolver solver, LearnDiagnostics* diag) {
+                                     double rank_tolerance, LearnSolver solver, LearnDiagnostics* diag,
+                                     Eigen::MatrixXd* precision) {
   if (dX.cols() < 1) throw std::invalid_argument("learner: need at least one sample (N >= 1)");
   if (dTheta.cols() != dX.cols())
     throw std::invalid_argument("learner: dTheta has " + std::to_string(dTheta.cols()) + " samples but dX has " +
@@ -212,15 +250,18 @@ Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen:
   bool factored = false;
   // Without a ridge a rank-deficient dX could pass the factorisation with a
   // tiny pivot: the spectral solvers truncate instead.
-  if ((solver == LearnSolver::NormalEquations || solver == LearnSolver::NormalEquationsFloat) && ridge > 0)
-    J = solveNormal(dTheta, dX, ridge, solver == LearnSolver::NormalEquationsFloat, d, &factored);
+  const bool single = solver == LearnSolver::NormalEquationsFloat;
+  if (precision) precision->resize(0, 0);
+  if ((solver == LearnSolver::NormalEquations || single) && ridge > 0)
+    J = solveNormal(dTheta, dX, ridge, rank_tolerance, single, d, &factored, precision);
   if (!factored)
     J = solver == LearnSolver::SVD ? solveSvd(dTheta, dX, ridge, rank_tolerance, d)
                                    : solveGram(dTheta, dX, ridge, rank_tolerance, d);
   // Finite input and a filtered spectrum cannot produce NaN; guard anyway so
   // no caller ever receives one (e.g. overflow from absurd magnitudes).
   if (!J.allFinite()) throw std::runtime_error("learner: solution overflowed (features or perturbations too large)");
-  d.train_residual = predictionResidual(J, dTheta, dX);
+  if (precision && ridge > 0 && precision->size() == 0) *precision = ridgePrecision(dX, ridge);
+  trainingFit(J, dTheta, dX, d);
   d.ridge = ridge;
   return J;
 }
@@ -275,7 +316,8 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
   Eigen::MatrixXd dTheta = sampler.draw(o.samples, seed);
   Eigen::MatrixXd dX = featureDifferences(f, theta0, r.x0, dTheta, o.threads, o.progress, o.label);
   const double ridge = o.ridge + o.relative_ridge * dX.squaredNorm() / static_cast<double>(dX.rows());
-  r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics);
+  r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics,
+                             o.keep_precision ? &r.precision : nullptr);
 
   if (o.heldout_samples > 0) {
     const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, Rng::deriveSeed(seed, kHeldoutStream));

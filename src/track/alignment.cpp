@@ -61,7 +61,7 @@ InverseCompositionalAligner::InverseCompositionalAligner(const cv::Mat& frame, c
   // Central differences across, smoothed along (Sobel / 8: a derivative per pixel).
   cv::Sobel(t, gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
   cv::Sobel(t, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
-  points_ = alignmentPoints(gx, gy, options.points, options.candidates);
+  full_.points = alignmentPoints(gx, gy, options.points, options.candidates);
 
   const double W = width, H = height;
   s_ = 0.5 * std::max(W, H);
@@ -73,30 +73,35 @@ InverseCompositionalAligner::InverseCompositionalAligner(const cv::Mat& frame, c
   Eigen::Matrix3d to_pixel = Eigen::Matrix3d::Identity();
   to_pixel(0, 2) = to_pixel(1, 2) = -0.5;
   Eigen::VectorXf dx, dy;
-  sampleWarped(frame, H_template, points_, values_);
-  sampleWarped(gx, to_pixel, points_, dx);
-  sampleWarped(gy, to_pixel, points_, dy);
-  const Eigen::Index m = static_cast<Eigen::Index>(points_.size());
-  sd_.resize(m, 8);
+  const std::vector<Eigen::Vector2d>& points = full_.points;
+  sampleWarped(frame, H_template, points, full_.values);
+  sampleWarped(gx, to_pixel, points, dx);
+  sampleWarped(gy, to_pixel, points, dy);
+  const Eigen::Index m = static_cast<Eigen::Index>(points.size());
+  full_.sd.resize(m, 8);
   for (Eigen::Index k = 0; k < m; ++k) {
-    const Eigen::Vector2d& r = points_[static_cast<std::size_t>(k)];
+    const Eigen::Vector2d& r = points[static_cast<std::size_t>(k)];
     const double ux = (r.x() - 0.5 * W) / s_, uy = (r.y() - 0.5 * H) / s_;
     // dT/du = s dT/dr.
     const double ax = s_ * static_cast<double>(dx(k)), ay = s_ * static_cast<double>(dy(k));
     const double radial = ax * ux + ay * uy;
-    sd_.row(k) << static_cast<float>(ax * ux), static_cast<float>(ax * uy), static_cast<float>(ax),
+    full_.sd.row(k) << static_cast<float>(ax * ux), static_cast<float>(ax * uy), static_cast<float>(ax),
         static_cast<float>(ay * ux), static_cast<float>(ay * uy), static_cast<float>(ay),
         static_cast<float>(-radial * ux), static_cast<float>(-radial * uy);
   }
-  if (!(sd_.squaredNorm() > 1e-6f))
+  if (!(full_.sd.squaredNorm() > 1e-6f))
     throw std::invalid_argument("alignment: the template is textureless (no gradient to align on)");
+  full_.precompute();
+}
+
+void InverseCompositionalAligner::PointSet::precompute() {
   // What least squares over all the points needs and does not depend on the
   // frame: the steepest-descent block of the normal matrix, SD^T 1, SD^T T.
-  const Eigen::MatrixXd sd = sd_.cast<double>();
-  sd_gram_ = sd.transpose() * sd;
-  sd_sum_ = sd.colwise().sum().transpose();
-  sd_t_ = sd.transpose() * values_.cast<double>();
-  t_sum_ = static_cast<double>(values_.sum());
+  const Eigen::MatrixXd s = sd.cast<double>();
+  sd_gram = s.transpose() * s;
+  sd_sum = s.colwise().sum().transpose();
+  sd_t = s.transpose() * values.cast<double>();
+  t_sum = static_cast<double>(values.sum());
 }
 
 InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv::Mat& image,
@@ -104,7 +109,7 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
                                                                        bool robust) const {
   using Matrix10d = Eigen::Matrix<double, 10, 10>;
   using Vector10d = Eigen::Matrix<double, 10, 1>;
-  const Eigen::Index m = static_cast<Eigen::Index>(points_.size());
+  const Eigen::Index m = static_cast<Eigen::Index>(full_.points.size());
   Result res;
   res.H = H_start;
   Eigen::VectorXf I;
@@ -122,7 +127,9 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
   double gain = 1, bias = 0;
   Eigen::Matrix3d H = H_start;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    res.inside = sampleWarped(image, H, points_, I, &inside);
+    const PointSet& set = full_;
+    const Eigen::Index n_set = static_cast<Eigen::Index>(set.points.size());
+    res.inside = sampleWarped(image, H, set.points, I, &inside);
     if (res.inside < options_.min_inside) break;
     // Normal equations of min sum w (T + [SD, -I, -1] z)^2, z = (dp, a, b).
     Matrix10d M;
@@ -130,16 +137,16 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
     if (!robust) {
       // Least squares: the steepest-descent blocks are precomputed; points
       // outside the frame are taken back out.
-      M.topLeftCorner<8, 8>() = sd_gram_;
-      Eigen::Matrix<double, 8, 1> sd_i = (sd_.transpose() * I).cast<double>(), sd_1 = sd_sum_,
-                                  sd_t = sd_t_;
+      M.topLeftCorner<8, 8>() = set.sd_gram;
+      Eigen::Matrix<double, 8, 1> sd_i = (set.sd.transpose() * I).cast<double>(), sd_1 = set.sd_sum,
+                                  sd_t = set.sd_t;
       double ii = static_cast<double>(I.squaredNorm()), i1 = static_cast<double>(I.sum()),
-             it_ = static_cast<double>(I.dot(values_)), t1 = t_sum_, n = static_cast<double>(m);
+             it_ = static_cast<double>(I.dot(set.values)), t1 = set.t_sum, n = static_cast<double>(n_set);
       if (res.inside < 1.0)
-        for (Eigen::Index k = 0; k < m; ++k) {
+        for (Eigen::Index k = 0; k < n_set; ++k) {
           if (inside[static_cast<std::size_t>(k)]) continue;
-          const Eigen::Matrix<double, 8, 1> sk = sd_.row(k).transpose().cast<double>();
-          const double ik = static_cast<double>(I(k)), tk = static_cast<double>(values_(k));
+          const Eigen::Matrix<double, 8, 1> sk = set.sd.row(k).transpose().cast<double>();
+          const double ik = static_cast<double>(I(k)), tk = static_cast<double>(set.values(k));
           M.topLeftCorner<8, 8>() -= sk * sk.transpose();
           sd_i -= sk * ik;
           sd_1 -= sk;
@@ -164,7 +171,7 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
         double si = 0, st = 0, sii = 0, sit = 0, n = 0;
         for (Eigen::Index k = 0; k < m; ++k) {
           if (!inside[static_cast<std::size_t>(k)]) continue;
-          const double a = static_cast<double>(I(k)), b = static_cast<double>(values_(k));
+          const double a = static_cast<double>(I(k)), b = static_cast<double>(full_.values(k));
           si += a;
           st += b;
           sii += a * a;
@@ -177,7 +184,7 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
       }
       scratch.clear();
       for (Eigen::Index k = 0; k < m; ++k) {
-        e(k) = values_(k) - static_cast<float>(gain) * I(k) - static_cast<float>(bias);
+        e(k) = full_.values(k) - static_cast<float>(gain) * I(k) - static_cast<float>(bias);
         if (inside[static_cast<std::size_t>(k)]) scratch.push_back(std::abs(e(k)));
       }
       const double sigma =
@@ -198,12 +205,12 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
         w(k) = static_cast<float>(wk);
       }
       Eigen::Matrix<float, Eigen::Dynamic, 10> A(m, 10);
-      A.leftCols<8>() = sd_;
+      A.leftCols<8>() = full_.sd;
       A.col(8) = -I;
       A.col(9).setConstant(-1.0f);
       const Eigen::Matrix<float, Eigen::Dynamic, 10> WA = w.asDiagonal() * A;
       M = (A.transpose() * WA).cast<double>();
-      g = -(WA.transpose() * values_).cast<double>();
+      g = -(WA.transpose() * full_.values).cast<double>();
     }
     M.triangularView<Eigen::StrictlyLower>() = M.transpose();
     const Eigen::LDLT<Matrix10d> ldlt(M);

@@ -138,6 +138,11 @@ Cascade::Pass Cascade::run(const cv::Mat& frame, const WarpState& start, bool ro
         imputer.fill(level.precision, cur.missing, cur.dx);
       const Eigen::VectorXd dtheta = (level.J * cur.dx).cast<double>();
       ++count;
+      const double motion = warp_.cornerMotion(reference_, dtheta);
+      // A correction this level would stop on is left to the next, finer
+      // one, from the state already sampled: applying it would cost a
+      // sampling of the frame and move the estimate by a coarse guess.
+      if (l + 1 < m.levels.size() && motion < exit_px) break;
       WarpState moved;
       try {
         moved = warp_.correct(s, reference_, dtheta);
@@ -152,7 +157,7 @@ Cascade::Pass Cascade::run(const cv::Mat& frame, const WarpState& start, bool ro
         best = s;
         best_r = cur;
       }
-      if (warp_.cornerMotion(reference_, dtheta) < exit_px) break;
+      if (motion < exit_px) break;
     }
   }
   return {best, count};
@@ -174,8 +179,9 @@ TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const
       b(n) = reference_raw(k);
       ++n;
     }
-  mt.ncc = robustCorrelation(a.head(n), b.head(n), &mt.inliers);
-  if (salient) mt.salient_inliers = salientAgreement(a.head(n), b.head(n));
+  a.conservativeResize(n);
+  b.conservativeResize(n);
+  mt.ncc = robustCorrelation(a, b, &mt.inliers, salient ? &mt.salient_inliers : nullptr);
   return mt;
 }
 

@@ -87,51 +87,49 @@ std::vector<Eigen::Vector2d> gradientPoints(const cv::Mat& template_image, int c
 
 namespace {
 
-// Bilinear lookup with pixel centres at integers; inside means [0, W-1] x [0, H-1].
-template <typename T>
-inline bool bilinear(const cv::Mat& img, double x, double y, float* v) {
-  if (!(x >= 0 && y >= 0 && x <= img.cols - 1 && y <= img.rows - 1)) return false;
-  int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  if (x0 >= img.cols - 1) x0 = img.cols - 2;
-  if (y0 >= img.rows - 1) y0 = img.rows - 2;
-  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-  const T* r0 = img.ptr<T>(y0) + x0;
-  const T* r1 = img.ptr<T>(y0 + 1) + x0;
-  const float top = static_cast<float>(r0[0]) + ax * (static_cast<float>(r0[1]) - static_cast<float>(r0[0]));
-  const float bot = static_cast<float>(r1[0]) + ax * (static_cast<float>(r1[1]) - static_cast<float>(r1[0]));
-  *v = top + ay * (bot - top);
-  return true;
-}
-
 template <typename T>
 double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
                      Eigen::VectorXf& out, std::vector<char>& in) {
   const Eigen::Index m = static_cast<Eigen::Index>(points.size());
   out.resize(m);
   in.resize(static_cast<std::size_t>(m));
+  // Bilinear lookup with pixel centres at integers; inside means
+  // [0, W-1] x [0, H-1]. The tracker's inner loop: H's entries in locals,
+  // one reciprocal per point, row pointers from the step.
+  const double h00 = H(0, 0), h01 = H(0, 1), h02 = H(0, 2), h10 = H(1, 0), h11 = H(1, 1), h12 = H(1, 2),
+               h20 = H(2, 0), h21 = H(2, 1), h22 = H(2, 2);
+  const double xmax = image.cols - 1, ymax = image.rows - 1;
+  const int x0max = image.cols - 2, y0max = image.rows - 2;
+  const unsigned char* data = image.data;
+  const std::size_t step = image.step;
+  float* o = out.data();
+  char* f = in.data();
   int inside = 0;
   double sum = 0;
   for (Eigen::Index k = 0; k < m; ++k) {
-    const Eigen::Vector2d& r = points[static_cast<std::size_t>(k)];
-    const double w = H(2, 0) * r.x() + H(2, 1) * r.y() + H(2, 2);
-    float v = 0;
-    bool ok = w > 0;
-    if (ok) {
-      const double x = (H(0, 0) * r.x() + H(0, 1) * r.y() + H(0, 2)) / w;
-      const double y = (H(1, 0) * r.x() + H(1, 1) * r.y() + H(1, 2)) / w;
-      ok = bilinear<T>(image, x, y, &v);
-    }
-    in[static_cast<std::size_t>(k)] = ok;
-    if (ok) {
-      out(k) = v;
-      sum += static_cast<double>(v);
-      ++inside;
-    }
+    const double px = points[static_cast<std::size_t>(k)].x(), py = points[static_cast<std::size_t>(k)].y();
+    const double w = h20 * px + h21 * py + h22;
+    const double iw = 1.0 / w;
+    const double x = (h00 * px + h01 * py + h02) * iw;
+    const double y = (h10 * px + h11 * py + h12) * iw;
+    const bool ok = w > 0 && x >= 0 && y >= 0 && x <= xmax && y <= ymax;
+    f[k] = ok;
+    if (!ok) continue;
+    const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
+    const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+    const T* r0 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0)) + x0;
+    const T* r1 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0 + 1)) + x0;
+    const float top = static_cast<float>(r0[0]) + ax * (static_cast<float>(r0[1]) - static_cast<float>(r0[0]));
+    const float bot = static_cast<float>(r1[0]) + ax * (static_cast<float>(r1[1]) - static_cast<float>(r1[0]));
+    const float v = top + ay * (bot - top);
+    o[k] = v;
+    sum += static_cast<double>(v);
+    ++inside;
   }
   if (inside < m) {
     const float fill = inside > 0 ? static_cast<float>(sum / inside) : 128.0f;
     for (Eigen::Index k = 0; k < m; ++k)
-      if (!in[static_cast<std::size_t>(k)]) out(k) = fill;
+      if (!f[k]) o[k] = fill;
   }
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
@@ -173,14 +171,67 @@ double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b)
   return (da * db).sum() / (na * nb);
 }
 
-double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share) {
+namespace {
+
+// The upper median of absolute differences (what nth_element gives at
+// n / 2, exactly), through a histogram: one pass bins the values, and
+// nth_element sorts out the median's bin alone. The robust correlation
+// runs on every candidate of every frame; nth_element on all the samples
+// was a tenth of the tracker's time.
+float upperMedianOfAbs(const Eigen::ArrayXf& r) {
+  const Eigen::Index n = r.size();
+  const double mean = static_cast<double>(r.sum()) / static_cast<double>(std::max<Eigen::Index>(1, n));
+  if (n < 64 || !(mean > 0) || !std::isfinite(mean)) {
+    std::vector<float> all(r.data(), r.data() + n);
+    return upperMedianInPlace(all);
+  }
+  // Bins over [0, 4 mean) (the median of non-negative values is below
+  // twice their mean); larger values share the last bin. Binning is
+  // monotone, so the k-th smallest value lies in the bin where the counts
+  // pass k.
+  constexpr int kBins = 128;
+  const float scale = static_cast<float>(kBins / (4.0 * mean));
+  const auto bin = [scale](float v) { return std::min(kBins - 1, static_cast<int>(v * scale)); };
+  int counts[kBins] = {};
+  for (Eigen::Index k = 0; k < n; ++k) ++counts[bin(r(k))];
+  const int k = static_cast<int>(n / 2);
+  int b = 0, below = 0;
+  while (below + counts[b] <= k) below += counts[b++];
+  std::vector<float> in_bin;
+  in_bin.reserve(static_cast<std::size_t>(counts[b]));
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (bin(r(i)) == b) in_bin.push_back(r(i));
+  const auto nth = in_bin.begin() + (k - below);
+  std::nth_element(in_bin.begin(), nth, in_bin.end());
+  return *nth;
+}
+
+// Of the salient samples (|nb| >= 1), the share whose |na - nb| is within the limit.
+double salientShare(const Eigen::VectorXf& nb, const Eigen::ArrayXf& r, float limit) {
+  int salient = 0, agree = 0;
+  for (Eigen::Index k = 0; k < nb.size(); ++k)
+    if (std::abs(nb(k)) >= 1.0f) {
+      ++salient;
+      agree += r(k) <= limit;
+    }
+  return salient > 0 ? static_cast<double>(agree) / salient : 1.0;
+}
+
+}  // namespace
+
+double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share,
+                         double* salient_agreement) {
   if (inlier_share) *inlier_share = 0;
+  if (salient_agreement) *salient_agreement = 1.0;
   if (a.size() != b.size() || a.size() < 16) return normalizedCorrelation(a, b);
   Eigen::VectorXf na = a, nb = b;
-  if (!normalizeFeatures(na) || !normalizeFeatures(nb)) return 0.0;
+  if (!normalizeFeatures(na) || !normalizeFeatures(nb)) {
+    if (salient_agreement) *salient_agreement = 0.0;
+    return 0.0;
+  }
   const Eigen::ArrayXf r = (na - nb).array().abs();
-  std::vector<float> sorted(r.data(), r.data() + r.size());
-  const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(sorted));
+  const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianOfAbs(r));
+  if (salient_agreement) *salient_agreement = salientShare(nb, r, limit);
   Eigen::VectorXf ia(a.size()), ib(b.size());
   Eigen::Index n = 0;
   for (Eigen::Index k = 0; k < a.size(); ++k)
@@ -198,15 +249,7 @@ double salientAgreement(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
   Eigen::VectorXf na = a, nb = b;
   if (!normalizeFeatures(na) || !normalizeFeatures(nb)) return 0.0;
   const Eigen::ArrayXf r = (na - nb).array().abs();
-  std::vector<float> sorted(r.data(), r.data() + r.size());
-  const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(sorted));
-  int salient = 0, agree = 0;
-  for (Eigen::Index k = 0; k < a.size(); ++k)
-    if (std::abs(nb(k)) >= 1.0f) {
-      ++salient;
-      agree += r(k) <= limit;
-    }
-  return salient > 0 ? static_cast<double>(agree) / salient : 1.0;
+  return salientShare(nb, r, std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianOfAbs(r)));
 }
 
 cv::Mat rectifyTemplate(const cv::Mat& image, const Eigen::Matrix3d& H, int width, int height) {

@@ -1,10 +1,12 @@
 #include "invjac/track/learning.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "invjac/core/parallel.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/learner.hpp"
 #include "invjac/learn/missing_features.hpp"
@@ -56,13 +58,13 @@ void placeTemplate(const cv::Mat& frame, const WarpState& ref, TrackerModel& mod
 // edge: interpolation keeps dX numerically full rank). Each parameter must
 // be predicted far better than by guessing zero (less so for the pose,
 // whose tilts and sideways shifts look alike in a narrow field of view).
-void checkObservable(const LearnResult& r, WarpType type, std::size_t level) {
+void checkObservable(const LearnResult& r, WarpType type, std::size_t level, Eigen::Index points, int samples) {
   const Eigen::Index n = r.J.rows();
   if (r.diagnostics.rank < n) {
     std::ostringstream os;
     // Few samples explain a low rank better than texture does.
-    if (r.dX.cols() < r.dX.rows())
-      os << "tracker: " << r.dX.cols() << " learning samples for " << r.dX.rows()
+    if (samples < points)
+      os << "tracker: " << samples << " learning samples for " << points
          << " sample points leave dX with numerical rank " << r.diagnostics.rank << " < " << n
          << " parameters at cascade level " << level + 1 << "; raise --samples (default 3 x points)";
     else
@@ -71,9 +73,8 @@ void checkObservable(const LearnResult& r, WarpType type, std::size_t level) {
     throw std::runtime_error(os.str());
   }
   const double min_explained = type == WarpType::Homography ? 0.5 : 0.1;
-  const Eigen::MatrixXd E = r.J * r.dX - r.dTheta;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double explained = 1.0 - E.row(i).squaredNorm() / r.dTheta.row(i).squaredNorm();
+    const double explained = r.diagnostics.explained(i);
     if (!(explained > min_explained)) {
       std::ostringstream os;
       os << "tracker: the template has too little texture: parameter " << i << " of the " << toString(type)
@@ -132,26 +133,49 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, con
   LearnOptions options;
   options.samples = cfg.samples_per_level > 0 ? cfg.samples_per_level : 3 * static_cast<int>(pts.size());
   options.relative_ridge = cfg.relative_ridge;
-  options.solver = LearnSolver::Gram;
+  // Normal equations with the Gram matrix accumulated in single precision:
+  // the ridge bounds its condition number, and the factorisation that
+  // solves for J also gives the precision matrix of the missing-sample
+  // imputer (one Gram matrix per level, no eigen-decomposition).
+  options.solver = LearnSolver::NormalEquationsFloat;
+  options.keep_precision = true;
   options.seed = cfg.seed;
-  options.threads = cfg.threads;
   options.progress = cfg.progress;
-  options.keep_samples = true;  // for the observability check and the precision matrix
 
-  for (std::size_t level = 0; level < cfg.ranges.size(); ++level) {
-    options.stream = level;
-    options.label = "learning tracker level " + std::to_string(level + 1) + "/" + std::to_string(cfg.ranges.size());
-    const LearnResult r =
-        learnInverseJacobian(features, Eigen::VectorXd::Zero(warp->dimension()), levelSampler(*warp, ref, cfg.ranges[level]), options);
-    checkObservable(r, cfg.warp, level);
-    CascadeLevel lv;
-    lv.range = cfg.ranges[level];
-    lv.J = r.J.cast<float>();
-    if (r.diagnostics.ridge > 0) lv.precision = ridgePrecision(r.dX, r.diagnostics.ridge).cast<float>();
-    lv.rank = r.diagnostics.rank;
-    lv.train_residual = r.diagnostics.train_residual;
-    model.levels.push_back(std::move(lv));
-  }
+  // The levels are independent: each is learned on one thread, the levels
+  // side by side (their solves are as costly as their samples, and a
+  // single 400 x 400 factorisation does not split across cores). A level
+  // depends on its own sub-stream of the seed only, so the model is the same
+  // whatever the thread count; so is the error reported (the first failing
+  // level's).
+  const std::size_t levels = cfg.ranges.size();
+  std::vector<CascadeLevel> learned(levels);
+  std::vector<std::exception_ptr> failed(levels);
+  parallelFor(
+      levels,
+      [&](std::size_t level) {
+        try {
+          LearnOptions o = options;
+          o.threads = 1;
+          o.stream = level;
+          o.label = "learning tracker level " + std::to_string(level + 1) + "/" + std::to_string(levels);
+          const LearnResult r = learnInverseJacobian(features, Eigen::VectorXd::Zero(warp->dimension()),
+                                                     levelSampler(*warp, ref, cfg.ranges[level]), o);
+          checkObservable(r, cfg.warp, level, static_cast<Eigen::Index>(pts.size()), o.samples);
+          CascadeLevel& lv = learned[level];
+          lv.range = cfg.ranges[level];
+          lv.J = r.J.cast<float>();
+          lv.precision = r.precision.cast<float>();  // empty without a ridge (dX = 0)
+          lv.rank = r.diagnostics.rank;
+          lv.train_residual = r.diagnostics.train_residual;
+        } catch (...) {
+          failed[level] = std::current_exception();
+        }
+      },
+      cfg.threads);
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  model.levels = std::move(learned);
   model.learn_ms = watch.ms();
   return model;
 }

@@ -6,6 +6,7 @@
 #include "invjac/core/random.hpp"
 #include "invjac/learn/jacobian.hpp"
 #include "invjac/learn/learner.hpp"
+#include "invjac/learn/missing_features.hpp"
 
 using namespace invjac;
 
@@ -319,5 +320,74 @@ TEST(Random, StreamsAreReproducibleAndDistinct) {
     const double u = r.uniform(-2, 3);
     ASSERT_GE(u, -2);
     ASSERT_LT(u, 3);
+  }
+}
+
+namespace {
+
+// Features with a mild non-linearity: dX has the rank of the hidden
+// monomials (6 linear + 6 squares = 12) below its 40 rows.
+VectorFunction quadraticFeatures(const Eigen::MatrixXd& A) {
+  return [A](const Eigen::VectorXd& t) -> Eigen::VectorXd {
+    Eigen::VectorXd x = A * t;
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += 0.2 * A(i, (i + 1) % 6) * t[i % 6] * t[i % 6];
+    return x;
+  };
+}
+
+}  // namespace
+
+// The normal-equation solvers hand out the precision matrix of their own
+// factorisation (what the missing-feature imputer needs), J = dTheta dXᵀ P,
+// and a rank from pivoted LDLT that matches the SVD's.
+TEST(Learner, NormalEquationsGiveThePrecisionMatrixAndTheRank) {
+  const Eigen::MatrixXd A = randomMatrix(40, 6, 9);
+  const GaussianSampler sampler(Eigen::VectorXd::Constant(6, 0.3));
+  LearnOptions o;
+  o.samples = 300;
+  o.relative_ridge = 1e-3;
+  o.keep_samples = true;
+  const auto svd = learnInverseJacobian(quadraticFeatures(A), Eigen::VectorXd::Zero(6), sampler, o);
+  ASSERT_EQ(svd.diagnostics.rank, 12);
+  o.keep_precision = true;
+  for (const LearnSolver solver : {LearnSolver::NormalEquations, LearnSolver::NormalEquationsFloat, LearnSolver::SVD}) {
+    o.solver = solver;
+    const auto r = learnInverseJacobian(quadraticFeatures(A), Eigen::VectorXd::Zero(6), sampler, o);
+    const Eigen::MatrixXd P = ridgePrecision(r.dX, r.diagnostics.ridge);
+    ASSERT_EQ(r.precision.rows(), 40);
+    const double tol = solver == LearnSolver::NormalEquationsFloat ? 5e-3 : 1e-9;
+    EXPECT_LT((r.precision - P).norm() / P.norm(), tol) << static_cast<int>(solver);
+    EXPECT_LT((r.J - svd.J).norm() / svd.J.norm(), tol) << static_cast<int>(solver);
+    EXPECT_EQ(r.diagnostics.rank, 12) << static_cast<int>(solver);
+    ASSERT_EQ(r.diagnostics.explained.size(), 6);
+    for (Eigen::Index i = 0; i < 6; ++i) {
+      EXPECT_GT(r.diagnostics.explained(i), 0.9);
+      EXPECT_LE(r.diagnostics.explained(i), 1.0);
+    }
+  }
+  // J = dTheta dXᵀ P: the predictor and the imputer's matrix agree exactly.
+  o.solver = LearnSolver::NormalEquations;
+  const auto n = learnInverseJacobian(quadraticFeatures(A), Eigen::VectorXd::Zero(6), sampler, o);
+  EXPECT_LT((n.J - n.dTheta * n.dX.transpose() * n.precision).norm() / n.J.norm(), 1e-12);
+  // Without a ridge there is no precision matrix.
+  o.relative_ridge = 0;
+  EXPECT_EQ(learnInverseJacobian(quadraticFeatures(A), Eigen::VectorXd::Zero(6), sampler, o).precision.size(), 0);
+}
+
+TEST(Learner, PivotedRankSeesRankDeficiencyUnderARidge) {
+  // Features depend on t0 + t1 only: rank 1, whatever the ridge does to the solve.
+  auto f = [](const Eigen::VectorXd& t) -> Eigen::VectorXd {
+    const double s = t[0] + t[1];
+    return Eigen::Vector3d(s, 2 * s, -s);
+  };
+  for (const LearnSolver solver : {LearnSolver::NormalEquations, LearnSolver::NormalEquationsFloat}) {
+    LearnOptions o;
+    o.samples = 50;
+    o.relative_ridge = 1e-3;
+    o.solver = solver;
+    const auto r = learnInverseJacobian(f, Eigen::VectorXd::Zero(2), UniformBoxSampler(Eigen::Vector2d(1, 1)), o);
+    EXPECT_EQ(r.diagnostics.rank, 1);
+    // Only the sum is observable: each parameter is half explained.
+    EXPECT_NEAR(r.diagnostics.explained(0), 0.5, 0.1);
   }
 }

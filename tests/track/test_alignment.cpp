@@ -2,11 +2,13 @@
 // gain and bias on the homography (track/alignment.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "invjac/core/random.hpp"
 #include "invjac/track/alignment.hpp"
+#include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"
 #include "synthetic.hpp"
 
@@ -75,6 +77,42 @@ TEST(Alignment, RobustWeightsIgnoreAnOccluder) {
   std::printf("occluded alignment: robust %.3f px, least squares %.3f px\n", robust, plain);
   EXPECT_LT(robust, 0.1);
   EXPECT_LT(robust, 0.5 * plain);
+}
+
+// The verification that judges every alignment: robustCorrelation takes
+// its median through a histogram (speed); it must be the exact upper
+// median of the definition, so the inlier share and the salient agreement
+// come out as computed by hand, on skewed residuals with ties.
+TEST(Alignment, RobustCorrelationKeepsItsDefinition) {
+  Rng rng(11);
+  for (int n : {20, 361, 400, 1600}) {
+    Eigen::VectorXf a(n), b(n);
+    for (int k = 0; k < n; ++k) {
+      b(k) = static_cast<float>(rng.uniform(0, 255));
+      // Mostly noise, some outliers far off, a few exact ties.
+      const double e = k % 7 == 0 ? rng.uniform(-120, 120) : (k % 11 == 0 ? 0.0 : rng.normal(0, 4));
+      a(k) = static_cast<float>(0.8 * static_cast<double>(b(k)) + 20 + e);
+    }
+    Eigen::VectorXf na = a, nb = b;
+    ASSERT_TRUE(normalizeFeatures(na) && normalizeFeatures(nb));
+    const Eigen::ArrayXf r = (na - nb).array().abs();
+    std::vector<float> sorted(r.data(), r.data() + n);
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const float limit = std::max(0.3f, 3.0f * 1.4826f * sorted[static_cast<std::size_t>(n / 2)]);
+    int kept = 0, salient = 0, agree = 0;
+    for (int k = 0; k < n; ++k) {
+      kept += r(k) <= limit;
+      if (std::abs(nb(k)) >= 1.0f) {
+        ++salient;
+        agree += r(k) <= limit;
+      }
+    }
+    double inliers = 0, salient_share = 0;
+    robustCorrelation(a, b, &inliers, &salient_share);
+    EXPECT_DOUBLE_EQ(inliers, static_cast<double>(kept) / n) << n;
+    EXPECT_DOUBLE_EQ(salient_share, static_cast<double>(agree) / salient) << n;
+    EXPECT_DOUBLE_EQ(salientAgreement(a, b), salient_share) << n;
+  }
 }
 
 TEST(Alignment, MostPointsOutsideTheFrameGivesBackTheStart) {

@@ -30,8 +30,10 @@ enum class LearnSolver {
   // Cholesky factorisation of the ridge-regularised normal equations
   // (dX dXᵀ + rho I) (the smaller side): no spectrum, the fastest. Needs a
   // ridge: with rho = 0, or if the factorisation fails, it is Gram.
-  // Diagnostics then have no singular values (rank = the side's size,
-  // rank_tolerance = 0).
+  // Diagnostics then have no singular values; the rank is estimated from
+  // the pivots of a pivoted LDLT of the unregularised Gram matrix (pivots
+  // above max(m, N) * eps * the largest one, eps of the precision the Gram
+  // was accumulated in): a tenth of the cost of its eigenvalues.
   NormalEquations,
   // The same with dX dXᵀ and dTheta dXᵀ accumulated in single precision (the
   // factorisation stays in double): half the time of the products, accurate
@@ -61,6 +63,11 @@ struct LearnOptions {
   bool progress = false;        // progress on stderr
   std::string label = "learning J⊕";
   bool keep_samples = false;    // keep dTheta and dX in the result
+  // Also return the precision matrix P = (dX dXᵀ + rho I)⁻¹ (m x m, the
+  // missing-feature imputer's, learn/missing_features.hpp) when rho > 0.
+  // The normal-equation solvers take it from the factorisation they solve
+  // with (J = dTheta dXᵀ P), so the Gram matrix is formed once.
+  bool keep_precision = false;
 
   // The seed the perturbations are drawn with (seed, or its sub-stream).
   std::uint64_t drawSeed() const { return stream ? Rng::deriveSeed(seed, *stream) : seed; }
@@ -73,6 +80,9 @@ struct LearnDiagnostics {
   double ridge = 0;                 // the Tikhonov term rho used (absolute)
   double train_residual = 0;        // RMS over samples of |J dx - dtheta| on the learning set
   double heldout_residual = -1;     // same on held-out perturbations (-1: not computed)
+  // Per parameter, the share of its variance on the learning set that J
+  // predicts: 1 - |(J dX - dTheta) row i|² / |dTheta row i|² (observability).
+  Eigen::VectorXd explained;
   double condition_number() const;  // sigma_max / sigma_rank (inf when rank is 0)
 };
 
@@ -80,6 +90,7 @@ struct LearnResult {
   Eigen::MatrixXd J;  // J⊕, n x m
   LearnDiagnostics diagnostics;
   Eigen::MatrixXd dTheta, dX;  // filled when keep_samples
+  Eigen::MatrixXd precision;   // filled when keep_precision and the ridge is > 0
   Eigen::VectorXd x0;          // f(theta0)
 };
 
@@ -100,11 +111,12 @@ Eigen::MatrixXd featureDifferences(const VectorFunction& f, const Eigen::VectorX
 
 // Solves J dX = dTheta in least squares (the core of the learner), with
 // truncation below the rank tolerance and an optional ridge. Fills diag
-// (singular values, rank, training residual) when given. Never returns NaN or
-// Inf for finite input.
+// (singular values, rank, training residual, explained shares) when given,
+// and *precision with (dX dXᵀ + ridge I)⁻¹ when given and ridge > 0 (else
+// empties it). Never returns NaN or Inf for finite input.
 Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge = 0.0,
                                      double rank_tolerance = -1.0, LearnSolver solver = LearnSolver::SVD,
-                                     LearnDiagnostics* diag = nullptr);
+                                     LearnDiagnostics* diag = nullptr, Eigen::MatrixXd* precision = nullptr);
 
 // RMS over columns of |J dX - dTheta|.
 double predictionResidual(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX);

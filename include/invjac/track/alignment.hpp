@@ -29,14 +29,22 @@ struct AlignmentOptions {
   // points x candidates (even coverage of the edges; flat points carry no
   // geometry). 1600: on a weakly textured real template (mire-2) 400 points
   // end 3 px from the aligners using all pixels, 1600 within 0.25 px.
+  // Candidates: 4 (the strongest quarter of a 6400-point grid) puts the
+  // points on the edges' crests; with 2 (half of 3200) many are on their
+  // flanks: photometric 0.029 px against 0.019, mire-2 0.18 px from ECC
+  // against 0.13, at the same cost per frame.
   int points = 1600;
-  int candidates = 2;
+  int candidates = 4;
   int max_iterations = 15;   // (4-6 from a cascade that converged)
   int huber_iterations = 3;     // then Tukey's biweight
   double huber_k = 2.0;         // robust sigmas
   double tukey_c = 4.685;       // robust sigmas
   double min_scale = 2.0;       // gray levels: the robust scale's floor (noise)
-  double min_update_px = 0.01;  // stop when the corners move less (reference px)
+  // Stop when the corners move less (reference px). The update that falls
+  // below it is applied, and Gauss-Newton shrinks the error several-fold per
+  // iteration from there: 0.03 px ends as close as 0.01 did (very-fast
+  // 0.017 px, photometric 0.019, mire-2 0.13 from ECC) an iteration sooner.
+  double min_update_px = 0.03;
   double min_inside = 0.5;      // fewer points inside the frame: give up
 };
 
@@ -64,19 +72,25 @@ class InverseCompositionalAligner {
   // robust: Huber then Tukey weights (occluders); otherwise least squares.
   Result align(const cv::Mat& image, const Eigen::Matrix3d& H, bool robust = true) const;
 
-  const std::vector<Eigen::Vector2d>& points() const { return points_; }  // reference coordinates
+  const std::vector<Eigen::Vector2d>& points() const { return full_.points; }  // reference coordinates
 
  private:
+  // Points with what least squares needs of them and does not depend on
+  // the frame.
+  struct PointSet {
+    std::vector<Eigen::Vector2d> points;          // reference coordinates
+    Eigen::VectorXf values;                        // T at the points
+    Eigen::Matrix<float, Eigen::Dynamic, 8> sd;    // steepest-descent images
+    // SD^T SD, SD^T 1, SD^T T, sum T.
+    Eigen::Matrix<double, 8, 8> sd_gram;
+    Eigen::Matrix<double, 8, 1> sd_sum, sd_t;
+    double t_sum = 0;
+    void precompute();
+  };
   AlignmentOptions options_;
-  std::vector<Eigen::Vector2d> points_;            // reference coordinates
-  Eigen::VectorXf values_;                          // T at the points
-  Eigen::Matrix<float, Eigen::Dynamic, 8> sd_;      // steepest-descent images
+  PointSet full_;
   Eigen::Matrix3d N_, N_inv_;                       // reference -> normalised, and back
   double s_ = 1;                                    // normalised unit in reference px
-  // Least squares over all points: SD^T SD, SD^T 1, SD^T T, sum T.
-  Eigen::Matrix<double, 8, 8> sd_gram_;
-  Eigen::Matrix<double, 8, 1> sd_sum_, sd_t_;
-  double t_sum_ = 0;
 };
 
 }  // namespace invjac

@@ -50,7 +50,10 @@ double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b)
 // (an occluder, a highlight). *inlier_share receives the share kept. For a
 // wrong alignment the differences are large everywhere, so few are left
 // out and the correlation stays low.
-double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share = nullptr);
+// *salient_agreement, when given, receives salientAgreement(a, b), from
+// the same residuals.
+double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, double* inlier_share = nullptr,
+                         double* salient_agreement = nullptr);
 
 // Of the samples where the normalised reference b lies beyond one standard
 // deviation (its texture), the share whose normalised difference to a is
