@@ -89,6 +89,9 @@ int run(int argc, char** argv) {
     learn_ms.push_back(w.ms());
     learn_cpu.push_back(cpuMs() - c0);
   }
+  std::printf("ranks of dX per level:");
+  for (const CascadeLevel& l : model.levels) std::printf(" %d", l.rank);
+  std::printf(" (of %zu points)\n", model.points.size());
   TrackOptions options;
   options.align = !no_align;
   options.alignment = align;

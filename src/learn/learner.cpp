@@ -55,15 +55,19 @@ ThinSvd interruptibleSvd(const Eigen::MatrixXd& dX) {
 
 // G = dX dXᵀ (or dXᵀ dX), lower triangle, by blocks of samples (or
 // features) with an interrupt check between blocks: for thousands of points
-// this product alone takes tens of seconds.
-Eigen::MatrixXd gramLower(const Eigen::MatrixXd& dX, bool features_side) {
+// this product alone takes tens of seconds. Scalar: the accumulation's
+// precision.
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> gramLower(
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& dX, bool features_side) {
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   const Eigen::Index k = features_side ? dX.rows() : dX.cols();
   const Eigen::Index n = features_side ? dX.cols() : dX.rows();
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(k, k);
+  Matrix G = Matrix::Zero(k, k);
   const double flops = static_cast<double>(k) * static_cast<double>(k) * static_cast<double>(n);
   if (flops < kInterruptibleFlops) {
-    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
-    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
+    if (features_side) G.template selfadjointView<Eigen::Lower>().rankUpdate(dX);
+    else G.template selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
     return G;
   }
   constexpr Eigen::Index kBlock = 256;
@@ -72,8 +76,8 @@ Eigen::MatrixXd gramLower(const Eigen::MatrixXd& dX, bool features_side) {
   for (Eigen::Index b = 0; b < n; b += kBlock) {
     if (interrupted()) throw Interrupted("interrupted while forming the Gram matrix");
     const Eigen::Index w = std::min(kBlock, n - b);
-    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX.middleCols(b, w));
-    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.middleRows(b, w).transpose());
+    if (features_side) G.template selfadjointView<Eigen::Lower>().rankUpdate(dX.middleCols(b, w));
+    else G.template selfadjointView<Eigen::Lower>().rankUpdate(dX.middleRows(b, w).transpose());
     bar.tick(static_cast<std::size_t>(w));
   }
   bar.finish();
@@ -105,7 +109,7 @@ Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& 
   // Decompose the smaller Gram matrix; both give dX⁺ = dXᵀ (dX dXᵀ)⁺ = (dXᵀ dX)⁺ dXᵀ.
   const bool features_side = m <= N;
   // The solver reads the lower triangle only.
-  auto G = std::make_shared<Eigen::MatrixXd>(gramLower(dX, features_side));
+  auto G = std::make_shared<Eigen::MatrixXd>(gramLower<double>(dX, features_side));
   const Eigen::Index k = G->rows();
   auto solved = std::make_shared<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>>();
   const auto decompose = [G, solved] { solved->compute(*G); };
@@ -169,20 +173,19 @@ Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd
   // for; lower triangles only (both factorisations read no more).
   Eigen::MatrixXd G(k, k);
   Eigen::MatrixXd B;  // features side: B = dTheta dXᵀ (n x m); samples side: dTheta (n x N)
+  // (By blocks with interrupt checks when large, as for the Gram solver;
+  // the factorisations below are not interruptible.)
   if (single) {
     const Eigen::MatrixXf X = dX.cast<float>();
-    Eigen::MatrixXf g = Eigen::MatrixXf::Zero(k, k);
-    if (features_side) g.selfadjointView<Eigen::Lower>().rankUpdate(X);
-    else g.selfadjointView<Eigen::Lower>().rankUpdate(X.transpose());
-    G = g.cast<double>();
+    G = gramLower<float>(X, features_side).cast<double>();
     B = features_side ? Eigen::MatrixXd((dTheta.cast<float>() * X.transpose()).cast<double>()) : dTheta;
   } else {
-    G.setZero();
-    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
-    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
+    G = gramLower<double>(dX, features_side);
     B = features_side ? Eigen::MatrixXd(dTheta * dX.transpose()) : dTheta;
   }
-  const double eps = single ? static_cast<double>(std::numeric_limits<float>::epsilon()) : kEps;
+  // Single-precision accumulation adds rounding of about ε_f √N of the
+  // diagonal to every entry: a tenfold margin keeps it out of the rank.
+  const double eps = single ? 10.0 * static_cast<double>(std::numeric_limits<float>::epsilon()) : kEps;
   double tol = 0;
   const int rank = pivotedRank(G, features_side ? N : m, eps, tol_in, &tol);
   G.diagonal().array() += ridge;

@@ -330,7 +330,7 @@ namespace {
 VectorFunction quadraticFeatures(const Eigen::MatrixXd& A) {
   return [A](const Eigen::VectorXd& t) -> Eigen::VectorXd {
     Eigen::VectorXd x = A * t;
-    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += 0.2 * A(i, (i + 1) % 6) * t[i % 6] * t[i % 6];
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += A(i, (i + 1) % 6) * t[i % 6] * t[i % 6];
     return x;
   };
 }

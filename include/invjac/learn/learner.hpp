@@ -32,8 +32,9 @@ enum class LearnSolver {
   // ridge: with rho = 0, or if the factorisation fails, it is Gram.
   // Diagnostics then have no singular values; the rank is estimated from
   // the pivots of a pivoted LDLT of the unregularised Gram matrix (pivots
-  // above max(m, N) * eps * the largest one, eps of the precision the Gram
-  // was accumulated in): a tenth of the cost of its eigenvalues.
+  // above max(m, N) * eps * the largest one; eps is the double epsilon, or
+  // 10 x the float one for the single-precision accumulation, whose
+  // rounding grows with N): a tenth of the cost of its eigenvalues.
   NormalEquations,
   // The same with dX dXᵀ and dTheta dXᵀ accumulated in single precision (the
   // factorisation stays in double): half the time of the products, accurate
