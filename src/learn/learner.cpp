@@ -12,6 +12,7 @@
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
+#include "invjac/learn/missing_features.hpp"
 #include "svd.hpp"
 
 namespace invjac {
@@ -54,15 +55,19 @@ ThinSvd interruptibleSvd(const Eigen::MatrixXd& dX) {
 
 // G = dX dXᵀ (or dXᵀ dX), lower triangle, by blocks of samples (or
 // features) with an interrupt check between blocks: for thousands of points
-// this product alone takes tens of seconds.
-Eigen::MatrixXd gramLower(const Eigen::MatrixXd& dX, bool features_side) {
+// this product alone takes tens of seconds. Scalar: the accumulation's
+// precision.
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> gramLower(
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& dX, bool features_side) {
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   const Eigen::Index k = features_side ? dX.rows() : dX.cols();
   const Eigen::Index n = features_side ? dX.cols() : dX.rows();
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(k, k);
+  Matrix G = Matrix::Zero(k, k);
   const double flops = static_cast<double>(k) * static_cast<double>(k) * static_cast<double>(n);
   if (flops < kInterruptibleFlops) {
-    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
-    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
+    if (features_side) G.template selfadjointView<Eigen::Lower>().rankUpdate(dX);
+    else G.template selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
     return G;
   }
   constexpr Eigen::Index kBlock = 256;
@@ -71,8 +76,8 @@ Eigen::MatrixXd gramLower(const Eigen::MatrixXd& dX, bool features_side) {
   for (Eigen::Index b = 0; b < n; b += kBlock) {
     if (interrupted()) throw Interrupted("interrupted while forming the Gram matrix");
     const Eigen::Index w = std::min(kBlock, n - b);
-    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX.middleCols(b, w));
-    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.middleRows(b, w).transpose());
+    if (features_side) G.template selfadjointView<Eigen::Lower>().rankUpdate(dX.middleCols(b, w));
+    else G.template selfadjointView<Eigen::Lower>().rankUpdate(dX.middleRows(b, w).transpose());
     bar.tick(static_cast<std::size_t>(w));
   }
   bar.finish();
@@ -104,7 +109,7 @@ Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& 
   // Decompose the smaller Gram matrix; both give dX⁺ = dXᵀ (dX dXᵀ)⁺ = (dXᵀ dX)⁺ dXᵀ.
   const bool features_side = m <= N;
   // The solver reads the lower triangle only.
-  auto G = std::make_shared<Eigen::MatrixXd>(gramLower(dX, features_side));
+  auto G = std::make_shared<Eigen::MatrixXd>(gramLower<double>(dX, features_side));
   const Eigen::Index k = G->rows();
   auto solved = std::make_shared<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>>();
   const auto decompose = [G, solved] { solved->compute(*G); };
@@ -142,38 +147,73 @@ Eigen::MatrixXd solveGram(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& 
   return (((dTheta * Q) * w.asDiagonal()) * Q.transpose()) * dX.transpose();
 }
 
-Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, bool single,
-                            LearnDiagnostics& d, bool* ok) {
+// Numerical rank of the PSD Gram matrix G (lower triangle) from the pivots
+// of its pivoted LDLT: pivots above max(m, N) * eps * the largest (eps of the
+// precision G was accumulated in; a given tolerance on the singular values
+// is squared). Rank-revealing in practice, at a tenth of the eigenvalues' cost.
+int pivotedRank(const Eigen::MatrixXd& G, Eigen::Index other_side, double eps, double tol_in, double* tol_out) {
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
+  const Eigen::VectorXd& d = ldlt.vectorD();
+  const double dmax = d.size() ? std::max(0.0, d.maxCoeff()) : 0.0;
+  const double tol = tol_in >= 0 ? tol_in * tol_in
+                                 : static_cast<double>(std::max(G.rows(), other_side)) * eps * dmax;
+  int rank = 0;
+  for (Eigen::Index i = 0; i < d.size(); ++i)
+    if (d[i] > tol && d[i] > 0) ++rank;
+  *tol_out = std::sqrt(tol);
+  return rank;
+}
+
+Eigen::MatrixXd solveNormal(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge, double tol_in,
+                            bool single, LearnDiagnostics& d, bool* ok, Eigen::MatrixXd* precision) {
   const Eigen::Index m = dX.rows(), N = dX.cols();
   const bool features_side = m <= N;
   const Eigen::Index k = features_side ? m : N;
-  // G = dX dXᵀ (or dXᵀ dX) + rho I and the right-hand side, in the precision asked for.
+  // G = dX dXᵀ (or dXᵀ dX) and the right-hand side, in the precision asked
+  // for; lower triangles only (both factorisations read no more).
   Eigen::MatrixXd G(k, k);
   Eigen::MatrixXd B;  // features side: B = dTheta dXᵀ (n x m); samples side: dTheta (n x N)
+  // (By blocks with interrupt checks when large, as for the Gram solver;
+  // the factorisations below are not interruptible.)
   if (single) {
     const Eigen::MatrixXf X = dX.cast<float>();
-    Eigen::MatrixXf g = Eigen::MatrixXf::Zero(k, k);
-    if (features_side) g.selfadjointView<Eigen::Lower>().rankUpdate(X);
-    else g.selfadjointView<Eigen::Lower>().rankUpdate(X.transpose());
-    G = g.selfadjointView<Eigen::Lower>().toDenseMatrix().cast<double>();
+    G = gramLower<float>(X, features_side).cast<double>();
     B = features_side ? Eigen::MatrixXd((dTheta.cast<float>() * X.transpose()).cast<double>()) : dTheta;
   } else {
-    G.setZero();
-    if (features_side) G.selfadjointView<Eigen::Lower>().rankUpdate(dX);
-    else G.selfadjointView<Eigen::Lower>().rankUpdate(dX.transpose());
-    G = G.selfadjointView<Eigen::Lower>().toDenseMatrix();
+    G = gramLower<double>(dX, features_side);
     B = features_side ? Eigen::MatrixXd(dTheta * dX.transpose()) : dTheta;
   }
+  // Single-precision accumulation adds rounding of about ε_f √N of the
+  // diagonal to every entry: a tenfold margin keeps it out of the rank.
+  const double eps = single ? 10.0 * static_cast<double>(std::numeric_limits<float>::epsilon()) : kEps;
+  double tol = 0;
+  const int rank = pivotedRank(G, features_side ? N : m, eps, tol_in, &tol);
   G.diagonal().array() += ridge;
-  const Eigen::LLT<Eigen::MatrixXd> llt(G);
+  // In place: these matrices are megabytes, and fresh pages cost.
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G);
   *ok = llt.info() == Eigen::Success;
   if (!*ok) return {};
   d.singular_values.resize(0);
-  d.rank = static_cast<int>(k);
-  d.rank_tolerance = 0;
+  d.rank = rank;
+  d.rank_tolerance = tol;
+  if (features_side && precision) {
+    // P = G⁻¹ is wanted anyway (missing features): J = B P from it.
+    precision->setIdentity(k, k);
+    llt.solveInPlace(*precision);
+    return B * *precision;
+  }
   // J = B G⁻¹ (features side) or dTheta G⁻¹ dXᵀ (samples side); G is symmetric.
   const Eigen::MatrixXd BGinv = llt.solve(B.transpose()).transpose();
   return features_side ? BGinv : Eigen::MatrixXd(BGinv * dX.transpose());
+}
+
+// J dX - dTheta, row by row: the RMS training residual and the share of
+// each parameter's variance J explains.
+void trainingFit(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX,
+                 LearnDiagnostics& d) {
+  const Eigen::VectorXd sq = (J * dX - dTheta).rowwise().squaredNorm();
+  d.train_residual = std::sqrt(sq.sum() / static_cast<double>(dX.cols()));
+  d.explained = Eigen::VectorXd::Ones(J.rows()) - sq.cwiseQuotient(dTheta.rowwise().squaredNorm());
 }
 
 void checkFinite(const Eigen::MatrixXd& M, const char* what) {
@@ -194,7 +234,8 @@ double predictionResidual(const Eigen::MatrixXd& J, const Eigen::MatrixXd& dThet
 }
 
 Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen::MatrixXd& dX, double ridge,
-                                     double rank_tolerance, LearnSolver solver, LearnDiagnostics* diag) {
+                                     double rank_tolerance, LearnSolver solver, LearnDiagnostics* diag,
+                                     Eigen::MatrixXd* precision) {
   if (dX.cols() < 1) throw std::invalid_argument("learner: need at least one sample (N >= 1)");
   if (dTheta.cols() != dX.cols())
     throw std::invalid_argument("learner: dTheta has " + std::to_string(dTheta.cols()) + " samples but dX has " +
@@ -212,15 +253,18 @@ Eigen::MatrixXd solveInverseJacobian(const Eigen::MatrixXd& dTheta, const Eigen:
   bool factored = false;
   // Without a ridge a rank-deficient dX could pass the factorisation with a
   // tiny pivot: the spectral solvers truncate instead.
-  if ((solver == LearnSolver::NormalEquations || solver == LearnSolver::NormalEquationsFloat) && ridge > 0)
-    J = solveNormal(dTheta, dX, ridge, solver == LearnSolver::NormalEquationsFloat, d, &factored);
+  const bool single = solver == LearnSolver::NormalEquationsFloat;
+  if (precision) precision->resize(0, 0);
+  if ((solver == LearnSolver::NormalEquations || single) && ridge > 0)
+    J = solveNormal(dTheta, dX, ridge, rank_tolerance, single, d, &factored, precision);
   if (!factored)
     J = solver == LearnSolver::SVD ? solveSvd(dTheta, dX, ridge, rank_tolerance, d)
                                    : solveGram(dTheta, dX, ridge, rank_tolerance, d);
   // Finite input and a filtered spectrum cannot produce NaN; guard anyway so
   // no caller ever receives one (e.g. overflow from absurd magnitudes).
   if (!J.allFinite()) throw std::runtime_error("learner: solution overflowed (features or perturbations too large)");
-  d.train_residual = predictionResidual(J, dTheta, dX);
+  if (precision && ridge > 0 && precision->size() == 0) *precision = ridgePrecision(dX, ridge);
+  trainingFit(J, dTheta, dX, d);
   d.ridge = ridge;
   return J;
 }
@@ -275,7 +319,8 @@ LearnResult learnInverseJacobian(const VectorFunction& f, const Eigen::VectorXd&
   Eigen::MatrixXd dTheta = sampler.draw(o.samples, seed);
   Eigen::MatrixXd dX = featureDifferences(f, theta0, r.x0, dTheta, o.threads, o.progress, o.label);
   const double ridge = o.ridge + o.relative_ridge * dX.squaredNorm() / static_cast<double>(dX.rows());
-  r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics);
+  r.J = solveInverseJacobian(dTheta, dX, ridge, o.rank_tolerance, o.solver, &r.diagnostics,
+                             o.keep_precision ? &r.precision : nullptr);
 
   if (o.heldout_samples > 0) {
     const Eigen::MatrixXd hTheta = sampler.draw(o.heldout_samples, Rng::deriveSeed(seed, kHeldoutStream));

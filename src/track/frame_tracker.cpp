@@ -14,6 +14,7 @@ std::string toString(LossReason reason) {
     case LossReason::ImplausibleMotion: return "implausible motion";
     case LossReason::HeldOutMismatch: return "held-out samples do not match the template";
     case LossReason::AmbiguousMatch: return "ambiguous: several places match the template";
+    case LossReason::Unconfirmed: return "found again, to be confirmed by the next frame";
   }
   return "unknown";
 }

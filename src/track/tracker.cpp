@@ -79,6 +79,7 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   have_previous_ = false;
   occluded_ = false;
   frames_since_good_ = 0;
+  unconfirmed_ = false;
   // The refinement compares every template pixel: it needs them all.
   if (options_.refine && insideShare(corners, frame.cols, frame.rows) < 1.0)
     throw std::invalid_argument(
@@ -325,6 +326,7 @@ bool HyperplaneTracker::settles(const cv::Mat& frame, Candidate& c, TrackStep& s
 
 void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
   frames_since_good_ = 0;
+  unconfirmed_ = false;
   recent_ncc_.push_back(c.verification.ncc);
   if (recent_ncc_.size() > 15) recent_ncc_.pop_front();
   previous_ = state_;
@@ -339,6 +341,7 @@ void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
 
 void HyperplaneTracker::reject(LossReason reason, std::string message, TrackStep& step) {
   ++frames_since_good_;
+  unconfirmed_ = false;
   state_ = last_good_;
   have_previous_ = false;
   step.ok = false;
@@ -360,7 +363,15 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   step.correlation = c.match.ncc;
   double apart = 0;
   const RecoveryResult recovered = reason == LossReason::None ? RecoveryResult::Found : recover(frame, c, step, &apart);
-  if (recovered == RecoveryResult::Found) {
+  if (recovered == RecoveryResult::Found && frames_since_good_ > 0 && !unconfirmed_) {
+    // Found again after lost frames: it starts far from the target and ends,
+    // verified, where an occluder leaving or blur may still bias it (a
+    // held-out sequence once came back 6 px off, right one frame later).
+    // Tracking goes on from it; the next frame confirms it.
+    reject(LossReason::Unconfirmed, toString(LossReason::Unconfirmed), step);
+    state_ = c.state;
+    unconfirmed_ = true;
+  } else if (recovered == RecoveryResult::Found) {
     accept(c, step);
   } else if (recovered == RecoveryResult::Ambiguous) {
     std::ostringstream os;

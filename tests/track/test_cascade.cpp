@@ -100,8 +100,12 @@ TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
   const TrackStep lost = tracker.track(noise);
   EXPECT_FALSE(lost.ok);
   EXPECT_FALSE(lost.reason.empty());
-  // The estimate is kept, and tracking resumes when the target is back.
+  // The estimate is kept, and tracking resumes when the target is back:
+  // found on its first frame, ok from the next, which confirms it.
   EXPECT_LT(cornerError(lost.corners, truth), 0.5);
+  const TrackStep found = tracker.track(frameWithTexture(truth));
+  EXPECT_EQ(found.loss, LossReason::Unconfirmed) << found.reason;
+  EXPECT_LT(cornerError(found.corners, truth), 0.5);
   const TrackStep back = tracker.track(frameWithTexture(truth));
   EXPECT_TRUE(back.ok) << back.reason;
   EXPECT_LT(cornerError(back.corners, truth), 0.5);

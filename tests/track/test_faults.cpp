@@ -223,9 +223,13 @@ TEST_F(Faults, FullOcclusionForAStretchIsLostThenRecovered) {
     EXPECT_LT(cornerError(rows[k].corners, truth(occluded_from - 1)), 1.0) << "frame " << k;
   }
   // Back in view 10 frames (15 px) later: the cascade's coarse level (25%
-  // of a 200 px template) covers the jump, so it recovers at the first frame.
+  // of a 200 px template) covers the jump, so it finds the target on the
+  // first frame (not yet ok: the next frame confirms it).
+  EXPECT_FALSE(rows[occluded_to + 1].ok);
   for (int k = occluded_to + 1; k < n; ++k) {
-    EXPECT_TRUE(rows[k].ok) << "frame " << k;
+    if (k > occluded_to + 1) {
+      EXPECT_TRUE(rows[k].ok) << "frame " << k;
+    }
     EXPECT_LT(cornerError(rows[k].corners, truth(k)), 1.0) << "frame " << k;
   }
   for (int k = 0; k < occluded_from; ++k) EXPECT_TRUE(rows[k].ok) << "frame " << k;

@@ -46,8 +46,8 @@ TEST(Redetection, CoarseSearchFindsTheTemplateAnywhere) {
 }
 
 struct JumpRun {
-  int silent = 0, ok_while_gone = 0, back_after = -1;
-  double error_back = 0;
+  int silent = 0, ok_while_gone = 0, found_after = -1, back_after = -1;
+  double error_found = 0, error_back = 0;
 };
 
 // The target shows, vanishes for `gone` frames, and reappears far away
@@ -69,6 +69,10 @@ JumpRun runJump(const TrackerModel& model, const TrackOptions& o, const Eigen::V
     const TrackStep s = t.track(testing::frameWithTexture(truth));
     const double e = cornerError(s.corners, truth);
     r.silent += s.ok && e > 5.0;
+    if ((s.ok || s.loss == LossReason::Unconfirmed) && r.found_after < 0) {
+      r.found_after = k;
+      r.error_found = e;
+    }
     if (s.ok && r.back_after < 0) {
       r.back_after = k;
       r.error_back = e;
@@ -86,7 +90,11 @@ TEST(Redetection, TrackerComesBackAfterAJumpAcrossTheFrame) {
     const JumpRun with = runJump(model, TrackOptions{}, jump, 3);
     EXPECT_EQ(with.ok_while_gone, 0);
     EXPECT_EQ(with.silent, 0);
-    EXPECT_EQ(with.back_after, 0) << "not back on the first frame after the jump " << jump.transpose();
+    // Found on the first frame after the jump, reported ok from the next
+    // one, which confirms it.
+    EXPECT_EQ(with.found_after, 0) << "not found on the first frame after the jump " << jump.transpose();
+    EXPECT_LT(with.error_found, 0.5);
+    EXPECT_EQ(with.back_after, 1) << jump.transpose();
     EXPECT_LT(with.error_back, 0.5);
     // Without the global search the shifts around the last good estimate
     // do not reach that far: the re-detection is what brings it back.
@@ -94,6 +102,7 @@ TEST(Redetection, TrackerComesBackAfterAJumpAcrossTheFrame) {
     off.redetect = false;
     const JumpRun without = runJump(model, off, jump, 3);
     EXPECT_EQ(without.silent, 0);
+    EXPECT_EQ(without.found_after, -1);
     EXPECT_EQ(without.back_after, -1);
   }
 }
@@ -139,6 +148,9 @@ TEST(Redetection, TwoCopiesAreAmbiguousNotGuessed) {
   EXPECT_FALSE(s.ok);
   EXPECT_EQ(s.loss, LossReason::AmbiguousMatch) << s.reason;
   EXPECT_NE(s.reason.find("px apart"), std::string::npos) << s.reason;
+  const TrackStep found = t.track(second);
+  EXPECT_EQ(found.loss, LossReason::Unconfirmed) << found.reason;
+  EXPECT_LT(cornerError(found.corners, b), 0.5);
   const TrackStep back = t.track(second);
   EXPECT_TRUE(back.ok) << back.reason;
   EXPECT_LT(cornerError(back.corners, b), 0.5);

@@ -251,11 +251,12 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
     EXPECT_FALSE(t.track(blank).ok);
     return t.track(renderer.render(c1));
   };
+  // Found on the first frame back (ok once the next frame confirms it).
   const TrackStep with = firstBack(8);
-  EXPECT_TRUE(with.ok) << with.reason;
+  EXPECT_EQ(with.loss, LossReason::Unconfirmed) << with.reason;
   EXPECT_LT(cornerError(with.corners, truth), 1.0);
   const TrackStep without = firstBack(0);
-  EXPECT_FALSE(without.ok && cornerError(without.corners, truth) < 1.0);
+  EXPECT_FALSE(cornerError(without.corners, truth) < 1.0);
 }
 
 }  // namespace

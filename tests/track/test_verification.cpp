@@ -148,6 +148,7 @@ TEST(Verification, NoSilentLockOntoASelfSimilarPart) {
   HyperplaneTracker t(quick());
   t.initialize(frame(0, false), truth(0));
   int ok_frames = 0;
+  bool lost = false;
   for (int k = 1; k <= 8; ++k) {
     const bool hard = k == 4 || k == 5;
     const TrackStep step = t.track(frame(k, hard));
@@ -157,11 +158,17 @@ TEST(Verification, NoSilentLockOntoASelfSimilarPart) {
       EXPECT_LT(e, 5.0) << "frame " << k << " reported ok " << e << " px from the truth";
     }
     if (!hard) {
-      EXPECT_TRUE(step.ok) << "frame " << k << ": " << step.reason;
+      // Found again after lost frames: right, and ok once confirmed.
+      if (lost && !step.ok) {
+        EXPECT_EQ(step.loss, LossReason::Unconfirmed) << "frame " << k << ": " << step.reason;
+      } else {
+        EXPECT_TRUE(step.ok) << "frame " << k << ": " << step.reason;
+      }
       EXPECT_LT(e, 0.5) << "frame " << k;
     }
+    lost = !step.ok && step.loss != LossReason::Unconfirmed;
   }
-  EXPECT_GE(ok_frames, 6);
+  EXPECT_GE(ok_frames, 5);
 }
 
 }  // namespace

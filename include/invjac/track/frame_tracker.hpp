@@ -21,11 +21,12 @@ enum class LossReason {
   ImplausibleMotion,  // the quadrilateral changed shape or size more than a frame allows (hyperplane tracker)
   HeldOutMismatch,  // the held-out samples (no predictor used them) do not match (hyperplane tracker)
   AmbiguousMatch,   // recovery found several places that pass the checks, far apart (hyperplane tracker)
+  Unconfirmed,      // recovery found the target; the next frame must confirm it (hyperplane tracker)
 };
 std::string toString(LossReason reason);  // "tracked", "alignment failed", "non-finite warp", ...
 
 struct TrackStep {
-  Corners corners;            // the estimate (the last good one when lost)
+  Corners corners;            // the estimate (when lost: the last good one, or an unconfirmed recovery)
   bool ok = true;          // false: the target is considered lost in this frame
   double correlation = 0;  // NCC of the samples with the template
   int iterations = 0;      // predictor / optimiser iterations spent

@@ -172,6 +172,7 @@ class HyperplaneTracker : public FrameTracker {
   WarpState state_, previous_, last_good_;
   bool have_previous_ = false;
   int frames_since_good_ = 0;
+  bool unconfirmed_ = false;  // state_ is a recovery after lost frames, not yet confirmed
   std::deque<double> recent_ncc_;  // held-out NCC of the last good frames
   double correlationFloor() const;
   bool occluded_ = false;
