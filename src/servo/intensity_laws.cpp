@@ -28,6 +28,9 @@ void checkOptions(const IntensityLawOptions& o) {
 }
 
 
+// An angle in [-pi, pi).
+double wrapAngle(double a) { return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi)); }
+
 double smallestBlur(const IntensityLawOptions& o) {
   double b = o.stages.front().layout.blur_sigma_px;
   for (const auto& s : o.stages) b = std::min(b, s.layout.blur_sigma_px);
@@ -156,13 +159,28 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     // (paper-complex failed).
     const IntensityFeatures& f0 = *stages_[0].features;
     const double shift = f0.coversTarget() ? 0.0 : f0.layout().blur_sigma_px;
-    const double unrolled = f0.rollMatch(smoothed[0], stages_[0].x_star, 0.0, shift);
-    double best = roll_preference_ * unrolled;
-    for (int h = 1; h < roll_hypotheses_; ++h) {
-      const double roll = 2.0 * kPi * h / roll_hypotheses_;
-      const double e = f0.rollMatch(smoothed[0], stages_[0].x_star, roll, shift);
-      if (e < best) best = e, roll_ = roll;
-    }
+    //
+    // The incumbent is the hypothesis nearest the roll predicted from the
+    // last step (the unrolled grid at the start and while it wins); another replaces it only
+    // when it matches far better. Where the smoothed texture looks alike
+    // after a half turn (Klimt's coarse disc: 0.28x the 90° residual at
+    // 180°), re-deciding from the unrolled grid every iteration flipped the
+    // hypothesis by ~180° back and forth and the camera drifted away.
+    const double step = 2.0 * kPi / roll_hypotheses_;
+    // A predicted roll within the coarse stage's own range is left to the
+    // cascade (a 15° hypothesis kept under a 60° tilt held the camera on
+    // the coarse stage and it drifted away).
+    const double predicted = std::abs(predicted_roll_) < margin_ * stages_[0].max_rotation_rad ? 0.0 : predicted_roll_;
+    const int incumbent =
+        static_cast<int>(std::lround(predicted / step) + roll_hypotheses_) % roll_hypotheses_;
+    std::vector<double> e(static_cast<std::size_t>(roll_hypotheses_));
+    for (int h = 0; h < roll_hypotheses_; ++h)
+      e[static_cast<std::size_t>(h)] = f0.rollMatch(smoothed[0], stages_[0].x_star, step * h, shift);
+    int pick = incumbent;
+    double best = roll_preference_ * e[static_cast<std::size_t>(incumbent)];
+    for (int h = 0; h < roll_hypotheses_; ++h)
+      if (h != incumbent && e[static_cast<std::size_t>(h)] < best) best = e[static_cast<std::size_t>(h)], pick = h;
+    roll_ = step * pick;
   }
   Eigen::Index total = 0;
   for (const auto& s : stages_) total += s.x_star.size();
@@ -199,9 +217,17 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   }
   // Features were sampled as the camera rolled by roll_ would see them, so
   // the estimate is of that virtual camera: cdMc = exp(d) * Rz(roll)^-1.
-  if (roll_ == 0) return -lambda_ * d;
-  const Pose cdMc = Pose::exp(d) * Pose(rotationExp(Eigen::Vector3d(0, 0, -roll_)), Eigen::Vector3d::Zero());
-  return -lambda_ * cdMc.log();
+  const Vector6d log_cdMc =
+      roll_ == 0 ? Vector6d(d)
+                 : (Pose::exp(d) * Pose(rotationExp(Eigen::Vector3d(0, 0, -roll_)), Eigen::Vector3d::Zero())).log();
+  const Vector6d twist = -lambda_ * log_cdMc;
+  // Once a rolled hypothesis is in charge, the camera rolls by the twist's
+  // ωz and the roll estimate -log(cdMc)_z moves by it. Under the unrolled
+  // grid the J⊕ stages handle moderate rolls themselves and the incumbent
+  // stays the unrolled grid (tracking their estimate there took wrong
+  // rolls under tilts: Klimt tilt 45° 85 -> 75 %).
+  predicted_roll_ = roll_ == 0 ? 0.0 : wrapAngle(-log_cdMc(5) - twist(5));
+  return twist;
 }
 
 Eigen::MatrixXd luminanceInteractionMatrix(const IntensityFeatures& f, const cv::Mat& smoothed, const Pose& cdMo) {

@@ -92,6 +92,7 @@ class IntensityCascadeLaw : public ServoLaw {
   double featureError() const override { return error_; }
   std::unique_ptr<ServoLaw> clone() const override { return std::make_unique<IntensityCascadeLaw>(*this); }
   double learnMilliseconds() const override { return learn_ms_; }
+  void reset() override { roll_ = 0, predicted_roll_ = 0; }
 
   const std::vector<Stage>& stages() const { return stages_; }
   int lastStage() const { return last_stage_; }   // stage used by the last control()
@@ -106,6 +107,10 @@ class IntensityCascadeLaw : public ServoLaw {
   std::vector<Stage> stages_;
   double learn_ms_;
   double roll_ = 0, error_ = 0;
+  // The roll the camera is expected to have at the next features(): the
+  // last estimate moved by the commanded twist. The roll search keeps the
+  // hypothesis nearest to it unless another matches far better.
+  double predicted_roll_ = 0;
   int last_stage_ = 0;
 };
 
