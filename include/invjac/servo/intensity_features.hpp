@@ -64,7 +64,7 @@ class IntensityFeatures {
   Eigen::VectorXd sample(const cv::Mat& smoothed, double roll = 0.0) const;
   Eigen::VectorXd extract(const cv::Mat& view) const { return sample(smooth(view)); }
   // How well the grid rolled by `roll` matches x_star: the smallest mean
-  // squared difference over the grid shifted by 0 or ±shift_px in x and y,
+  // squared difference over the grid shifted by 0, ±shift_px/2 or ±shift_px in x and y,
   // over the samples that stay in the image (infinity when fewer than half
   // do). The shifts let a roll be recognised under a translation of the
   // order of the blur.
