@@ -14,6 +14,7 @@
 #include "invjac/servo/interaction.hpp"
 #include "invjac/servo/matrix_cache.hpp"
 #include "invjac/servo/scene_scale.hpp"
+#include "invjac/servo/symmetry.hpp"
 
 namespace invjac {
 namespace {
@@ -141,7 +142,13 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
       roll_hypotheses_(options.roll_hypotheses),
       roll_preference_(options.roll_preference),
       stages_(std::move(stages)),
-      learn_ms_(learn_ms) {}
+      learn_ms_(learn_ms) {
+  // On a texture that repeats under a roll, a tracked hypothesis may be one
+  // of the goal's twins (the dot grid converged to 90° or 180° from 4 of 40
+  // tilts): there the unrolled grid stays the incumbent.
+  track_roll_ = roll_hypotheses_ > 1 && context.target &&
+                !detectRollSymmetry(camera_, *context.target, context.desired_cMo).symmetric();
+}
 
 Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   // One smoothed view per stage; the roll hypothesis is chosen on the
@@ -171,8 +178,7 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     // cascade (a 15° hypothesis kept under a 60° tilt held the camera on
     // the coarse stage and it drifted away).
     const double predicted = std::abs(predicted_roll_) < margin_ * stages_[0].max_rotation_rad ? 0.0 : predicted_roll_;
-    const int incumbent =
-        static_cast<int>(std::lround(predicted / step) + roll_hypotheses_) % roll_hypotheses_;
+    const int incumbent = static_cast<int>(std::lround(predicted / step) + roll_hypotheses_) % roll_hypotheses_;
     std::vector<double> e(static_cast<std::size_t>(roll_hypotheses_));
     for (int h = 0; h < roll_hypotheses_; ++h)
       e[static_cast<std::size_t>(h)] = f0.rollMatch(smoothed[0], stages_[0].x_star, step * h, shift);
@@ -226,7 +232,7 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   // grid the J⊕ stages handle moderate rolls themselves and the incumbent
   // stays the unrolled grid (tracking their estimate there took wrong
   // rolls under tilts: Klimt tilt 45° 85 -> 75 %).
-  predicted_roll_ = roll_ == 0 ? 0.0 : wrapAngle(-log_cdMc(5) - twist(5));
+  predicted_roll_ = roll_ == 0 || !track_roll_ ? 0.0 : wrapAngle(-log_cdMc(5) - twist(5));
   return twist;
 }
 

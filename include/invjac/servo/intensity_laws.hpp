@@ -111,6 +111,7 @@ class IntensityCascadeLaw : public ServoLaw {
   // last estimate moved by the commanded twist. The roll search keeps the
   // hypothesis nearest to it unless another matches far better.
   double predicted_roll_ = 0;
+  bool track_roll_ = false;  // off on textures with a roll symmetry
   int last_stage_ = 0;
 };
 
