@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "invjac/servo/interaction.hpp"
+
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/scenario_io.hpp"
@@ -61,6 +63,28 @@ TEST(HeldOut, SmallTiltsOnAPostcard) {
     EXPECT_NEAR(t.initial_rotation_deg, 10.0, 1e-6);
     EXPECT_EQ(t.outcome, TrialOutcome::Converged) << r.methods[static_cast<std::size_t>(t.method)] << " trial "
                                                   << t.trial << ": " << toString(t.outcome);
+  }
+}
+
+// Klimt's coarse disc view looks alike after a half turn (its residual at
+// 180° is 0.28x the one at 90°), so from a 180° roll + 3.3 cm the roll
+// search either never took the roll (a translation between two of its
+// shifts hid it) or flipped its pick by ~180° between iterations, and the
+// camera ended behind the target. These are the four starts of the
+// 20-trial study (seed 7, level "roll 180deg 0.0333Z") that failed so:
+// 0 of 4 converged before, 4 of 4 with the tracked hypothesis and the
+// half-step shifts (docs/servo.md, "Klimt's half turn").
+TEST(HeldOut, KlimtComesBackFromAHalfTurn) {
+  const Scenario sc = heldout("klimt-visp");
+  auto law = makeLaw("jplus-intensity", sc.context());
+  const std::size_t level = 9;
+  const StudyLevel half_turn = defaultRelativeStudyLevels()[level];
+  ASSERT_EQ(half_turn.label(), "roll 180deg 0.0333Z");
+  for (int trial : {1, 4, 11, 14}) {
+    const Pose cdMc = studyDisplacement(half_turn, planeDepth(sc.desired_cMo, 0, 0), 7, static_cast<int>(level), trial);
+    const ServoResult r = runFrom(*law, sc, cdMc.inverse() * sc.desired_cMo, 200);
+    EXPECT_TRUE(r.converged()) << "trial " << trial << ": " << toString(r.stop_reason) << ", "
+                               << r.final_translation_error_m << " m, " << r.final_rotation_error_deg << " deg";
   }
 }
 
