@@ -133,8 +133,9 @@ double IntensityFeatures::rollMatch(const cv::Mat& smoothed, const Eigen::Vector
   // Shifts in steps of half the range: with steps of the whole range a
   // translation between two shifts (Klimt: 3.3 cm is 1.1 sigma) hid the
   // right roll (ratio 0.42 instead of 0.18 to the unrolled grid).
-  for (int dy = -2; dy <= 2; ++dy)
-    for (int dx = -2; dx <= 2; ++dx) {
+  const int reach = shift_px > 0 ? 2 : 0;  // without shifts, one evaluation
+  for (int dy = -reach; dy <= reach; ++dy)
+    for (int dx = -reach; dx <= reach; ++dx) {
       const Eigen::Vector2d d(0.5 * dx * shift_px, 0.5 * dy * shift_px);
       for (std::size_t k = 0; k < rotated.size(); ++k) shifted[k] = rotated[k] + d;
       sampleBilinear(smoothed, shifted, values, 0.0f, &inside);
