@@ -151,9 +151,7 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
   double gain = 1, bias = 0;
   Eigen::Matrix3d H = H_start;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    const PointSet& set = full_;
-    const Eigen::Index n_set = static_cast<Eigen::Index>(set.points.size());
-    res.inside = sampleWarped(image, H, set.points, I, &inside);
+    res.inside = sampleWarped(image, H, full_.points, I, &inside);
     if (res.inside < options_.min_inside) break;
     // Normal equations of min sum w (T + [SD, -I, -1] z)^2, z = (dp, a, b).
     Matrix10d M;
@@ -161,16 +159,16 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
     if (!robust) {
       // Least squares: the steepest-descent blocks are precomputed; points
       // outside the frame are taken back out.
-      M.topLeftCorner<8, 8>() = set.sd_gram;
-      Eigen::Matrix<double, 8, 1> sd_i = (set.sd.transpose() * I).cast<double>(), sd_1 = set.sd_sum,
-                                  sd_t = set.sd_t;
+      M.topLeftCorner<8, 8>() = full_.sd_gram;
+      Eigen::Matrix<double, 8, 1> sd_i = (full_.sd.transpose() * I).cast<double>(), sd_1 = full_.sd_sum,
+                                  sd_t = full_.sd_t;
       double ii = static_cast<double>(I.squaredNorm()), i1 = static_cast<double>(I.sum()),
-             it_ = static_cast<double>(I.dot(set.values)), t1 = set.t_sum, n = static_cast<double>(n_set);
+             it_ = static_cast<double>(I.dot(full_.values)), t1 = full_.t_sum, n = static_cast<double>(m);
       if (res.inside < 1.0)
-        for (Eigen::Index k = 0; k < n_set; ++k) {
+        for (Eigen::Index k = 0; k < m; ++k) {
           if (inside[static_cast<std::size_t>(k)]) continue;
-          const Eigen::Matrix<double, 8, 1> sk = set.sd.row(k).transpose().cast<double>();
-          const double ik = static_cast<double>(I(k)), tk = static_cast<double>(set.values(k));
+          const Eigen::Matrix<double, 8, 1> sk = full_.sd.row(k).transpose().cast<double>();
+          const double ik = static_cast<double>(I(k)), tk = static_cast<double>(full_.values(k));
           M.topLeftCorner<8, 8>() -= sk * sk.transpose();
           sd_i -= sk * ik;
           sd_1 -= sk;

@@ -206,6 +206,12 @@ float upperMedianOfAbs(const Eigen::ArrayXf& r) {
   return *nth;
 }
 
+// Residuals up to this agree with the template: 3 robust sigmas (MAD),
+// never below 0.3 (a perfect match has no spread to scale by).
+float agreementLimit(const Eigen::ArrayXf& r) {
+  return std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianOfAbs(r));
+}
+
 // Of the salient samples (|nb| >= 1), the share that agree (below).
 double salientShare(const Eigen::VectorXf& nb, const Eigen::ArrayXf& r, float limit) {
   int salient = 0, agree = 0;
@@ -234,7 +240,7 @@ double robustCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b, dou
     return 0.0;
   }
   const Eigen::ArrayXf r = (na - nb).array().abs();
-  const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianOfAbs(r));
+  const float limit = agreementLimit(r);
   if (salient_agreement) *salient_agreement = salientShare(nb, r, limit);
   Eigen::VectorXf ia(a.size()), ib(b.size());
   Eigen::Index n = 0;
@@ -253,7 +259,7 @@ double salientAgreement(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
   Eigen::VectorXf na = a, nb = b;
   if (!normalizeFeatures(na) || !normalizeFeatures(nb)) return 0.0;
   const Eigen::ArrayXf r = (na - nb).array().abs();
-  return salientShare(nb, r, std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianOfAbs(r)));
+  return salientShare(nb, r, agreementLimit(r));
 }
 
 cv::Mat rectifyTemplate(const cv::Mat& image, const Eigen::Matrix3d& H, int width, int height) {
