@@ -4,13 +4,17 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <cstdlib>
 
 #include "core/statistics.hpp"
 #include "invjac/track/features.hpp"
+#include "invjac/track/homography.hpp"
 #include "invjac/track/learning.hpp"
+#include "template_pyramid.hpp"
 
 namespace invjac {
 
@@ -22,100 +26,72 @@ Eigen::Matrix3d updateHomography(const Eigen::Matrix<double, 8, 1>& p) {
   return W;
 }
 
-// The `count` points of a dense grid (candidates per point) with the
-// strongest template gradient. A regular grid covers every edge evenly: on
-// a weakly textured template (a few blurred discs) the strongest pixels
-// alone cluster on some edges, and their optimum wanders by pixels from
-// the one of all the pixels; flat points only add noise.
-std::vector<Eigen::Vector2d> alignmentPoints(const cv::Mat& gx, const cv::Mat& gy, int count, int candidates) {
-  const std::vector<Eigen::Vector2d> grid = gridPoints(gx.cols, gx.rows, count * std::max(1, candidates));
-  if (static_cast<int>(grid.size()) <= count) return grid;
-  std::vector<float> mag(grid.size());
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    // Reference point (x, y) is pixel (x - 0.5, y - 0.5): the nearest pixel is floor(x).
-    const int x = std::min(gx.cols - 1, static_cast<int>(grid[k].x()));
-    const int y = std::min(gx.rows - 1, static_cast<int>(grid[k].y()));
-    mag[k] = std::hypot(gx.at<float>(y, x), gy.at<float>(y, x));
-  }
-  std::vector<std::size_t> order(grid.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(order.size()),
-                   [&mag](std::size_t a, std::size_t b) { return mag[a] > mag[b]; });
-  order.resize(static_cast<std::size_t>(count));
-  std::sort(order.begin(), order.end());  // raster order: cache-friendly sampling
-  std::vector<Eigen::Vector2d> pts;
-  pts.reserve(order.size());
-  for (std::size_t k : order) pts.push_back(grid[k]);
-  return pts;
-}
-
 }  // namespace
 
 InverseCompositionalAligner::InverseCompositionalAligner(const cv::Mat& frame, const Eigen::Matrix3d& H_template,
                                                          int width, int height, const AlignmentOptions& options)
     : options_(options) {
   if (width < 8 || height < 8) throw std::invalid_argument("alignment: the template must be at least 8 x 8 pixels");
-  if (options.points < 9 || options.max_iterations < 1 || options.candidates < 1)
-    throw std::invalid_argument("alignment: need at least 9 points, 1 candidate per point and 1 iteration");
-  cv::Mat t, gx, gy;
+  if (options.points < 9 || options.max_iterations < 1 || options.candidates < 1 || options.octaves < 1 ||
+      options.min_octave_points < 9)
+    throw std::invalid_argument("alignment: need at least 9 points, 1 candidate per point, 1 octave and 1 iteration");
+  cv::Mat t;
   rectifyTemplate(frame, H_template, width, height).convertTo(t, CV_32F);
-  // Central differences across, smoothed along (Sobel / 8: a derivative per pixel).
-  cv::Sobel(t, gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
-  cv::Sobel(t, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
-  // A template across the frame's border: the rectified template is a fill
-  // value outside the frame, with a false edge along it. Points whose 3 x 3
-  // gradient support reaches outside carry no gradient and are left out.
-  {
-    std::vector<Eigen::Vector2d> centres;
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) centres.emplace_back(u + 0.5, v + 0.5);
-    const std::vector<char> in = insideFrame(H_template, centres, frame.cols, frame.rows, 0.0);
-    cv::Mat outside(height, width, CV_8U);
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) outside.at<unsigned char>(v, u) = in[static_cast<std::size_t>(v * width + u)] ? 0 : 255;
-    if (cv::countNonZero(outside) > 0) {
-      cv::dilate(outside, outside, cv::Mat(), cv::Point(-1, -1), 2);
-      gx.setTo(0.0f, outside);
-      gy.setTo(0.0f, outside);
-    }
-    full_.points = alignmentPoints(gx, gy, options.points, options.candidates);
-    const std::vector<char> kept = insideFrame(H_template, full_.points, frame.cols, frame.rows, 1.0);
-    std::vector<Eigen::Vector2d> inside_points;
-    for (std::size_t k = 0; k < full_.points.size(); ++k)
-      if (kept[k]) inside_points.push_back(full_.points[k]);
-    full_.points.swap(inside_points);
-  }
-  if (full_.points.size() < 9) throw std::invalid_argument("alignment: fewer than 9 template points inside the frame");
 
   const double W = width, H = height;
+  width_ = W;
+  height_ = H;
   s_ = 0.5 * std::max(W, H);
   N_ << 1 / s_, 0, -0.5 * W / s_, 0, 1 / s_, -0.5 * H / s_, 0, 0, 1;
   N_inv_ = N_.inverse();
-
-  // Gray levels straight from the frame; gradients from the rectified
-  // template (reference point r is its pixel r - 0.5).
-  Eigen::Matrix3d to_pixel = Eigen::Matrix3d::Identity();
-  to_pixel(0, 2) = to_pixel(1, 2) = -0.5;
-  Eigen::VectorXf dx, dy;
-  const std::vector<Eigen::Vector2d>& points = full_.points;
-  sampleWarped(frame, H_template, points, full_.values);
-  sampleWarped(gx, to_pixel, points, dx);
-  sampleWarped(gy, to_pixel, points, dy);
-  const Eigen::Index m = static_cast<Eigen::Index>(points.size());
-  full_.sd.resize(m, 8);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const Eigen::Vector2d& r = points[static_cast<std::size_t>(k)];
-    const double ux = (r.x() - 0.5 * W) / s_, uy = (r.y() - 0.5 * H) / s_;
-    // dT/du = s dT/dr.
-    const double ax = s_ * static_cast<double>(dx(k)), ay = s_ * static_cast<double>(dy(k));
-    const double radial = ax * ux + ay * uy;
-    full_.sd.row(k) << static_cast<float>(ax * ux), static_cast<float>(ax * uy), static_cast<float>(ax),
-        static_cast<float>(ay * ux), static_cast<float>(ay * uy), static_cast<float>(ay),
-        static_cast<float>(-radial * ux), static_cast<float>(-radial * uy);
+  // Octaves too small to carry a template are left out.
+  int halvings = 0;
+  while (halvings + 1 < options.octaves && std::min(width, height) >> (halvings + 1) >= 8) ++halvings;
+  const FramePyramid pyramid = framePyramid(frame, H_template, W, H, halvings);
+  halvings = static_cast<int>(pyramid.images.size());
+  for (int o = halvings; o >= 0; --o) {
+    Octave octave;
+    octave.factor = 1 << o;
+    // The template halved o times, as the frame will be.
+    const TemplateOctave t_o = templateOctave(t, o, H_template, frame.cols, frame.rows);
+    const int count = o == 0 ? options.points : std::max(options.min_octave_points, options.points >> (2 * o));
+    PointSet& set = octave.set;
+    const std::vector<Eigen::Vector2d> picked = strongestGradientPoints(t_o, count, options.candidates);
+    const std::vector<char> kept = insideFrame(H_template, picked, frame.cols, frame.rows, octave.factor);
+    for (std::size_t k = 0; k < picked.size(); ++k)
+      if (kept[k]) set.points.push_back(picked[k]);
+    if (set.points.size() < 9) {
+      if (o == 0) throw std::invalid_argument("alignment: fewer than 9 template points inside the frame");
+      continue;
+    }
+    // Gray levels straight from the frame (its octave image): the template
+    // resampled once more would be blurred against the frames.
+    if (o == 0)
+      sampleWarped(frame, H_template, set.points, set.values);
+    else
+      sampleWarped(pyramid.images[static_cast<std::size_t>(o - 1)],
+                   pyramid.to_octave[static_cast<std::size_t>(o - 1)] * H_template, set.points, set.values);
+    Eigen::VectorXf dx, dy;
+    t_o.gradientAt(set.points, dx, dy);
+    const Eigen::Index m = static_cast<Eigen::Index>(set.points.size());
+    set.sd.resize(m, 8);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      const Eigen::Vector2d& r = set.points[static_cast<std::size_t>(k)];
+      const double ux = (r.x() - 0.5 * W) / s_, uy = (r.y() - 0.5 * H) / s_;
+      // dT/du = s dT/dr.
+      const double ax = s_ * static_cast<double>(dx(k)), ay = s_ * static_cast<double>(dy(k));
+      const double radial = ax * ux + ay * uy;
+      set.sd.row(k) << static_cast<float>(ax * ux), static_cast<float>(ax * uy), static_cast<float>(ax),
+          static_cast<float>(ay * ux), static_cast<float>(ay * uy), static_cast<float>(ay),
+          static_cast<float>(-radial * ux), static_cast<float>(-radial * uy);
+    }
+    if (!(set.sd.squaredNorm() > 1e-6f)) {
+      if (o == 0) throw std::invalid_argument("alignment: the template is textureless (no gradient to align on)");
+      continue;
+    }
+    set.precompute();
+    octaves_.push_back(std::move(octave));
   }
-  if (!(full_.sd.squaredNorm() > 1e-6f))
-    throw std::invalid_argument("alignment: the template is textureless (no gradient to align on)");
-  full_.precompute();
 }
 
 void InverseCompositionalAligner::PointSet::precompute() {
@@ -128,14 +104,175 @@ void InverseCompositionalAligner::PointSet::precompute() {
   t_sum = static_cast<double>(values.sum());
 }
 
+void InverseCompositionalAligner::PointSet::leastSquares(const Eigen::VectorXf& I, const std::vector<char>& inside,
+                                                        double inside_share, Matrix10d& M, Vector10d& g) const {
+  // The steepest-descent blocks are precomputed; points outside the frame
+  // are taken back out.
+  const Eigen::Index m = static_cast<Eigen::Index>(points.size());
+  M.topLeftCorner<8, 8>() = sd_gram;
+  Eigen::Matrix<double, 8, 1> sd_i = (sd.transpose() * I).cast<double>(), sd_1 = sd_sum, sd_tt = sd_t;
+  double ii = static_cast<double>(I.squaredNorm()), i1 = static_cast<double>(I.sum()),
+         it = static_cast<double>(I.dot(values)), t1 = t_sum, n = static_cast<double>(m);
+  if (inside_share < 1.0)
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (inside[static_cast<std::size_t>(k)]) continue;
+      const Eigen::Matrix<double, 8, 1> sk = sd.row(k).transpose().cast<double>();
+      const double ik = static_cast<double>(I(k)), tk = static_cast<double>(values(k));
+      M.topLeftCorner<8, 8>() -= sk * sk.transpose();
+      sd_i -= sk * ik;
+      sd_1 -= sk;
+      sd_tt -= sk * tk;
+      ii -= ik * ik;
+      i1 -= ik;
+      it -= ik * tk;
+      t1 -= tk;
+      n -= 1;
+    }
+  M.block<8, 1>(0, 8) = -sd_i;
+  M.block<8, 1>(0, 9) = -sd_1;
+  M(8, 8) = ii;
+  M(8, 9) = i1;
+  M(9, 9) = n;
+  g << -sd_tt, it, t1;
+}
+
+void InverseCompositionalAligner::PointSet::robust(const Eigen::VectorXf& I, const std::vector<char>& inside,
+                                                  bool tukey, double gain, double bias,
+                                                  const AlignmentOptions& options, Eigen::VectorXf& w,
+                                                  Eigen::VectorXf& e, std::vector<float>& scratch, Matrix10d& M,
+                                                  Vector10d& g) const {
+  const Eigen::Index m = static_cast<Eigen::Index>(points.size());
+  scratch.clear();
+  for (Eigen::Index k = 0; k < m; ++k) {
+    e(k) = values(k) - static_cast<float>(gain) * I(k) - static_cast<float>(bias);
+    if (inside[static_cast<std::size_t>(k)]) scratch.push_back(std::abs(e(k)));
+  }
+  const double sigma =
+      std::max(options.min_scale, kMadToSigma<double> * static_cast<double>(upperMedianInPlace(scratch)));
+  const double c = (tukey ? options.tukey_c : options.huber_k) * sigma;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const double r = std::abs(static_cast<double>(e(k)));
+    double wk = 0;
+    if (!inside[static_cast<std::size_t>(k)]) {
+      wk = 0;
+    } else if (tukey) {
+      const double q = r / c;
+      wk = q < 1 ? (1 - q * q) * (1 - q * q) : 0.0;
+    } else {
+      wk = r <= c ? 1.0 : c / r;
+    }
+    w(k) = static_cast<float>(wk);
+  }
+  Eigen::Matrix<float, Eigen::Dynamic, 10> A(m, 10);
+  A.leftCols<8>() = sd;
+  A.col(8) = -I;
+  A.col(9).setConstant(-1.0f);
+  const Eigen::Matrix<float, Eigen::Dynamic, 10> WA = w.asDiagonal() * A;
+  M = (A.transpose() * WA).cast<double>();
+  g = -(WA.transpose() * values).cast<double>();
+}
+
+namespace {
+
+// Least-squares gain and bias mapping the samples I onto the template
+// values T (inside the frame): where robust weights start from.
+void leastSquaresGainBias(const Eigen::VectorXf& I, const Eigen::VectorXf& T, const std::vector<char>& inside,
+                          double& gain, double& bias) {
+  double si = 0, st = 0, sii = 0, sit = 0, n = 0;
+  for (Eigen::Index k = 0; k < I.size(); ++k) {
+    if (!inside[static_cast<std::size_t>(k)]) continue;
+    const double a = static_cast<double>(I(k)), b = static_cast<double>(T(k));
+    si += a;
+    st += b;
+    sii += a * a;
+    sit += a * b;
+    n += 1;
+  }
+  if (n < 1) return;
+  const double var = sii / n - (si / n) * (si / n);
+  gain = var > 1e-9 ? (sit / n - (si / n) * (st / n)) / var : 1.0;
+  bias = st / n - gain * si / n;
+}
+
+}  // namespace
+
 InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv::Mat& image,
                                                                        const Eigen::Matrix3d& H_start,
                                                                        bool robust) const {
-  using Matrix10d = Eigen::Matrix<double, 10, 10>;
-  using Vector10d = Eigen::Matrix<double, 10, 1>;
-  const Eigen::Index m = static_cast<Eigen::Index>(full_.points.size());
   Result res;
-  res.H = H_start;
+  Eigen::Matrix3d H = H_start;
+  // The frame's octaves, over the template's neighbourhood only.
+  const int halvings = octaves_.front().factor > 1 ? static_cast<int>(std::log2(octaves_.front().factor)) : 0;
+  const FramePyramid pyramid = framePyramid(image, H, width_, height_, halvings);
+  for (const Octave& octave : octaves_) {
+    // Robust weights start from where least squares, coarse to fine, has
+    // brought the estimate (the tracker runs both): at a coarse octave an
+    // occluder's texture is averaged into gray levels that the robust scale
+    // no longer tells from the template's (a striped bar over a quarter of
+    // the template dragged a robust coarse octave 5 px away).
+    if (robust && octave.factor > 1) continue;
+    if (octave.factor == 1) {
+      res.converged = iterate(octave, image, Eigen::Matrix3d::Identity(), options_.min_update_px, robust, H, res);
+      continue;
+    }
+    const std::size_t i = static_cast<std::size_t>(std::log2(octave.factor)) - 1;
+    if (i >= pyramid.images.size()) continue;  // the frame's neighbourhood is too small to halve
+    iterate(octave, pyramid.images[i], pyramid.to_octave[i], options_.coarse_update_px * octave.factor, robust, H,
+            res);
+  }
+  res.H = H;
+  return res;
+}
+
+
+// EXPERIMENT: samples and d(I o G)/dr by central differences one image pixel apart.
+static void sampleWithGradient(const cv::Mat& image, const Eigen::Matrix3d& G, const std::vector<Eigen::Vector2d>& pts,
+                               Eigen::VectorXf& I, Eigen::VectorXf& gxr, Eigen::VectorXf& gyr, std::vector<char>& inside) {
+  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
+  I.resize(m); gxr.resize(m); gyr.resize(m); inside.assign(static_cast<std::size_t>(m), 0);
+  auto at = [&](double x, double y) {
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+    const double ax = x - x0, ay = y - y0;
+    auto px = [&](int yy, int xx) { return image.depth() == CV_8U ? double(image.at<unsigned char>(yy, xx)) : double(image.at<float>(yy, xx)); };
+    const double t = px(y0, x0) + ax * (px(y0, x0 + 1) - px(y0, x0)), b = px(y0 + 1, x0) + ax * (px(y0 + 1, x0 + 1) - px(y0 + 1, x0));
+    return t + ay * (b - t);
+  };
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const Eigen::Vector3d p = G * pts[static_cast<std::size_t>(k)].homogeneous();
+    const double w = p.z(), x = p.x() / w, y = p.y() / w;
+    if (!(w > 0 && x >= 1 && y >= 1 && x < image.cols - 2 && y < image.rows - 2)) { I(k) = 0; gxr(k) = gyr(k) = 0; continue; }
+    inside[static_cast<std::size_t>(k)] = 1;
+    I(k) = static_cast<float>(at(x, y));
+    const double dIx = 0.5 * (at(x + 1, y) - at(x - 1, y)), dIy = 0.5 * (at(x, y + 1) - at(x, y - 1));
+    const double dxdr0 = (G(0, 0) - x * G(2, 0)) / w, dxdr1 = (G(0, 1) - x * G(2, 1)) / w;
+    const double dydr0 = (G(1, 0) - y * G(2, 0)) / w, dydr1 = (G(1, 1) - y * G(2, 1)) / w;
+    gxr(k) = static_cast<float>(dIx * dxdr0 + dIy * dydr0);
+    gyr(k) = static_cast<float>(dIx * dxdr1 + dIy * dydr1);
+  }
+}
+
+double InverseCompositionalAligner::PointSet::cost(const Eigen::VectorXf& I, const std::vector<char>& inside) const {
+  double si = 0, st = 0, sii = 0, stt = 0, sit = 0, n = 0;
+  for (Eigen::Index k = 0; k < I.size(); ++k) {
+    if (!inside[static_cast<std::size_t>(k)]) continue;
+    const double a = static_cast<double>(I(k)), b = static_cast<double>(values(k));
+    si += a;
+    st += b;
+    sii += a * a;
+    stt += b * b;
+    sit += a * b;
+    n += 1;
+  }
+  if (n < 1) return std::numeric_limits<double>::infinity();
+  const double vi = sii / n - (si / n) * (si / n), vt = stt / n - (st / n) * (st / n);
+  const double c = sit / n - (si / n) * (st / n);
+  return vi > 1e-12 ? vt - c * c / vi : vt;
+}
+
+bool InverseCompositionalAligner::iterate(const Octave& octave, const cv::Mat& image, const Eigen::Matrix3d& to_image,
+                                          double stop_px, bool robust, Eigen::Matrix3d& H, Result& res) const {
+  const PointSet& set = octave.set;
+  const Eigen::Index m = static_cast<Eigen::Index>(set.points.size());
   Eigen::VectorXf I;
   std::vector<char> inside;
   Eigen::VectorXf w, e;
@@ -148,119 +285,97 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
   // The template's corners in normalised coordinates (the update's size).
   const double hx = N_(0, 2), hy = N_(1, 2);
   const Eigen::Vector2d corner_u[4] = {{hx, hy}, {-hx, hy}, {-hx, -hy}, {hx, -hy}};
-  double gain = 1, bias = 0;
-  Eigen::Matrix3d H = H_start;
-  for (int it = 0; it < options_.max_iterations; ++it) {
-    res.inside = sampleWarped(image, H, full_.points, I, &inside);
-    if (res.inside < options_.min_inside) break;
-    // Normal equations of min sum w (T + [SD, -I, -1] z)^2, z = (dp, a, b).
-    Matrix10d M;
-    Vector10d g;
-    if (!robust) {
-      // Least squares: the steepest-descent blocks are precomputed; points
-      // outside the frame are taken back out.
-      M.topLeftCorner<8, 8>() = full_.sd_gram;
-      Eigen::Matrix<double, 8, 1> sd_i = (full_.sd.transpose() * I).cast<double>(), sd_1 = full_.sd_sum,
-                                  sd_t = full_.sd_t;
-      double ii = static_cast<double>(I.squaredNorm()), i1 = static_cast<double>(I.sum()),
-             it_ = static_cast<double>(I.dot(full_.values)), t1 = full_.t_sum, n = static_cast<double>(m);
-      if (res.inside < 1.0)
-        for (Eigen::Index k = 0; k < m; ++k) {
-          if (inside[static_cast<std::size_t>(k)]) continue;
-          const Eigen::Matrix<double, 8, 1> sk = full_.sd.row(k).transpose().cast<double>();
-          const double ik = static_cast<double>(I(k)), tk = static_cast<double>(full_.values(k));
-          M.topLeftCorner<8, 8>() -= sk * sk.transpose();
-          sd_i -= sk * ik;
-          sd_1 -= sk;
-          sd_t -= sk * tk;
-          ii -= ik * ik;
-          i1 -= ik;
-          it_ -= ik * tk;
-          t1 -= tk;
-          n -= 1;
-        }
-      M.block<8, 1>(0, 8) = -sd_i;
-      M.block<8, 1>(0, 9) = -sd_1;
-      M(8, 8) = ii;
-      M(8, 9) = i1;
-      M(9, 9) = n;
-      g << -sd_t, it_, t1;
-    } else {
-      // Robust weights from the residuals at the current estimate: Huber
-      // first, Tukey's biweight once the estimate has settled.
-      if (it == 0) {
-        // Least-squares gain and bias to start the residuals from.
-        double si = 0, st = 0, sii = 0, sit = 0, n = 0;
-        for (Eigen::Index k = 0; k < m; ++k) {
-          if (!inside[static_cast<std::size_t>(k)]) continue;
-          const double a = static_cast<double>(I(k)), b = static_cast<double>(full_.values(k));
-          si += a;
-          st += b;
-          sii += a * a;
-          sit += a * b;
-          n += 1;
-        }
-        const double var = sii / n - (si / n) * (si / n);
-        gain = var > 1e-9 ? (sit / n - (si / n) * (st / n)) / var : 1.0;
-        bias = st / n - gain * si / n;
-      }
-      scratch.clear();
-      for (Eigen::Index k = 0; k < m; ++k) {
-        e(k) = full_.values(k) - static_cast<float>(gain) * I(k) - static_cast<float>(bias);
-        if (inside[static_cast<std::size_t>(k)]) scratch.push_back(std::abs(e(k)));
-      }
-      const double sigma =
-          std::max(options_.min_scale, kMadToSigma<double> * static_cast<double>(upperMedianInPlace(scratch)));
-      const bool tukey = it >= options_.huber_iterations;
-      const double c = (tukey ? options_.tukey_c : options_.huber_k) * sigma;
-      for (Eigen::Index k = 0; k < m; ++k) {
-        const double r = std::abs(static_cast<double>(e(k)));
-        double wk = 0;
-        if (!inside[static_cast<std::size_t>(k)]) {
-          wk = 0;
-        } else if (tukey) {
-          const double q = r / c;
-          wk = q < 1 ? (1 - q * q) * (1 - q * q) : 0.0;
-        } else {
-          wk = r <= c ? 1.0 : c / r;
-        }
-        w(k) = static_cast<float>(wk);
-      }
-      Eigen::Matrix<float, Eigen::Dynamic, 10> A(m, 10);
-      A.leftCols<8>() = full_.sd;
-      A.col(8) = -I;
-      A.col(9).setConstant(-1.0f);
-      const Eigen::Matrix<float, Eigen::Dynamic, 10> WA = w.asDiagonal() * A;
-      M = (A.transpose() * WA).cast<double>();
-      g = -(WA.transpose() * full_.values).cast<double>();
-    }
-    M.triangularView<Eigen::StrictlyLower>() = M.transpose();
-    const Eigen::LDLT<Matrix10d> ldlt(M);
-    if (ldlt.info() != Eigen::Success) break;
-    const Vector10d z = ldlt.solve(g);
-    if (!z.allFinite()) break;
-    const Eigen::Matrix<double, 8, 1> dp = z.head<8>();
-    gain = z(8);
-    bias = z(9);
-    const Eigen::Matrix3d Wdp = updateHomography(dp);
-    Eigen::Matrix3d next = H * N_inv_ * Wdp.inverse() * N_;
-    if (!next.allFinite() || std::abs(next(2, 2)) < 1e-12) break;
-    H = next / next(2, 2);
-    res.iterations = it + 1;
+  auto cornerMotion = [&](const Eigen::Matrix3d& Wdp) {
     double motion = 0;
     for (const Eigen::Vector2d& cu : corner_u) {
       const Eigen::Vector3d q = Wdp * Eigen::Vector3d(cu.x(), cu.y(), 1.0);
       motion = std::max(motion, s_ * (q.head<2>() / q.z() - cu).norm());
     }
-    if (motion < options_.min_update_px) {
-      res.converged = true;
-      break;
+    return motion;
+  };
+  double gain = res.gain, bias = res.bias;
+  // Least squares must go downhill: the template's gradients predict the
+  // frame's only near the optimum, and away from it (or with the frame
+  // blurred by motion) a step may raise the cost. Such a step is halved;
+  // the last good state is kept when halving does not help.
+  double last_cost = std::numeric_limits<double>::infinity(), last_motion = 0, fraction = 1;
+  Eigen::Matrix3d last_H = H;
+  Eigen::Matrix<double, 8, 1> last_dp = Eigen::Matrix<double, 8, 1>::Zero();
+  int halvings = 0;
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    static const int esm_mode = std::getenv("IJESM") ? std::atoi(std::getenv("IJESM")) : 0;
+    const bool esm = esm_mode == 1 || (esm_mode == 2 && octave.factor > 1) || (esm_mode == 3 && octave.factor == 1);
+    Eigen::VectorXf gxr, gyr;
+    if (esm && !robust) {
+      sampleWithGradient(image, to_image * H, set.points, I, gxr, gyr, inside);
+      int n = 0; for (char c : inside) n += c; res.inside = double(n) / double(m);
+    } else {
+      res.inside = sampleWarped(image, to_image * H, set.points, I, &inside);
     }
+    if (res.inside < options_.min_inside) {
+      H = last_H;
+      return false;
+    }
+    if (!robust) {
+      const double cost = set.cost(I, inside);
+      if (cost > last_cost) {
+        H = last_H;
+        // A step at the noise level that does not help: the minimum is here.
+        if (fraction * last_motion < stop_px) return true;
+        if (++halvings > options_.max_halvings) return false;
+        fraction *= 0.5;
+        H = last_H * N_inv_ * updateHomography(fraction * last_dp).inverse() * N_;
+        H /= H(2, 2);
+        continue;
+      }
+      last_cost = cost;
+      last_H = H;
+      halvings = 0;
+      fraction = 1;
+    }
+    // Normal equations of min sum w (T + [SD, -I, -1] z)^2, z = (dp, a, b).
+    Matrix10d M;
+    Vector10d g;
+    if (esm && !robust) {
+      Eigen::Matrix<float, Eigen::Dynamic, 10> A(m, 10);
+      Eigen::VectorXf T = set.values;
+      const double a = gain;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        if (!inside[static_cast<std::size_t>(k)]) { A.row(k).setZero(); T(k) = 0; continue; }
+        const Eigen::Vector2d& r = set.points[static_cast<std::size_t>(k)];
+        const double ux = (r.x() - 0.5 * width_) / s_, uy = (r.y() - 0.5 * height_) / s_;
+        const double ax = s_ * a * gxr(k), ay = s_ * a * gyr(k), radial = ax * ux + ay * uy;
+        Eigen::Matrix<float, 1, 8> si;
+        si << float(ax * ux), float(ax * uy), float(ax), float(ay * ux), float(ay * uy), float(ay), float(-radial * ux), float(-radial * uy);
+        A.block<1, 8>(k, 0) = 0.5f * (set.sd.row(k) + si);
+        A(k, 8) = -I(k);
+        A(k, 9) = -1.0f;
+      }
+      M = (A.transpose() * A).cast<double>();
+      g = -(A.transpose() * T).cast<double>();
+    } else if (!robust) {
+      set.leastSquares(I, inside, res.inside, M, g);
+    } else {
+      if (it == 0) leastSquaresGainBias(I, set.values, inside, gain, bias);
+      set.robust(I, inside, it >= options_.huber_iterations, gain, bias, options_, w, e, scratch, M, g);
+    }
+    M.triangularView<Eigen::StrictlyLower>() = M.transpose();
+    const Eigen::LDLT<Matrix10d> ldlt(M);
+    if (ldlt.info() != Eigen::Success) return false;
+    const Vector10d z = ldlt.solve(g);
+    if (!z.allFinite()) return false;
+    last_dp = z.head<8>();
+    const Eigen::Matrix3d Wdp = updateHomography(last_dp);
+    Eigen::Matrix3d next = H * N_inv_ * Wdp.inverse() * N_;
+    if (!next.allFinite() || std::abs(next(2, 2)) < 1e-12) return false;
+    H = next / next(2, 2);
+    res.gain = gain = z(8);
+    res.bias = bias = z(9);
+    ++res.iterations;
+    last_motion = cornerMotion(Wdp);
+    if (last_motion < stop_px) return true;
   }
-  res.H = H;
-  res.gain = gain;
-  res.bias = bias;
-  return res;
+  return false;
 }
 
 }  // namespace invjac

@@ -1,7 +1,8 @@
 #pragma once
 // The tracker's exact final alignment: inverse-compositional Gauss-Newton
 // (Baker & Matthews, IJCV 2004) on the 8-DOF homography, with a gain and a
-// bias, robust weights, on template points chosen where the gradient is.
+// bias, robust weights, on template points chosen where the gradient is,
+// coarse to fine.
 //
 // The template T lives in reference coordinates, normalised to
 // u = (r - c) / s (centre c, half the longer side s) so the 8 parameters are
@@ -18,6 +19,14 @@
 // Weights: Huber on the residuals scaled by their MAD, then Tukey's
 // biweight for the last iterations once the estimate has settled (an
 // occluder then has no pull); points outside the frame have weight 0.
+//
+// Octaves: before the full-resolution points, the same problem on the
+// template and on the frame's neighbourhood of the template halved by 2 x 2
+// box averages (once per coarser octave), with a quarter of the points
+// each. A blurred problem has fewer false minima and a wider basin, and the
+// sharp template against a frame blurred by motion (hand-held video) is
+// where Gauss-Newton on full resolution crawls: from 10 px off it took 24-35
+// iterations on real footage, most of them along a plateau.
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -35,7 +44,11 @@ struct AlignmentOptions {
   // against 0.13, at the same cost per frame.
   int points = 1600;
   int candidates = 4;
-  int max_iterations = 15;   // (4-6 from a cascade that converged)
+  // Octaves, the full resolution included (1: no coarse octave). Each
+  // coarser one has a quarter of the points, at least min_octave_points.
+  int octaves = 3;
+  int min_octave_points = 100;
+  int max_iterations = 15;   // per octave (2-5 from a cascade that converged)
   int huber_iterations = 3;     // then Tukey's biweight
   double huber_k = 2.0;         // robust sigmas
   double tukey_c = 4.685;       // robust sigmas
@@ -45,6 +58,12 @@ struct AlignmentOptions {
   // iteration from there: 0.03 px ends as close as 0.01 did (very-fast
   // 0.017 px, photometric 0.019, mire-2 0.13 from ECC) an iteration sooner.
   double min_update_px = 0.03;
+  // A coarse octave only has to bring the estimate into the next one's
+  // basin: it stops when the corners move less than this (its own pixels).
+  double coarse_update_px = 0.25;
+  // Least squares must go downhill: a step that raises the cost is halved
+  // up to this many times before the octave stops.
+  int max_halvings = 2;
   double min_inside = 0.5;      // fewer points inside the frame: give up
 };
 
@@ -62,19 +81,23 @@ class InverseCompositionalAligner {
   struct Result {
     Eigen::Matrix3d H;       // reference -> image
     int iterations = 0;
-    bool converged = false;  // the last update moved the corners by less than min_update_px
+    bool converged = false;  // the last full-resolution update moved the corners by less than min_update_px
     double inside = 0;       // share of the points inside the frame at the end
     double gain = 1, bias = 0;
   };
   // Aligns from H (reference -> image) on `image` (CV_8UC1 or CV_32FC1).
   // Gives back the start when too few points are inside or the system is
   // singular.
-  // robust: Huber then Tukey weights (occluders); otherwise least squares.
+  // robust: Huber then Tukey weights (occluders), on the full-resolution
+  // points only; otherwise least squares, coarse to fine.
   Result align(const cv::Mat& image, const Eigen::Matrix3d& H, bool robust = true) const;
 
-  const std::vector<Eigen::Vector2d>& points() const { return full_.points; }  // reference coordinates
+  // The full-resolution points (reference coordinates).
+  const std::vector<Eigen::Vector2d>& points() const { return octaves_.back().set.points; }
 
  private:
+  using Matrix10d = Eigen::Matrix<double, 10, 10>;
+  using Vector10d = Eigen::Matrix<double, 10, 1>;
   // Points with what least squares needs of them and does not depend on
   // the frame.
   struct PointSet {
@@ -86,11 +109,36 @@ class InverseCompositionalAligner {
     Eigen::Matrix<double, 8, 1> sd_sum, sd_t;
     double t_sum = 0;
     void precompute();
+    // The least-squares cost per point with the best gain and bias for
+    // the gray levels I sampled at the points (those `inside` the frame).
+    double cost(const Eigen::VectorXf& I, const std::vector<char>& inside) const;
+    // The upper triangle of the normal equations M z = g of
+    // min sum w (T + [SD, -I, -1] z)^2, z = (dp, a, b), for the gray levels
+    // I sampled at the points (`inside`: those in the frame, a share
+    // `inside_share` of them). Least squares: w = 1 inside, 0 outside.
+    void leastSquares(const Eigen::VectorXf& I, const std::vector<char>& inside, double inside_share, Matrix10d& M,
+                      Vector10d& g) const;
+    // Robust: weights from the residuals of the gain and bias given, Huber
+    // or Tukey's biweight; w, e and scratch are work space.
+    void robust(const Eigen::VectorXf& I, const std::vector<char>& inside, bool tukey, double gain, double bias,
+                const AlignmentOptions& options, Eigen::VectorXf& w, Eigen::VectorXf& e, std::vector<float>& scratch,
+                Matrix10d& M, Vector10d& g) const;
   };
+  // One octave of the pyramid: its points, sampled on the frame's octave
+  // image (factor 1: the frame itself).
+  struct Octave {
+    int factor = 1;
+    PointSet set;
+  };
+  // Gauss-Newton iterations on one octave from H (in place); returns whether
+  // the last update moved the corners by less than `stop_px`.
+  bool iterate(const Octave& octave, const cv::Mat& image, const Eigen::Matrix3d& to_image, double stop_px,
+               bool robust, Eigen::Matrix3d& H, Result& res) const;
   AlignmentOptions options_;
-  PointSet full_;
+  std::vector<Octave> octaves_;  // coarsest first, full resolution last
   Eigen::Matrix3d N_, N_inv_;                       // reference -> normalised, and back
   double s_ = 1;                                    // normalised unit in reference px
+  double width_ = 0, height_ = 0;                   // the template, reference px
 };
 
 }  // namespace invjac

@@ -55,7 +55,7 @@ struct TrackOptions {
   // held-out samples (neither the predictor's nor the alignment's).
   bool align = true;
   double align_tolerance = 0.02;  // held-out NCC the alignment may lose and still be kept
-  double align_max_move = 0.15;   // ... and how far it may move a corner (fraction of the quad's side)
+  double align_max_move = 0.5;    // ... and how far it may move a corner (fraction of the quad's side)
   AlignmentOptions alignment;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
