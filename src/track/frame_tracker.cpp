@@ -12,7 +12,7 @@ std::string toString(LossReason reason) {
     case LossReason::FewInliers: return "too few samples agree with the template";
     case LossReason::LowCorrelation: return "low correlation with the template";
     case LossReason::ImplausibleMotion: return "implausible motion";
-    case LossReason::HeldOutMismatch: return "held-out samples do not match the template";
+    case LossReason::VerificationMismatch: return "verification samples do not match the template";
     case LossReason::AmbiguousMatch: return "ambiguous: several places match the template";
     case LossReason::Unconfirmed: return "found again, to be confirmed by the next frame";
   }

@@ -89,19 +89,19 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
     aligner_ = std::make_unique<InverseCompositionalAligner>(frame, state_.H, model_->config.template_width,
                                                              model_->config.template_height, options_.alignment);
   if (options_.refine) refiner_ = std::make_unique<PhotometricAligner>(tmpl, options_.refinement);
-  // Held-out samples: between the cells of a 20 x 20 grid (the predictor's
+  // Verification samples: between the cells of a 20 x 20 grid (the predictor's
   // default layout), those on the first frame only (a template across the
   // border has no gray levels outside it).
   const LearnConfig& cfg = model_->config;
   const int cells = cfg.layout == SampleLayout::Grid
                         ? static_cast<int>(gridPoints(warp_->width(), warp_->height(), cfg.points).size())
                         : cfg.points;
-  std::vector<Eigen::Vector2d> held_out = interleavedGridPoints(warp_->width(), warp_->height(), cells);
-  const std::vector<char> in = insideFrame(state_.H, held_out, frame.cols, frame.rows, 1.0);
-  held_out_.clear();
-  for (std::size_t k = 0; k < held_out.size(); ++k)
-    if (in[k]) held_out_.push_back(held_out[k]);
-  sampleWarped(frame, state_.H, held_out_, held_out_raw_);
+  std::vector<Eigen::Vector2d> grid = interleavedGridPoints(warp_->width(), warp_->height(), cells);
+  const std::vector<char> in = insideFrame(state_.H, grid, frame.cols, frame.rows, 1.0);
+  verification_points_.clear();
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    if (in[k]) verification_points_.push_back(grid[k]);
+  sampleWarped(frame, state_.H, verification_points_, verification_raw_);
   redetector_.reset();
   if (options_.redetect) redetector_ = std::make_unique<Redetector>(frame, corners, options_.redetection);
   init_ms_ = watch.ms();
@@ -129,7 +129,7 @@ WarpState HyperplaneTracker::predict() const {
 }
 
 HyperplaneTracker::Candidate HyperplaneTracker::examine(const cv::Mat& frame, const WarpState& s) const {
-  return {s, cascade().match(frame, s), matchSamples(frame, s.H, held_out_, held_out_raw_, true)};
+  return {s, cascade().match(frame, s), matchSamples(frame, s.H, verification_points_, verification_raw_, true)};
 }
 
 HyperplaneTracker::Candidate HyperplaneTracker::pass(const cv::Mat& frame, const WarpState& start, bool robust,
@@ -170,7 +170,7 @@ void HyperplaneTracker::finalAlign(const cv::Mat& frame, Candidate& c, bool robu
   double side = 0;
   for (std::size_t i = 0; i < 4; ++i) side += 0.25 * (before[(i + 1) % 4] - before[i]).norm();
   // Least squares always; with outliers about (the robust pass won) the
-  // robust alignment too, and the held-out samples choose: on mire-2, whose
+  // robust alignment too, and the verification samples choose: on mire-2, whose
   // texture is a few blurred discs, the robust weights sometimes reject
   // the disc edges that carry the geometry.
   const Candidate start = c;
@@ -186,7 +186,7 @@ void HyperplaneTracker::finalAlign(const cv::Mat& frame, Candidate& c, bool robu
     double move = 0;
     for (std::size_t i = 0; i < 4; ++i) move = std::max(move, (after[i] - before[i]).norm());
     if (!(move <= options_.align_max_move * side)) continue;
-    // The alignment fits its own points: the held-out samples judge it.
+    // The alignment fits its own points: the verification samples judge it.
     const double bar = c.verification.ncc - (&c == &start || c.state.H == start.state.H ? options_.align_tolerance : 0.0);
     if (aligned.verification.ncc >= bar) c = aligned;
   }
@@ -222,11 +222,11 @@ LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) c
     if (message) {
       std::ostringstream os;
       os.precision(3);
-      os << toString(LossReason::HeldOutMismatch) << ": NCC " << c.verification.ncc << ", " << c.verification.inliers
+      os << toString(LossReason::VerificationMismatch) << ": NCC " << c.verification.ncc << ", " << c.verification.inliers
          << " of them and " << c.verification.salient_inliers << " of the salient ones agree";
       *message = os.str();
     }
-    return LossReason::HeldOutMismatch;
+    return LossReason::VerificationMismatch;
   }
   // ...and a shape the last good one can have become in the frames since.
   const std::string motion =
@@ -309,7 +309,7 @@ HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& fram
 bool HyperplaneTracker::settles(const cv::Mat& frame, Candidate& c, TrackStep& step) const {
   // A recovery pass starts far from where it ends and may stop on the way
   // (on a held-out sequence, 6.9 px short after an occluder had passed,
-  // at a held-out NCC just over the floor). The tracker's fixed point is
+  // at a verification NCC just over the floor). The tracker's fixed point is
   // where another pass from the estimate stays put: passes from it until
   // one moves the corners by less than settle_px, each verified again.
   for (int round = 0; round < 3; ++round) {

@@ -19,7 +19,7 @@ enum class LossReason {
   FewInliers,       // too few samples agree with the template
   LowCorrelation,   // the agreeing samples correlate too weakly with it
   ImplausibleMotion,  // the quadrilateral changed shape or size more than a frame allows (hyperplane tracker)
-  HeldOutMismatch,  // the held-out samples (no predictor used them) do not match (hyperplane tracker)
+  VerificationMismatch,  // the verification samples (no predictor used them) do not match (hyperplane tracker)
   AmbiguousMatch,   // recovery found several places that pass the checks, far apart (hyperplane tracker)
   Unconfirmed,      // recovery found the target; the next frame must confirm it (hyperplane tracker)
 };
@@ -66,7 +66,7 @@ struct TemplateMatch {
   // standard deviation: the texture, on a mostly flat template) that agree.
   // A robust correlation drops the disagreeing samples, and on a template
   // whose texture is a few blobs those are the only ones that tell a wrong
-  // warp (hyperplane tracker's held-out samples; 1 when not measured).
+  // warp (hyperplane tracker's verification samples; 1 when not measured).
   double salient_inliers = 1;
 };
 

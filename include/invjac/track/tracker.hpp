@@ -52,9 +52,9 @@ struct TrackOptions {
   // Exact final alignment after the cascade: inverse-compositional
   // Gauss-Newton with gain and bias on the template's strongest-gradient
   // points (alignment.hpp). Kept when it does not lower the match of the
-  // held-out samples (neither the predictor's nor the alignment's).
+  // verification samples (neither the predictor's nor the alignment's).
   bool align = true;
-  double align_tolerance = 0.02;  // held-out NCC the alignment may lose and still be kept
+  double align_tolerance = 0.02;  // verification NCC the alignment may lose and still be kept
   double align_max_move = 0.15;   // ... and how far it may move a corner (fraction of the quad's side)
   AlignmentOptions alignment;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
@@ -74,11 +74,11 @@ struct TrackOptions {
   // A frame is ok only if its quadrilateral can follow from the last good
   // one (plausibility.hpp).
   MotionBounds motion;
-  // ...and at least this share of its salient held-out samples agree with
+  // ...and at least this share of its salient verification samples agree with
   // the template (TemplateMatch::salient_inliers; mire-2: 0.80 or more on
   // the frames tracked right, 0.65 on a wrong warp with NCC 0.996).
   double min_salient_agreement = 0.75;
-  // The held-out NCC must also stay within this many times the usual
+  // The verification NCC must also stay within this many times the usual
   // mismatch (1 - the median NCC of the last 15 good frames) of 1.
   // 0: only loss.min_correlation.
   double correlation_drop = 10;
@@ -130,7 +130,7 @@ class HyperplaneTracker : public FrameTracker {
   struct Candidate {
     WarpState state;
     TemplateMatch match;         // on the predictor's samples
-    TemplateMatch verification;  // on the held-out samples
+    TemplateMatch verification;  // on the verification samples
   };
   Candidate examine(const cv::Mat& frame, const WarpState& s) const;
   // One cascade pass from `start`, its iterations counted in step.
@@ -173,14 +173,14 @@ class HyperplaneTracker : public FrameTracker {
   bool have_previous_ = false;
   int frames_since_good_ = 0;
   bool unconfirmed_ = false;  // state_ is a recovery after lost frames, not yet confirmed
-  std::deque<double> recent_ncc_;  // held-out NCC of the last good frames
+  std::deque<double> recent_ncc_;  // verification NCC of the last good frames
   double correlationFloor() const;
   bool occluded_ = false;
   std::unique_ptr<InverseCompositionalAligner> aligner_;
-  // Held-out samples: between the predictor's grid points, with their gray
+  // Verification samples: between the predictor's grid points, with their gray
   // levels on the first frame.
-  std::vector<Eigen::Vector2d> held_out_;
-  Eigen::VectorXf held_out_raw_;
+  std::vector<Eigen::Vector2d> verification_points_;
+  Eigen::VectorXf verification_raw_;
   std::unique_ptr<PhotometricAligner> refiner_;
   std::unique_ptr<Redetector> redetector_;
   double init_ms_ = 0;
