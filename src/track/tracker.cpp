@@ -187,7 +187,7 @@ void HyperplaneTracker::finalAlign(const cv::Mat& frame, Candidate& c, bool robu
     for (std::size_t i = 0; i < 4; ++i) move = std::max(move, (after[i] - before[i]).norm());
     if (!(move <= options_.align_max_move * side)) continue;
     // The alignment fits its own points: the verification samples judge it.
-    const double bar = c.verification.ncc - (&c == &start || c.state.H == start.state.H ? options_.align_tolerance : 0.0);
+    const double bar = c.verification.ncc - (c.state.H == start.state.H ? options_.align_tolerance : 0.0);
     if (aligned.verification.ncc >= bar) c = aligned;
   }
 }
