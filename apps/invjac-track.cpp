@@ -381,7 +381,7 @@ std::unique_ptr<HyperplaneTracker> hyperplaneTracker(const Args& a, const LearnC
   topts.refine = a.refine;
   topts.align = !a.no_align;
   topts.constant_velocity = a.constant_velocity;
-  topts.iterations = a.iterations;
+  topts.cascade.iterations = a.iterations;
   topts.loss.min_correlation = a.min_correlation;
   if (a.model_path.empty()) return std::make_unique<HyperplaneTracker>(learn, topts);
   TrackerModel model = loadTrackerModel(a.model_path);

@@ -44,7 +44,7 @@ struct TrackingOptions {
     TrackOptions t;
     t.refine = refine;
     t.constant_velocity = constant_velocity;
-    t.iterations = iterations;
+    t.cascade.iterations = iterations;
     t.loss.min_correlation = min_correlation;
     return t;
   }

@@ -97,8 +97,8 @@ void Cascade::residual(const cv::Mat& frame, const WarpState& s, bool robust, Sa
   r.cost = cost;
 }
 
-Cascade::Cascade(const TrackerModel& model, const WarpModel& warp, const TrackOptions& options)
-    : model_(model), warp_(warp), options_(options), reference_(model.referenceState()) {}
+Cascade::Cascade(const TrackerModel& model, const WarpModel& warp, const CascadeOptions& options, bool aligned)
+    : model_(model), warp_(warp), options_(options), aligned_(aligned), reference_(model.referenceState()) {}
 
 std::size_t Cascade::firstLevelWithin(double range) const {
   std::size_t l = 0;
@@ -124,7 +124,7 @@ Cascade::Pass Cascade::run(const cv::Mat& frame, const WarpState& start, bool ro
     // A level's job is to bring the estimate well inside the next one's
     // range (the final alignment's, after the last); without the alignment
     // the last one iterates down to min_update_px.
-    const double exit_px = l + 1 < m.levels.size() || options_.align
+    const double exit_px = l + 1 < m.levels.size() || aligned_
                                ? std::max(options_.min_update_px, options_.level_exit * level.range * size)
                                : options_.min_update_px;
     s = best;

@@ -11,9 +11,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "invjac/track/cascade_options.hpp"
 #include "invjac/track/frame_tracker.hpp"
 #include "invjac/track/model.hpp"
-#include "invjac/track/tracker.hpp"
 
 namespace invjac {
 
@@ -37,8 +37,9 @@ TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const
 
 class Cascade {
  public:
-  // Keeps references: model and warp must outlive the cascade.
-  Cascade(const TrackerModel& model, const WarpModel& warp, const TrackOptions& options);
+  // Keeps references: model and warp must outlive the cascade. aligned: a
+  // final alignment follows, so the last level may exit early too.
+  Cascade(const TrackerModel& model, const WarpModel& warp, const CascadeOptions& options, bool aligned);
 
   struct Pass {
     WarpState state;     // the state that matched the template best
@@ -62,7 +63,8 @@ class Cascade {
 
   const TrackerModel& model_;
   const WarpModel& warp_;
-  TrackOptions options_;
+  CascadeOptions options_;
+  bool aligned_;
   WarpState reference_;
 };
 

@@ -17,7 +17,7 @@ namespace invjac {
 namespace {
 
 void checkOptions(const TrackOptions& options, WarpType warp) {
-  if (options.iterations < 1) throw std::invalid_argument("tracker: iterations per level must be >= 1");
+  if (options.cascade.iterations < 1) throw std::invalid_argument("tracker: iterations per level must be >= 1");
   if (options.refine && warp != WarpType::Homography)
     throw std::invalid_argument("tracker: --refine is available for the homography warp only");
 }
@@ -61,7 +61,7 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   const bool loaded = model_ != nullptr;  // from a file: learned on some other frame
   if (!model_) model_ = std::make_unique<TrackerModel>(learnTrackerModel(frame, corners, learn_));
   warp_ = model_->makeWarp();
-  cascade_ = std::make_unique<Cascade>(*model_, *warp_, options_);
+  cascade_ = std::make_unique<Cascade>(*model_, *warp_, options_.cascade, options_.align);
   state_ = warp_->fromCorners(corners);
   // A model of another target would only give lost frames: say so at once.
   if (loaded) {

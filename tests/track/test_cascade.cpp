@@ -53,7 +53,7 @@ TEST(Cascade, UpdateMovesTowardsTheTruth) {
   LearnConfig c = quietConfig();
   c.ranges = {0.05};
   TrackOptions o;
-  o.iterations = 1;
+  o.cascade.iterations = 1;
   HyperplaneTracker tracker(c, o);
   tracker.initialize(frameWithTexture(q0), q0);
   Eigen::Matrix<double, 8, 1> d;

@@ -71,9 +71,7 @@ AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame,
     Eigen::Matrix<double, 8, 1> d;
     for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-6.0, 6.0);
     const auto [frame, truth] = make_frame(d);
-    TrackOptions cascade_only;
-    cascade_only.align = false;
-    const WarpState s = Cascade(t.model(), t.warp(), cascade_only).run(frame, t.warp().fromCorners(start), robust).state;
+    const WarpState s = Cascade(t.model(), t.warp(), CascadeOptions{}, false).run(frame, t.warp().fromCorners(start), robust).state;
     errors.push_back(cornerError(t.warp().imageCorners(s), truth));
   }
   AlignErrors e;

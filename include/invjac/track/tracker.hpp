@@ -5,8 +5,8 @@
 // One cascade pass from estimate s: for every level, up to `iterations`
 // times: sample the frame at s.H * points, normalise, dx = x - x_ref,
 // dtheta = J⊕ dx, s = correct(s, dtheta) (warp.hpp); leave the level early when
-// the implied corner motion is small (level_exit of its range; min_update_px
-// on the last level). Each level starts from the best state visited so far.
+// the implied corner motion is small (CascadeOptions). Each level starts
+// from the best state visited so far.
 //
 // A frame goes through named phases: predict (the previous estimate, or a
 // constant-velocity extrapolation by the warp), first pass, robust pass
@@ -20,6 +20,7 @@
 #include <memory>
 
 #include "invjac/track/alignment.hpp"
+#include "invjac/track/cascade_options.hpp"
 #include "invjac/track/frame_tracker.hpp"
 #include "invjac/track/learning.hpp"
 #include "invjac/track/model.hpp"
@@ -30,12 +31,7 @@
 namespace invjac {
 
 struct TrackOptions {
-  int iterations = 4;             // per cascade level (at most)
-  double min_update_px = 0.02;    // early exit of the last level
-  // Early exit of the other levels: an update below this fraction of the
-  // level's range (in corner px) leaves the estimate well inside the next
-  // level's range.
-  double level_exit = 0.2;
+  CascadeOptions cascade;
   bool constant_velocity = false;
   // When a pass ends with NCC below this (or the robust pass won on the
   // previous frame), run a second pass that leaves out samples beyond 3
