@@ -104,7 +104,7 @@ void LucasKanadeTracker::prepare() {
   if (inside_.area() < width_ * height_)
     throw std::invalid_argument(
         "lk-ceres: the template crosses the image border and this baseline needs all of it inside the first frame "
-        "(use --method invjac or ecc)");
+        "(use the hyperplane tracker or ecc)");
   PhotometricOptions o;
   o.pyramid_levels = options_.pyramid_levels;
   o.max_iterations = options_.max_iterations;

@@ -119,7 +119,7 @@ void checkObservable(const LearnResult& r, WarpType type, std::size_t level, Eig
     if (samples < points)
       os << "tracker: " << samples << " learning samples for " << points
          << " sample points leave dX with numerical rank " << r.diagnostics.rank << " < " << n
-         << " parameters at cascade level " << level + 1 << "; raise --samples (default 3 x points)";
+         << " parameters at cascade level " << level + 1 << "; raise LearnConfig::samples_per_level (default 3 x points)";
     else
       os << "tracker: the template has too little texture: dX has numerical rank " << r.diagnostics.rank << " < "
          << n << " parameters at cascade level " << level + 1;

@@ -269,11 +269,11 @@ ModelFit checkModelFits(const TrackerModel& model, const LearnConfig& req, const
   }
   if (given.normalize && c.normalize != req.normalize)
     return {ModelMismatch::Normalize, std::string("the model was learned ") + (c.normalize ? "with" : "without") +
-                                          " normalised intensities (--no-normalize)"};
+                                          " normalised intensities (LearnConfig::normalize)"};
   if (given.ranges && c.ranges != req.ranges) {
     os << "the model was learned with cascade ranges ";
     for (std::size_t i = 0; i < c.ranges.size(); ++i) os << (i ? "," : "") << c.ranges[i];
-    return {ModelMismatch::Ranges, os.str() + ", not the ones asked for (--ranges)"};
+    return {ModelMismatch::Ranges, os.str() + ", not the ones asked for (LearnConfig::ranges)"};
   }
   if (given.samples && c.samples_per_level != req.samples_per_level) {
     os << "the model was learned with " << c.samples_per_level << " samples per level, not " << req.samples_per_level;

@@ -17,9 +17,9 @@ namespace invjac {
 namespace {
 
 void checkOptions(const TrackOptions& options, WarpType warp) {
-  if (options.cascade.iterations < 1) throw std::invalid_argument("tracker: iterations per level must be >= 1");
+  options.validate();
   if (options.refine && warp != WarpType::Homography)
-    throw std::invalid_argument("tracker: --refine is available for the homography warp only");
+    throw std::invalid_argument("TrackOptions::refine is available for the homography warp only");
 }
 
 }  // namespace
@@ -83,7 +83,7 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   // The refinement compares every template pixel: it needs them all.
   if (options_.refine && insideShare(corners, frame.cols, frame.rows) < 1.0)
     throw std::invalid_argument(
-        "tracker: --refine needs the whole template inside the first frame (this one crosses the image border)");
+        "tracker: TrackOptions::refine needs the whole template inside the first frame (this one crosses the image border)");
   const cv::Mat tmpl = rectifyTemplate(frame, state_.H, model_->config.template_width, model_->config.template_height);
   if (options_.align)
     aligner_ = std::make_unique<InverseCompositionalAligner>(frame, state_.H, model_->config.template_width,

@@ -116,7 +116,7 @@ TEST(BorderTemplate, EccTracksItAndLucasKanadeSaysWhyNot) {
   learn.threads = 2;
   HyperplaneTracker t(learn, refine);
   const std::string r2 = errorOf<std::invalid_argument>([&] { t.initialize(seq.frames.front(), seq.truth.front()); });
-  EXPECT_NE(r2.find("--refine needs the whole template"), std::string::npos) << r2;
+  EXPECT_NE(r2.find("TrackOptions::refine needs the whole template"), std::string::npos) << r2;
 }
 
 // A template that exactly touches the border: the learning perturbations

@@ -1,5 +1,5 @@
 // Requests that cannot fit or cannot work are refused before allocating,
-// with the number that matters (track/model, issue 14): a model file's
+// with the number that matters (track/model): a model file's
 // template size, the learning samples per level.
 #include <gtest/gtest.h>
 
@@ -24,7 +24,7 @@ TEST(LearnConfigLimits, AGigapixelTemplateIsRefusedWithTheMemoryNeeded) {
   LearnConfig c;
   c.template_width = 100000;
   c.template_height = 100000;
-  EXPECT_EQ(refusal(c), "tracker: a 100000x100000 template would need 40 GB per image (limit 16 Mpx)");
+  EXPECT_EQ(refusal(c), "LearnConfig::template_width, template_height: a 100000x100000 template would need 40 GB per image (limit 16 Mpx)");
   c.template_width = c.template_height = 4000;  // 16 Mpx: accepted
   EXPECT_EQ(refusal(c), "");
 }
@@ -33,12 +33,12 @@ TEST(LearnConfigLimits, TooFewSamplesNameTheMinimum) {
   LearnConfig c;
   c.samples_per_level = 15;
   EXPECT_EQ(refusal(c),
-            "tracker: 15 learning samples per level cannot determine the 8 parameters of the homography warp; at "
-            "least 16 are needed (--samples)");
+            "LearnConfig::samples_per_level: 15 learning samples per level cannot determine the 8 parameters of the "
+            "homography warp; at least 16 are needed");
   c.samples_per_level = 16;
   EXPECT_EQ(refusal(c), "");
   c.points = 8;
-  EXPECT_EQ(refusal(c), "tracker: points must be at least 9, got 8");
+  EXPECT_EQ(refusal(c), "LearnConfig::points must be at least 9, got 8");
 }
 
 }  // namespace

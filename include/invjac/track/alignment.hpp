@@ -46,6 +46,8 @@ struct AlignmentOptions {
   // 0.017 px, photometric 0.019, mire-2 0.13 from ECC) an iteration sooner.
   double min_update_px = 0.03;
   double min_inside = 0.5;      // fewer points inside the frame: give up
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 class InverseCompositionalAligner {

@@ -20,12 +20,14 @@ struct BaselineOptions {
   double epsilon = 1e-4;        // ECC termination (correlation increment)
   int max_template_side = 400;  // template size in reference pixels (as the hyperplane tracker)
   LossOptions loss;
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 // The shared part: the rectified template, the sample grid and the loss test.
 class TemplateBaseline : public FrameTracker {
  public:
-  explicit TemplateBaseline(const BaselineOptions& options) : options_(options) {}
+  explicit TemplateBaseline(const BaselineOptions& options) : options_(options) { options_.validate(); }
   void initialize(const cv::Mat& frame, const Corners& corners) override;
   TrackStep track(const cv::Mat& frame) override;
   double initializeMs() const override { return init_ms_; }

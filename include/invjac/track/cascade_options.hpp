@@ -10,6 +10,8 @@ struct CascadeOptions {
   // level's range (in corner px) leaves the estimate well inside the next
   // level's range.
   double level_exit = 0.2;
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 }  // namespace invjac

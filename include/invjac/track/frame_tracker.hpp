@@ -55,6 +55,8 @@ struct LossOptions {
   double min_inliers = 0.6;
   double min_inside = 0.7;       // share of the template's samples inside the frame
   double min_area_px = 25;       // smaller (or folded) quadrilaterals: lost
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 // How well an estimate matches the template on a frame: robust NCC of the

@@ -27,6 +27,8 @@ struct PhotometricOptions {
   int max_points = 4000;           // template pixels used per level (strided)
   double parameter_tolerance = 1e-8;
   bool robust = false;             // Tukey solves after least squares (see above)
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 class PhotometricAligner {

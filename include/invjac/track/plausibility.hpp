@@ -39,6 +39,8 @@ struct MotionBounds {
   double max_distortion_total = 0.3;
   double max_log_scale_total = 1.0;
   double max_rotation_total = 1.6;
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 // "" when the motion from `previous` (the last good estimate, `frames`

@@ -25,6 +25,8 @@ struct RedetectOptions {
   int coarse_side = 16;
   int peaks = 4;          // places handed to the verified cascade, best first
   double min_score = 0.3;  // coarse NCC below this is not a place worth trying
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 class Redetector {

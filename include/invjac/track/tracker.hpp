@@ -85,12 +85,17 @@ struct TrackOptions {
     o.robust = true;
     return o;
   }();
+
+  // Throws std::invalid_argument naming the bad field (of the nested
+  // structs too).
+  void validate() const;
 };
 
 class Cascade;  // private: one pass of the cascade (src/track/cascade.hpp)
 
 class HyperplaneTracker : public FrameTracker {
  public:
+  // Both throw std::invalid_argument for options that do not validate().
   // Learns its model in initialize().
   HyperplaneTracker(const LearnConfig& learn, const TrackOptions& options = {});
   // Uses a given (e.g. loaded) model; initialize() only places it.
