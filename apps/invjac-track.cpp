@@ -1,14 +1,13 @@
 // invjac-track: track a planar template through a video, an image pattern, a
 // sequence folder or a camera, with the learned hyperplane tracker or a
-// baseline (docs/design.md, "Command lines").
+// baseline (docs/design.md, "Command lines"). The set-up (corners, ground
+// truth, camera, target size, model) is the library's TrackSetup; this file
+// parses the command line and prints.
 #include <CLI/CLI.hpp>
 
-#include <array>
-#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -19,28 +18,49 @@
 #include "cli_checks.hpp"
 #include "track_gui.hpp"
 
-#include "invjac/core/atomic_file.hpp"
+#include "invjac/core/field_names.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/stopwatch.hpp"
-#include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
-#include "invjac/track/track_file.hpp"
-#include "invjac/track/baselines.hpp"
+#include "invjac/scene/sequence.hpp"
+#include "invjac/track/corner_file.hpp"
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/overlay.hpp"
-#include "invjac/track/pose_from_corners.hpp"
-#include "invjac/scene/sequence.hpp"
 #include "invjac/track/run.hpp"
-#include "invjac/track/sequence_defaults.hpp"
 #include "invjac/track/summary_io.hpp"
-#include "invjac/track/tracker.hpp"
+#include "invjac/track/track_setup.hpp"
 
 namespace fs = std::filesystem;
 using namespace invjac;
 
 namespace {
+
+// The library names the fields of its options; this tool's users know them by their flags.
+const FieldNames kFlags = {
+    {"TrackRequest::corners", "--init"},
+    {"TrackRequest::corner_file", "--init-file"},
+    {"TrackRequest::ground_truth_path", "--gt"},
+    {"TrackRequest::camera_path", "--camera"},
+    {"TrackRequest::camera", "--camera"},
+    {"TrackRequest::target_size", "--target-size"},
+    {"TrackRequest::model_path", "--model"},
+    {"TrackRequest::method", "--method"},
+    {"LearnConfig::warp", "--warp"},
+    {"LearnConfig::layout", "--layout"},
+    {"LearnConfig::points", "--points"},
+    {"LearnConfig::normalize", "--no-normalize"},
+    {"LearnConfig::ranges", "--ranges"},
+    {"LearnConfig::samples_per_level", "--samples"},
+    {"LearnConfig::seed", "--seed"},
+    {"LearnConfig::threads", "--threads"},
+    {"TrackOptions::refine", "--refine"},
+    {"TrackOptions::align", "--no-align"},
+    {"TrackOptions::constant_velocity", "--constant-velocity"},
+    {"CascadeOptions::iterations", "--iterations"},
+    {"LossOptions::min_correlation", "--min-correlation"},
+};
 
 std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
   std::vector<double> v;
@@ -56,52 +76,6 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& wha
     }
   }
   return v;
-}
-
-// Corner text as people write it: commas, semicolons or blanks between the
-// numbers ("10,20;30 40 ...") become the x0,y0,... form parseQuad reads.
-std::string cornerText(const std::string& text) {
-  std::string out, token;
-  for (char c : text + " ") {
-    if (c == ',' || c == ';' || std::isspace(static_cast<unsigned char>(c))) {
-      if (!token.empty()) out += (out.empty() ? "" : ",") + token;
-      token.clear();
-    } else {
-      token += c;
-    }
-  }
-  return out;
-}
-
-// --init-file: the first non-blank line holding 8 corner numbers, or a track
-// / ground-truth CSV (its frame-0 row, else its first row).
-Corners cornersFromFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("--init-file " + path + ": cannot open the file");
-  std::string line;
-  while (std::getline(in, line) && cornerText(line).empty()) {
-  }
-  if (cornerText(line).empty()) throw std::runtime_error("--init-file " + path + ": no corners in the file");
-  if (cornerText(line).rfind("frame,", 0) == 0) {
-    const std::vector<TrackRow> rows = readCornerTrack(path);
-    if (rows.empty()) throw std::runtime_error("--init-file " + path + ": the track has no rows");
-    if (const auto first = firstFrameCorners(rows)) return *first;
-    return rows.front().corners;
-  }
-  std::string text = cornerText(line);
-  // A headerless track row: frame, 8 numbers[, status].
-  std::vector<std::string> fields;
-  std::stringstream ss(text);
-  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
-  if (fields.size() == 10 && (fields[9] == "ok" || fields[9] == "lost")) fields.pop_back();
-  if (fields.size() == 9) fields.erase(fields.begin());
-  text.clear();
-  for (const auto& f : fields) text += (text.empty() ? "" : ",") + f;
-  try {
-    return parseQuad(text);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--init-file " + path + ": " + e.what());
-  }
 }
 
 // Times the wrapped tracker's track() for --show (the loop's own timing
@@ -124,21 +98,20 @@ class TimedTracker : public FrameTracker {
   FrameTracker& t_;
 };
 
+// The options bound straight to the library's structs: their defaults are the structs'.
 struct Args {
-  std::string input, init, init_file, output, gt_path, overlay, warp_name = "homography", camera_path, target_size, model_path,
-      save_model, method = "invjac", layout = "grid", ranges;
-  bool select = false, show = false, refine = false, no_align = false, json = false, no_normalize = false,
-       constant_velocity = false, quiet = false;
-  int points = 400, samples = 0, threads = 0, max_frames = 0, iterations = 4, start_frame = -1;
-  std::uint64_t seed = 1;
-  double min_correlation = 0.75;
-  ExplicitLearnOptions given;  // learning options set on the command line (checked against --model)
+  TrackRequest request;
+  std::string input, init, output, overlay, save_model, target_size, ranges;
+  std::string warp = toString(request.learn.warp), method = toString(request.method),
+              layout = toString(request.learn.layout);
+  bool select = false, show = false, no_align = !request.track.align, json = false,
+       no_normalize = !request.learn.normalize, quiet = false;
+  TrackRunOptions run;
+  int start_frame = -1;
 };
 
-void addOptions(CLI::App& app, Args& a) {
-  // --help shows every default ("=VALUE" after the type).
-  app.option_defaults()->always_capture_default();
-  app.set_version_flag("--version", std::string("invjac-track ") + INVJAC_VERSION);
+void addInputOptions(CLI::App& app, Args& a) {
+  TrackRequest& r = a.request;
   app.add_option("--input", a.input, "video file, image pattern (frames/%04d.png), sequence folder or camera index")
       ->required()
       ->type_name("SOURCE");
@@ -147,7 +120,7 @@ void addOptions(CLI::App& app, Args& a) {
                               "or spaces between them), each x in [-0.5, W-0.5], y in [-0.5, H-0.5] (pixel centres at "
                               "integers); default: the sequence's ground truth")
                    ->type_name("CORNERS");
-  auto* init_file = app.add_option("--init-file", a.init_file,
+  auto* init_file = app.add_option("--init-file", r.corner_file,
                                    "read the corners from a file: a line x0,y0,...,y3 or a track/ground-truth CSV "
                                    "(its first frame's row)")
                         ->type_name("FILE");
@@ -156,66 +129,75 @@ void addOptions(CLI::App& app, Args& a) {
                               "--init string to repeat the run");
   init->excludes(init_file)->excludes(select);
   init_file->excludes(select);
-  app.add_flag("--show", a.show, "live window with the track, status and frame time (needs a display); q/Esc stops "
-                                 "and still writes the outputs");
-  app.add_option("--output", a.output, "track CSV to write ('-' or /dev/stdout: the standard output)")
-      ->required()
+  app.add_option("--gt", r.ground_truth_path, "ground-truth CSV (default for a sequence folder: its groundtruth.csv)")
       ->type_name("FILE");
-  app.add_option("--gt", a.gt_path, "ground-truth CSV (default for a sequence folder: its groundtruth.csv)")
-      ->type_name("FILE");
-  app.add_option("--overlay", a.overlay,
-                 "overlay video (.mp4/.avi/.mkv/.mov, at the input's frame rate) or directory of PNG frames")
-      ->type_name("FILE|DIR");
-  app.add_option("--warp", a.warp_name,
-                 "homography (8 corner displacements) or pose (6-DOF; needs --camera and --target-size)")
-      ->check(CLI::IsMember({"homography", "pose"}))
-      ->type_name("WARP");
-  app.add_option("--camera", a.camera_path,
+  app.add_option("--camera", r.camera_path,
                  "camera.json (pose warp; default for a sequence folder: its camera.json). With a corner track, "
                  "given with or without --target-size: the track file also gets the pose per frame")
       ->type_name("FILE");
   app.add_option("--target-size", a.target_size,
                  "W_M,H_M target size in metres, both > 0 (pose warp; default: the sequence's target.json)")
       ->type_name("W_M,H_M");
-  app.add_option("--model", a.model_path, "load a learned model instead of learning")->type_name("FILE");
-  app.add_option("--save-model", a.save_model, "save the learned model")->type_name("FILE");
-  app.add_option("--method", a.method, "invjac, lk-ceres or ecc")
-      ->check(CLI::IsMember({"invjac", "lk-ceres", "ecc"}))
-      ->type_name("METHOD");
-  app.add_flag("--refine", a.refine, "Ceres photometric refinement after the cascade (homography)");
-  app.add_flag("--no-align", a.no_align, "skip the final inverse-compositional alignment after the cascade");
-  app.add_option("--points", a.points, "sample points on the template, at least 9 (learning holds points x samples doubles, at most 2 GB)")->type_name("N");
-  app.add_option("--layout", a.layout, "grid or gradient sample layout")
-      ->check(CLI::IsMember({"grid", "gradient"}))
-      ->type_name("LAYOUT");
-  app.add_flag("--no-normalize", a.no_normalize, "use raw gray levels (no zero-mean unit-variance normalisation)");
-  std::ostringstream default_ranges;
-  for (double r : LearnConfig{}.ranges) default_ranges << (default_ranges.tellp() > 0 ? "," : "") << r;
-  app.add_option("--ranges", a.ranges,
-                 "cascade ranges as fractions of the template size, each in (0, 1), coarse to fine (default " +
-                     default_ranges.str() + ")")
-      ->type_name("R,...");
-  app.add_option("--samples", a.samples, "learning perturbations per level, >= 0 (0: 3 x points)")->type_name("N");
-  app.add_option("--iterations", a.iterations, "predictor iterations per cascade level, >= 1")->type_name("N");
-  app.add_option("--min-correlation", a.min_correlation, "NCC in [-1, 1] below which a frame is lost")
-      ->type_name("NCC");
-  app.add_flag("--constant-velocity", a.constant_velocity, "start each frame from a constant-velocity prediction");
-  app.add_option("--seed", a.seed, "learning seed, an integer in [0, 2^64-1]")
-      ->check(invjac::cli::nonNegativeInteger())
-      ->type_name("SEED");
-  app.add_option("--threads", a.threads, "learning threads in [0, 1024] (0: all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->type_name("N");
-  app.add_option("--max-frames", a.max_frames, "stop after this many frames, in [0, 10^9] (0: all)")
-      ->check(CLI::Range(0, 1000000000))
-      ->type_name("N");
+  app.add_option("--model", r.model_path, "load a learned model instead of learning")->type_name("FILE");
   app.add_option("--start-frame", a.start_frame,
                  "learn on and track from this frame number, in [0, 10^9] (the file's number for images; default: "
                  "the first)")
       ->check(CLI::Range(0, 1000000000))
       ->type_name("N");
+  app.add_option("--max-frames", a.run.max_frames, "stop after this many frames, in [0, 10^9] (0: all)")
+      ->check(CLI::Range(0, 1000000000))
+      ->type_name("N");
+}
+
+void addOutputOptions(CLI::App& app, Args& a) {
+  app.add_flag("--show", a.show, "live window with the track, status and frame time (needs a display); q/Esc stops "
+                                 "and still writes the outputs");
+  app.add_option("--output", a.output, "track CSV to write ('-' or /dev/stdout: the standard output)")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("--overlay", a.overlay,
+                 "overlay video (.mp4/.avi/.mkv/.mov, at the input's frame rate) or directory of PNG frames")
+      ->type_name("FILE|DIR");
+  app.add_option("--save-model", a.save_model, "save the learned model")->type_name("FILE");
   app.add_flag("--json", a.json, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
+}
+
+void addMethodOptions(CLI::App& app, Args& a) {
+  LearnConfig& l = a.request.learn;
+  TrackOptions& t = a.request.track;
+  app.add_option("--warp", a.warp, "homography (8 corner displacements) or pose (6-DOF; needs --camera and --target-size)")
+      ->check(CLI::IsMember({"homography", "pose"}))
+      ->type_name("WARP");
+  app.add_option("--method", a.method, "invjac, lk-ceres or ecc")
+      ->check(CLI::IsMember(trackMethodNames()))
+      ->type_name("METHOD");
+  app.add_flag("--refine", t.refine, "Ceres photometric refinement after the cascade (homography)");
+  app.add_flag("--no-align", a.no_align, "skip the final inverse-compositional alignment after the cascade");
+  app.add_option("--points", l.points,
+                 "sample points on the template, at least 9 (learning holds points x samples doubles, at most 2 GB)")
+      ->type_name("N");
+  app.add_option("--layout", a.layout, "grid or gradient sample layout")
+      ->check(CLI::IsMember({"grid", "gradient"}))
+      ->type_name("LAYOUT");
+  app.add_flag("--no-normalize", a.no_normalize, "use raw gray levels (no zero-mean unit-variance normalisation)");
+  std::ostringstream default_ranges;
+  for (double r : l.ranges) default_ranges << (default_ranges.tellp() > 0 ? "," : "") << r;
+  app.add_option("--ranges", a.ranges,
+                 "cascade ranges as fractions of the template size, each in (0, 1), coarse to fine (default " +
+                     default_ranges.str() + ")")
+      ->type_name("R,...");
+  app.add_option("--samples", l.samples_per_level, "learning perturbations per level, >= 0 (0: 3 x points)")
+      ->type_name("N");
+  app.add_option("--iterations", t.cascade.iterations, "predictor iterations per cascade level, in [1, 1000]")
+      ->type_name("N");
+  app.add_option("--min-correlation", t.loss.min_correlation, "NCC in [-1, 1] below which a frame is lost")
+      ->type_name("NCC");
+  app.add_flag("--constant-velocity", t.constant_velocity, "start each frame from a constant-velocity prediction");
+  app.add_option("--seed", l.seed, "learning seed, an integer in [0, 2^64-1]")
+      ->check(invjac::cli::nonNegativeInteger())
+      ->type_name("SEED");
+  app.add_option("--threads", l.threads, "learning threads in [0, 1024] (0: all cores)")->type_name("N");
 }
 
 ExplicitLearnOptions givenLearnOptions(const CLI::App& app) {
@@ -229,12 +211,31 @@ ExplicitLearnOptions givenLearnOptions(const CLI::App& app) {
   return given;
 }
 
+// What the flags that are not bound to a field say, in the request.
+void completeRequest(Args& a, const CLI::App& app) {
+  TrackRequest& r = a.request;
+  r.method = trackMethodFromString(a.method);
+  r.learn.warp = warpTypeFromString(a.warp);
+  r.learn.layout = sampleLayoutFromString(a.layout);
+  r.learn.normalize = !a.no_normalize;
+  if (!a.ranges.empty()) r.learn.ranges = parseNumbers(a.ranges, "--ranges");
+  r.learn.progress = !a.quiet;
+  r.track.align = !a.no_align;
+  r.given = givenLearnOptions(app);
+  if (!a.init.empty()) r.corners = parseCorners(a.init);
+  if (!a.target_size.empty()) {
+    const auto v = parseNumbers(a.target_size, "--target-size");
+    if (v.size() != 2) throw std::invalid_argument("--target-size expects W_M,H_M");
+    r.target_size = {v[0], v[1]};
+  }
+  if (r.method != TrackMethod::Hyperplane && !a.save_model.empty())
+    throw std::invalid_argument("--model, --save-model and --refine apply to --method invjac only");
+  r.validate();
+}
+
 // Fail before learning rather than when the track is written: every output
 // checked (path, directory, extension) and none of them an input.
 void checkArgs(const Args& a, const CLI::App& app) {
-  // CLI11's range checks let NaN through.
-  if (!(a.min_correlation >= -1 && a.min_correlation <= 1))
-    throw std::invalid_argument("--min-correlation must be in [-1, 1]");
   if (a.select) gui::requireDisplay("--select");
   if (a.show) gui::requireDisplay("--show");
   checkOutputFile("--output", a.output);
@@ -255,10 +256,11 @@ void checkArgs(const Args& a, const CLI::App& app) {
   } else {
     plan.input("input video", a.input);
   }
-  plan.input("ground truth (--gt)", a.gt_path);
-  plan.input("corner file (--init-file)", a.init_file);
-  plan.input("camera file (--camera)", a.camera_path);
-  plan.input("model (--model)", a.model_path);
+  const TrackRequest& r = a.request;
+  plan.input("ground truth (--gt)", r.ground_truth_path);
+  plan.input("corner file (--init-file)", r.corner_file);
+  plan.input("camera file (--camera)", r.camera_path);
+  plan.input("model (--model)", r.model_path);
   plan.output("--output", a.output);
   plan.output("--overlay", a.overlay);
   plan.output("--save-model", a.save_model);
@@ -289,114 +291,6 @@ Corners selectedCorners(const std::string& input, int start_frame) {
   return c;
 }
 
-Corners initialCorners(const Args& a, const std::optional<Corners>& selected,
-                       const std::optional<std::vector<TrackRow>>& gt, int first_frame) {
-  if (selected) return *selected;
-  if (!a.init_file.empty()) return cornersFromFile(a.init_file);
-  if (!a.init.empty()) return parseQuad(cornerText(a.init));
-  if (gt)
-    if (const auto first = firstFrameCorners(*gt, first_frame)) return *first;
-  throw std::invalid_argument("--init is required (no ground truth row for frame " + std::to_string(first_frame) +
-                              " to take the initial corners from)");
-}
-
-// The ground truth: --gt, else the sequence folder's. A broken default file
-// does not stop a run given --init (a warning says it is not used).
-std::optional<std::vector<TrackRow>> groundTruth(const Args& a, const std::string& folder) {
-  const std::string path = a.gt_path.empty() ? sequenceGroundTruthPath(folder) : a.gt_path;
-  if (path.empty()) return std::nullopt;
-  try {
-    return readCornerTrack(path);
-  } catch (const std::exception& e) {
-    if (!a.gt_path.empty() || (a.init.empty() && a.init_file.empty() && !a.select)) throw;
-    std::fprintf(stderr, "invjac-track: warning: %s; tracking from --init without ground truth\n", e.what());
-    return std::nullopt;
-  }
-}
-
-// Camera and target size, from the options or the sequence folder; `what`
-// names the feature that needs them in the error messages.
-std::pair<PinholeCamera, std::array<double, 2>> poseGeometry(const Args& a, const std::string& folder,
-                                                             const cv::Size& frame_size, const std::string& what) {
-  const std::string camera_path = a.camera_path.empty() ? sequenceCameraPath(folder) : a.camera_path;
-  if (camera_path.empty()) throw std::invalid_argument(what + " needs --camera camera.json");
-  const PinholeCamera camera = loadCameraJson(camera_path);
-  // Intrinsics are in pixels of one image size: another size would be used silently wrong.
-  if (camera.width != frame_size.width || camera.height != frame_size.height)
-    throw std::invalid_argument(camera_path + ": the camera is " + std::to_string(camera.width) + "x" +
-                                std::to_string(camera.height) + " but the frames are " +
-                                std::to_string(frame_size.width) + "x" + std::to_string(frame_size.height) +
-                                "; calibrate at the frames' size or scale the intrinsics");
-  std::array<double, 2> wh{};
-  if (!a.target_size.empty()) {
-    const auto v = parseNumbers(a.target_size, "--target-size");
-    if (v.size() != 2) throw std::invalid_argument("--target-size expects W_M,H_M");
-    wh = {v[0], v[1]};
-  } else if (const auto from_folder = sequenceTargetSize(folder)) {
-    wh = *from_folder;
-  } else {
-    throw std::invalid_argument(what + " needs --target-size W_M,H_M");
-  }
-  return {camera, wh};
-}
-
-// The pose warp's camera and target size.
-void setPoseGeometry(const Args& a, const std::string& folder, const cv::Size& frame_size, LearnConfig& learn) {
-  if (a.method != "invjac") throw std::invalid_argument("--warp pose is available with --method invjac only");
-  const auto [camera, wh] = poseGeometry(a, folder, frame_size, "--warp pose");
-  learn.camera = camera;
-  learn.target_width_m = wh[0];
-  learn.target_height_m = wh[1];
-}
-
-// A corner track (homography warp or a baseline) writes the pose per frame
-// when --camera or --target-size is given (the other may come from the
-// sequence folder).
-std::optional<CornerPoseEstimator> poseOutput(const Args& a, const std::string& folder, const cv::Size& frame_size) {
-  if (a.warp_name == "pose" || (a.camera_path.empty() && a.target_size.empty())) return std::nullopt;
-  const auto [camera, wh] = poseGeometry(a, folder, frame_size, "the pose output");
-  return CornerPoseEstimator(camera, wh[0], wh[1]);
-}
-
-LearnConfig learnConfig(const Args& a, const std::string& folder, const cv::Size& frame_size) {
-  LearnConfig learn;
-  learn.warp = warpTypeFromString(a.warp_name);
-  learn.layout = sampleLayoutFromString(a.layout);
-  learn.points = a.points;
-  learn.normalize = !a.no_normalize;
-  if (!a.ranges.empty()) learn.ranges = parseNumbers(a.ranges, "--ranges");
-  learn.samples_per_level = a.samples;
-  learn.seed = a.seed;
-  learn.threads = a.threads;
-  learn.progress = !a.quiet;
-  if (learn.warp == WarpType::Pose) setPoseGeometry(a, folder, frame_size, learn);
-  if (a.method != "invjac" && (!a.model_path.empty() || !a.save_model.empty() || a.refine))
-    throw std::invalid_argument("--model, --save-model and --refine apply to --method invjac only");
-  return learn;
-}
-
-// The hyperplane tracker, learned here or loaded from --model.
-std::unique_ptr<HyperplaneTracker> hyperplaneTracker(const Args& a, const LearnConfig& learn) {
-  TrackOptions topts;
-  topts.refine = a.refine;
-  topts.align = !a.no_align;
-  topts.constant_velocity = a.constant_velocity;
-  topts.cascade.iterations = a.iterations;
-  topts.loss.min_correlation = a.min_correlation;
-  if (a.model_path.empty()) return std::make_unique<HyperplaneTracker>(learn, topts);
-  TrackerModel model = loadTrackerModel(a.model_path);
-  const ModelFit fit = checkModelFits(model, learn, a.given);
-  if (!fit.ok()) throw std::invalid_argument("--model " + a.model_path + ": " + fit.message);
-  return std::make_unique<HyperplaneTracker>(std::move(model), topts);
-}
-
-std::unique_ptr<FrameTracker> baselineTracker(const Args& a) {
-  BaselineOptions b;
-  b.loss.min_correlation = a.min_correlation;
-  if (a.method == "ecc") return std::make_unique<EccTracker>(b);
-  return std::make_unique<LucasKanadeTracker>(b);
-}
-
 void printSummary(std::FILE* out, const TrackSummary& s, const std::string& output) {
   std::fprintf(out, "method %s: %d frames, %d lost", s.method.c_str(), s.frames, s.lost_frames);
   if (s.first_lost_frame >= 0) std::fprintf(out, " (first at frame %d)", s.first_lost_frame);
@@ -415,46 +309,28 @@ void printSummary(std::FILE* out, const TrackSummary& s, const std::string& outp
     std::fprintf(out, "track written to %s\n", isStdoutPath(output) ? "the standard output" : output.c_str());
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"Track a planar template with learned inverse Jacobians (hyperplane tracker) or a baseline."};
-  Args a;
-  addOptions(app, a);
-  CLI11_PARSE(app, argc, argv);
-  a.given = givenLearnOptions(app);
-  if (a.quiet) Progress::setEnabled(false);
-  checkArgs(a, app);
+// What a run did, for printing.
+struct Outcome {
+  TrackSummary summary;
+  std::vector<TrackRow> rows;
+  bool stopped_by_user = false;
+};
 
-  std::optional<Corners> selected;
-  if (a.select) selected = selectedCorners(a.input, a.start_frame);
-  FrameSource source(a.input, a.start_frame);
-  const std::string folder = source.sequenceFolder();
-  const std::optional<std::vector<TrackRow>> gt = groundTruth(a, folder);
-  const Corners init_corners = initialCorners(a, selected, gt, source.firstIndex());
-  const LearnConfig learn = learnConfig(a, folder, source.size());
-  const std::optional<CornerPoseEstimator> pose_output = poseOutput(a, folder, source.size());
-
-  std::unique_ptr<FrameTracker> inner;
-  HyperplaneTracker* hyper = nullptr;
-  if (a.method == "invjac") {
-    auto h = hyperplaneTracker(a, learn);
-    hyper = h.get();
-    inner = std::move(h);
-  } else {
-    inner = baselineTracker(a);
-  }
+// The tracking loop with the overlay, the live window and --save-model.
+Outcome track(const Args& a, FrameSource& source, const TrackSetup& setup) {
+  const std::unique_ptr<FrameTracker> inner = setup.makeTracker();
+  const auto* hyper = dynamic_cast<const HyperplaneTracker*>(inner.get());
   TimedTracker tracker(*inner);
   std::unique_ptr<gui::LiveView> live;
   if (a.show) live = std::make_unique<gui::LiveView>();
-  bool stopped_by_user = false;
-
+  Outcome o;
   // Opened at the first tracked frame, so a run that fails at initialisation
   // (bad corners, textureless template) leaves no overlay behind.
   std::unique_ptr<OverlayWriter> overlay_writer;
-  TrackRunOptions ropts;
+  TrackRunOptions ropts = a.run;
   ropts.output = a.output;
-  ropts.max_frames = a.max_frames;
   ropts.progress = !a.quiet;
-  ropts.pose = pose_output ? &*pose_output : nullptr;
+  ropts.pose = setup.cornerPose() ? &*setup.cornerPose() : nullptr;
   bool saved = false;
   ropts.on_frame = [&](const cv::Mat& frame, const TrackRow& row, const TrackRow* g) {
     if (!saved && hyper && !a.save_model.empty()) {  // right after learning, before any tracking
@@ -465,64 +341,91 @@ int run(int argc, char** argv) {
     if (!a.overlay.empty() && !overlay_writer)
       overlay_writer = std::make_unique<OverlayWriter>(a.overlay, source.fps() > 0 ? source.fps() : 30.0);
     if (overlay_writer) overlay_writer->write(frame, row, g);
-    if (live && !stopped_by_user && !live->update(frame, row, g, row.frame == 0 ? 0.0 : tracker.last_ms)) {
+    if (live && !o.stopped_by_user && !live->update(frame, row, g, row.frame == 0 ? 0.0 : tracker.last_ms)) {
       // q/Esc: the loop stops as on Ctrl-C and writes the frames so far.
-      stopped_by_user = true;
+      o.stopped_by_user = true;
       requestInterrupt(SIGINT);
     }
   };
-  TrackSummary s;
-  std::vector<TrackRow> rows;
+  const auto& gt = setup.groundTruth();
   try {
-    s = runTracking(source, tracker, init_corners, gt ? &*gt : nullptr, ropts, &rows);
+    o.summary = runTracking(source, tracker, setup.initialCorners(), gt ? &*gt : nullptr, ropts, &o.rows);
   } catch (const Interrupted& e) {
     // Stopped while learning: no track and no overlay, but the summary (and
     // --json) still says what happened, as `timeout -s INT` users expect.
     std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
     overlay_writer.reset();
-    s.method = tracker.method();
-    s.interrupted = true;
-    s.has_gt = gt.has_value();
+    o.summary.method = tracker.method();
+    o.summary.interrupted = true;
+    o.summary.has_gt = gt.has_value();
   }
   live.reset();
-  if (stopped_by_user) {
+  if (o.stopped_by_user) {
     clearInterrupt();
-    s.interrupted = false;
-    std::fprintf(stderr, "invjac-track: stopped from the window after %d frames\n", s.frames);
+    o.summary.interrupted = false;
+    std::fprintf(stderr, "invjac-track: stopped from the window after %d frames\n", o.summary.frames);
   }
   if (overlay_writer) overlay_writer->finish();  // the video replaces the previous one only now
+  return o;
+}
+
+// The summary, the pose error against poses.csv and the --json object.
+void printOutcome(const Args& a, const TrackSetup& setup, const std::string& folder, const Outcome& o) {
   // A pose track of a sequence folder with poses.csv: its pose error.
   std::optional<PoseTrackError> pose_error;
-  if (pose_output && !rows.empty() && !folder.empty() && fs::exists(fs::path(folder) / "poses.csv"))
-    pose_error = comparePoses(rows, readPosesCsv((fs::path(folder) / "poses.csv").string()));
-
+  if (setup.cornerPose() && !o.rows.empty() && !folder.empty() && fs::exists(fs::path(folder) / "poses.csv"))
+    pose_error = comparePoses(o.rows, readPosesCsv((fs::path(folder) / "poses.csv").string()));
   // With the track on the standard output, everything else goes to stderr.
   std::FILE* out = isStdoutPath(a.output) ? stderr : stdout;
-  printSummary(out, s, a.output);
+  printSummary(out, o.summary, a.output);
   if (pose_error)
     std::fprintf(out,
                  "pose error (poses.csv): translation mean %.4f m, max %.4f m; rotation mean %.3f deg, max %.3f deg; "
                  "%d frames without a pose\n",
                  pose_error->translation_mean_m, pose_error->translation_max_m, pose_error->rotation_mean_deg,
                  pose_error->rotation_max_deg, pose_error->without_pose);
-  if (a.json) {
-    nlohmann::json j = toJson(s);
-    j["warp"] = a.warp_name;
-    j["refine"] = a.refine;
-    if (a.show) j["stopped_by_user"] = stopped_by_user;
-    j["pose_columns"] = pose_output.has_value();
-    if (pose_error) {
-      j["pose_error_translation_mean_m"] = pose_error->translation_mean_m;
-      j["pose_error_translation_max_m"] = pose_error->translation_max_m;
-      j["pose_error_rotation_mean_deg"] = pose_error->rotation_mean_deg;
-      j["pose_error_rotation_max_deg"] = pose_error->rotation_max_deg;
-      j["frames_without_pose"] = pose_error->without_pose;
-    }
-    std::fprintf(out, "%s\n", j.dump(2).c_str());
+  if (!a.json) return;
+  nlohmann::json j = toJson(o.summary);
+  j["warp"] = a.warp;
+  j["refine"] = a.request.track.refine;
+  if (a.show) j["stopped_by_user"] = o.stopped_by_user;
+  j["pose_columns"] = setup.cornerPose().has_value();
+  if (pose_error) {
+    j["pose_error_translation_mean_m"] = pose_error->translation_mean_m;
+    j["pose_error_translation_max_m"] = pose_error->translation_max_m;
+    j["pose_error_rotation_mean_deg"] = pose_error->rotation_mean_deg;
+    j["pose_error_rotation_max_deg"] = pose_error->rotation_max_deg;
+    j["frames_without_pose"] = pose_error->without_pose;
   }
-  if (s.interrupted) {
-    if (s.frames > 0)
-      std::fprintf(stderr, "invjac-track: interrupted after %d frames; %s holds them\n", s.frames, a.output.c_str());
+  std::fprintf(out, "%s\n", j.dump(2).c_str());
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Track a planar template with learned inverse Jacobians (hyperplane tracker) or a baseline."};
+  // --help shows every default ("=VALUE" after the type).
+  app.option_defaults()->always_capture_default();
+  app.set_version_flag("--version", std::string("invjac-track ") + INVJAC_VERSION);
+  Args a;
+  addInputOptions(app, a);
+  addOutputOptions(app, a);
+  addMethodOptions(app, a);
+  CLI11_PARSE(app, argc, argv);
+  if (a.quiet) Progress::setEnabled(false);
+  completeRequest(a, app);
+  checkArgs(a, app);
+
+  if (a.select) a.request.corners = selectedCorners(a.input, a.start_frame);
+  FrameSource source(a.input, a.start_frame);
+  const std::string folder = source.sequenceFolder();
+  const TrackSetup setup(a.request, folder, source.size(), source.firstIndex());
+  for (const std::string& w : setup.warnings())
+    std::fprintf(stderr, "invjac-track: warning: %s\n", renameFields(w, kFlags).c_str());
+  const Outcome o = track(a, source, setup);
+  printOutcome(a, setup, folder, o);
+  if (o.summary.interrupted) {
+    if (o.summary.frames > 0)
+      std::fprintf(stderr, "invjac-track: interrupted after %d frames; %s holds them\n", o.summary.frames,
+                   a.output.c_str());
     return interruptExitCode();
   }
   return 0;
@@ -538,7 +441,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
     return interruptExitCode();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "invjac-track: error: %s\n", e.what());
+    std::fprintf(stderr, "invjac-track: error: %s\n", renameFields(e.what(), kFlags).c_str());
     return 1;
   }
 }

@@ -1,5 +1,5 @@
-// invjac.Tracker: the hyperplane tracker on NumPy frames, the same
-// HyperplaneTracker invjac-track drives (so the same corners frame by frame).
+// invjac.Tracker: the hyperplane tracker on NumPy frames, set up by the same
+// TrackSetup as invjac-track (so the same corners and poses frame by frame).
 #include <pybind11/stl.h>
 
 #include <memory>
@@ -8,18 +8,48 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "invjac/core/field_names.hpp"
 #include "invjac/core/interrupt.hpp"
-#include "invjac/core/stopwatch.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/track_file.hpp"
-#include "invjac/track/tracker.hpp"
-#include "invjac/track/warp.hpp"
+#include "invjac/track/track_setup.hpp"
 
 namespace invjac::python {
 
 namespace {
+
+// The library names the fields of its options; Python users know them by the keywords.
+const FieldNames kKeywords = {
+    {"TrackRequest::corners", "corners"},
+    {"TrackRequest::camera_path", "camera"},
+    {"TrackRequest::camera", "camera"},
+    {"TrackRequest::target_size", "target_size"},
+    {"TrackRequest::model_path", "path"},
+    {"LearnConfig::warp", "warp"},
+    {"LearnConfig::layout", "layout"},
+    {"LearnConfig::points", "points"},
+    {"LearnConfig::normalize", "normalize"},
+    {"LearnConfig::ranges", "ranges"},
+    {"LearnConfig::samples_per_level", "samples"},
+    {"LearnConfig::seed", "seed"},
+    {"LearnConfig::threads", "threads"},
+    {"TrackOptions::refine", "refine"},
+    {"TrackOptions::constant_velocity", "constant_velocity"},
+    {"CascadeOptions::iterations", "iterations"},
+    {"LossOptions::min_correlation", "min_correlation"},
+};
+
+// Runs `f`, the library's std::invalid_argument raised as ValueError with the keywords' names.
+template <typename F>
+auto withKeywords(F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(renameFields(e.what(), kKeywords));
+  }
+}
 
 struct TrackResult {
   py::array_t<double> corners;
@@ -29,25 +59,6 @@ struct TrackResult {
   std::string reason;
   py::object pose = py::none();  // 4 x 4 cMo when the tracker knows the camera and the target size
   std::string status() const { return ok ? "ok" : "lost"; }
-};
-
-struct TrackingOptions {
-  bool refine = false, constant_velocity = false;
-  int iterations = 4;
-  double min_correlation = 0.75;
-
-  TrackOptions toTrackOptions() const {
-    // The same ranges invjac-track enforces (NaN fails both comparisons).
-    if (!(min_correlation >= -1 && min_correlation <= 1))
-      throw py::value_error("min_correlation must be in [-1, 1]");
-    if (iterations < 1 || iterations > 1000) throw py::value_error("iterations must be in [1, 1000]");
-    TrackOptions t;
-    t.refine = refine;
-    t.constant_velocity = constant_velocity;
-    t.cascade.iterations = iterations;
-    t.loss.min_correlation = min_correlation;
-    return t;
-  }
 };
 
 PinholeCamera cameraFrom(const py::object& camera) {
@@ -61,10 +72,31 @@ PinholeCamera cameraFrom(const py::object& camera) {
   return camera.cast<PinholeCamera>();
 }
 
+// The keywords every Tracker takes: what to track with, camera and target size.
+void setGeometry(TrackRequest& r, const py::object& camera, const py::object& target_size) {
+  if (!camera.is_none()) r.camera = cameraFrom(camera);
+  if (!target_size.is_none()) {
+    const Eigen::VectorXd v = toVector(target_size, "target_size");
+    if (v.size() != 2) throw py::value_error("target_size: expected (width_m, height_m)");
+    r.target_size = std::array<double, 2>{v(0), v(1)};
+  }
+}
+
+void setTracking(TrackRequest& r, bool refine, int iterations, double min_correlation, bool constant_velocity) {
+  r.track.refine = refine;
+  r.track.cascade.iterations = iterations;
+  r.track.loss.min_correlation = min_correlation;
+  r.track.constant_velocity = constant_velocity;
+}
+
 class Tracker {
  public:
-  Tracker(std::unique_ptr<HyperplaneTracker> t, std::optional<PinholeCamera> camera, std::optional<std::array<double, 2>> size)
-      : tracker_(std::move(t)), camera_(camera), size_(size) {}
+  explicit Tracker(TrackRequest request) : request_(std::move(request)) {
+    withKeywords([&] {
+      request_.validate();
+      return 0;
+    });
+  }
 
   void initialize(const py::object& frame, const py::object& corners) {
     py::object keep;
@@ -74,12 +106,16 @@ class Tracker {
     try {
       py::gil_scoped_release release;  // learning runs on the library's threads
       std::lock_guard<std::mutex> lock(mutex_);
-      tracker_->initialize(gray, c);
-      initialized_ = true;
-      const TrackerModel& m = tracker_->model();
-      if (camera_ && size_ && m.config.warp == WarpType::Homography)
-        corner_pose_ = std::make_unique<PoseWarp>(m.config.template_width, m.config.template_height, *camera_,
-                                                  (*size_)[0], (*size_)[1]);
+      withKeywords([&] {
+        // Set up on the first frame; later ones place the same tracker again.
+        if (!session_) {
+          TrackRequest r = request_;
+          r.corners = c;
+          session_ = std::make_unique<TrackSession>(TrackSetup(std::move(r), "", gray.size()));
+        }
+        session_->initialize(gray, c);
+        return 0;
+      });
     } catch (const Interrupted&) {
       call.raiseIfInterrupted();
       throw;
@@ -89,73 +125,45 @@ class Tracker {
   TrackResult track(const py::object& frame) {
     py::object keep;
     const cv::Mat gray = grayImage(frame, keep, "frame");
-    TrackStep step;
-    double ms = 0;
-    std::optional<Pose> pose;
+    TrackSession::Step step;
     {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
-      if (!initialized_) throw std::logic_error("tracker: initialize(frame, corners) before track()");
-      const Stopwatch watch;
-      step = tracker_->track(gray);
-      ms = watch.ms();
-      pose = poseOf(step);
+      if (!initialized()) throw std::logic_error("tracker: initialize(frame, corners) before track()");
+      step = withKeywords([&] { return session_->track(gray); });
     }
     TrackResult r;
-    r.corners = toArray(step.corners);
-    r.ok = step.ok;
-    r.correlation = step.correlation;
-    r.ms = ms;
-    r.iterations = step.iterations;
-    r.reason = step.reason;
-    if (pose) r.pose = toArray(*pose);
+    r.corners = toArray(step.track.corners);
+    r.ok = step.track.ok;
+    r.correlation = step.track.correlation;
+    r.ms = step.ms;
+    r.iterations = step.track.iterations;
+    r.reason = step.track.reason;
+    if (step.cMo) r.pose = toArray(*step.cMo);
     return r;
   }
 
   void save(const std::string& path) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!initialized_) throw std::logic_error("tracker: nothing learned yet");
+    if (!initialized()) throw std::logic_error("tracker: nothing learned yet");
     try {
-      saveTrackerModel(path, tracker_->model());
+      saveTrackerModel(path, model());
     } catch (const std::runtime_error& e) {
       raiseOSError(e.what());
     }
   }
 
   const TrackerModel& model() const {
-    if (!initialized_) throw std::logic_error("tracker: no model before initialize()");
-    return tracker_->model();
+    if (!initialized()) throw std::logic_error("tracker: no model before initialize()");
+    return session_->hyperplane()->model();
   }
-  bool initialized() const { return initialized_; }
+  bool initialized() const { return session_ && session_->initialized(); }
 
  private:
-  // The pose warp tracks the pose itself; a homography track gets its pose
-  // from the corners (planar PnP) when the camera and target size are known.
-  std::optional<Pose> poseOf(const TrackStep& step) const {
-    if (tracker_->model().config.warp == WarpType::Pose) return tracker_->state().cMo;
-    if (!corner_pose_) return std::nullopt;
-    try {
-      return corner_pose_->fromCorners(step.corners).cMo;
-    } catch (const std::invalid_argument&) {
-      return std::nullopt;  // no pose puts these corners in front of the camera
-    }
-  }
-
-  std::unique_ptr<HyperplaneTracker> tracker_;
-  std::optional<PinholeCamera> camera_;
-  std::optional<std::array<double, 2>> size_;
-  std::unique_ptr<PoseWarp> corner_pose_;
-  bool initialized_ = false;
+  TrackRequest request_;
+  std::unique_ptr<TrackSession> session_;
   std::mutex mutex_;
 };
-
-std::optional<std::array<double, 2>> targetSize(const py::object& size) {
-  if (size.is_none()) return std::nullopt;
-  const Eigen::VectorXd v = toVector(size, "target_size");
-  if (v.size() != 2 || !(v(0) > 0) || !(v(1) > 0) || !v.allFinite())
-    throw py::value_error("target_size: expected (width_m, height_m), two positive finite numbers");
-  return std::array<double, 2>{v(0), v(1)};
-}
 
 std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::object& corners, int points,
                                         const std::string& warp, bool refine, const std::string& layout, bool normalize,
@@ -163,30 +171,20 @@ std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::objec
                                         std::uint64_t seed, int threads, int iterations, double min_correlation,
                                         bool constant_velocity, const py::object& camera, const py::object& target_size,
                                         bool progress) {
-  LearnConfig learn;
+  TrackRequest r;
+  LearnConfig& learn = r.learn;
   learn.warp = warpTypeFromString(warp);
   learn.layout = sampleLayoutFromString(layout);
   learn.points = points;
   learn.normalize = normalize;
   if (ranges) learn.ranges = *ranges;
-  if (samples < 0) throw py::value_error("samples must be >= 0 (0: 3 x points)");
   learn.samples_per_level = samples;
   learn.seed = seed;
-  if (threads < 0 || threads > 1024) throw py::value_error("threads must be in [0, 1024] (0: all cores)");
   learn.threads = threads;
   learn.progress = progress;
-  std::optional<PinholeCamera> cam;
-  if (!camera.is_none()) cam = cameraFrom(camera);
-  const auto size = targetSize(target_size);
-  if (learn.warp == WarpType::Pose) {
-    if (!cam || !size) throw py::value_error("warp='pose' needs camera= and target_size=(width_m, height_m)");
-    learn.camera = *cam;
-    learn.target_width_m = (*size)[0];
-    learn.target_height_m = (*size)[1];
-  }
-  learn.validate();
-  const TrackingOptions o{refine, constant_velocity, iterations, min_correlation};
-  auto t = std::make_unique<Tracker>(std::make_unique<HyperplaneTracker>(learn, o.toTrackOptions()), cam, size);
+  setTracking(r, refine, iterations, min_correlation, constant_velocity);
+  setGeometry(r, camera, target_size);
+  auto t = std::make_unique<Tracker>(std::move(r));
   t->initialize(frame, corners);
   return t;
 }
@@ -194,30 +192,28 @@ std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::objec
 std::unique_ptr<Tracker> loadedTracker(const std::string& path, const py::object& frame, const py::object& corners,
                                        bool refine, int iterations, double min_correlation, bool constant_velocity,
                                        const py::object& camera, const py::object& target_size) {
-  TrackerModel model;
+  TrackRequest r;
   try {
     py::gil_scoped_release release;
-    model = loadTrackerModel(path);
+    r.model = std::make_shared<const TrackerModel>(loadTrackerModel(path));
   } catch (const std::runtime_error& e) {
     raiseReadError(path, e.what());
   }
-  std::optional<PinholeCamera> cam;
-  if (!camera.is_none()) cam = cameraFrom(camera);
-  auto size = targetSize(target_size);
-  if (model.config.warp == WarpType::Pose) {
-    LearnConfig requested = model.config;
-    if (cam) requested.camera = *cam;
-    if (size) requested.target_width_m = (*size)[0], requested.target_height_m = (*size)[1];
-    const ModelFit fit = checkModelFits(model, requested);
-    if (!fit.ok()) throw py::value_error(path + ": " + fit.message);
+  r.model_path = path;
+  // The model says how it was learned; a pose model keeps its camera and
+  // target size unless others are given (they must then be the same).
+  r.learn = r.model->config;
+  setTracking(r, refine, iterations, min_correlation, constant_velocity);
+  setGeometry(r, camera, target_size);
+  if (r.learn.warp == WarpType::Pose) {
+    if (!r.camera) r.camera = r.learn.camera;
+    if (!r.target_size) r.target_size = std::array<double, 2>{r.learn.target_width_m, r.learn.target_height_m};
   }
-  const TrackingOptions o{refine, constant_velocity, iterations, min_correlation};
-  auto t = std::make_unique<Tracker>(std::make_unique<HyperplaneTracker>(std::move(model), o.toTrackOptions()), cam, size);
+  auto t = std::make_unique<Tracker>(std::move(r));
   if (frame.is_none() != corners.is_none()) throw py::value_error("give both frame and corners, or neither");
   if (!frame.is_none()) t->initialize(frame, corners);
   return t;
 }
-
 // Frames of a video, image pattern, sequence folder or camera, as invjac-track reads them.
 class Frames {
  public:
@@ -273,6 +269,9 @@ py::tuple readTrack(const std::string& path) {
 }  // namespace
 
 void bindTrack(py::module_& m) {
+  // The keywords' defaults are the library's.
+  const LearnConfig learn;
+  const TrackOptions track;
   py::class_<TrackResult>(m, "TrackResult", "The outcome of Tracker.track() on one frame.")
       .def_readonly("corners", &TrackResult::corners, "4 x 2 corners TL, TR, BR, BL (the last good ones when lost)")
       .def_property_readonly("status", &TrackResult::status, "'ok' or 'lost'")
@@ -291,23 +290,27 @@ void bindTrack(py::module_& m) {
   py::class_<Tracker>(m, "Tracker",
                       "Hyperplane template tracker (learned J⊕ cascade). Tracker(frame, corners, ...) learns on "
                       "the frame; Tracker.load(path) reads a model saved by save() or invjac-track --save-model.")
-      .def(py::init(&learnedTracker), py::arg("frame"), py::arg("corners"), py::arg("points") = 400,
-           py::arg("warp") = "homography", py::arg("refine") = false, py::arg("layout") = "grid",
-           py::arg("normalize") = true, py::arg("ranges") = py::none(), py::arg("samples") = 0,
-           py::arg("seed") = 1, py::arg("threads") = 0, py::arg("iterations") = 4,
-           py::arg("min_correlation") = 0.75, py::arg("constant_velocity") = false, py::arg("camera") = py::none(),
-           py::arg("target_size") = py::none(), py::arg("progress") = false,
+      .def(py::init(&learnedTracker), py::arg("frame"), py::arg("corners"), py::arg("points") = learn.points,
+           py::arg("warp") = toString(learn.warp), py::arg("refine") = track.refine,
+           py::arg("layout") = toString(learn.layout), py::arg("normalize") = learn.normalize,
+           py::arg("ranges") = py::none(), py::arg("samples") = learn.samples_per_level, py::arg("seed") = learn.seed,
+           py::arg("threads") = learn.threads, py::arg("iterations") = track.cascade.iterations,
+           py::arg("min_correlation") = track.loss.min_correlation,
+           py::arg("constant_velocity") = track.constant_velocity, py::arg("camera") = py::none(),
+           py::arg("target_size") = py::none(), py::arg("progress") = learn.progress,
            "Learns on `frame` (uint8 gray or BGR) inside `corners` (4 x 2, TL, TR, BR, BL). warp is 'homography' "
            "or 'pose' (needs camera= (Camera or camera.json path) and target_size=(w_m, h_m)); with a camera and "
            "target size every TrackResult carries the pose.")
       .def_static("load", &loadedTracker, py::arg("path"), py::arg("frame") = py::none(),
-                  py::arg("corners") = py::none(), py::arg("refine") = false, py::arg("iterations") = 4,
-                  py::arg("min_correlation") = 0.75, py::arg("constant_velocity") = false,
-                  py::arg("camera") = py::none(), py::arg("target_size") = py::none(),
+                  py::arg("corners") = py::none(), py::arg("refine") = track.refine,
+                  py::arg("iterations") = track.cascade.iterations,
+                  py::arg("min_correlation") = track.loss.min_correlation,
+                  py::arg("constant_velocity") = track.constant_velocity, py::arg("camera") = py::none(),
+                  py::arg("target_size") = py::none(),
                   "Loads a model file; with frame and corners it is placed at once, otherwise call initialize().")
       .def("initialize", &Tracker::initialize, py::arg("frame"), py::arg("corners"),
            "Places the tracker on a frame (a learned tracker learns again there; a loaded one only places its model).")
-      .def("track", &Tracker::track, py::arg("frame"), "Tracks the next frame from the previous estimate.")
+      .def("track", &Tracker::track, py::arg("frame"), "Tracks the next frame from the previous estimate; a frame of another size than the first is a ValueError.")
       .def("save", &Tracker::save, py::arg("path"), "Writes the learned model (atomically).")
       .def_property_readonly("warp", [](const Tracker& t) { return toString(t.model().config.warp); })
       .def_property_readonly("points", [](const Tracker& t) { return t.model().points.size(); }, "sample points on the template")

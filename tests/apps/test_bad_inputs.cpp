@@ -283,10 +283,10 @@ const std::vector<BadInput>& table() {
       // invjac-track: absurd options.
       {"track_points_too_few", T, track({"--points", "4"}), "points must be at least 9", "@/out.csv"},
       {"track_points_absurd", T, track({"--points", "100000000"}), "GB to learn", "@/out.csv"},
-      {"track_samples_negative", T, track({"--samples", "-1"}), "samples_per_level must be >= 0", "@/out.csv"},
+      {"track_samples_negative", T, track({"--samples", "-1"}), "--samples must be >= 0", "@/out.csv"},
       {"track_ranges_nan", T, track({"--ranges", "nan"}), "cascade ranges must lie in (0, 1)", "@/out.csv"},
       {"track_ranges_above_one", T, track({"--ranges", "0.3,1.5"}), "cascade ranges must lie in (0, 1)", "@/out.csv"},
-      {"track_iterations_zero", T, track({"--iterations", "0"}), "iterations per level must be >= 1", "@/out.csv"},
+      {"track_iterations_zero", T, track({"--iterations", "0"}), "--iterations must be in [1, 1000], got 0", "@/out.csv"},
       {"track_min_correlation_nan", T, track({"--min-correlation", "nan"}), "--min-correlation must be in", "@/out.csv"},
       {"track_threads_negative", T, track({"--threads", "-2"}, "@/seq"), "--threads", "@/out.csv"},
       {"track_max_frames_negative", T, track({"--max-frames", "-1"}), "--max-frames", "@/out.csv"},

@@ -112,6 +112,49 @@ def test_pose_output_with_camera_and_target_size():
             assert np.linalg.norm(r.pose[:3, 3] - true[:3, 3]) < 0.01  # metres, target at ~1.8 m
 
 
+def test_same_corners_and_poses_as_invjac_track_with_a_camera(tmp_path):
+    # One set-up for both: the pose of the corners from planar PnP with the
+    # previous pose breaking IPPE's ambiguity, then refined.
+    folder = DATASETS / "slow"
+    n = 12
+    out = tmp_path / "track.csv"
+    p = run_app("invjac-track", "--input", folder, "--output", out, "--max-frames", n, "--quiet", "--points", 150,
+                "--camera", folder / "camera.json", "--target-size", "1,1")
+    assert p.returncode == 0, p.stderr
+    table = np.genfromtxt(out, delimiter=",", names=True, dtype=None, encoding=None)
+    assert len(table) == n
+    frames = first_frames(folder, n)
+    _, gt, _ = invjac.read_track(str(folder / "groundtruth.csv"))
+    t = invjac.Tracker(frames[0], gt[0], points=150, camera=str(folder / "camera.json"), target_size=(1, 1))
+    for k in range(1, n):
+        r = t.track(frames[k])
+        row = table[k]
+        app_corners = np.array([[row[f"x{i}"], row[f"y{i}"]] for i in range(4)])
+        np.testing.assert_allclose(r.corners, app_corners, rtol=0, atol=1e-9)
+        app_pose = invjac.pose([row["tx"], row["ty"], row["tz"]], [row["ux"], row["uy"], row["uz"]])
+        np.testing.assert_allclose(r.pose, app_pose, rtol=0, atol=1e-9)
+
+
+def test_a_frame_of_another_size_is_refused():
+    folder = DATASETS / "slow"
+    frames = first_frames(folder, 2)
+    _, gt, _ = invjac.read_track(str(folder / "groundtruth.csv"))
+    t = invjac.Tracker(frames[0], gt[0], points=150)
+    with pytest.raises(ValueError, match="the frame is 320x240, the first frame is 640x480"):
+        t.track(frames[1][:240, :320])
+    assert t.track(frames[1]).ok  # the tracker is untouched
+
+
+def test_a_camera_of_another_size_than_the_frames_is_refused():
+    folder = DATASETS / "slow"
+    frames = first_frames(folder, 1)
+    _, gt, _ = invjac.read_track(str(folder / "groundtruth.csv"))
+    camera = invjac.Camera.load(str(folder / "camera.json"))
+    small = invjac.Camera(camera.fx / 2, camera.fy / 2, camera.cx / 2, camera.cy / 2, 320, 240)
+    with pytest.raises(ValueError, match="the camera is 320x240 but the frames are 640x480"):
+        invjac.Tracker(frames[0], gt[0], points=150, camera=small, target_size=(1, 1))
+
+
 def test_camera_file_path_is_accepted():
     folder = DATASETS / "slow"
     frames = first_frames(folder, 2)
