@@ -19,7 +19,7 @@
 #include "invjac/io/plot.hpp"
 #include "invjac/servo/scenario_io.hpp"
 #include "invjac/scene/view.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/matrix_cache.hpp"
 #include "invjac/servo/output_folder.hpp"

@@ -10,6 +10,7 @@
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/matrix_cache.hpp"
 #include "invjac/servo/point_laws.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/scenario.hpp"
 
 namespace {

@@ -21,7 +21,7 @@
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/scene/motion.hpp"
 #include "invjac/scene/view.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/scenario.hpp"
 #include "invjac/track/tracker.hpp"

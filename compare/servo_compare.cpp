@@ -15,6 +15,7 @@
 #include "invjac/io/csv.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/loop.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/result_io.hpp"
 #include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/study.hpp"

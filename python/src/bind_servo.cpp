@@ -10,7 +10,7 @@
 #include "convert.hpp"
 #include "invjac/core/angles.hpp"
 #include "invjac/core/interrupt.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/matrix_cache.hpp"
 #include "invjac/servo/result_io.hpp"

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "invjac/core/output_path.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 
 namespace fs = std::filesystem;
 

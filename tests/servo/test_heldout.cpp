@@ -11,6 +11,7 @@
 
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/loop.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/study.hpp"
 

@@ -6,6 +6,7 @@
 #include "invjac/learn/learner.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/point_laws.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/scenario.hpp"
 
 namespace invjac {

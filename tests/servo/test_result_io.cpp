@@ -6,7 +6,7 @@
 #include "invjac/io/csv.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/result_io.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/scenario.hpp"
 
 namespace invjac {

@@ -7,7 +7,7 @@
 #include "invjac/core/angles.hpp"
 #include "invjac/servo/scenario_io.hpp"
 #include "invjac/servo/intensity_laws.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/point_laws.hpp"
 
 namespace invjac {

@@ -6,6 +6,7 @@
 #include "invjac/servo/displacement.hpp"
 #include "invjac/servo/interaction.hpp"
 #include "invjac/servo/intensity_laws.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/study.hpp"
 
 namespace invjac {

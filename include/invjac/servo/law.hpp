@@ -70,17 +70,6 @@ class ServoLaw {
 // smoothed intensities can hold a fronto-parallel goal.
 RenderOptions servoRenderOptions();
 
-// Method names accepted by makeLaw, in the order "all" runs them.
-const std::vector<std::string>& methodNames();
-
-// Builds and prepares (learns, or loads from the cache) the law `method`.
-// Throws std::invalid_argument for an unknown method, listing the known ones.
-std::unique_ptr<ServoLaw> makeLaw(const std::string& method, const ServoContext& context);
-
-// Parses "M[,M...]" or "all"; throws std::invalid_argument on unknown or
-// duplicate names or an empty list.
-std::vector<std::string> parseMethodList(const std::string& list);
-
 // The normalized image coordinates (x0, y0, ..., x3, y3) of the target's
 // corners at cMo, and their depths.
 Eigen::VectorXd cornerFeatures(const PlanarTarget& target, const Pose& cMo);
