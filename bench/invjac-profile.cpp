@@ -113,13 +113,13 @@ int run(int argc, char** argv) {
       const Stopwatch w;
       const TrackStep s = t.track(frames[i]);
       ms.push_back(w.ms());
-      n_lost += !s.ok;
+      n_lost += !s.ok();
       iterations += s.iterations;
       if (i < truth.size()) {
         const double e = cornerError(s.corners, truth[i].corners);
         err += e;
         ++n_err;
-        n_silent += s.ok && e > 5.0;
+        n_silent += s.ok() && e > 5.0;
       }
     }
     const double med = median(ms), cpu = (cpuMs() - c0) / static_cast<double>(ms.size());

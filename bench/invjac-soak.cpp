@@ -129,7 +129,7 @@ std::vector<Window> soakTracking(int frames, int window, int loop_frames, bool q
     const Stopwatch watch;
     const TrackStep step = tracker.track(frame);
     const double ms = watch.ms();
-    meter.add(ms, !step.ok, cornerError(step.corners, projectCorners(camera, target, cMo)), k + 1 == frames);
+    meter.add(ms, !step.ok(), cornerError(step.corners, projectCorners(camera, target, cMo)), k + 1 == frames);
   }
   return meter.windows();
 }

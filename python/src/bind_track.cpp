@@ -134,7 +134,7 @@ class Tracker {
     }
     TrackResult r;
     r.corners = toArray(step.track.corners);
-    r.ok = step.track.ok;
+    r.ok = step.track.ok();
     r.correlation = step.track.correlation;
     r.ms = step.ms;
     r.iterations = step.track.iterations;

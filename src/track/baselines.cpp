@@ -91,8 +91,7 @@ TrackStep TemplateBaseline::track(const cv::Mat& frame) {
     }
     step.loss = lossTest(options_.loss, corners(H), m, &step.reason);
   }
-  step.ok = step.loss == LossReason::None;
-  if (step.ok) H_ = H;
+  if (step.ok()) H_ = H;
   step.corners = corners(H_);
   return step;
 }

@@ -64,7 +64,7 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
       const TrackStep step = tracker.track(frame);
       ms.push_back(watch.ms());
       row.corners = step.corners;
-      row.ok = step.ok;
+      row.ok = step.ok();
     }
     if (!row.ok) {
       ++s.lost_frames;

@@ -333,7 +333,6 @@ void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
   have_previous_ = true;
   state_ = c.state;
   last_good_ = c.state;
-  step.ok = true;
   step.loss = LossReason::None;
   step.reason.clear();
   step.correlation = c.match.ncc;
@@ -344,7 +343,6 @@ void HyperplaneTracker::reject(LossReason reason, std::string message, TrackStep
   unconfirmed_ = false;
   state_ = last_good_;
   have_previous_ = false;
-  step.ok = false;
   step.loss = reason;
   step.reason = std::move(message);
 }

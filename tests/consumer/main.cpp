@@ -22,8 +22,8 @@ int trackRenderedTarget() {
   tracker.initialize(renderer.render(at), invjac::projectCorners(camera, target, at));
   const invjac::TrackStep step = tracker.track(renderer.render(moved));
   const double err = invjac::cornerError(step.corners, invjac::projectCorners(camera, target, moved));
-  std::printf("consumer: tracked a 4 px shift to %.3f px (%s)\n", err, step.ok ? "ok" : step.reason.c_str());
-  return step.ok && err < 0.5 ? 0 : 1;
+  std::printf("consumer: tracked a 4 px shift to %.3f px (%s)\n", err, step.ok() ? "ok" : step.reason.c_str());
+  return step.ok() && err < 0.5 ? 0 : 1;
 }
 
 int main() {

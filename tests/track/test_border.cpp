@@ -54,8 +54,8 @@ BorderRun trackCropped(FrameTracker& t, const CroppedSequence& seq) {
     const double e = cornerError(s.corners, seq.truth[k]);
     r.mean += e;
     r.worst = std::max(r.worst, e);
-    r.silent += s.ok && e > 5.0;
-    r.lost += !s.ok;
+    r.silent += s.ok() && e > 5.0;
+    r.lost += !s.ok();
     ++r.frames;
   }
   r.mean /= std::max(1, r.frames);
@@ -134,13 +134,13 @@ TEST(BorderTemplate, TouchingTheBorderLearnsNoSampleOutside) {
   Corners moved = q;
   for (Eigen::Vector2d& c : moved) c += Eigen::Vector2d(3, 2);
   const TrackStep s = t.track(testing::frameWithTexture(moved));
-  EXPECT_TRUE(s.ok) << s.reason;
+  EXPECT_TRUE(s.ok()) << s.reason;
   EXPECT_LT(cornerError(s.corners, moved), 0.1);
   // ...and 3 px back left, part of it now outside the frame.
   Corners left = q;
   for (Eigen::Vector2d& c : left) c += Eigen::Vector2d(-3, 1);
   const TrackStep b = t.track(testing::frameWithTexture(left));
-  EXPECT_TRUE(b.ok) << b.reason;
+  EXPECT_TRUE(b.ok()) << b.reason;
   EXPECT_LT(cornerError(b.corners, left), 0.1);
 }
 

@@ -88,7 +88,7 @@ TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
     d << 3, 1, 3, 1.5, 3, 1, 3, 0.5;
     truth = offsetQuad(truth, d);
     const TrackStep step = tracker.track(frameWithTexture(truth));
-    ASSERT_TRUE(step.ok) << "frame " << k << ": " << step.reason;
+    ASSERT_TRUE(step.ok()) << "frame " << k << ": " << step.reason;
     EXPECT_LT(cornerError(step.corners, truth), 0.5) << "frame " << k;
     EXPECT_GT(step.correlation, 0.9);
   }
@@ -98,7 +98,7 @@ TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
   for (int y = 0; y < noise.rows; ++y)
     for (int x = 0; x < noise.cols; ++x) noise.at<unsigned char>(y, x) = static_cast<unsigned char>(rng.uniformInt(0, 255));
   const TrackStep lost = tracker.track(noise);
-  EXPECT_FALSE(lost.ok);
+  EXPECT_FALSE(lost.ok());
   EXPECT_FALSE(lost.reason.empty());
   // The estimate is kept, and tracking resumes when the target is back:
   // found on its first frame, ok from the next, which confirms it.
@@ -107,7 +107,7 @@ TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
   EXPECT_EQ(found.loss, LossReason::Unconfirmed) << found.reason;
   EXPECT_LT(cornerError(found.corners, truth), 0.5);
   const TrackStep back = tracker.track(frameWithTexture(truth));
-  EXPECT_TRUE(back.ok) << back.reason;
+  EXPECT_TRUE(back.ok()) << back.reason;
   EXPECT_LT(cornerError(back.corners, truth), 0.5);
 }
 

@@ -135,7 +135,7 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
   a.initialize(*frame_, testing::defaultQuad());
   b.initialize(*frame_, testing::defaultQuad());
   const TrackStep sa = a.track(moved), sb = b.track(moved);
-  EXPECT_TRUE(sa.ok);
+  EXPECT_TRUE(sa.ok());
   EXPECT_LT(cornerError(sa.corners, sb.corners), 1e-9);
 }
 

@@ -151,7 +151,7 @@ class ScriptedTracker : public FrameTracker {
     s.corners = truth_[static_cast<std::size_t>(frame_)].corners;
     const double off = frame_ == 3 ? 5.5 : frame_ == 4 ? 4.5 : frame_ == 6 ? 40 : 0;
     for (auto& c : s.corners) c.x() += off;
-    s.ok = frame_ != 6;  // 40 px off but reported lost: not silent
+    if (frame_ == 6) s.loss = LossReason::LowCorrelation;  // 40 px off but reported lost: not silent
     return s;
   }
 

@@ -61,19 +61,19 @@ JumpRun runJump(const TrackerModel& model, const TrackOptions& o, const Eigen::V
   const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
   for (int k = 0; k < gone; ++k) {
     const TrackStep s = t.track(blank);
-    r.ok_while_gone += s.ok;
+    r.ok_while_gone += s.ok();
   }
   const Corners back = movedQuad(q, jump.x(), jump.y(), 0.08, 0.95);
   for (int k = 0; k < 5; ++k) {
     const Corners truth = movedQuad(back, 2.0 * k, -1.0 * k);
     const TrackStep s = t.track(testing::frameWithTexture(truth));
     const double e = cornerError(s.corners, truth);
-    r.silent += s.ok && e > 5.0;
-    if ((s.ok || s.loss == LossReason::Unconfirmed) && r.found_after < 0) {
+    r.silent += s.ok() && e > 5.0;
+    if ((s.ok() || s.loss == LossReason::Unconfirmed) && r.found_after < 0) {
       r.found_after = k;
       r.error_found = e;
     }
-    if (s.ok && r.back_after < 0) {
+    if (s.ok() && r.back_after < 0) {
       r.back_after = k;
       r.error_back = e;
     }
@@ -121,7 +121,7 @@ TEST(Redetection, NeverAcceptsAPlaceThatOnlyLooksAlike) {
   cv::Mat flipped;
   cv::flip(other, flipped, 0);
   int ok = 0;
-  for (int k = 0; k < 4; ++k) ok += t.track(flipped).ok;
+  for (int k = 0; k < 4; ++k) ok += t.track(flipped).ok();
   EXPECT_EQ(ok, 0);
 }
 
@@ -143,16 +143,16 @@ TEST(Redetection, TwoCopiesAreAmbiguousNotGuessed) {
   cv::fillConvexPoly(mask, poly, cv::Scalar(255));
   second.copyTo(both, mask);
   const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
-  EXPECT_FALSE(t.track(blank).ok);
+  EXPECT_FALSE(t.track(blank).ok());
   const TrackStep s = t.track(both);
-  EXPECT_FALSE(s.ok);
+  EXPECT_FALSE(s.ok());
   EXPECT_EQ(s.loss, LossReason::AmbiguousMatch) << s.reason;
   EXPECT_NE(s.reason.find("px apart"), std::string::npos) << s.reason;
   const TrackStep found = t.track(second);
   EXPECT_EQ(found.loss, LossReason::Unconfirmed) << found.reason;
   EXPECT_LT(cornerError(found.corners, b), 0.5);
   const TrackStep back = t.track(second);
-  EXPECT_TRUE(back.ok) << back.reason;
+  EXPECT_TRUE(back.ok()) << back.reason;
   EXPECT_LT(cornerError(back.corners, b), 0.5);
 }
 

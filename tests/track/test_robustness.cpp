@@ -112,12 +112,12 @@ TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {
   EccTracker ecc;
   ecc.initialize(f0, q0);
   const TrackStep e = ecc.track(f1);
-  EXPECT_TRUE(e.ok) << e.reason;
+  EXPECT_TRUE(e.ok()) << e.reason;
   EXPECT_LT(cornerError(e.corners, truth), 0.2);
   LucasKanadeTracker lk;
   lk.initialize(f0, q0);
   const TrackStep l = lk.track(f1);
-  EXPECT_TRUE(l.ok) << l.reason;
+  EXPECT_TRUE(l.ok()) << l.reason;
   EXPECT_LT(cornerError(l.corners, truth), 0.2);
 }
 
@@ -184,7 +184,7 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
   const Corners truth = projectCorners(cam, target, c1);
   ASSERT_GT(cornerError(q0, truth), 4.0);
   const TrackStep s = t.track(renderer.render(c1));
-  EXPECT_TRUE(s.ok) << s.reason;
+  EXPECT_TRUE(s.ok()) << s.reason;
   EXPECT_LT(cornerError(s.corners, truth), 1.0);
   // Depth is the least observable direction: 4 cm is under 2 % of it.
   EXPECT_LT(poseError(t.state().cMo, c1).translation_m, 0.04);
@@ -248,7 +248,7 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
     o.redetect = false;  // the shifts alone
     HyperplaneTracker t(model, o);
     t.initialize(f0, q0);
-    EXPECT_FALSE(t.track(blank).ok);
+    EXPECT_FALSE(t.track(blank).ok());
     return t.track(renderer.render(c1));
   };
   // Found on the first frame back (ok once the next frame confirms it).

@@ -153,20 +153,20 @@ TEST(Verification, NoSilentLockOntoASelfSimilarPart) {
     const bool hard = k == 4 || k == 5;
     const TrackStep step = t.track(frame(k, hard));
     const double e = cornerError(step.corners, truth(k));
-    if (step.ok) {
+    if (step.ok()) {
       ++ok_frames;
       EXPECT_LT(e, 5.0) << "frame " << k << " reported ok " << e << " px from the truth";
     }
     if (!hard) {
       // Found again after lost frames: right, and ok once confirmed.
-      if (lost && !step.ok) {
+      if (lost && !step.ok()) {
         EXPECT_EQ(step.loss, LossReason::Unconfirmed) << "frame " << k << ": " << step.reason;
       } else {
-        EXPECT_TRUE(step.ok) << "frame " << k << ": " << step.reason;
+        EXPECT_TRUE(step.ok()) << "frame " << k << ": " << step.reason;
       }
       EXPECT_LT(e, 0.5) << "frame " << k;
     }
-    lost = !step.ok && step.loss != LossReason::Unconfirmed;
+    lost = !step.ok() && step.loss != LossReason::Unconfirmed;
   }
   EXPECT_GE(ok_frames, 5);
 }

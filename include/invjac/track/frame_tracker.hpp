@@ -27,11 +27,12 @@ std::string toString(LossReason reason);  // "tracked", "alignment failed", "non
 
 struct TrackStep {
   Corners corners;            // the estimate (when lost: the last good one, or an unconfirmed recovery)
-  bool ok = true;          // false: the target is considered lost in this frame
   double correlation = 0;  // NCC of the samples with the template
   int iterations = 0;      // predictor / optimiser iterations spent
   LossReason loss = LossReason::None;
   std::string reason;      // toString(loss) with the details, for people ("" when ok)
+  // false: the target is considered lost in this frame.
+  bool ok() const { return loss == LossReason::None; }
 };
 
 class FrameTracker {
