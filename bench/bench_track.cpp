@@ -8,14 +8,14 @@
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/redetect.hpp"
 #include "invjac/track/tracker.hpp"
-#include "track_scene.hpp"
+#include "invjac/track/synthetic_frame.hpp"
 
 namespace invjac {
 namespace {
 
 const Corners& movedQuad() {
   static const Corners q = [] {
-    Corners m = bench::benchQuad();
+    Corners m = exampleQuad();
     const double d[8] = {3, 2, 4, 1, 2, 3, 3, 2};  // ~3 px: a typical frame-to-frame motion
     for (std::size_t i = 0; i < 4; ++i) m[i] += Eigen::Vector2d(d[2 * i], d[2 * i + 1]);
     return m;
@@ -24,22 +24,22 @@ const Corners& movedQuad() {
 }
 
 void BM_LearnDefault(benchmark::State& state) {
-  const cv::Mat f = bench::benchFrame(bench::benchQuad());
+  const cv::Mat f = texturedFrame(exampleQuad());
   LearnConfig c;
   c.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(learnTrackerModel(f, bench::benchQuad(), c));
+  for (auto _ : state) benchmark::DoNotOptimize(learnTrackerModel(f, exampleQuad(), c));
   state.SetLabel(std::to_string(c.points) + " points, " + std::to_string(c.ranges.size()) + " levels x " +
                  std::to_string(3 * c.points) + " samples");
 }
 BENCHMARK(BM_LearnDefault)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_TrackFrameInvjac(benchmark::State& state) {
-  const cv::Mat f0 = bench::benchFrame(bench::benchQuad()), f1 = bench::benchFrame(movedQuad());
+  const cv::Mat f0 = texturedFrame(exampleQuad()), f1 = texturedFrame(movedQuad());
   LearnConfig c;
   c.points = static_cast<int>(state.range(0));
   HyperplaneTracker t(c);
-  t.initialize(f0, bench::benchQuad());
-  const WarpState start = t.warp().fromCorners(bench::benchQuad());
+  t.initialize(f0, exampleQuad());
+  const WarpState start = t.warp().fromCorners(exampleQuad());
   for (auto _ : state) benchmark::DoNotOptimize(t.align(f1, start));
 }
 BENCHMARK(BM_TrackFrameInvjac)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond);
@@ -49,15 +49,15 @@ BENCHMARK(BM_TrackFrameInvjac)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::k
 // from the last good estimate and its 8 shifts, and (Arg 1) the global
 // re-detection with the passes from its places. What a lost frame costs.
 void BM_LostFrameInvjac(benchmark::State& state) {
-  const cv::Mat f0 = bench::benchFrame(bench::benchQuad());
-  Corners away = bench::benchQuad();
+  const cv::Mat f0 = texturedFrame(exampleQuad());
+  Corners away = exampleQuad();
   for (Eigen::Vector2d& c : away) c += Eigen::Vector2d(-150, 60);
   cv::Mat blank;
-  cv::flip(bench::benchFrame(away), blank, 0);
+  cv::flip(texturedFrame(away), blank, 0);
   TrackOptions o;
   o.redetect = state.range(0) != 0;
   HyperplaneTracker t(LearnConfig{}, o);
-  t.initialize(f0, bench::benchQuad());
+  t.initialize(f0, exampleQuad());
   for (auto _ : state) benchmark::DoNotOptimize(t.track(blank));
   state.SetLabel(o.redetect ? "with re-detection" : "shifts only");
 }
@@ -65,20 +65,20 @@ BENCHMARK(BM_LostFrameInvjac)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The coarse global search alone, on a frame showing the target elsewhere.
 void BM_RedetectSearch(benchmark::State& state) {
-  const Redetector r(bench::benchFrame(bench::benchQuad()), bench::benchQuad());
-  Corners away = bench::benchQuad();
+  const Redetector r(texturedFrame(exampleQuad()), exampleQuad());
+  Corners away = exampleQuad();
   for (Eigen::Vector2d& c : away) c += Eigen::Vector2d(-180, 110);
-  const cv::Mat f = bench::benchFrame(away);
+  const cv::Mat f = texturedFrame(away);
   for (auto _ : state) benchmark::DoNotOptimize(r.search(f));
 }
 BENCHMARK(BM_RedetectSearch)->Unit(benchmark::kMicrosecond);
 
 template <typename Tracker>
 void BM_TrackFrameBaseline(benchmark::State& state) {
-  const cv::Mat f0 = bench::benchFrame(bench::benchQuad()), f1 = bench::benchFrame(movedQuad());
+  const cv::Mat f0 = texturedFrame(exampleQuad()), f1 = texturedFrame(movedQuad());
   Tracker t;
-  t.initialize(f0, bench::benchQuad());
-  const Eigen::Matrix3d H = t.homographyFor(bench::benchQuad());
+  t.initialize(f0, exampleQuad());
+  const Eigen::Matrix3d H = t.homographyFor(exampleQuad());
   for (auto _ : state) {
     int its = 0;
     benchmark::DoNotOptimize(t.align(f1, H, &its));

@@ -34,7 +34,7 @@
 #include "invjac/track/run.hpp"
 #include "invjac/track/summary_io.hpp"
 #include "invjac/track/tracker.hpp"
-#include "track_scene.hpp"
+#include "invjac/track/synthetic_frame.hpp"
 
 using namespace invjac;
 
@@ -134,8 +134,8 @@ SpeedInput folderInput(const std::string& dir) {
 
 nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::uint64_t seed, const std::string& csv,
                            const std::vector<std::string>& methods, const LearnConfig& learn, bool quiet) {
-  const Corners q0 = bench::benchQuad();
-  const cv::Mat frame = bench::benchFrame(q0);
+  const Corners q0 = exampleQuad();
+  const cv::Mat frame = texturedFrame(q0);
   HyperplaneTracker inv{learn};
   inv.initialize(frame, q0);
   EccTracker ecc;

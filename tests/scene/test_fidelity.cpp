@@ -8,6 +8,7 @@
 
 #include "invjac/core/angles.hpp"
 #include "invjac/scene/view.hpp"
+#include "invjac/track/synthetic_frame.hpp"
 
 namespace invjac {
 namespace {
@@ -143,14 +144,12 @@ TEST(Fidelity, AgreesWithWarpPerspectiveWhenNotMinified) {
   const ViewRenderer renderer(cam, target);
   const Pose pose = Pose::fromThetaU({0.02, 0.0, 0.9}, {10 * kDegree, -8 * kDegree, 25 * kDegree});
   const Eigen::Matrix3d H = homographyFromPose(cam, target, pose);
-  cv::Mat Hcv(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) Hcv.at<double>(r, k) = H(r, k);
-  cv::Mat warped, mask;
-  cv::warpPerspective(target.texture(), warped, Hcv, cv::Size(cam.width, cam.height), cv::INTER_LINEAR,
-                      cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::warpPerspective(cv::Mat(target.texture().size(), CV_8U, cv::Scalar(255)), mask, Hcv,
-                      cv::Size(cam.width, cam.height), cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::Mat warped(cam.height, cam.width, target.texture().type(), cv::Scalar(0));
+  cv::Mat mask(cam.height, cam.width, CV_8U, cv::Scalar(0));
+  pasteImage(target.texture(), H, warped);
+  pasteImage(cv::Mat(target.texture().size(), CV_8U, cv::Scalar(255)), H, mask);
+  // Compared well inside the texture only (its border pixels blend with the background).
+  cv::threshold(mask, mask, 254, 255, cv::THRESH_BINARY);
   cv::erode(mask, mask, cv::Mat::ones(5, 5, CV_8U));
   cv::Mat ref;
   warped.convertTo(ref, CV_64F);

@@ -26,10 +26,10 @@ struct AlignmentFixture {
 };
 
 AlignmentFixture makeFixture() {
-  const cv::Mat f0 = frameWithTexture(defaultQuad());
-  const Eigen::Vector2i size = templateSizeFor(defaultQuad(), 400);
+  const cv::Mat f0 = texturedFrame(exampleQuad());
+  const Eigen::Vector2i size = templateSizeFor(exampleQuad(), 400);
   const Corners ref = rectangleQuad(size.x(), size.y());
-  InverseCompositionalAligner a(f0, homographyFromQuads(ref, defaultQuad()), size.x(), size.y());
+  InverseCompositionalAligner a(f0, homographyFromQuads(ref, exampleQuad()), size.x(), size.y());
   return {f0, ref, std::move(a)};
 }
 
@@ -46,8 +46,8 @@ TEST(Alignment, ConvergesFromAFewPixelsUnderAGainAndBiasChange) {
   EXPECT_EQ(s.aligner.points().size(), 1600u);
   Rng rng(5);
   for (int trial = 0; trial < 4; ++trial) {
-    const Corners truth = offsetQuad(defaultQuad(), offsets(rng, 10.0));
-    cv::Mat frame = frameWithTexture(truth);
+    const Corners truth = offsetQuad(exampleQuad(), offsets(rng, 10.0));
+    cv::Mat frame = texturedFrame(truth);
     frame.convertTo(frame, CV_8U, 0.7, 30.0);
     const Corners start = offsetQuad(truth, offsets(rng, 3.0));
     ASSERT_GT(cornerError(start, truth), 1.0);
@@ -66,8 +66,8 @@ TEST(Alignment, ConvergesFromAFewPixelsUnderAGainAndBiasChange) {
 TEST(Alignment, RobustWeightsIgnoreAnOccluder) {
   const AlignmentFixture s = makeFixture();
   Rng rng(7);
-  const Corners truth = offsetQuad(defaultQuad(), offsets(rng, 5.0));
-  cv::Mat frame = frameWithTexture(truth);
+  const Corners truth = offsetQuad(exampleQuad(), offsets(rng, 5.0));
+  cv::Mat frame = texturedFrame(truth);
   for (int y = 250; y < 350; ++y)
     for (int x = 200; x < 330; ++x) frame.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
   const Corners start = offsetQuad(truth, offsets(rng, 1.0));
@@ -117,7 +117,7 @@ TEST(Alignment, RobustCorrelationKeepsItsDefinition) {
 
 TEST(Alignment, MostPointsOutsideTheFrameGivesBackTheStart) {
   const AlignmentFixture s = makeFixture();
-  Corners far = defaultQuad();
+  Corners far = exampleQuad();
   for (auto& c : far) c.x() += 560;  // 80 % of the template right of a 640-wide frame
   const Eigen::Matrix3d H = homographyFromQuads(s.reference, far);
   const auto r = s.aligner.align(s.frame0, H, false);
@@ -127,9 +127,9 @@ TEST(Alignment, MostPointsOutsideTheFrameGivesBackTheStart) {
 
 TEST(Alignment, RefusesATexturelessOrTinyTemplate) {
   const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(90));
-  const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(200, 200), defaultQuad());
+  const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(200, 200), exampleQuad());
   EXPECT_THROW(InverseCompositionalAligner(flat, H, 200, 200), std::invalid_argument);
-  EXPECT_THROW(InverseCompositionalAligner(frameWithTexture(defaultQuad()), H, 4, 200), std::invalid_argument);
+  EXPECT_THROW(InverseCompositionalAligner(texturedFrame(exampleQuad()), H, 4, 200), std::invalid_argument);
 }
 
 }  // namespace

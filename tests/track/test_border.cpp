@@ -125,7 +125,7 @@ TEST(BorderTemplate, EccTracksItAndLucasKanadeSaysWhyNot) {
 TEST(BorderTemplate, TouchingTheBorderLearnsNoSampleOutside) {
   const Corners q = {Eigen::Vector2d(0, 140), Eigen::Vector2d(200, 140), Eigen::Vector2d(200, 340),
                      Eigen::Vector2d(0, 340)};
-  const cv::Mat f0 = testing::frameWithTexture(q);
+  const cv::Mat f0 = texturedFrame(q);
   LearnConfig learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
@@ -133,13 +133,13 @@ TEST(BorderTemplate, TouchingTheBorderLearnsNoSampleOutside) {
   // A move of 3 px right and down: recovered from the touching start.
   Corners moved = q;
   for (Eigen::Vector2d& c : moved) c += Eigen::Vector2d(3, 2);
-  const TrackStep s = t.track(testing::frameWithTexture(moved));
+  const TrackStep s = t.track(texturedFrame(moved));
   EXPECT_TRUE(s.ok()) << s.reason;
   EXPECT_LT(cornerError(s.corners, moved), 0.1);
   // ...and 3 px back left, part of it now outside the frame.
   Corners left = q;
   for (Eigen::Vector2d& c : left) c += Eigen::Vector2d(-3, 1);
-  const TrackStep b = t.track(testing::frameWithTexture(left));
+  const TrackStep b = t.track(texturedFrame(left));
   EXPECT_TRUE(b.ok()) << b.reason;
   EXPECT_LT(cornerError(b.corners, left), 0.1);
 }

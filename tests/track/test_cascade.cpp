@@ -24,8 +24,8 @@ LearnConfig quietConfig() {
 // known corner displacement inside the learned range is recovered by one
 // pass of the cascade to under 0.5 px corner error.
 TEST(Cascade, OnePassRecoversKnownDisplacement) {
-  const Corners q0 = defaultQuad();
-  const cv::Mat frame0 = frameWithTexture(q0);
+  const Corners q0 = exampleQuad();
+  const cv::Mat frame0 = texturedFrame(q0);
   HyperplaneTracker tracker(quietConfig());
   tracker.initialize(frame0, q0);
   const HyperplaneTracker& t = tracker;
@@ -36,7 +36,7 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
     Eigen::Matrix<double, 8, 1> d;
     for (int i = 0; i < 8; ++i) d(i) = rng.uniform(-30.0, 30.0);  // 15 % of the 200 px template
     const Corners truth = offsetQuad(q0, d);
-    const cv::Mat frame = frameWithTexture(truth);
+    const cv::Mat frame = texturedFrame(truth);
     const WarpState start = t.warp().fromCorners(q0);
     EXPECT_GT(cornerError(t.warp().imageCorners(start), truth), 10.0);
     const WarpState s = t.align(frame, start).state;
@@ -49,45 +49,45 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
 // moves it away: after > before). One linear step over a range of +-10 px
 // leaves 37-40 % of a 5 px error, whatever the learning seed.
 TEST(Cascade, UpdateMovesTowardsTheTruth) {
-  const Corners q0 = defaultQuad();
+  const Corners q0 = exampleQuad();
   LearnConfig c = quietConfig();
   c.ranges = {0.05};
   TrackOptions o;
   o.cascade.iterations = 1;
   HyperplaneTracker tracker(c, o);
-  tracker.initialize(frameWithTexture(q0), q0);
+  tracker.initialize(texturedFrame(q0), q0);
   Eigen::Matrix<double, 8, 1> d;
   d << 4, -3, 4, -3, 4, -3, 4, -3;
   const Corners truth = offsetQuad(q0, d);
-  const WarpState s = tracker.align(frameWithTexture(truth), tracker.warp().fromCorners(q0)).state;
+  const WarpState s = tracker.align(texturedFrame(truth), tracker.warp().fromCorners(q0)).state;
   const double before = cornerError(q0, truth);
   const double after = cornerError(tracker.warp().imageCorners(s), truth);
   EXPECT_LT(after, 0.5 * before);
 }
 
 TEST(Cascade, GainAndBiasDoNotMatterWithNormalisation) {
-  const Corners q0 = defaultQuad();
+  const Corners q0 = exampleQuad();
   HyperplaneTracker tracker(quietConfig());
-  tracker.initialize(frameWithTexture(q0), q0);
+  tracker.initialize(texturedFrame(q0), q0);
   Eigen::Matrix<double, 8, 1> d;
   d << 6, 5, 8, 3, 7, 6, 5, 2;
   const Corners truth = offsetQuad(q0, d);
-  cv::Mat frame = frameWithTexture(truth);
+  cv::Mat frame = texturedFrame(truth);
   frame.convertTo(frame, CV_8U, 0.6, 40.0);  // darker, lower contrast
   const WarpState s = tracker.align(frame, tracker.warp().fromCorners(q0)).state;
   EXPECT_LT(cornerError(tracker.warp().imageCorners(s), truth), 0.5);
 }
 
 TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
-  const Corners q0 = defaultQuad();
+  const Corners q0 = exampleQuad();
   HyperplaneTracker tracker(quietConfig());
-  tracker.initialize(frameWithTexture(q0), q0);
+  tracker.initialize(texturedFrame(q0), q0);
   Corners truth = q0;
   for (int k = 1; k <= 10; ++k) {
     Eigen::Matrix<double, 8, 1> d;
     d << 3, 1, 3, 1.5, 3, 1, 3, 0.5;
     truth = offsetQuad(truth, d);
-    const TrackStep step = tracker.track(frameWithTexture(truth));
+    const TrackStep step = tracker.track(texturedFrame(truth));
     ASSERT_TRUE(step.ok()) << "frame " << k << ": " << step.reason;
     EXPECT_LT(cornerError(step.corners, truth), 0.5) << "frame " << k;
     EXPECT_GT(step.correlation, 0.9);
@@ -103,10 +103,10 @@ TEST(Cascade, TrackLoopFollowsSlowMotionAndFlagsAForeignImage) {
   // The estimate is kept, and tracking resumes when the target is back:
   // found on its first frame, ok from the next, which confirms it.
   EXPECT_LT(cornerError(lost.corners, truth), 0.5);
-  const TrackStep found = tracker.track(frameWithTexture(truth));
+  const TrackStep found = tracker.track(texturedFrame(truth));
   EXPECT_EQ(found.loss, LossReason::Unconfirmed) << found.reason;
   EXPECT_LT(cornerError(found.corners, truth), 0.5);
-  const TrackStep back = tracker.track(frameWithTexture(truth));
+  const TrackStep back = tracker.track(texturedFrame(truth));
   EXPECT_TRUE(back.ok()) << back.reason;
   EXPECT_LT(cornerError(back.corners, truth), 0.5);
 }
@@ -118,8 +118,8 @@ namespace invjac {
 namespace {
 
 TEST(Cascade, LearningDoesNotDependOnTheThreadCount) {
-  const Corners q0 = testing::defaultQuad();
-  const cv::Mat f = testing::frameWithTexture(q0);
+  const Corners q0 = exampleQuad();
+  const cv::Mat f = texturedFrame(q0);
   LearnConfig c;
   c.points = 100;
   c.samples_per_level = 300;

@@ -199,14 +199,14 @@ TEST_F(Faults, FullOcclusionForAStretchIsLostThenRecovered) {
   // The texture drifts 1.5 px per frame to the right; frames 12..21 are
   // covered entirely by a flat patch.
   const int n = 34, occluded_from = 12, occluded_to = 21;
-  const Corners q0 = testing::defaultQuad();
+  const Corners q0 = exampleQuad();
   auto truth = [&](int k) {
     Corners q = q0;
     for (auto& c : q) c.x() += 1.5 * k;
     return q;
   };
   for (int k = 0; k < n; ++k) {
-    cv::Mat f = testing::frameWithTexture(truth(k));
+    cv::Mat f = texturedFrame(truth(k));
     if (k >= occluded_from && k <= occluded_to) cv::rectangle(f, cv::Rect(150, 80, 360, 320), cv::Scalar(128), cv::FILLED);
     char name[16];
     std::snprintf(name, sizeof name, "%04d.png", k);

@@ -29,7 +29,7 @@ TEST(TrackFile, RoundTripsAndReadsGroundTruth) {
   std::vector<TrackRow> rows(3);
   for (int i = 0; i < 3; ++i) {
     rows[i].frame = i;
-    rows[i].corners = testing::defaultQuad();
+    rows[i].corners = exampleQuad();
     rows[i].corners[2].x() += 0.123456789 * i;
     rows[i].ok = i != 1;
   }
@@ -97,8 +97,8 @@ class ModelFiles : public ::testing::Test {
     c.threads = 2;
     c.template_width = 151;  // grid coordinates that single precision rounds
     c.template_height = 127;
-    frame_ = new cv::Mat(testing::frameWithTexture(testing::defaultQuad()));
-    model_ = new TrackerModel(learnTrackerModel(*frame_, testing::defaultQuad(), c));
+    frame_ = new cv::Mat(texturedFrame(exampleQuad()));
+    model_ = new TrackerModel(learnTrackerModel(*frame_, exampleQuad(), c));
   }
   static void TearDownTestSuite() {
     delete model_;
@@ -130,10 +130,10 @@ TEST_F(ModelFiles, SaveLoadRoundTripTracksIdentically) {
 
   Eigen::Matrix<double, 8, 1> d;
   d << 9, -4, 6, 3, -5, 8, 7, -6;
-  const cv::Mat moved = testing::frameWithTexture(testing::offsetQuad(testing::defaultQuad(), d));
+  const cv::Mat moved = texturedFrame(testing::offsetQuad(exampleQuad(), d));
   HyperplaneTracker a(*model_), b(back);
-  a.initialize(*frame_, testing::defaultQuad());
-  b.initialize(*frame_, testing::defaultQuad());
+  a.initialize(*frame_, exampleQuad());
+  b.initialize(*frame_, exampleQuad());
   const TrackStep sa = a.track(moved), sb = b.track(moved);
   EXPECT_TRUE(sa.ok());
   EXPECT_LT(cornerError(sa.corners, sb.corners), 1e-9);

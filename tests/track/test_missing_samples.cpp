@@ -30,7 +30,7 @@ class MissingSamples : public ::testing::Test {
     // The cascade alone, down to its finest levels (the tracker's final
     // alignment is off in these passes): what the missing samples cost it.
     c.ranges = {0.25, 0.12, 0.06, 0.03, 0.015, 0.0075};
-    model_ = new TrackerModel(learnTrackerModel(frameWithTexture(defaultQuad()), defaultQuad(), c));
+    model_ = new TrackerModel(learnTrackerModel(texturedFrame(exampleQuad()), exampleQuad(), c));
   }
   static void TearDownTestSuite() {
     delete model_;
@@ -46,7 +46,7 @@ class MissingSamples : public ::testing::Test {
   // A tracker placed on the first frame.
   static HyperplaneTracker placed(TrackerModel m) {
     HyperplaneTracker t(std::move(m));
-    t.initialize(frameWithTexture(defaultQuad()), defaultQuad());
+    t.initialize(texturedFrame(exampleQuad()), exampleQuad());
     return t;
   }
   static TrackerModel* model_;
@@ -61,7 +61,7 @@ struct AlignErrors {
 };
 template <typename MakeFrame>
 AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame, bool robust,
-                        const Corners& start = defaultQuad()) {
+                        const Corners& start = exampleQuad()) {
   Rng rng(11);
   // The same 8 starts under the sanitizers too: a pass costs milliseconds,
   // and a median of fewer starts does not measure the same thing.
@@ -84,8 +84,8 @@ AlignErrors alignErrors(const HyperplaneTracker& t, const MakeFrame& make_frame,
 // A high-contrast striped bar over a quarter of the template.
 TEST_F(MissingSamples, RobustPassIgnoresAnOccluder) {
   auto occluded = [](const Eigen::Matrix<double, 8, 1>& d) {
-    const Corners truth = offsetQuad(defaultQuad(), d);
-    cv::Mat f = frameWithTexture(truth);
+    const Corners truth = offsetQuad(exampleQuad(), d);
+    cv::Mat f = texturedFrame(truth);
     for (int y = 250; y < 350; ++y)
       for (int x = 200; x < 330; ++x) f.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
     return std::make_pair(f, truth);
@@ -111,12 +111,12 @@ TEST_F(MissingSamples, RobustPassIgnoresAnOccluder) {
 // The target partly out of the frame: a third of the samples fall outside.
 TEST_F(MissingSamples, TargetPartlyOutOfTheFrame) {
   auto cut = [](const Eigen::Matrix<double, 8, 1>& d) {
-    Corners truth = offsetQuad(defaultQuad(), d);
+    Corners truth = offsetQuad(exampleQuad(), d);
     for (auto& c : truth) c.x() += 280;  // the template spans x in [500, 700] of a 640-wide frame
-    const cv::Mat f = frameWithTexture(truth);
+    const cv::Mat f = texturedFrame(truth);
     return std::make_pair(f, truth);
   };
-  Corners start = defaultQuad();
+  Corners start = exampleQuad();
   for (auto& c : start) c.x() += 280;
   const HyperplaneTracker with = placed(*model_), without = placed(withoutPrecision());
   const AlignErrors e = alignErrors(with, cut, false, start), zeroed = alignErrors(without, cut, false, start);
@@ -133,7 +133,7 @@ TEST_F(MissingSamples, TargetPartlyOutOfTheFrame) {
 // it to align is a usage error, not a crash.
 TEST_F(MissingSamples, AlignBeforeInitializeIsAClearError) {
   const HyperplaneTracker t(*model_);
-  const cv::Mat f = frameWithTexture(defaultQuad());
+  const cv::Mat f = texturedFrame(exampleQuad());
   EXPECT_THROW(t.align(f, WarpState{}), std::logic_error);
   EXPECT_THROW(t.match(f, WarpState{}), std::logic_error);
   EXPECT_THROW(t.warp(), std::logic_error);

@@ -29,10 +29,10 @@ Corners jumpQuad() {
 
 TEST(Redetection, CoarseSearchFindsTheTemplateAnywhere) {
   const Corners q = jumpQuad();
-  const Redetector r(testing::frameWithTexture(q), q);
+  const Redetector r(texturedFrame(q), q);
   for (const Eigen::Vector2d& shift : {Eigen::Vector2d(-200, -130), Eigen::Vector2d(230, 150), Eigen::Vector2d(-240, 160)}) {
     const Corners truth = movedQuad(q, shift.x(), shift.y(), 0.1, 1.1);
-    const std::vector<Redetector::Place> places = r.search(testing::frameWithTexture(truth));
+    const std::vector<Redetector::Place> places = r.search(texturedFrame(truth));
     ASSERT_FALSE(places.empty());
     // The best place is within the cascade's reach (25 % of the side) of the truth.
     EXPECT_LT(cornerError(places.front().corners, truth), 0.25 * 90) << shift.transpose();
@@ -55,7 +55,7 @@ struct JumpRun {
 JumpRun runJump(const TrackerModel& model, const TrackOptions& o, const Eigen::Vector2d& jump, int gone) {
   const Corners q = jumpQuad();
   HyperplaneTracker t(model, o);
-  const cv::Mat f0 = testing::frameWithTexture(q);
+  const cv::Mat f0 = texturedFrame(q);
   t.initialize(f0, q);
   JumpRun r;
   const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
@@ -66,7 +66,7 @@ JumpRun runJump(const TrackerModel& model, const TrackOptions& o, const Eigen::V
   const Corners back = movedQuad(q, jump.x(), jump.y(), 0.08, 0.95);
   for (int k = 0; k < 5; ++k) {
     const Corners truth = movedQuad(back, 2.0 * k, -1.0 * k);
-    const TrackStep s = t.track(testing::frameWithTexture(truth));
+    const TrackStep s = t.track(texturedFrame(truth));
     const double e = cornerError(s.corners, truth);
     r.silent += s.ok() && e > 5.0;
     if ((s.ok() || s.loss == LossReason::Unconfirmed) && r.found_after < 0) {
@@ -85,7 +85,7 @@ TEST(Redetection, TrackerComesBackAfterAJumpAcrossTheFrame) {
   const Corners q = jumpQuad();
   LearnConfig learn;
   learn.threads = 2;
-  const TrackerModel model = learnTrackerModel(testing::frameWithTexture(q), q, learn);
+  const TrackerModel model = learnTrackerModel(texturedFrame(q), q, learn);
   for (const Eigen::Vector2d& jump : {Eigen::Vector2d(-190, -120), Eigen::Vector2d(220, 140)}) {
     const JumpRun with = runJump(model, TrackOptions{}, jump, 3);
     EXPECT_EQ(with.ok_while_gone, 0);
@@ -114,10 +114,10 @@ TEST(Redetection, NeverAcceptsAPlaceThatOnlyLooksAlike) {
   LearnConfig learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
-  t.initialize(testing::frameWithTexture(q), q);
+  t.initialize(texturedFrame(q), q);
   // The same texture flipped upside down, elsewhere: similar statistics,
   // not the template.
-  cv::Mat other = testing::frameWithTexture(movedQuad(q, -150, 60));
+  cv::Mat other = texturedFrame(movedQuad(q, -150, 60));
   cv::Mat flipped;
   cv::flip(other, flipped, 0);
   int ok = 0;
@@ -133,10 +133,10 @@ TEST(Redetection, TwoCopiesAreAmbiguousNotGuessed) {
   LearnConfig learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
-  t.initialize(testing::frameWithTexture(q), q);
+  t.initialize(texturedFrame(q), q);
   const Corners a = movedQuad(q, -180, -110), b = movedQuad(q, 200, 120);
-  cv::Mat both = testing::frameWithTexture(a);
-  const cv::Mat second = testing::frameWithTexture(b);
+  cv::Mat both = texturedFrame(a);
+  const cv::Mat second = texturedFrame(b);
   cv::Mat mask(both.size(), CV_8U, cv::Scalar(0));
   std::vector<cv::Point> poly;
   for (const Eigen::Vector2d& c : b) poly.emplace_back(static_cast<int>(c.x()), static_cast<int>(c.y()));

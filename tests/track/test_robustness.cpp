@@ -33,16 +33,16 @@ LearnConfig small() {
 }
 
 TEST(BadInput, CornersOutsideTheImageOrCollinear) {
-  const cv::Mat frame = testing::frameWithTexture(testing::defaultQuad());
+  const cv::Mat frame = texturedFrame(exampleQuad());
   HyperplaneTracker t(small());
   // A template may cross the border, but not lie mostly outside it.
-  Corners outside = testing::defaultQuad();
+  Corners outside = exampleQuad();
   for (Eigen::Vector2d& c : outside) c.x() += 330;  // 90 of its 200 px inside
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, outside); }).find("less than half of the template"),
             std::string::npos);
   const Corners line = {Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(300, 100), Eigen::Vector2d(100, 300)};
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, line); }).find("collinear"), std::string::npos);
-  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(cv::Mat(), testing::defaultQuad()); }).find("gray"),
+  EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(cv::Mat(), exampleQuad()); }).find("gray"),
             std::string::npos);
   LearnConfig bad = small();
   bad.ranges = {0.3, 1.5};
@@ -55,7 +55,7 @@ TEST(BadInput, CornersOutsideTheImageOrCollinear) {
 TEST(BadInput, TexturelessTemplateIsRefused) {
   const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(128));
   HyperplaneTracker t(small());
-  EXPECT_NE(errorOf<std::runtime_error>([&] { t.initialize(flat, testing::defaultQuad()); }).find("textureless"),
+  EXPECT_NE(errorOf<std::runtime_error>([&] { t.initialize(flat, exampleQuad()); }).find("textureless"),
             std::string::npos);
   // A single vertical edge: intensities change only along x, so dX cannot
   // tell most corner motions apart (rank-deficient) — learning refuses it.
@@ -64,7 +64,7 @@ TEST(BadInput, TexturelessTemplateIsRefused) {
   LearnConfig raw = small();
   raw.normalize = false;
   HyperplaneTracker e(raw);
-  const std::string msg = errorOf<std::runtime_error>([&] { e.initialize(edge, testing::defaultQuad()); });
+  const std::string msg = errorOf<std::runtime_error>([&] { e.initialize(edge, exampleQuad()); });
   EXPECT_NE(msg.find("not observable"), std::string::npos) << msg;
 }
 
@@ -104,11 +104,11 @@ TEST(Loss, TargetLeavingTheViewIsReportedLost) {
 }
 
 TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {
-  const Corners q0 = testing::defaultQuad();
+  const Corners q0 = exampleQuad();
   Eigen::Matrix<double, 8, 1> d;
   d << 6, 4, 5, 3, 7, 5, 6, 2;
   const Corners truth = testing::offsetQuad(q0, d);
-  const cv::Mat f0 = testing::frameWithTexture(q0), f1 = testing::frameWithTexture(truth);
+  const cv::Mat f0 = texturedFrame(q0), f1 = texturedFrame(truth);
   EccTracker ecc;
   ecc.initialize(f0, q0);
   const TrackStep e = ecc.track(f1);
@@ -122,11 +122,11 @@ TEST(Baselines, EccAndLucasKanadeRecoverAKnownDisplacement) {
 }
 
 TEST(Refinement, CeresRefinementTightensTheCascade) {
-  const Corners q0 = testing::defaultQuad();
+  const Corners q0 = exampleQuad();
   Eigen::Matrix<double, 8, 1> d;
   d << 11, -7, 9, -4, 12, -6, 10, -8;
   const Corners truth = testing::offsetQuad(q0, d);
-  const cv::Mat f0 = testing::frameWithTexture(q0), f1 = testing::frameWithTexture(truth);
+  const cv::Mat f0 = texturedFrame(q0), f1 = texturedFrame(truth);
   HyperplaneTracker plain(small());
   plain.initialize(f0, q0);
   TrackOptions ro;
@@ -142,13 +142,13 @@ TEST(Refinement, CeresRefinementTightensTheCascade) {
 // A striped bar over a quarter of the target: least squares is dragged off
 // by it, the robust (Tukey) refinement is not.
 TEST(Refinement, RobustRefinementIgnoresAnOccluder) {
-  const Corners q0 = testing::defaultQuad();
+  const Corners q0 = exampleQuad();
   const Corners ref = rectangleQuad(200, 200);
-  const cv::Mat tmpl = rectifyTemplate(testing::frameWithTexture(q0), homographyFromQuads(ref, q0), 200, 200);
+  const cv::Mat tmpl = rectifyTemplate(texturedFrame(q0), homographyFromQuads(ref, q0), 200, 200);
   Eigen::Matrix<double, 8, 1> d;
   d << 3, -2, 2, -1, 3, -2, 2, -3;
   const Corners truth = testing::offsetQuad(q0, d);
-  cv::Mat f1 = testing::frameWithTexture(truth);
+  cv::Mat f1 = texturedFrame(truth);
   for (int y = 250; y < 350; ++y)
     for (int x = 200; x < 330; ++x) f1.at<unsigned char>(y, x) = ((x / 4) % 2) ? 250 : 20;
   // Start 1 px off the truth in every corner coordinate.

@@ -121,15 +121,7 @@ TEST(Verification, NoSilentLockOntoASelfSimilarPart) {
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c) tile.convertTo(texture(cv::Rect(120 * c, 120 * r, 120, 120)), CV_8U, 1.0, 6.0 * (2 * r + c));
   cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.0);
-  auto paste = [&texture](cv::Mat& frame, const Corners& q) {
-    Corners tex = rectangleQuad(texture.cols, texture.rows);
-    for (auto& p : tex) p -= Eigen::Vector2d(0.5, 0.5);
-    const Eigen::Matrix3d H = homographyFromQuads(tex, q);
-    cv::Mat Hcv(3, 3, CV_64F);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) Hcv.at<double>(i, j) = H(i, j);
-    cv::warpPerspective(texture, frame, Hcv, frame.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
-  };
+  auto paste = [&texture](cv::Mat& frame, const Corners& q) { pasteImage(texture, q, frame); };
   const Corners q0 = rectangleAt(200, 120, 240, 240);
   auto truth = [&](int k) { return similarity(q0, 0.01 * k, 1.0, Eigen::Vector2d(3.0 * k, 1.0 * k)); };
   auto frame = [&](int k, bool hard) {
