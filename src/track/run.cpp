@@ -19,6 +19,36 @@ std::size_t nextCheckpoint(std::size_t rows, int every) {
   return rows + std::max(static_cast<std::size_t>(every), rows / 10);
 }
 
+namespace {
+
+// The pose of a row's corners, the latest pose before it breaking IPPE's ambiguity.
+void addPose(const CornerPoseEstimator& pose, const std::vector<TrackRow>& rows, TrackRow& row) {
+  const Pose* previous = nullptr;
+  for (auto it = rows.rbegin(); it != rows.rend() && !previous; ++it)
+    if (it->cMo) previous = &*it->cMo;
+  if (const auto p = pose.estimate(row.corners, previous)) {
+    row.cMo = p->cMo;
+    row.reprojection_px = p->reprojection_px;
+  }
+}
+
+// The statistics of the per-frame times and of the corner errors.
+void summarize(const std::vector<double>& ms, TrackSummary& s) {
+  if (!ms.empty()) {
+    s.ms_per_frame_mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+    s.ms_per_frame_median = median(ms);
+  }
+  s.gt_frames = static_cast<int>(s.errors.size());
+  if (s.errors.empty()) return;
+  s.corner_error_mean_px = std::accumulate(s.errors.begin(), s.errors.end(), 0.0) / static_cast<double>(s.errors.size());
+  s.corner_error_median_px = median(s.errors);
+  s.corner_error_max_px = *std::max_element(s.errors.begin(), s.errors.end());
+  s.share_under_5px = static_cast<double>(std::count_if(s.errors.begin(), s.errors.end(), [](double e) { return e < 5.0; })) /
+                      static_cast<double>(s.errors.size());
+}
+
+}  // namespace
+
 TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corners& init,
                          const std::vector<TrackRow>* gt, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out) {
@@ -70,15 +100,7 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
       ++s.lost_frames;
       if (s.first_lost_frame < 0) s.first_lost_frame = row.frame;
     }
-    if (options.pose) {
-      const Pose* previous = nullptr;
-      for (auto it = rows.rbegin(); it != rows.rend() && !previous; ++it)
-        if (it->cMo) previous = &*it->cMo;
-      if (const auto p = options.pose->estimate(row.corners, previous)) {
-        row.cMo = p->cMo;
-        row.reprojection_px = p->reprojection_px;
-      }
-    }
+    if (options.pose) addPose(*options.pose, rows, row);
     const auto g = gt_by_frame.find(row.frame);
     const TrackRow* grow = g == gt_by_frame.end() ? nullptr : g->second;
     if (grow) {
@@ -98,20 +120,8 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
   progress.finish();
   // Interrupted before the first frame: no file rather than an empty track.
   if (!options.output.empty() && !rows.empty()) writeTrackCsv(options.output, rows);
-
   s.frames = static_cast<int>(rows.size());
-  if (!ms.empty()) {
-    s.ms_per_frame_mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
-    s.ms_per_frame_median = median(ms);
-  }
-  s.gt_frames = static_cast<int>(s.errors.size());
-  if (!s.errors.empty()) {
-    s.corner_error_mean_px = std::accumulate(s.errors.begin(), s.errors.end(), 0.0) / static_cast<double>(s.errors.size());
-    s.corner_error_median_px = median(s.errors);
-    s.corner_error_max_px = *std::max_element(s.errors.begin(), s.errors.end());
-    s.share_under_5px = static_cast<double>(std::count_if(s.errors.begin(), s.errors.end(), [](double e) { return e < 5.0; })) /
-                        static_cast<double>(s.errors.size());
-  }
+  summarize(ms, s);
   if (rows_out) *rows_out = std::move(rows);
   return s;
 }
