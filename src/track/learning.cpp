@@ -157,6 +157,35 @@ FunctionSampler levelSampler(const WarpModel& warp, const WarpState& ref, double
   });
 }
 
+// x(dtheta): features of the first frame seen through the perturbed warp.
+// Keeps references: frame, warp and points must outlive it.
+VectorFunction templateFeatures(const cv::Mat& frame, const WarpModel& warp, const WarpState& ref,
+                                const std::vector<Eigen::Vector2d>& pts, bool normalize) {
+  const WarpModel* w = &warp;
+  return [&frame, w, ref, &pts, normalize](const Eigen::VectorXd& dtheta) -> Eigen::VectorXd {
+    Eigen::VectorXf x;
+    sampleWarped(frame, w->perturb(ref, dtheta).H, pts, x);
+    if (normalize) normalizeFeatures(x);
+    return x.cast<double>();
+  };
+}
+
+// The learner's options shared by every level.
+LearnOptions levelLearnOptions(const LearnConfig& cfg, std::size_t points) {
+  LearnOptions options;
+  options.samples = cfg.samples_per_level > 0 ? cfg.samples_per_level : 3 * static_cast<int>(points);
+  options.relative_ridge = cfg.relative_ridge;
+  // Normal equations with the Gram matrix accumulated in single precision:
+  // the ridge bounds its condition number, and the factorisation that
+  // solves for J also gives the precision matrix of the missing-sample
+  // imputer (one Gram matrix per level, no eigen-decomposition).
+  options.solver = LearnSolver::NormalEquationsFloat;
+  options.keep_precision = true;
+  options.seed = cfg.seed;
+  options.progress = cfg.progress;
+  return options;
+}
+
 }  // namespace
 
 TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const LearnConfig& config_in) {
@@ -185,27 +214,9 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, con
     return allInside(insideFrame(s.H, hull, frame.cols, frame.rows, 0.0));
   };
 
-  // x(dtheta): features of the first frame seen through the perturbed warp.
   const std::vector<Eigen::Vector2d>& pts = model.points;
-  const bool normalize = cfg.normalize;
-  const WarpModel* w = warp.get();
-  const VectorFunction features = [&frame, w, ref, &pts, normalize](const Eigen::VectorXd& dtheta) -> Eigen::VectorXd {
-    Eigen::VectorXf x;
-    sampleWarped(frame, w->perturb(ref, dtheta).H, pts, x);
-    if (normalize) normalizeFeatures(x);
-    return x.cast<double>();
-  };
-  LearnOptions options;
-  options.samples = cfg.samples_per_level > 0 ? cfg.samples_per_level : 3 * static_cast<int>(pts.size());
-  options.relative_ridge = cfg.relative_ridge;
-  // Normal equations with the Gram matrix accumulated in single precision:
-  // the ridge bounds its condition number, and the factorisation that
-  // solves for J also gives the precision matrix of the missing-sample
-  // imputer (one Gram matrix per level, no eigen-decomposition).
-  options.solver = LearnSolver::NormalEquationsFloat;
-  options.keep_precision = true;
-  options.seed = cfg.seed;
-  options.progress = cfg.progress;
+  const VectorFunction features = templateFeatures(frame, *warp, ref, pts, cfg.normalize);
+  const LearnOptions options = levelLearnOptions(cfg, pts.size());
 
   // The levels are independent: each is learned on one thread, the levels
   // side by side (their solves are as costly as their samples, and a
