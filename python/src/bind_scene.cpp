@@ -42,9 +42,7 @@ py::array_t<std::uint8_t> renderView(const ViewRenderer& r, const py::object& cM
   return toArray(view);
 }
 
-}  // namespace
-
-void bindScene(py::module_& m) {
+void bindCamera(py::module_& m) {
   py::class_<PinholeCamera>(m, "Camera",
                             "Pinhole camera without distortion; pixel centres at integers (a W x H image spans "
                             "[-0.5, W-0.5] x [-0.5, H-0.5]).")
@@ -68,7 +66,9 @@ void bindScene(py::module_& m) {
       .def_readonly("height", &PinholeCamera::height)
       .def_property_readonly("K", [](const PinholeCamera& c) { return toArray(Eigen::MatrixXd(c.K())); })
       .def("__repr__", [](const PinholeCamera& c) { return "Camera(" + cameraToJson(c) + ")"; });
+}
 
+void bindTarget(py::module_& m) {
   py::class_<PlanarTarget, std::shared_ptr<PlanarTarget>>(
       m, "PlanarTarget", "A planar textured target: a gray texture and its metric size (centred, Z = 0).")
       .def(py::init(&makeTarget), py::arg("texture"), py::arg("width_m"), py::arg("height_m"))
@@ -93,7 +93,10 @@ void bindScene(py::module_& m) {
         for (int i = 0; i < 4; ++i) c.row(i) = k[static_cast<std::size_t>(i)].transpose();
         return toArray(c);
       }, "target-frame corners TL, TR, BR, BL (4 x 3, metres)");
+}
 
+// Views, projections and poses.
+void bindViews(py::module_& m) {
   py::class_<ViewRenderer>(m, "Renderer", "Renders many views of one target (keeps its mip-map pyramid).")
       .def(py::init([](const PinholeCamera& c, const PlanarTarget& t, double background, bool antialias) {
              return std::make_unique<ViewRenderer>(c, t, renderOptions(background, antialias));
@@ -128,6 +131,14 @@ void bindScene(py::module_& m) {
   m.def(
       "thetau", [](const py::object& M) { return toArray(Eigen::VectorXd(toPose(M, "pose").thetaU())); },
       py::arg("pose"), "The theta-u vector (radians) of a 4 x 4 pose's rotation.");
+}
+
+}  // namespace
+
+void bindScene(py::module_& m) {
+  bindCamera(m);
+  bindTarget(m);
+  bindViews(m);
 }
 
 }  // namespace invjac::python
