@@ -39,11 +39,75 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The frames decoded once, the reference track and the first corners.
+struct Inputs {
+  std::vector<cv::Mat> frames;
+  std::vector<TrackRow> truth;
+  Corners first{};
+};
+
+Inputs readInputs(const std::string& input, const std::string& init, const std::string& reference, int max_frames) {
+  Inputs in;
+  FrameSource src(input);
+  for (cv::Mat f; src.read(f);) {
+    in.frames.push_back(f.clone());
+    if (max_frames > 0 && static_cast<int>(in.frames.size()) >= max_frames) break;
+  }
+  if (in.frames.size() < 2) throw std::runtime_error(input + ": fewer than 2 frames");
+  if (!reference.empty()) {
+    in.truth = readCornerTrack(reference);
+  } else if (init.empty()) {
+    in.truth = readCornerTrack(input + "/groundtruth.csv");
+    if (in.truth.empty()) throw std::runtime_error(input + ": no ground truth; give --init");
+  }
+  in.first = init.empty() ? in.truth.front().corners : parseQuad(init);
+  return in;
+}
+
+// One run over the frames: per-frame times, iterations and errors.
+struct Run {
+  double init_ms = 0, median_ms = 0, mean_ms = 0, cpu_ms = 0, iterations = 0, error = -1;
+  int lost = 0, silent = 0;
+};
+
+Run trackOnce(const TrackerModel& model, const TrackOptions& options, const Inputs& in) {
+  HyperplaneTracker t(model, options);
+  Run run;
+  const Stopwatch wi;
+  t.initialize(in.frames[0], in.first);
+  run.init_ms = wi.ms();
+  std::vector<double> ms;
+  const double c0 = cpuMs();
+  double err = 0;
+  int n_err = 0;
+  long iterations = 0;
+  for (std::size_t i = 1; i < in.frames.size(); ++i) {
+    const Stopwatch w;
+    const TrackStep s = t.track(in.frames[i]);
+    ms.push_back(w.ms());
+    run.lost += !s.ok();
+    iterations += s.iterations;
+    if (i < in.truth.size()) {
+      const double e = cornerError(s.corners, in.truth[i].corners);
+      err += e;
+      ++n_err;
+      run.silent += s.ok() && e > 5.0;
+    }
+  }
+  const auto n = static_cast<double>(ms.size());
+  run.median_ms = median(ms);
+  run.cpu_ms = (cpuMs() - c0) / n;
+  run.iterations = static_cast<double>(iterations) / n;
+  run.mean_ms = std::accumulate(ms.begin(), ms.end(), 0.0) / n;
+  run.error = n_err ? err / n_err : -1;
+  return run;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Learning and per-frame time of invjac's tracker on one sequence, frames decoded beforehand."};
   std::string input, init;
-  int repeat = 5, learn_repeat = 3, max_frames = 0, threads = 0;
-  std::uint64_t seed = LearnConfig{}.seed;
+  int repeat = 5, learn_repeat = 3, max_frames = 0;
+  LearnConfig learn;
   bool no_align = false;
   app.add_option("--input", input, "sequence folder or image pattern")->required();
   app.add_option("--init", init, "first corners x0,y0,...,x3,y3 (default: the folder's ground truth)");
@@ -52,92 +116,41 @@ int run(int argc, char** argv) {
   app.add_option("--repeat", repeat, "runs over the sequence")->check(CLI::Range(1, 100000));
   app.add_option("--learn-repeat", learn_repeat, "learnings timed (0: learn once, untimed)")->check(CLI::Range(0, 1000));
   app.add_option("--max-frames", max_frames, "frames to use (0: all)")->check(CLI::Range(0, 1000000));
-  app.add_option("--threads", threads, "learning threads (0: all)")->check(CLI::Range(0, 256));
-  app.add_option("--seed", seed, "learning seed");
+  app.add_option("--threads", learn.threads, "learning threads (0: all)")->check(CLI::Range(0, 256));
+  app.add_option("--seed", learn.seed, "learning seed");
   app.add_flag("--no-align", no_align, "without the final alignment");
-  AlignmentOptions align;
+  TrackOptions options;
+  AlignmentOptions& align = options.alignment;
   app.add_option("--align-points", align.points, "final alignment points")->check(CLI::Range(9, 1000000));
   app.add_option("--align-candidates", align.candidates, "grid candidates per alignment point")->check(CLI::Range(1, 64));
   app.add_option("--align-stop", align.min_update_px, "alignment stop rule, px")->check(CLI::Range(0.0, 10.0));
   CLI11_PARSE(app, argc, argv);
+  options.align = !no_align;
+  const Inputs in = readInputs(input, init, reference, max_frames);
 
-  FrameSource src(input);
-  std::vector<cv::Mat> frames;
-  for (cv::Mat f; src.read(f);) {
-    frames.push_back(f.clone());
-    if (max_frames > 0 && static_cast<int>(frames.size()) >= max_frames) break;
-  }
-  if (frames.size() < 2) throw std::runtime_error(input + ": fewer than 2 frames");
-  std::vector<TrackRow> truth;
-  if (!reference.empty()) {
-    truth = readCornerTrack(reference);
-  } else if (init.empty()) {
-    truth = readCornerTrack(input + "/groundtruth.csv");
-    if (truth.empty()) throw std::runtime_error(input + ": no ground truth; give --init");
-  }
-  const Corners first = init.empty() ? truth.front().corners : parseQuad(init);
-
-  LearnConfig learn;
-  learn.seed = seed;
-  learn.threads = threads;
   std::vector<double> learn_ms, learn_cpu;
-  TrackerModel model = learnTrackerModel(frames[0], first, learn);
+  TrackerModel model = learnTrackerModel(in.frames[0], in.first, learn);
   for (int r = 0; r < learn_repeat; ++r) {
     const Stopwatch w;
     const double c0 = cpuMs();
-    model = learnTrackerModel(frames[0], first, learn);
+    model = learnTrackerModel(in.frames[0], in.first, learn);
     learn_ms.push_back(w.ms());
     learn_cpu.push_back(cpuMs() - c0);
   }
   std::printf("ranks of dX per level:");
   for (const CascadeLevel& l : model.levels) std::printf(" %d", l.rank);
   std::printf(" (of %zu points)\n", model.points.size());
-  TrackOptions options;
-  options.align = !no_align;
-  options.alignment = align;
 
-  double best_median = 1e300, best_mean = 0, best_cpu = 0, best_iterations = 0, best_init = 0, error = 0;
-  int lost = 0, silent = 0;
+  Run best;
+  best.median_ms = 1e300;
   for (int r = 0; r < repeat; ++r) {
-    HyperplaneTracker t(model, options);
-    const Stopwatch wi;
-    t.initialize(frames[0], first);
-    const double init_ms = wi.ms();
-    std::vector<double> ms;
-    const double c0 = cpuMs();
-    double err = 0;
-    int n_err = 0, n_lost = 0;
-    long iterations = 0;
-    int n_silent = 0;
-    for (std::size_t i = 1; i < frames.size(); ++i) {
-      const Stopwatch w;
-      const TrackStep s = t.track(frames[i]);
-      ms.push_back(w.ms());
-      n_lost += !s.ok();
-      iterations += s.iterations;
-      if (i < truth.size()) {
-        const double e = cornerError(s.corners, truth[i].corners);
-        err += e;
-        ++n_err;
-        n_silent += s.ok() && e > 5.0;
-      }
-    }
-    const double med = median(ms), cpu = (cpuMs() - c0) / static_cast<double>(ms.size());
-    if (med < best_median) {
-      best_cpu = cpu;
-      best_iterations = static_cast<double>(iterations) / static_cast<double>(ms.size());
-      best_median = med;
-      best_mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
-      best_init = init_ms;
-      error = n_err ? err / n_err : -1;
-      lost = n_lost;
-      silent = n_silent;
-    }
+    const Run run = trackOnce(model, options, in);
+    if (run.median_ms < best.median_ms) best = run;
   }
   std::printf("%s: %zu frames; learn %.1f ms wall, %.1f ms CPU (medians of %d); placing the model %.2f ms; track "
               "%.4f ms/frame median, %.4f mean, %.4f CPU (best of %d runs); %.1f iterations per frame; corner error mean %.4f px; lost %d; silent %d\n",
-              input.c_str(), frames.size(), median(learn_ms), median(learn_cpu), learn_repeat, best_init, best_median,
-              best_mean, best_cpu, repeat, best_iterations, error, lost, silent);
+              input.c_str(), in.frames.size(), median(learn_ms), median(learn_cpu), learn_repeat, best.init_ms,
+              best.median_ms, best.mean_ms, best.cpu_ms, repeat, best.iterations, best.error, best.lost, best.silent);
   return 0;
 }
 
