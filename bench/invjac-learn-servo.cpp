@@ -70,6 +70,196 @@ json profileFullView(const ViewRenderer& renderer, const IntensityFeatures& f, c
   return {{"render_ms", render / views}, {"blur_ms", blur / views}, {"read_ms", read / views}};
 }
 
+// What every stage of the profile works on.
+struct Setup {
+  Scenario sc;
+  ServoContext ctx;
+  IntensityLawOptions opts;
+  PinholeCamera cam;
+  std::shared_ptr<const ViewRenderer> renderer;
+  int threads = 0;
+};
+
+// The feature differences of one stage by every path, the solvers on the
+// point-sampled ones, and the time of the path the law takes before and
+// after the border model.
+json profileStage(const Setup& u, std::size_t k, const std::shared_ptr<const SmoothedPointSampler>& sampler,
+                  const std::shared_ptr<const SmoothedPointSampler>& sampler_no_border) {
+  const Pose cdMo = u.sc.desired_cMo;
+  const IntensityStageSpec& spec = u.opts.stages[k];
+  auto features = std::make_shared<const IntensityFeatures>(u.cam, *u.sc.target, cdMo, spec.layout);
+  const json per_view = profileFullView(*u.renderer, *features, cdMo, 20);
+  const DisplacementDistribution dist = stageDistribution(u.opts, spec, planeDepth(cdMo, 0, 0));
+  // The law's own check: 8 draws of the stage's distribution.
+  const Eigen::MatrixXd check = displacementSampler(dist).draw(8, Rng::deriveSeed(u.ctx.seed, 0xA6EE0000 + k));
+  const double gap_before = samplerDisagreement(*u.renderer, *sampler_no_border, *features, cdMo, check);
+  const double gap_after = samplerDisagreement(*u.renderer, *sampler, *features, cdMo, check);
+  // Before: the threshold was 6 % (raised to 8 % with the border model, docs/servo.md).
+  const bool fb_before = gap_before > 0.06, fb_after = gap_after > kMaxSamplerDisagreement;
+  const Eigen::MatrixXd dTheta = displacementSampler(dist).draw(spec.samples, Rng::deriveSeed(u.ctx.seed, k));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  json st = {{"stage", k},
+             {"samples", spec.samples},
+             {"features", features->size()},
+             {"sigma_px", spec.layout.blur_sigma_px},
+             {"full_view", per_view},
+             {"disagreement_no_border", gap_before},
+             {"disagreement", gap_after},
+             {"fallback_no_border", fb_before},
+             {"fallback", fb_after}};
+  Eigen::MatrixXd dX_full, dX_points, dX_nb, dX_crop;
+  auto timeDX = [&](IntensityLearningRender render, const std::shared_ptr<const SmoothedPointSampler>& with,
+                    Eigen::MatrixXd* dX) {
+    const VectorFunction f = stageFeatureFunction(render, u.renderer, with, features, cdMo);
+    Stopwatch w;
+    const Eigen::VectorXd x0 = f(zero);
+    *dX = featureDifferences(f, zero, x0, dTheta, u.threads);
+    return w.ms();
+  };
+  st["full-view_dX_ms"] = timeDX(IntensityLearningRender::FullView, sampler, &dX_full);
+  st["crop_dX_ms"] = timeDX(IntensityLearningRender::Crop, sampler, &dX_crop);
+  st["crop_vs_full_max_abs"] = (dX_crop - dX_full).cwiseAbs().maxCoeff();
+  st["points-no-border_dX_ms"] = timeDX(IntensityLearningRender::Points, sampler_no_border, &dX_nb);
+  st["points_dX_ms"] = timeDX(IntensityLearningRender::Points, sampler, &dX_points);
+  const double rho = spec.ridge * dX_points.squaredNorm() / static_cast<double>(dX_points.rows());
+  Eigen::MatrixXd J_ref;
+  for (const auto solver : {LearnSolver::SVD, LearnSolver::Gram, LearnSolver::NormalEquations,
+                            LearnSolver::NormalEquationsFloat}) {
+    Stopwatch w;
+    const Eigen::MatrixXd J = solveInverseJacobian(dTheta, dX_points, rho, -1.0, solver);
+    st[std::string(solverName(solver)) + "_ms"] = w.ms();
+    if (solver == LearnSolver::SVD) J_ref = J;
+    else st[std::string(solverName(solver)) + "_relative_difference"] = (J - J_ref).norm() / J_ref.norm();
+  }
+  // How far the point-sampled features are from the full views', on all N draws.
+  st["points_vs_full_relative_rms"] = (dX_points - dX_full).norm() / dX_full.norm();
+  st["points_no_border_vs_full_relative_rms"] = (dX_nb - dX_full).norm() / dX_full.norm();
+  const double solve = st["normal-float_ms"].get<double>();
+  st["stage_ms_before"] = (fb_before ? st["full-view_dX_ms"] : st["points-no-border_dX_ms"]).get<double>() + solve;
+  st["stage_ms_after"] = (fb_after ? st["crop_dX_ms"] : st["points_dX_ms"]).get<double>() + solve;
+  st["crop_px"] = std::to_string(stageCrop(*features).width) + "x" + std::to_string(stageCrop(*features).height);
+  return st;
+}
+
+void printStage(const json& st) {
+  const json& v = st["full_view"];
+  std::printf("%-5zu %5d %4d %5.1f | %7.3f %7.3f %7.3f | %7.1f%% %7.1f%% | %3s %3s | %8.1f %8.1f %8.1f | %7.1f %7.1f "
+              "%7.1f | %8.1f %8.1f\n",
+              st["stage"].get<std::size_t>() + 1, st["samples"].get<int>(), st["features"].get<int>(),
+              st["sigma_px"].get<double>(), v["render_ms"].get<double>(), v["blur_ms"].get<double>(),
+              v["read_ms"].get<double>(), 100 * st["disagreement_no_border"].get<double>(),
+              100 * st["disagreement"].get<double>(), st["fallback_no_border"].get<bool>() ? "yes" : "no",
+              st["fallback"].get<bool>() ? "yes" : "no", st["full-view_dX_ms"].get<double>(),
+              st["points-no-border_dX_ms"].get<double>(), st["points_dX_ms"].get<double>(), st["svd_ms"].get<double>(),
+              st["normal-double_ms"].get<double>(), st["normal-float_ms"].get<double>(),
+              st["stage_ms_before"].get<double>(), st["stage_ms_after"].get<double>());
+  std::printf("      crop %s px: dX in %.1f ms (max |dX_crop - dX_full| = %.2g)\n",
+              st["crop_px"].get<std::string>().c_str(), st["crop_dX_ms"].get<double>(),
+              st["crop_vs_full_max_abs"].get<double>());
+  std::printf("      over the N draws |dX_points - dX_full| / |dX_full|: %.4f without the border model, %.4f with "
+              "it; |J - J_svd| / |J_svd|: gram %.2g, normal %.2g, float %.2g\n",
+              st["points_no_border_vs_full_relative_rms"].get<double>(), st["points_vs_full_relative_rms"].get<double>(),
+              st["gram_relative_difference"].get<double>(), st["normal-double_relative_difference"].get<double>(),
+              st["normal-float_relative_difference"].get<double>());
+}
+
+// The per-stage profile (feature paths, sampler disagreement, solvers).
+void profileStages(const Setup& u, json& out) {
+  const Pose cdMo = u.sc.desired_cMo;
+  double min_blur = 1e300;
+  for (const auto& s : u.opts.stages) min_blur = std::min(min_blur, s.layout.blur_sigma_px);
+  Stopwatch sw;
+  const std::shared_ptr<const SmoothedPointSampler> sampler = makeLearningSampler(u.cam, *u.sc.target, cdMo, min_blur);
+  const double sampler_ms = sw.ms();
+  std::printf("point sampler: scale space built in %.1f ms (once per target, shared by the stages)\n", sampler_ms);
+  out["sampler_build_ms"] = sampler_ms;
+  // The same scale space without the border model: the sampler before it.
+  const std::shared_ptr<const SmoothedPointSampler> sampler_no_border =
+      makeLearningSampler(u.cam, *u.sc.target, cdMo, min_blur, false);
+  std::printf("%-5s %5s %4s %5s | %7s %7s %7s | %8s %8s | %3s %3s | %8s %8s %8s | %7s %7s %7s | %8s %8s\n", "stage",
+              "N", "m", "sigma", "render", "blur", "read", "gap", "gap", "fb", "fb", "full dX", "pts dX", "pts dX",
+              "svd", "normal", "nfloat", "stage", "stage");
+  std::printf("%-5s %5s %4s %5s | %7s %7s %7s | %8s %8s | %3s %3s | %8s %8s %8s | %7s %7s %7s | %8s %8s\n", "", "",
+              "", "px", "ms/view", "ms/view", "ms/view", "before", "after", "bef", "aft", "ms", "no bord", "border",
+              "ms", "ms", "ms", "ms bef", "ms aft");
+  json stages = json::array();
+  double total_before = 0, total_after = 0;
+  for (std::size_t k = 0; k < u.opts.stages.size(); ++k) {
+    json st = profileStage(u, k, sampler, sampler_no_border);
+    printStage(st);
+    total_before += st["stage_ms_before"].get<double>();
+    total_after += st["stage_ms_after"].get<double>();
+    st.erase("crop_px");
+    stages.push_back(st);
+  }
+  std::printf("stages (dX of the path the law takes + float solve): before the border model %.0f ms, with it %.0f "
+              "ms, ratio %.1fx\n",
+              total_before, total_after, total_before / total_after);
+  out["stages_ms_before"] = total_before;
+  out["stages_ms_after"] = total_after;
+  out["stages"] = stages;
+}
+
+struct Laws {
+  std::unique_ptr<IntensityCascadeLaw> before, after;
+};
+
+// End to end, no cache, the fastest of `repeats` runs of each.
+Laws learnBoth(const Setup& u, int repeats, json& out) {
+  IntensityLawOptions before = u.opts;
+  before.learning_render = IntensityLearningRender::FullView;
+  before.learning_solver = LearnSolver::SVD;
+  // Wall time, and the process's CPU time (all threads): on a shared
+  // machine CPU time / threads estimates the wall time when idle.
+  double ms_before = 1e300, ms_after = 1e300, cpu_before = 1e300, cpu_after = 1e300;
+  auto cpuMs = [] { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
+  Laws laws;
+  for (int r = 0; r < repeats; ++r) {
+    Stopwatch w;
+    double c = cpuMs();
+    laws.before = makeJPlusIntensityLaw(u.ctx, before);
+    ms_before = std::min(ms_before, w.ms());
+    cpu_before = std::min(cpu_before, cpuMs() - c);
+    w.restart();
+    c = cpuMs();
+    laws.after = makeJPlusIntensityLaw(u.ctx, u.opts);
+    ms_after = std::min(ms_after, w.ms());
+    cpu_after = std::min(cpu_after, cpuMs() - c);
+  }
+  std::printf("learning the default cascade (%s, %s): before (full views, svd) %.0f ms, after (%s, %s) %.0f ms, "
+              "ratio %.1fx\n",
+              u.sc.name.c_str(), "no cache", ms_before, toString(u.opts.learning_render).c_str(),
+              solverName(u.opts.learning_solver), ms_after, ms_before / ms_after);
+  std::printf("CPU time (all threads): before %.0f ms, after %.0f ms (ratio %.1fx)\n", cpu_before, cpu_after,
+              cpu_before / cpu_after);
+  out["cpu_ms_before"] = cpu_before;
+  out["cpu_ms_after"] = cpu_after;
+  out["learn_ms_before"] = ms_before;
+  out["learn_ms_after"] = ms_after;
+  out["ratio"] = ms_before / ms_after;
+  return laws;
+}
+
+// Same poses for both laws: the learning change must not cost convergence.
+json studyBoth(const Scenario& sc, const Laws& laws, int trials) {
+  StudyOptions so;
+  so.trials = trials;
+  so.levels = defaultRelativeStudyLevels();
+  so.servo.max_iterations = 300;
+  so.servo.max_translation_error_m = 3.0;
+  so.progress = false;
+  const StudyResult res = runStudy(sc, {laws.before.get(), laws.after.get()}, so);
+  std::printf("%-24s %12s %12s   (%d trials per level, same poses)\n", "level", "before", "after", trials);
+  json levels = json::array();
+  for (std::size_t l = 0; l < res.levels.size(); ++l) {
+    std::printf("%-24s %11.0f%% %11.0f%%\n", res.levels[l].label().c_str(), 100 * res.cells[l][0].rate(),
+                100 * res.cells[l][1].rate());
+    levels.push_back(
+        {{"label", res.levels[l].label()}, {"before", res.cells[l][0].rate()}, {"after", res.cells[l][1].rate()}});
+  }
+  return levels;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,170 +278,19 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     Progress::setEnabled(false);
-    const Scenario sc = loadScenario(scenario);
-    ServoContext ctx = sc.context("", threads, false);
-    const IntensityLawOptions opts = intensityOptionsFor(ctx);
-    const PinholeCamera cam = downscaledCamera(sc.camera, opts.downscale);
-    auto renderer = std::make_shared<const ViewRenderer>(cam, *sc.target, servoRenderOptions());  // as the law
-    const Pose cdMo = sc.desired_cMo;
-    const double depth = planeDepth(cdMo, 0, 0);
-    json out = {{"scenario", sc.name}, {"threads", resolveThreads(threads)}};
-    std::printf("scenario %s, working view %dx%d, %d threads\n", sc.name.c_str(), cam.width, cam.height,
+    Setup u;
+    u.sc = loadScenario(scenario);
+    u.ctx = u.sc.context("", threads, false);
+    u.opts = intensityOptionsFor(u.ctx);
+    u.cam = downscaledCamera(u.sc.camera, u.opts.downscale);
+    u.renderer = std::make_shared<const ViewRenderer>(u.cam, *u.sc.target, servoRenderOptions());  // as the law
+    u.threads = threads;
+    json out = {{"scenario", u.sc.name}, {"threads", resolveThreads(threads)}};
+    std::printf("scenario %s, working view %dx%d, %d threads\n", u.sc.name.c_str(), u.cam.width, u.cam.height,
                 resolveThreads(threads));
-    if (profile) {
-      double min_blur = 1e300;
-      for (const auto& s : opts.stages) min_blur = std::min(min_blur, s.layout.blur_sigma_px);
-      Stopwatch sw;
-      auto sampler = makeLearningSampler(cam, *sc.target, cdMo, min_blur);
-      const double sampler_ms = sw.ms();
-      std::printf("point sampler: scale space built in %.1f ms (once per target, shared by the stages)\n", sampler_ms);
-      out["sampler_build_ms"] = sampler_ms;
-      // The same scale space without the border model: the sampler before it.
-      auto sampler_no_border = makeLearningSampler(cam, *sc.target, cdMo, min_blur, false);
-      std::printf("%-5s %5s %4s %5s | %7s %7s %7s | %8s %8s | %3s %3s | %8s %8s %8s | %7s %7s %7s | %8s %8s\n", "stage",
-                  "N", "m", "sigma", "render", "blur", "read", "gap", "gap", "fb", "fb", "full dX", "pts dX", "pts dX",
-                  "svd", "normal", "nfloat", "stage", "stage");
-      std::printf("%-5s %5s %4s %5s | %7s %7s %7s | %8s %8s | %3s %3s | %8s %8s %8s | %7s %7s %7s | %8s %8s\n", "", "",
-                  "", "px", "ms/view", "ms/view", "ms/view", "before", "after", "bef", "aft", "ms", "no bord", "border",
-                  "ms", "ms", "ms", "ms bef", "ms aft");
-      json stages = json::array();
-      double total_before = 0, total_after = 0;
-      for (std::size_t k = 0; k < opts.stages.size(); ++k) {
-        const IntensityStageSpec& spec = opts.stages[k];
-        auto features = std::make_shared<const IntensityFeatures>(cam, *sc.target, cdMo, spec.layout);
-        const json per_view = profileFullView(*renderer, *features, cdMo, 20);
-        const DisplacementDistribution dist = stageDistribution(opts, spec, depth);
-        // The law's own check: 8 draws of the stage's distribution.
-        const Eigen::MatrixXd check = displacementSampler(dist).draw(8, Rng::deriveSeed(ctx.seed, 0xA6EE0000 + k));
-        const double gap_before = samplerDisagreement(*renderer, *sampler_no_border, *features, cdMo, check);
-        const double gap_after = samplerDisagreement(*renderer, *sampler, *features, cdMo, check);
-        // Before: the threshold was 6 % (raised to 8 % with the border model, docs/servo.md).
-        const bool fb_before = gap_before > 0.06, fb_after = gap_after > kMaxSamplerDisagreement;
-        const Eigen::MatrixXd dTheta = displacementSampler(dist).draw(spec.samples, Rng::deriveSeed(ctx.seed, k));
-        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
-        json st = {{"stage", k},
-                   {"samples", spec.samples},
-                   {"features", features->size()},
-                   {"sigma_px", spec.layout.blur_sigma_px},
-                   {"full_view", per_view},
-                   {"disagreement_no_border", gap_before},
-                   {"disagreement", gap_after},
-                   {"fallback_no_border", fb_before},
-                   {"fallback", fb_after}};
-        Eigen::MatrixXd dX_full, dX_points, dX_nb;
-        auto timeDX = [&](const VectorFunction& f, Eigen::MatrixXd* dX) {
-          Stopwatch w;
-          const Eigen::VectorXd x0 = f(zero);
-          *dX = featureDifferences(f, zero, x0, dTheta, threads);
-          return w.ms();
-        };
-        st["full-view_dX_ms"] =
-            timeDX(stageFeatureFunction(IntensityLearningRender::FullView, renderer, sampler, features, cdMo), &dX_full);
-        Eigen::MatrixXd dX_crop;
-        st["crop_dX_ms"] =
-            timeDX(stageFeatureFunction(IntensityLearningRender::Crop, renderer, sampler, features, cdMo), &dX_crop);
-        st["crop_vs_full_max_abs"] = (dX_crop - dX_full).cwiseAbs().maxCoeff();
-        st["points-no-border_dX_ms"] = timeDX(
-            stageFeatureFunction(IntensityLearningRender::Points, renderer, sampler_no_border, features, cdMo), &dX_nb);
-        st["points_dX_ms"] =
-            timeDX(stageFeatureFunction(IntensityLearningRender::Points, renderer, sampler, features, cdMo), &dX_points);
-        const double rho = spec.ridge * dX_points.squaredNorm() / static_cast<double>(dX_points.rows());
-        Eigen::MatrixXd J_ref;
-        for (const auto solver : {LearnSolver::SVD, LearnSolver::Gram, LearnSolver::NormalEquations,
-                                  LearnSolver::NormalEquationsFloat}) {
-          Stopwatch w;
-          const Eigen::MatrixXd J = solveInverseJacobian(dTheta, dX_points, rho, -1.0, solver);
-          st[std::string(solverName(solver)) + "_ms"] = w.ms();
-          if (solver == LearnSolver::SVD) J_ref = J;
-          else st[std::string(solverName(solver)) + "_relative_difference"] = (J - J_ref).norm() / J_ref.norm();
-        }
-        // How far the point-sampled features are from the full views', on all N draws.
-        st["points_vs_full_relative_rms"] = (dX_points - dX_full).norm() / dX_full.norm();
-        st["points_no_border_vs_full_relative_rms"] = (dX_nb - dX_full).norm() / dX_full.norm();
-        const double solve = st["normal-float_ms"].get<double>();
-        const double t_before = (fb_before ? st["full-view_dX_ms"] : st["points-no-border_dX_ms"]).get<double>() + solve;
-        const double t_after = (fb_after ? st["crop_dX_ms"] : st["points_dX_ms"]).get<double>() + solve;
-        st["stage_ms_before"] = t_before;
-        st["stage_ms_after"] = t_after;
-        total_before += t_before, total_after += t_after;
-        std::printf("%-5zu %5d %4d %5.1f | %7.3f %7.3f %7.3f | %7.1f%% %7.1f%% | %3s %3s | %8.1f %8.1f %8.1f | %7.1f %7.1f "
-                    "%7.1f | %8.1f %8.1f\n",
-                    k + 1, spec.samples, features->size(), spec.layout.blur_sigma_px, per_view["render_ms"].get<double>(),
-                    per_view["blur_ms"].get<double>(), per_view["read_ms"].get<double>(), 100 * gap_before,
-                    100 * gap_after, fb_before ? "yes" : "no", fb_after ? "yes" : "no",
-                    st["full-view_dX_ms"].get<double>(), st["points-no-border_dX_ms"].get<double>(),
-                    st["points_dX_ms"].get<double>(), st["svd_ms"].get<double>(),
-                    st["normal-double_ms"].get<double>(), solve, t_before, t_after);
-        std::printf("      crop %s px: dX in %.1f ms (max |dX_crop - dX_full| = %.2g)\n",
-                    (std::to_string(stageCrop(*features).width) + "x" + std::to_string(stageCrop(*features).height)).c_str(),
-                    st["crop_dX_ms"].get<double>(), st["crop_vs_full_max_abs"].get<double>());
-        std::printf("      over the N draws |dX_points - dX_full| / |dX_full|: %.4f without the border model, %.4f with "
-                    "it; |J - J_svd| / |J_svd|: gram %.2g, normal %.2g, float %.2g\n",
-                    st["points_no_border_vs_full_relative_rms"].get<double>(),
-                    st["points_vs_full_relative_rms"].get<double>(), st["gram_relative_difference"].get<double>(),
-                    st["normal-double_relative_difference"].get<double>(),
-                    st["normal-float_relative_difference"].get<double>());
-        stages.push_back(st);
-      }
-      std::printf("stages (dX of the path the law takes + float solve): before the border model %.0f ms, with it %.0f "
-                  "ms, ratio %.1fx\n",
-                  total_before, total_after, total_before / total_after);
-      out["stages_ms_before"] = total_before;
-      out["stages_ms_after"] = total_after;
-      out["stages"] = stages;
-    }
-    // End to end, no cache, the fastest of `repeats` runs of each.
-    IntensityLawOptions before = opts;
-    before.learning_render = IntensityLearningRender::FullView;
-    before.learning_solver = LearnSolver::SVD;
-    // Wall time, and the process's CPU time (all threads): on a shared
-    // machine CPU time / threads estimates the wall time when idle.
-    double ms_before = 1e300, ms_after = 1e300, cpu_before = 1e300, cpu_after = 1e300;
-    auto cpuMs = [] { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
-    std::unique_ptr<IntensityCascadeLaw> law_before, law_after;
-    for (int r = 0; r < repeats; ++r) {
-      Stopwatch w;
-      double c = cpuMs();
-      law_before = makeJPlusIntensityLaw(ctx, before);
-      ms_before = std::min(ms_before, w.ms());
-      cpu_before = std::min(cpu_before, cpuMs() - c);
-      w.restart();
-      c = cpuMs();
-      law_after = makeJPlusIntensityLaw(ctx, opts);
-      ms_after = std::min(ms_after, w.ms());
-      cpu_after = std::min(cpu_after, cpuMs() - c);
-    }
-    std::printf("learning the default cascade (%s, %s): before (full views, svd) %.0f ms, after (%s, %s) %.0f ms, "
-                "ratio %.1fx\n",
-                sc.name.c_str(), "no cache", ms_before, toString(opts.learning_render).c_str(),
-                solverName(opts.learning_solver), ms_after, ms_before / ms_after);
-    std::printf("CPU time (all threads): before %.0f ms, after %.0f ms (ratio %.1fx)\n", cpu_before, cpu_after,
-                cpu_before / cpu_after);
-    out["cpu_ms_before"] = cpu_before;
-    out["cpu_ms_after"] = cpu_after;
-    out["learn_ms_before"] = ms_before;
-    out["learn_ms_after"] = ms_after;
-    out["ratio"] = ms_before / ms_after;
-    if (study_trials > 0) {
-      // Same poses for both laws: the learning change must not cost convergence.
-      StudyOptions so;
-      so.trials = study_trials;
-      so.levels = defaultRelativeStudyLevels();
-      so.servo.max_iterations = 300;
-      so.servo.max_translation_error_m = 3.0;
-      so.progress = false;
-      const StudyResult res = runStudy(sc, {law_before.get(), law_after.get()}, so);
-      std::printf("%-24s %12s %12s   (%d trials per level, same poses)\n", "level", "before", "after", study_trials);
-      json levels = json::array();
-      for (std::size_t l = 0; l < res.levels.size(); ++l) {
-        std::printf("%-24s %11.0f%% %11.0f%%\n", res.levels[l].label().c_str(), 100 * res.cells[l][0].rate(),
-                    100 * res.cells[l][1].rate());
-        levels.push_back({{"label", res.levels[l].label()},
-                          {"before", res.cells[l][0].rate()},
-                          {"after", res.cells[l][1].rate()}});
-      }
-      out["study"] = levels;
-    }
+    if (profile) profileStages(u, out);
+    const Laws laws = learnBoth(u, repeats, out);
+    if (study_trials > 0) out["study"] = studyBoth(u.sc, laws, study_trials);
     if (!json_path.empty()) writeTextAtomic(json_path, out.dump(2) + "\n");
     return 0;
   } catch (const std::exception& e) {
