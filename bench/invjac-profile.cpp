@@ -16,6 +16,7 @@
 #include <ctime>
 #include <numeric>
 
+#include "invjac/core/statistics.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
@@ -31,12 +32,6 @@ double cpuMs() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 // The frames decoded once, the reference track and the first corners.

@@ -15,8 +15,6 @@ file(GLOB INVJAC_COMPARE_MAINS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inv
 list(REMOVE_ITEM INVJAC_COMPARE_SOURCES ${INVJAC_COMPARE_MAINS})
 add_library(invjac_compare STATIC ${INVJAC_COMPARE_SOURCES})
 target_include_directories(invjac_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The adapters share the library's private helpers (src/core/statistics.hpp).
-target_include_directories(invjac_compare PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # ViSP headers are not ours: keep their warnings out of the strict set.
 target_include_directories(invjac_compare SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_compile_options(invjac_compare PRIVATE ${INVJAC_WARNINGS})

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "compare_plot.hpp"
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 #include "figures.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/progress.hpp"

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 #include "invjac/learn/missing_features.hpp"
 #include "invjac/track/features.hpp"
 

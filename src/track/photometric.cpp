@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 
 namespace invjac {
 

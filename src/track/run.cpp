@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "checkpoint.hpp"
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"

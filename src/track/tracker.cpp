@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "cascade.hpp"
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 #include "invjac/core/angles.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/track/plausibility.hpp"

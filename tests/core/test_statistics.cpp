@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "core/statistics.hpp"
+#include "invjac/core/statistics.hpp"
 
 namespace invjac {
 namespace {

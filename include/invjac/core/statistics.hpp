@@ -1,6 +1,5 @@
 #pragma once
-// Medians for robust scales (MAD) and run summaries. Private to the library:
-// users have their own statistics, and the tests reach it through src/.
+// Medians for robust scales (MAD) and run summaries.
 #include <algorithm>
 #include <cstddef>
 #include <vector>
