@@ -1,3 +1,8 @@
+# The command-line checks shared by the apps and the timing apps of bench/ (cli_checks.hpp).
+add_library(invjac_cli INTERFACE)
+target_include_directories(invjac_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(invjac_cli INTERFACE CLI11::CLI11)
+
 # Every apps/invjac-*.cpp is one command-line tool of the same name.
 file(GLOB INVJAC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/invjac-*.cpp)
 foreach(src ${INVJAC_APP_SOURCES})
@@ -10,6 +15,6 @@ foreach(src ${INVJAC_APP_SOURCES})
   if(INVJAC_SANITIZE)
     target_compile_options(${name} PRIVATE -O0)
   endif()
-  target_link_libraries(${name} PRIVATE invjac::invjac CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE invjac::invjac invjac_cli nlohmann_json::nlohmann_json)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -12,7 +12,7 @@
 //     Prints a table and writes it as CSV.
 #include <CLI/CLI.hpp>
 
-#include "../apps/cli_checks.hpp"
+#include "cli_checks.hpp"
 
 #include <algorithm>
 #include <cmath>
