@@ -11,12 +11,11 @@
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"
 #include "synthetic.hpp"
+#include "track/sampling.hpp"
 
 namespace invjac {
 namespace {
 
-using testing::defaultQuad;
-using testing::frameWithTexture;
 using testing::offsetQuad;
 
 struct AlignmentFixture {

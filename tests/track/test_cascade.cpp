@@ -9,8 +9,6 @@
 namespace invjac {
 namespace {
 
-using testing::defaultQuad;
-using testing::frameWithTexture;
 using testing::offsetQuad;
 
 LearnConfig quietConfig() {

@@ -17,8 +17,6 @@
 namespace invjac {
 namespace {
 
-using testing::defaultQuad;
-using testing::frameWithTexture;
 using testing::offsetQuad;
 
 class MissingSamples : public ::testing::Test {
