@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "sampling.hpp"
+
 #include "invjac/core/statistics.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"

@@ -6,6 +6,8 @@
 #include <opencv2/video/tracking.hpp>
 #include <stdexcept>
 
+#include "sampling.hpp"
+
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"

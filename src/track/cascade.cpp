@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sampling.hpp"
+
 #include "invjac/core/statistics.hpp"
 #include "invjac/learn/missing_features.hpp"
 #include "invjac/track/features.hpp"

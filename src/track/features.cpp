@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "sampling.hpp"
+
 #include "invjac/core/statistics.hpp"
 
 namespace invjac {

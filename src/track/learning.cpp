@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sampling.hpp"
+
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/learn/learner.hpp"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "cascade.hpp"
+#include "sampling.hpp"
 #include "invjac/core/statistics.hpp"
 #include "invjac/core/angles.hpp"
 #include "invjac/core/stopwatch.hpp"

@@ -18,6 +18,7 @@
 #include "synthetic.hpp"
 #include "../common/errors.hpp"
 #include "../common/temp_dir.hpp"
+#include "track/sampling.hpp"
 
 
 namespace invjac {

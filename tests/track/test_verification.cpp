@@ -13,6 +13,7 @@
 #include "invjac/track/plausibility.hpp"
 #include "invjac/track/tracker.hpp"
 #include "synthetic.hpp"
+#include "track/sampling.hpp"
 
 namespace invjac {
 namespace {

@@ -33,9 +33,4 @@ void checkInitialCorners(const Corners& corners, int image_width, int image_heig
 // grid) that lies on the image's pixels.
 double insideShare(const Corners& corners, int image_width, int image_height);
 
-// For each reference point, whether H maps it on the image at least
-// `margin` px in from its border (pixel centres at integers).
-std::vector<char> insideFrame(const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points, int image_width,
-                              int image_height, double margin);
-
 }  // namespace invjac
