@@ -7,7 +7,7 @@ Each frame is timed twice in the same call: the wall time of the Python call
 (argument checks, the frame wrapped without copying, the GIL released, the
 result converted to NumPy) and TrackResult.ms, the C++ HyperplaneTracker::track()
 alone. It also runs invjac-track on the same frames for its ms_per_frame_mean.
-The target (issue 15): the Python call within 10 % of the C++ call.
+The target: the Python call within 10 % of the C++ call.
 """
 import argparse
 import json

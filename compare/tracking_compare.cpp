@@ -31,7 +31,7 @@ namespace invjac {
 std::vector<std::string> trackingMethodNames() {
   std::vector<std::string> names = {"invjac"};
   for (VispTrackerKind k : allVispTrackerKinds()) names.push_back(toString(k));
-  names.push_back("ecc");  // invjac's own baselines, so the ratios of the tracker issue hold in this run too
+  names.push_back("ecc");  // invjac's own baselines, so their ratios to invjac are measured in this run too
   names.push_back("lk-ceres");
   return names;
 }

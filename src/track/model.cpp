@@ -31,7 +31,7 @@ void LearnConfig::validate() const {
   const double gb = 8.0 * points * samples / 1e9;
   if (gb > 2.0) {
     std::ostringstream os;
-    os << "LearnConfig: " << points << " points x " << samples << " samples per level would need " << gb
+    os << "LearnConfig::points x LearnConfig::samples_per_level: " << points << " points x " << samples << " samples per level would need " << gb
        << " GB to learn (limit 2 GB); lower LearnConfig::points or LearnConfig::samples_per_level";
     throw std::invalid_argument(os.str());
   }

@@ -1,4 +1,4 @@
-// The table of bad inputs (issue 7, docs/hardening.md): every app run as a
+// The table of bad inputs (docs/hardening.md): every app run as a
 // user runs it, against missing, unreadable, corrupt and truncated files,
 // malformed or hostile JSON/CSV/model files and absurd option values. Each
 // case must exit with a non-zero status (not a signal, not a hang), say what
@@ -298,7 +298,7 @@ const std::vector<BadInput>& table() {
        "@/notseq/.tmp"},
       {"track_overlay_directory_missing", T, track({"--points", "144", "--overlay", "@/nodir/o.mp4"}),
        "directory '", "@/out.csv", true},
-      // invjac-track: outputs (issue 14), all refused before learning.
+      // invjac-track: outputs, all refused before learning.
       {"track_output_empty", T, {"--input", "@/seq", "--output", "", "--quiet"}, "--output \"\": empty path", ""},
       {"track_overlay_empty", T, track({"--overlay", ""}), "--overlay \"\": empty path", "@/out.csv"},
       {"track_save_model_empty", T, track({"--save-model", ""}), "--save-model \"\": empty path", "@/out.csv"},
@@ -320,7 +320,7 @@ const std::vector<BadInput>& table() {
        "No space left on device", "@/full"},
       {"track_save_model_full_device", T, track({"--points", "144", "--save-model", "@/full"}), "No space left on device",
        "@/out.csv"},
-      // invjac-track: frames and numbering (issue 14).
+      // invjac-track: frames and numbering.
       {"track_start_frame_beyond_the_end", T, track({"--start-frame", "99"}), "has no frame 99", "@/out.csv"},
       {"track_pattern_absurd_width", T, track({"--init", kInit}, "@/notseq/%0999999999d.png"), "field width is above 32",
        "@/out.csv"},
@@ -449,7 +449,7 @@ const std::vector<BadInput>& table() {
       {"paper_sizes_that_cannot_fit", P, {"--probes", "100000", "--perturbations", "100000"},
        "GB of learning matrices (limit 2 GB)", ""},
 
-      // invjac-bench (issue 14): every numeric option refuses NaN and negatives.
+      // invjac-bench: every numeric option refuses NaN and negatives.
       {"bench_sigmas_nan", B, {"--convergence", "--sigmas", "2,nan", "--csv", "@/conv.csv"},
        "'nan' must be a positive finite number", "@/conv.csv"},
       {"bench_sigmas_negative", B, {"--convergence", "--sigmas", "-5", "--csv", "@/conv.csv"},

@@ -149,7 +149,7 @@ TEST(Interrupt, DatasetStopsWithCompleteFramesAndNoGroundTruth) {
 
 // A dense solve (thousands of points: a Gram matrix and its
 // eigen-decomposition of tens of seconds) stops at Ctrl-C too: the Gram
-// product by blocks, the decomposition on a helper thread (issue 14). The
+// product by blocks, the decomposition on a helper thread. The
 // solve would take far longer than the deadline below.
 TEST(Interrupt, TrackerStopsDuringADenseSolve) {
   const testing::TempDir tmp("interrupt_dense");

@@ -1,4 +1,4 @@
-// The output writers (core/atomic_file, issue 14): a regular file is
+// The output writers (core/atomic_file): a regular file is
 // replaced atomically, a device, FIFO or the standard output is written
 // through and never replaced, a symbolic link is followed and kept, and every
 // failure names the file with the errno text. Device nodes are made here

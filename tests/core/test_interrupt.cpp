@@ -1,4 +1,4 @@
-// runInterruptible (core/interrupt, issue 14): a step with no place to poll
+// runInterruptible (core/interrupt): a step with no place to poll
 // runs on a helper thread; an interrupt returns at once while the helper is
 // still busy, and the helper's own errors come back to the caller.
 #include <gtest/gtest.h>

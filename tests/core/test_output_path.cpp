@@ -1,4 +1,4 @@
-// Output paths checked before any work (core/output_path, issue 14): empty,
+// Output paths checked before any work (core/output_path): empty,
 // missing or unwritable directories, unknown extensions, outputs that are
 // inputs (compared resolved: symlinks, ".", ".."), one path for two outputs.
 #include <gtest/gtest.h>

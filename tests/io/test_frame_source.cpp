@@ -1,4 +1,4 @@
-// Frames as cameras and tools write them (io/frame_source, issue 14): 16-bit
+// Frames as cameras and tools write them (io/frame_source): 16-bit
 // and float images scaled to 8 bits rather than truncated, a change of depth
 // or channels mid-sequence refused with the frame number, frame numbers that
 // follow the files' numbering, a start frame, absurd patterns refused.

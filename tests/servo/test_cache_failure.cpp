@@ -1,5 +1,5 @@
 // A cache that cannot be written is a warning, not the run's failure
-// (servo/matrix_cache, issue 14); an unreadable one is a miss.
+// (servo/matrix_cache); an unreadable one is a miss.
 #include <gtest/gtest.h>
 
 #include <fstream>

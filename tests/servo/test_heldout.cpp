@@ -46,7 +46,7 @@ TEST(HeldOut, KlimtConvergesFromVispsExampleStart) {
 // converged trials out of 3. Measured over 10 trials: photometric 10/10;
 // jplus-intensity 0/10 with the fixed metric ranges (it charged the target:
 // 0.4 m of coarse range at 0.3 m), 8/8 once the ranges follow the scene
-// (issue13-law merged): the jplus-intensity threshold is from that code.
+// (the jplus-intensity threshold is from the scene-derived ranges).
 TEST(HeldOut, SmallTiltsOnAPostcard) {
   const Scenario sc = heldout("solvay-postcard");
   auto jplus = makeLaw("jplus-intensity", sc.context());
