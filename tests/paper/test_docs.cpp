@@ -39,14 +39,19 @@ std::vector<std::string> block(const std::vector<std::string>& lines, const std:
   return out;
 }
 
-std::string printed(const char* format, double v) {
+// As invjac-paper prints it: %.3e, or %.3g for the singular values.
+enum class Format { Scientific, General };
+std::string printed(Format format, double v) {
   char s[64];
-  std::snprintf(s, sizeof s, format, v);
+  if (format == Format::Scientific)
+    std::snprintf(s, sizeof s, "%.3e", v);
+  else
+    std::snprintf(s, sizeof s, "%.3g", v);
   return s;
 }
 
-// The documented value `doc` (as printed with `format`) against the one computed now.
-void expectSame(double doc, double now, const char* format, const std::string& what) {
+// The documented value `doc` against the one computed now.
+void expectSame(double doc, double now, const std::string& what, Format format = Format::Scientific) {
   if (doc < 1e-10) {
     EXPECT_LT(now, 1e-10) << what << "; " << kRegenerate;
     return;
@@ -65,9 +70,9 @@ void expectTable(const std::vector<std::string>& rows, const QuadraticResult& q,
     const std::string what = table + " N = " + std::to_string(n);
     EXPECT_EQ(n, q.N[i]) << what;
     EXPECT_EQ(rank, q.rank[i]) << what;
-    expectSame(jplus, r[i].jplus, "%.3e", what + " J_f+");
-    expectSame(joplus, r[i].joplus, "%.3e", what + " J_f(+)");
-    expectSame(jtilde, r[i].jtilde, "%.3e", what + " J~_f+");
+    expectSame(jplus, r[i].jplus, what + " J_f+");
+    expectSame(joplus, r[i].joplus, what + " J_f(+)");
+    expectSame(jtilde, r[i].jtilde, what + " J~_f+");
   }
 }
 
@@ -94,7 +99,7 @@ TEST(PaperDocs, TheRosenbrockRunIsWhatInvjacPaperPrints) {
   for (Eigen::Index i = 0; i < r.singular_values.size(); ++i) {
     double v = 0;
     ASSERT_TRUE(is >> v) << rank[0];
-    expectSame(v, r.singular_values[i], "%.3g", "singular value " + std::to_string(i));
+    expectSame(v, r.singular_values[i], "singular value " + std::to_string(i), Format::General);
   }
   const std::vector<std::string> starts = block(lines, "rank of dX:");
   ASSERT_EQ(starts.size() >= r.starts.size(), true) << kRegenerate;
@@ -105,8 +110,8 @@ TEST(PaperDocs, TheRosenbrockRunIsWhatInvjacPaperPrints) {
     const std::string what = "start " + std::to_string(i);
     EXPECT_NEAR(u, r.starts[i].start.x(), 0.005) << what;
     EXPECT_NEAR(v, r.starts[i].start.y(), 0.005) << what;
-    expectSame(step, r.starts[i].joplus_error, "%.3e", what + " J(+) step");
+    expectSame(step, r.starts[i].joplus_error, what + " J(+) step");
     EXPECT_EQ(lm, r.starts[i].lm_iterations) << what << "; " << kRegenerate;
-    expectSame(lm_error, r.starts[i].lm_final_error, "%.3e", what + " LM final error");
+    expectSame(lm_error, r.starts[i].lm_final_error, what + " LM final error");
   }
 }
