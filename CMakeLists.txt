@@ -53,9 +53,12 @@ target_include_directories(invjac PUBLIC
 # Private headers shared between modules (src/<module>/*.hpp), never installed.
 target_include_directories(invjac PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(invjac PRIVATE ${INVJAC_WARNINGS})
+# Ceres is PRIVATE: no installed header includes it (a static library still
+# passes it on to the link, hence find_dependency(Ceres) in the package config).
 target_link_libraries(invjac
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Ceres::ceres Threads::Threads
-  nlohmann_json::nlohmann_json)  # header-only; io/json.hpp and the toJson() summaries use it
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads
+  nlohmann_json::nlohmann_json  # header-only; io/json.hpp and the toJson() summaries use it
+  PRIVATE Ceres::ceres)
 # OpenCV's imported targets carry no include dirs on some distributions.
 target_include_directories(invjac SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 target_compile_definitions(invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")
