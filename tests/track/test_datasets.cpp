@@ -56,14 +56,18 @@ void meetsRecordedThresholds(const fs::path& dir) {
     const std::string what = dir.filename().string() + (opts.refine ? " --refine" : "") + " (" +
                              std::to_string(s.frames) + " frames)";
     EXPECT_EQ(s.gt_frames, s.frames) << what;
-    if (ro.max_frames > 0) EXPECT_EQ(s.frames, ro.max_frames) << what;
+    if (ro.max_frames > 0) {
+      EXPECT_EQ(s.frames, ro.max_frames) << what;
+    }
     EXPECT_LE(s.corner_error_mean_px, run.at("max_corner_error_mean_px").get<double>()) << what;
     EXPECT_LE(s.corner_error_median_px, run.at("max_corner_error_median_px").get<double>()) << what;
     EXPECT_LE(s.lost_frames, run.at("max_lost_frames").get<int>()) << what;
-    if (run.contains("min_share_under_5px"))
+    if (run.contains("min_share_under_5px")) {
       EXPECT_GE(s.share_under_5px, run.at("min_share_under_5px").get<double>()) << what;
-    if (run.contains("max_silent_failures"))
+    }
+    if (run.contains("max_silent_failures")) {
       EXPECT_LE(s.silent_failures, run.at("max_silent_failures").get<int>()) << what;
+    }
   }
 }
 
