@@ -24,13 +24,12 @@
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/output_path.hpp"
-#include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
-#include "invjac/core/random.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
+#include "invjac/track/convergence.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/summary_io.hpp"
 #include "invjac/track/tracker.hpp"
@@ -136,12 +135,19 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
                            const std::vector<std::string>& methods, const LearnConfig& learn, bool quiet) {
   const Corners q0 = exampleQuad();
   const cv::Mat frame = texturedFrame(q0);
-  HyperplaneTracker inv{learn};
-  inv.initialize(frame, q0);
-  EccTracker ecc;
-  ecc.initialize(frame, q0);
-  LucasKanadeTracker lk;
-  lk.initialize(frame, q0);
+  ConvergenceOptions options;
+  options.sigmas_px = sigmas;
+  options.trials = trials;
+  options.seed = seed;
+  Progress progress("convergence study", sigmas.size() * methods.size() * static_cast<std::size_t>(trials), !quiet);
+  std::map<std::string, std::vector<ConvergencePoint>> points;
+  for (const auto& m : methods) {
+    const std::unique_ptr<FrameTracker> tracker =
+        m == "invjac" ? std::make_unique<HyperplaneTracker>(learn) : makeTracker(m);
+    tracker->initialize(frame, q0);
+    points[m] = convergenceStudy(q0, alignmentOf(*tracker, frame), options, {[&] { progress.tick(); }, {}});
+  }
+  progress.finish();
 
   std::ostringstream table;
   table << "sigma_px";
@@ -151,49 +157,20 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
   for (const auto& m : methods) std::printf(" %14s", (m + " %").c_str());
   std::printf("   (of %d trials each; converged = under 1 px)\n", trials);
   nlohmann::json out = nlohmann::json::array();
-  Progress progress("convergence study", sigmas.size() * methods.size() * static_cast<std::size_t>(trials), !quiet);
-  for (double sigma : sigmas) {
-    table << sigma;
-    std::printf("%8.1f", sigma);
-    nlohmann::json row = {{"sigma_px", sigma}};
+  for (std::size_t i = 0; i < sigmas.size(); ++i) {
+    table << sigmas[i];
+    std::printf("%8.1f", sigmas[i]);
+    nlohmann::json row = {{"sigma_px", sigmas[i]}};
     for (const auto& m : methods) {
-      std::vector<char> ok(static_cast<std::size_t>(trials), 0);
-      std::vector<double> ms(static_cast<std::size_t>(trials), 0.0);
-      parallelFor(static_cast<std::size_t>(trials), [&](std::size_t k) {
-        // Same perturbation for every method: stream (seed, trial) at this sigma.
-        Rng rng = Rng::stream(Rng::deriveSeed(seed, static_cast<std::uint64_t>(std::lround(sigma * 1000))), k);
-        Corners start = q0;
-        for (auto& p : start) p += Eigen::Vector2d(rng.normal(0, sigma), rng.normal(0, sigma));
-        if (!isValidQuad(start, 25.0)) return;  // a folded start cannot be aligned by any method: counts as failure
-        Corners result = start;
-        const Stopwatch watch;
-        try {
-          if (m == "invjac") {
-            result = inv.warp().imageCorners(inv.align(frame, inv.warp().fromCorners(start)).state);
-          } else {
-            const TemplateBaseline& b = m == "ecc" ? static_cast<const TemplateBaseline&>(ecc) : lk;
-            int its = 0;
-            result = b.corners(b.align(frame, b.homographyFor(start), &its));
-          }
-        } catch (const std::exception&) {
-          // did not converge
-        }
-        ms[k] = watch.ms();
-        ok[k] = cornerError(result, q0) < 1.0;
-        progress.tick();
-      });
-      const double share = static_cast<double>(std::accumulate(ok.begin(), ok.end(), 0)) / trials;
-      const double mean_ms = std::accumulate(ms.begin(), ms.end(), 0.0) / trials;
-      table << ',' << share << ',' << mean_ms;
-      row[m] = {{"converged", share}, {"ms_mean", mean_ms}};
-      std::printf(" %14.1f", 100 * share);
-      std::fflush(stdout);
+      const ConvergencePoint& p = points[m][i];
+      table << ',' << p.rate() << ',' << p.ms_mean;
+      row[m] = {{"converged", p.rate()}, {"ms_mean", p.ms_mean}};
+      std::printf(" %14.1f", 100 * p.rate());
     }
     table << '\n';
     std::printf("\n");
     out.push_back(row);
   }
-  progress.finish();
   writeTextAtomic(csv, table.str());
   std::printf("convergence table written to %s\n", csv.c_str());
   return out;

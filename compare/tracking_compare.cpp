@@ -7,17 +7,17 @@
 #include <stdexcept>
 
 #include "compare_plot.hpp"
-#include "invjac/core/statistics.hpp"
 #include "figures.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/progress.hpp"
-#include "invjac/core/random.hpp"
+#include "invjac/core/statistics.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/scene/sequence.hpp"
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
+#include "invjac/track/convergence.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/summary_io.hpp"
 #include "invjac/track/tracker.hpp"
@@ -140,25 +140,11 @@ void writeOverlay(const std::string& path, const std::string& title, const Seque
   savePng(path, drawOverlayGrid(run.overlay_frames, run.overlay_numbers, layers, gt ? &g : nullptr, panel_width, title));
 }
 
-Corners perturbQuad(const Corners& q, double sigma, Rng& rng) {
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    Corners p = q;
-    for (auto& c : p) c += Eigen::Vector2d(rng.normal(0, sigma), rng.normal(0, sigma));
-    if (isValidQuad(p, 25.0)) return p;
-  }
-  throw std::runtime_error("could not draw a valid perturbed quadrilateral");
-}
-
-// One alignment on `frame` from `start`, by whichever kind of tracker this is.
-Corners alignFrom(FrameTracker& tracker, const cv::Mat& frame, const Corners& start, int* iterations) {
-  if (auto* hyper = dynamic_cast<HyperplaneTracker*>(&tracker)) {
-    const HyperplaneTracker::Alignment a = hyper->align(frame, hyper->warp().fromCorners(start));
-    *iterations = a.iterations;
-    return hyper->warp().imageCorners(a.state);
-  }
-  if (auto* visp = dynamic_cast<VispTemplateTracker*>(&tracker)) return visp->alignCorners(frame, start, iterations);
-  auto& baseline = dynamic_cast<TemplateBaseline&>(tracker);
-  return baseline.corners(baseline.align(frame, baseline.homographyFor(start), iterations));
+// The alignment of a placed tracker: ViSP's adapter or one of invjac's (convergence.hpp).
+CornerAlignment alignment(const FrameTracker& tracker, const cv::Mat& frame) {
+  if (const auto* visp = dynamic_cast<const VispTemplateTracker*>(&tracker))
+    return [visp, &frame](const Corners& start, int* iterations) { return visp->alignCorners(frame, start, iterations); };
+  return alignmentOf(tracker, frame);
 }
 
 json convergenceExperiment(const TrackingCompareOptions& o) {
@@ -177,52 +163,50 @@ json convergenceExperiment(const TrackingCompareOptions& o) {
   plot.y_min = 0, plot.y_max = 100;
   CsvTable table;
   table.header = {"method", "sigma_px", "successes", "trials", "rate", "ms_per_alignment", "mean_iterations", "errors"};
+  ConvergenceOptions options;
+  options.sigmas_px = o.sigmas;
+  options.trials = o.trials;
+  options.seed = o.seed;
+  options.success_px = o.success_px;
+  options.parallel = false;  // ViSP's trackers keep state between alignments
   for (const std::string& m : methods) {
     std::unique_ptr<FrameTracker> tracker = makeTracker(m);
     tracker->initialize(frame, truth);
     auto* visp = dynamic_cast<VispTemplateTracker*>(tracker.get());
+    const CornerAlignment aligned = alignment(*tracker, frame);
+    bool said = false;
+    const CornerAlignment align = [&](const Corners& start, int* iterations) {
+      try {
+        return aligned(start, iterations);
+      } catch (const std::exception& e) {
+        if (!said && Progress::enabled()) std::fprintf(stderr, "\n  %s: alignment failed: %s\n", m.c_str(), e.what());
+        said = true;
+        throw;
+      }
+    };
+    Progress progress("convergence (" + m + ")", o.sigmas.size() * static_cast<std::size_t>(o.trials),
+                      Progress::enabled());
+    ConvergenceHooks hooks;
+    hooks.tick = [&] { progress.tick(); };
+    // Trials are independent: a diverged ViSP alignment must not bias the next (untimed).
+    hooks.after_trial = [&](bool converged) {
+      if (visp && !converged) visp->rebuild();
+    };
+    const std::vector<ConvergencePoint> points = convergenceStudy(truth, align, options, hooks);
+    progress.finish();
     std::vector<double> rates, ms;
     std::vector<int> errors_per_sigma;
     PlotSeries series = methodSeries(m);
-    Progress progress("convergence (" + m + ")", o.sigmas.size() * static_cast<std::size_t>(o.trials),
-                      Progress::enabled());
-    for (std::size_t si = 0; si < o.sigmas.size(); ++si) {
-      int successes = 0, errors = 0;
-      double total_ms = 0, total_it = 0;
-      for (int t = 0; t < o.trials; ++t) {
-        // Same start for every method: a pure function of (seed, sigma, trial).
-        const auto sigma_key = static_cast<std::uint64_t>(std::llround(o.sigmas[si] * 1000));
-        Rng rng = Rng::stream(o.seed, sigma_key * 1000000 + static_cast<std::uint64_t>(t));
-        const Corners start = perturbQuad(truth, o.sigmas[si], rng);
-        Corners result = start;
-        int it = 0;
-        const Stopwatch watch;
-        try {
-          result = alignFrom(*tracker, frame, start, &it);
-        } catch (const std::exception& e) {
-          result = start;  // a failed alignment counts as not converged
-          if (errors++ == 0 && Progress::enabled())
-            std::fprintf(stderr, "\n  %s, sigma %g: alignment failed: %s\n", m.c_str(), o.sigmas[si], e.what());
-        }
-        total_ms += watch.ms();
-        total_it += it;
-        const bool success = cornerError(result, truth) < o.success_px;
-        successes += success;
-        // Trials are independent: a diverged ViSP alignment must not bias the next (untimed).
-        if (visp && !success) visp->rebuild();
-        progress.tick();
-      }
-      const double rate = static_cast<double>(successes) / o.trials;
-      rates.push_back(rate);
-      ms.push_back(total_ms / o.trials);
-      errors_per_sigma.push_back(errors);
-      series.x.push_back(o.sigmas[si]);
-      series.y.push_back(100 * rate);
-      table.rows.push_back({m, formatNumber(o.sigmas[si]), std::to_string(successes), std::to_string(o.trials),
-                            formatNumber(rate), formatNumber(total_ms / o.trials), formatNumber(total_it / o.trials),
-                            std::to_string(errors)});
+    for (const ConvergencePoint& p : points) {
+      rates.push_back(p.rate());
+      ms.push_back(p.ms_mean);
+      errors_per_sigma.push_back(p.gave_up);
+      series.x.push_back(p.sigma_px);
+      series.y.push_back(100 * p.rate());
+      table.rows.push_back({m, formatNumber(p.sigma_px), std::to_string(p.successes), std::to_string(p.trials),
+                            formatNumber(p.rate()), formatNumber(p.ms_mean), formatNumber(p.iterations_mean),
+                            std::to_string(p.gave_up)});
     }
-    progress.finish();
     plot.series.push_back(series);
     // errors: alignments that threw (e.g. no ViSP warp parameters reach the start).
     j["methods"][m] = {{"rate", rates}, {"ms_per_alignment", ms}, {"errors", errors_per_sigma}};
