@@ -35,13 +35,13 @@ nlohmann::json columns(const std::vector<ResidualRow>& rows) {
   return j;
 }
 
-using invjac::paper::QuadraticSetup;
-using invjac::paper::RosenbrockSetup;
+using invjac::paper::QuadraticOptions;
+using invjac::paper::RosenbrockOptions;
 using invjac::paper::QuadraticResult;
 using invjac::paper::RosenbrockResult;
 using CountStudy = std::vector<invjac::paper::RosenbrockCountRow>;
 
-void printReport(const QuadraticSetup& qs, const RosenbrockSetup& rs, const QuadraticResult& q,
+void printReport(const QuadraticOptions& qs, const RosenbrockOptions& rs, const QuadraticResult& q,
                  const RosenbrockResult& r, const CountStudy& counts) {
   std::printf("Quadratic example: f: R^2 -> R^%d, x_i = a_i1 t1 + a_i2 t2 + a_i3 t1 t2 + a_i4 t1^2 + a_i5 t2^2,\n"
               "a_ij ~ U[-1,1] (seed %llu), perturbations ~ U[-%g,%g]^2 around the origin; "
@@ -64,7 +64,7 @@ void printReport(const QuadraticSetup& qs, const RosenbrockSetup& rs, const Quad
   for (const auto& c : counts) std::printf("%4d %4d %5d %12.3e\n", c.probes, c.perturbations, c.rank, c.max_error);
 }
 
-nlohmann::json summaryJson(const QuadraticSetup& qs, const RosenbrockSetup& rs, const QuadraticResult& q,
+nlohmann::json summaryJson(const QuadraticOptions& qs, const RosenbrockOptions& rs, const QuadraticResult& q,
                            const RosenbrockResult& r, const CountStudy& counts) {
   nlohmann::json j;
   j["quadratic"] = {{"features", qs.features}, {"half_range", qs.half_range}, {"seed", qs.seed},
@@ -102,8 +102,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Reproduces Section II of Lapresté, Jurie, Dhome, Chaumette (ICRA 2004): learned inverse "
                "Jacobian J⊕ versus the pseudo-inverse J⁺ on a quadratic function, and one-step minimisation "
                "of a translated Rosenbrock function versus Ceres Levenberg-Marquardt."};
-  invjac::paper::QuadraticSetup qs;
-  invjac::paper::RosenbrockSetup rs;
+  invjac::paper::QuadraticOptions qs;
+  invjac::paper::RosenbrockOptions rs;
   bool json = false;
   std::uint64_t seed = 2004;
   app.option_defaults()->always_capture_default();  // --help shows every default

@@ -30,7 +30,7 @@ const std::vector<VispTrackerKind>& allVispTrackerKinds() {
   return kinds;
 }
 
-VispTemplateTracker::VispTemplateTracker(VispTrackerKind kind, const VispTrackerSettings& settings,
+VispTemplateTracker::VispTemplateTracker(VispTrackerKind kind, const VispTrackerOptions& settings,
                                          const BaselineOptions& options)
     : TemplateBaseline(options), kind_(kind), settings_(settings) {}
 

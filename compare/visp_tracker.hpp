@@ -27,7 +27,7 @@ enum class VispTrackerKind { SsdInverseCompositional, SsdEsm, ZnccInverseComposi
 std::string toString(VispTrackerKind kind);
 const std::vector<VispTrackerKind>& allVispTrackerKinds();
 
-struct VispTrackerSettings {
+struct VispTrackerOptions {
   int sampling = 2;           // setSampling(s, s)
   double lambda = 0.001;      // setLambda
   int iteration_max = 200;    // setIterationMax
@@ -37,7 +37,7 @@ struct VispTrackerSettings {
 
 class VispTemplateTracker : public TemplateBaseline {
  public:
-  VispTemplateTracker(VispTrackerKind kind, const VispTrackerSettings& settings = {},
+  VispTemplateTracker(VispTrackerKind kind, const VispTrackerOptions& settings = {},
                       const BaselineOptions& options = {});
   ~VispTemplateTracker() override;
 
@@ -67,7 +67,7 @@ class VispTemplateTracker : public TemplateBaseline {
   Corners cornersFor(const std::vector<double>& p) const;
 
   VispTrackerKind kind_;
-  VispTrackerSettings settings_;
+  VispTrackerOptions settings_;
   void build(const cv::Mat& frame, const Corners& corners) const;
 
   mutable std::unique_ptr<vpTemplateTrackerWarp> warp_;

@@ -26,7 +26,7 @@ ResidualRow rowFor(const Eigen::MatrixXd& jplus, const Eigen::MatrixXd& joplus, 
 
 }  // namespace
 
-QuadraticResult runQuadratic(const QuadraticSetup& s) {
+QuadraticResult runQuadratic(const QuadraticOptions& s) {
   if (s.features < 1) throw std::invalid_argument("quadratic example: need at least one feature");
   QuadraticResult r;
   Rng rng(s.seed);

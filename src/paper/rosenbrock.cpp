@@ -92,7 +92,7 @@ struct Learned {
   LearnDiagnostics diag;
 };
 
-Learned learn(const RosenbrockSetup& s) {
+Learned learn(const RosenbrockOptions& s) {
   if (s.probes < 1 || s.perturbations < 1)
     throw std::invalid_argument("Rosenbrock example: need at least one probe and one perturbation");
   Learned L;
@@ -131,7 +131,7 @@ Eigen::Vector2d step(const Learned& L, const Eigen::Vector2d& w, const Eigen::Ve
 
 }  // namespace
 
-RosenbrockResult runRosenbrock(const RosenbrockSetup& s) {
+RosenbrockResult runRosenbrock(const RosenbrockOptions& s) {
   const Learned L = learn(s);
   RosenbrockResult r;
   r.minimum = Eigen::Vector2d(1.0, 1.0) + s.shift;
@@ -145,11 +145,11 @@ RosenbrockResult runRosenbrock(const RosenbrockSetup& s) {
   return r;
 }
 
-std::vector<RosenbrockCountRow> rosenbrockCountStudy(const std::vector<int>& counts, const RosenbrockSetup& base) {
+std::vector<RosenbrockCountRow> rosenbrockCountStudy(const std::vector<int>& counts, const RosenbrockOptions& base) {
   std::vector<RosenbrockCountRow> rows;
   for (int p : counts)
     for (int q : counts) {
-      RosenbrockSetup s = base;
+      RosenbrockOptions s = base;
       s.probes = p;
       s.perturbations = q;
       const Learned L = learn(s);

@@ -12,7 +12,7 @@ namespace invjac::paper {
 // f: R^2 -> R^p, x_i = a_i1 t1 + a_i2 t2 + a_i3 t1 t2 + a_i4 t1^2 + a_i5 t2^2,
 // a_ij uniform in [-1, 1] (seeded), interest point the origin, perturbations
 // uniform in [-h, h]^2.
-struct QuadraticSetup {
+struct QuadraticOptions {
   int features = 10;              // p
   double half_range = 1.0;        // h
   int fresh_samples = 1000;       // size of the fresh (held-out) set
@@ -35,7 +35,7 @@ struct QuadraticResult {
   std::vector<int> rank;           // numerical rank of dX per N
 };
 
-QuadraticResult runQuadratic(const QuadraticSetup& setup = {});
+QuadraticResult runQuadratic(const QuadraticOptions& setup = {});
 
 // ---- Rosenbrock example ----------------------------------------------------
 // r(u, v) = (u - 1)^2 + 10 (u^2 - v)^2, minimum at (1, 1). The online function
@@ -45,7 +45,7 @@ QuadraticResult runQuadratic(const QuadraticSetup& setup = {});
 // untranslated minimum from `perturbations` random offsets, turning the scalar
 // minimisation into seeking the reference feature values; one step
 // w' = w - J⊕ (x(w) - x*) then lands on the translated minimum.
-struct RosenbrockSetup {
+struct RosenbrockOptions {
   int probes = 10;                 // p probe points, uniform in [-1, 1]^2
   int perturbations = 10;          // q learning perturbations, uniform in [-1, 1]^2
   Eigen::Vector2d shift{0.5, 0.0}; // s = (u0, v0), unknown to the method
@@ -68,7 +68,7 @@ struct RosenbrockResult {
   std::vector<RosenbrockStart> starts;
 };
 
-RosenbrockResult runRosenbrock(const RosenbrockSetup& setup = {});
+RosenbrockResult runRosenbrock(const RosenbrockOptions& setup = {});
 
 // One J⊕ step error (max over starts) for a grid of probe / perturbation
 // counts: shows that p < 5 or q < 5 is not enough.
@@ -76,6 +76,6 @@ struct RosenbrockCountRow {
   int probes, perturbations, rank;
   double max_error;
 };
-std::vector<RosenbrockCountRow> rosenbrockCountStudy(const std::vector<int>& counts, const RosenbrockSetup& base = {});
+std::vector<RosenbrockCountRow> rosenbrockCountStudy(const std::vector<int>& counts, const RosenbrockOptions& base = {});
 
 }  // namespace invjac::paper
