@@ -43,8 +43,10 @@ def test_bad_frames(tracker, scene, frame, message):
 def test_frame_of_another_size(scene):
     frames, corners = scene
     t = invjac.Tracker(frames[0], corners, points=200)
-    r = t.track(np.zeros((10, 10), np.uint8))  # the target is not in it: lost, not a crash
-    assert r.status == "lost" and "out of view" in r.reason
+    # Refused as invjac-track refuses it, not reported lost; the tracker is untouched.
+    with pytest.raises(ValueError, match="the frame is 10x10, the first frame is 640x480"):
+        t.track(np.zeros((10, 10), np.uint8))
+    assert t.track(frames[1]).ok
 
 
 def test_non_contiguous_views_work(scene):

@@ -135,16 +135,6 @@ def test_same_corners_and_poses_as_invjac_track_with_a_camera(tmp_path):
         np.testing.assert_allclose(r.pose, app_pose, rtol=0, atol=1e-9)
 
 
-def test_a_frame_of_another_size_is_refused():
-    folder = DATASETS / "slow"
-    frames = first_frames(folder, 2)
-    _, gt, _ = invjac.read_track(str(folder / "groundtruth.csv"))
-    t = invjac.Tracker(frames[0], gt[0], points=150)
-    with pytest.raises(ValueError, match="the frame is 320x240, the first frame is 640x480"):
-        t.track(frames[1][:240, :320])
-    assert t.track(frames[1]).ok  # the tracker is untouched
-
-
 def test_a_camera_of_another_size_than_the_frames_is_refused():
     folder = DATASETS / "slow"
     frames = first_frames(folder, 1)
