@@ -39,14 +39,15 @@ void meetsRecordedThresholds(const fs::path& dir) {
   const auto expected = nlohmann::json::parse(readText((dir / "expected.json").string()));
   const auto gt = readCornerTrack((dir / "groundtruth.csv").string());
   ASSERT_FALSE(gt.empty());
-  const int frames = expected.value("frames", 0);
-  if (testing::sanitized() && !expected.value("under_sanitizers", true)) GTEST_SKIP() << "not under the sanitizers";
+  const int frames = expected.contains("frames") ? expected.at("frames").get<int>() : 0;
+  const bool under_sanitizers = !expected.contains("under_sanitizers") || expected.at("under_sanitizers").get<bool>();
+  if (testing::sanitized() && !under_sanitizers) GTEST_SKIP() << "not under the sanitizers";
   for (const auto& run : expected.at("runs")) {
     ASSERT_EQ(run.at("method").get<std::string>(), "invjac");
     LearnConfig learn;
     learn.threads = 2;
     TrackOptions opts;
-    opts.refine = run.value("refine", false);
+    opts.refine = run.contains("refine") && run.at("refine").get<bool>();
     HyperplaneTracker tracker(learn, opts);
     FrameSource source(dir.string());
     TrackRunOptions ro;
