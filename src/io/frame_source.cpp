@@ -144,7 +144,7 @@ bool FrameSource::isSequenceFolder(const std::string& path) {
 }
 
 FrameSource::FrameSource(const std::string& spec, int start_frame) : description_(spec) {
-  if (spec.empty()) throw std::runtime_error("frame source: empty --input");
+  if (spec.empty()) throw std::runtime_error("frame source: the source name is empty");
   if (start_frame < -1) throw std::runtime_error("frame source: the start frame must be >= 0");
   const bool is_index = spec.find_first_not_of("0123456789") == std::string::npos;
   std::error_code ec;
