@@ -21,7 +21,7 @@
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/scene/motion.hpp"
 #include "invjac/scene/view.hpp"
-#include "invjac/servo/law.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/scenario.hpp"
 #include "invjac/track/tracker.hpp"
@@ -129,7 +129,7 @@ std::vector<Window> soakTracking(int frames, int window, int loop_frames, bool q
     const Stopwatch watch;
     const TrackStep step = tracker.track(frame);
     const double ms = watch.ms();
-    meter.add(ms, !step.ok, cornerError(step.corners, projectCorners(camera, target, cMo)), k + 1 == frames);
+    meter.add(ms, !step.ok(), cornerError(step.corners, projectCorners(camera, target, cMo)), k + 1 == frames);
   }
   return meter.windows();
 }

@@ -8,9 +8,10 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
-#include <cstdlib>
 
-#include "core/statistics.hpp"
+#include "sampling.hpp"
+
+#include "invjac/core/statistics.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/homography.hpp"
 #include "invjac/track/learning.hpp"
@@ -19,6 +20,17 @@
 namespace invjac {
 
 namespace {
+
+// The steepest-descent row of a point at normalised position u whose gray
+// level changes by (ax, ay) per normalised unit: d/dp of T(W(p) u) at p = 0.
+Eigen::Matrix<float, 1, 8> steepestDescent(double ax, double ay, double ux, double uy) {
+  const double radial = ax * ux + ay * uy;
+  Eigen::Matrix<float, 1, 8> row;
+  row << static_cast<float>(ax * ux), static_cast<float>(ax * uy), static_cast<float>(ax), static_cast<float>(ay * ux),
+      static_cast<float>(ay * uy), static_cast<float>(ay), static_cast<float>(-radial * ux),
+      static_cast<float>(-radial * uy);
+  return row;
+}
 
 Eigen::Matrix3d updateHomography(const Eigen::Matrix<double, 8, 1>& p) {
   Eigen::Matrix3d W;
@@ -79,11 +91,7 @@ InverseCompositionalAligner::InverseCompositionalAligner(const cv::Mat& frame, c
       const Eigen::Vector2d& r = set.points[static_cast<std::size_t>(k)];
       const double ux = (r.x() - 0.5 * W) / s_, uy = (r.y() - 0.5 * H) / s_;
       // dT/du = s dT/dr.
-      const double ax = s_ * static_cast<double>(dx(k)), ay = s_ * static_cast<double>(dy(k));
-      const double radial = ax * ux + ay * uy;
-      set.sd.row(k) << static_cast<float>(ax * ux), static_cast<float>(ax * uy), static_cast<float>(ax),
-          static_cast<float>(ay * ux), static_cast<float>(ay * uy), static_cast<float>(ay),
-          static_cast<float>(-radial * ux), static_cast<float>(-radial * uy);
+      set.sd.row(k) = steepestDescent(s_ * static_cast<double>(dx(k)), s_ * static_cast<double>(dy(k)), ux, uy);
     }
     if (!(set.sd.squaredNorm() > 1e-6f)) {
       if (o == 0) throw std::invalid_argument("alignment: the template is textureless (no gradient to align on)");
@@ -172,6 +180,35 @@ void InverseCompositionalAligner::PointSet::robust(const Eigen::VectorXf& I, con
   g = -(WA.transpose() * values).cast<double>();
 }
 
+void InverseCompositionalAligner::PointSet::secondOrder(const Eigen::VectorXf& I, const Eigen::VectorXf& dx,
+                                                       const Eigen::VectorXf& dy, const std::vector<char>& inside,
+                                                       double gain, double s, const Eigen::Matrix3d& N_inv,
+                                                       Matrix10d& M, Vector10d& g) const {
+  // Efficient second-order minimisation (Benhimane & Malis, IROS 2004):
+  // the mean of the template's steepest descent and the frame's (its
+  // gradient mapped onto the template's gray levels by the gain).
+  const Eigen::Index m = static_cast<Eigen::Index>(points.size());
+  Eigen::Matrix<float, Eigen::Dynamic, 10> A(m, 10);
+  Eigen::VectorXf t(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    if (!inside[static_cast<std::size_t>(k)]) {
+      A.row(k).setZero();
+      t(k) = 0;
+      continue;
+    }
+    const Eigen::Vector2d& r = points[static_cast<std::size_t>(k)];
+    const double ux = (r.x() - N_inv(0, 2)) / s, uy = (r.y() - N_inv(1, 2)) / s;
+    const Eigen::Matrix<float, 1, 8> frame_sd =
+        steepestDescent(s * gain * static_cast<double>(dx(k)), s * gain * static_cast<double>(dy(k)), ux, uy);
+    A.block<1, 8>(k, 0) = 0.5f * (sd.row(k) + frame_sd);
+    A(k, 8) = -I(k);
+    A(k, 9) = -1.0f;
+    t(k) = values(k);
+  }
+  M = (A.transpose() * A).cast<double>();
+  g = -(A.transpose() * t).cast<double>();
+}
+
 namespace {
 
 // Least-squares gain and bias mapping the samples I onto the template
@@ -225,32 +262,6 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
 }
 
 
-// EXPERIMENT: samples and d(I o G)/dr by central differences one image pixel apart.
-static void sampleWithGradient(const cv::Mat& image, const Eigen::Matrix3d& G, const std::vector<Eigen::Vector2d>& pts,
-                               Eigen::VectorXf& I, Eigen::VectorXf& gxr, Eigen::VectorXf& gyr, std::vector<char>& inside) {
-  const Eigen::Index m = static_cast<Eigen::Index>(pts.size());
-  I.resize(m); gxr.resize(m); gyr.resize(m); inside.assign(static_cast<std::size_t>(m), 0);
-  auto at = [&](double x, double y) {
-    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-    const double ax = x - x0, ay = y - y0;
-    auto px = [&](int yy, int xx) { return image.depth() == CV_8U ? double(image.at<unsigned char>(yy, xx)) : double(image.at<float>(yy, xx)); };
-    const double t = px(y0, x0) + ax * (px(y0, x0 + 1) - px(y0, x0)), b = px(y0 + 1, x0) + ax * (px(y0 + 1, x0 + 1) - px(y0 + 1, x0));
-    return t + ay * (b - t);
-  };
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const Eigen::Vector3d p = G * pts[static_cast<std::size_t>(k)].homogeneous();
-    const double w = p.z(), x = p.x() / w, y = p.y() / w;
-    if (!(w > 0 && x >= 1 && y >= 1 && x < image.cols - 2 && y < image.rows - 2)) { I(k) = 0; gxr(k) = gyr(k) = 0; continue; }
-    inside[static_cast<std::size_t>(k)] = 1;
-    I(k) = static_cast<float>(at(x, y));
-    const double dIx = 0.5 * (at(x + 1, y) - at(x - 1, y)), dIy = 0.5 * (at(x, y + 1) - at(x, y - 1));
-    const double dxdr0 = (G(0, 0) - x * G(2, 0)) / w, dxdr1 = (G(0, 1) - x * G(2, 1)) / w;
-    const double dydr0 = (G(1, 0) - y * G(2, 0)) / w, dydr1 = (G(1, 1) - y * G(2, 1)) / w;
-    gxr(k) = static_cast<float>(dIx * dxdr0 + dIy * dydr0);
-    gyr(k) = static_cast<float>(dIx * dxdr1 + dIy * dydr1);
-  }
-}
-
 double InverseCompositionalAligner::PointSet::cost(const Eigen::VectorXf& I, const std::vector<char>& inside) const {
   double si = 0, st = 0, sii = 0, stt = 0, sit = 0, n = 0;
   for (Eigen::Index k = 0; k < I.size(); ++k) {
@@ -273,7 +284,7 @@ bool InverseCompositionalAligner::iterate(const Octave& octave, const cv::Mat& i
                                           double stop_px, bool robust, Eigen::Matrix3d& H, Result& res) const {
   const PointSet& set = octave.set;
   const Eigen::Index m = static_cast<Eigen::Index>(set.points.size());
-  Eigen::VectorXf I;
+  Eigen::VectorXf I, dx, dy;
   std::vector<char> inside;
   Eigen::VectorXf w, e;
   std::vector<float> scratch;
@@ -303,15 +314,12 @@ bool InverseCompositionalAligner::iterate(const Octave& octave, const cv::Mat& i
   Eigen::Matrix<double, 8, 1> last_dp = Eigen::Matrix<double, 8, 1>::Zero();
   int halvings = 0;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    static const int esm_mode = std::getenv("IJESM") ? std::atoi(std::getenv("IJESM")) : 0;
-    const bool esm = esm_mode == 1 || (esm_mode == 2 && octave.factor > 1) || (esm_mode == 3 && octave.factor == 1);
-    Eigen::VectorXf gxr, gyr;
-    if (esm && !robust) {
-      sampleWithGradient(image, to_image * H, set.points, I, gxr, gyr, inside);
-      int n = 0; for (char c : inside) n += c; res.inside = double(n) / double(m);
-    } else {
+    // Coarse octaves: the frame's own gradients too (ESM), see below.
+    const bool esm = !robust && octave.factor > 1;
+    if (esm)
+      res.inside = sampleWarpedGradient(image, to_image * H, set.points, I, dx, dy, inside);
+    else
       res.inside = sampleWarped(image, to_image * H, set.points, I, &inside);
-    }
     if (res.inside < options_.min_inside) {
       H = last_H;
       return false;
@@ -336,23 +344,8 @@ bool InverseCompositionalAligner::iterate(const Octave& octave, const cv::Mat& i
     // Normal equations of min sum w (T + [SD, -I, -1] z)^2, z = (dp, a, b).
     Matrix10d M;
     Vector10d g;
-    if (esm && !robust) {
-      Eigen::Matrix<float, Eigen::Dynamic, 10> A(m, 10);
-      Eigen::VectorXf T = set.values;
-      const double a = gain;
-      for (Eigen::Index k = 0; k < m; ++k) {
-        if (!inside[static_cast<std::size_t>(k)]) { A.row(k).setZero(); T(k) = 0; continue; }
-        const Eigen::Vector2d& r = set.points[static_cast<std::size_t>(k)];
-        const double ux = (r.x() - 0.5 * width_) / s_, uy = (r.y() - 0.5 * height_) / s_;
-        const double ax = s_ * a * gxr(k), ay = s_ * a * gyr(k), radial = ax * ux + ay * uy;
-        Eigen::Matrix<float, 1, 8> si;
-        si << float(ax * ux), float(ax * uy), float(ax), float(ay * ux), float(ay * uy), float(ay), float(-radial * ux), float(-radial * uy);
-        A.block<1, 8>(k, 0) = 0.5f * (set.sd.row(k) + si);
-        A(k, 8) = -I(k);
-        A(k, 9) = -1.0f;
-      }
-      M = (A.transpose() * A).cast<double>();
-      g = -(A.transpose() * T).cast<double>();
+    if (esm) {
+      set.secondOrder(I, dx, dy, inside, gain, s_, N_inv_, M, g);
     } else if (!robust) {
       set.leastSquares(I, inside, res.inside, M, g);
     } else {

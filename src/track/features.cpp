@@ -5,7 +5,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "core/statistics.hpp"
+#include "sampling.hpp"
+
+#include "invjac/core/statistics.hpp"
 
 namespace invjac {
 
@@ -134,7 +136,75 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
 
+// Bilinear lookup at (x, y), 0 <= x <= cols - 1, 0 <= y <= rows - 1.
+template <typename T>
+float bilinear(const unsigned char* data, std::size_t step, int x0max, int y0max, double x, double y) {
+  const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const T* r0 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0)) + x0;
+  const T* r1 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0 + 1)) + x0;
+  const float top = static_cast<float>(r0[0]) + ax * (static_cast<float>(r0[1]) - static_cast<float>(r0[0]));
+  const float bot = static_cast<float>(r1[0]) + ax * (static_cast<float>(r1[1]) - static_cast<float>(r1[0]));
+  return top + ay * (bot - top);
+}
+
+template <typename T>
+double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
+                             const std::vector<Eigen::Vector2d>& points, Eigen::VectorXf& out,
+                             Eigen::VectorXf& dx, Eigen::VectorXf& dy, std::vector<char>& in) {
+  const Eigen::Index m = static_cast<Eigen::Index>(points.size());
+  out.resize(m);
+  dx.resize(m);
+  dy.resize(m);
+  in.resize(static_cast<std::size_t>(m));
+  // Inside means a pixel of margin for the differences.
+  const double xmax = image.cols - 2, ymax = image.rows - 2;
+  const int x0max = image.cols - 2, y0max = image.rows - 2;
+  int inside = 0;
+  double sum = 0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const double px = points[static_cast<std::size_t>(k)].x(), py = points[static_cast<std::size_t>(k)].y();
+    const double w = H(2, 0) * px + H(2, 1) * py + H(2, 2);
+    const double iw = 1.0 / w;
+    const double x = (H(0, 0) * px + H(0, 1) * py + H(0, 2)) * iw;
+    const double y = (H(1, 0) * px + H(1, 1) * py + H(1, 2)) * iw;
+    const bool ok = w > 0 && x >= 1 && y >= 1 && x <= xmax && y <= ymax;
+    in[static_cast<std::size_t>(k)] = ok;
+    if (!ok) {
+      dx(k) = dy(k) = 0;
+      continue;
+    }
+    const float v = bilinear<T>(image.data, image.step, x0max, y0max, x, y);
+    out(k) = v;
+    // Central differences one pixel apart, then the chain rule through H.
+    const double gx = 0.5 * static_cast<double>(bilinear<T>(image.data, image.step, x0max, y0max, x + 1, y) -
+                                                bilinear<T>(image.data, image.step, x0max, y0max, x - 1, y));
+    const double gy = 0.5 * static_cast<double>(bilinear<T>(image.data, image.step, x0max, y0max, x, y + 1) -
+                                                bilinear<T>(image.data, image.step, x0max, y0max, x, y - 1));
+    dx(k) = static_cast<float>((gx * (H(0, 0) - x * H(2, 0)) + gy * (H(1, 0) - y * H(2, 0))) * iw);
+    dy(k) = static_cast<float>((gx * (H(0, 1) - x * H(2, 1)) + gy * (H(1, 1) - y * H(2, 1))) * iw);
+    sum += static_cast<double>(v);
+    ++inside;
+  }
+  if (inside < m) {
+    const float fill = inside > 0 ? static_cast<float>(sum / inside) : 128.0f;
+    for (Eigen::Index k = 0; k < m; ++k)
+      if (!in[static_cast<std::size_t>(k)]) out(k) = fill;
+  }
+  return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
+}
+
 }  // namespace
+
+double sampleWarpedGradient(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
+                            Eigen::VectorXf& out, Eigen::VectorXf& dx, Eigen::VectorXf& dy,
+                            std::vector<char>& inside) {
+  if (image.empty() || image.channels() != 1 || image.rows < 4 || image.cols < 4)
+    throw std::invalid_argument("sampleWarpedGradient: expected a single-channel image of at least 4 x 4 pixels");
+  if (image.depth() == CV_8U) return sampleWarpedGradientT<unsigned char>(image, H, points, out, dx, dy, inside);
+  if (image.depth() == CV_32F) return sampleWarpedGradientT<float>(image, H, points, out, dx, dy, inside);
+  throw std::invalid_argument("sampleWarpedGradient: image must be CV_8UC1 or CV_32FC1");
+}
 
 double sampleWarped(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
                     Eigen::VectorXf& out, std::vector<char>* inside) {

@@ -8,6 +8,7 @@
 #include "invjac/track/features.hpp"
 #include "invjac/track/homography.hpp"
 #include "invjac/track/learning.hpp"
+#include "sampling.hpp"
 
 namespace invjac {
 

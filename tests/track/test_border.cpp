@@ -54,8 +54,8 @@ BorderRun trackCropped(FrameTracker& t, const CroppedSequence& seq) {
     const double e = cornerError(s.corners, seq.truth[k]);
     r.mean += e;
     r.worst = std::max(r.worst, e);
-    r.silent += s.ok && e > 5.0;
-    r.lost += !s.ok;
+    r.silent += s.ok() && e > 5.0;
+    r.lost += !s.ok();
     ++r.frames;
   }
   r.mean /= std::max(1, r.frames);
@@ -116,7 +116,7 @@ TEST(BorderTemplate, EccTracksItAndLucasKanadeSaysWhyNot) {
   learn.threads = 2;
   HyperplaneTracker t(learn, refine);
   const std::string r2 = errorOf<std::invalid_argument>([&] { t.initialize(seq.frames.front(), seq.truth.front()); });
-  EXPECT_NE(r2.find("--refine needs the whole template"), std::string::npos) << r2;
+  EXPECT_NE(r2.find("TrackOptions::refine needs the whole template"), std::string::npos) << r2;
 }
 
 // A template that exactly touches the border: the learning perturbations
@@ -125,7 +125,7 @@ TEST(BorderTemplate, EccTracksItAndLucasKanadeSaysWhyNot) {
 TEST(BorderTemplate, TouchingTheBorderLearnsNoSampleOutside) {
   const Corners q = {Eigen::Vector2d(0, 140), Eigen::Vector2d(200, 140), Eigen::Vector2d(200, 340),
                      Eigen::Vector2d(0, 340)};
-  const cv::Mat f0 = testing::frameWithTexture(q);
+  const cv::Mat f0 = texturedFrame(q);
   LearnConfig learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
@@ -133,14 +133,14 @@ TEST(BorderTemplate, TouchingTheBorderLearnsNoSampleOutside) {
   // A move of 3 px right and down: recovered from the touching start.
   Corners moved = q;
   for (Eigen::Vector2d& c : moved) c += Eigen::Vector2d(3, 2);
-  const TrackStep s = t.track(testing::frameWithTexture(moved));
-  EXPECT_TRUE(s.ok) << s.reason;
+  const TrackStep s = t.track(texturedFrame(moved));
+  EXPECT_TRUE(s.ok()) << s.reason;
   EXPECT_LT(cornerError(s.corners, moved), 0.1);
   // ...and 3 px back left, part of it now outside the frame.
   Corners left = q;
   for (Eigen::Vector2d& c : left) c += Eigen::Vector2d(-3, 1);
-  const TrackStep b = t.track(testing::frameWithTexture(left));
-  EXPECT_TRUE(b.ok) << b.reason;
+  const TrackStep b = t.track(texturedFrame(left));
+  EXPECT_TRUE(b.ok()) << b.reason;
   EXPECT_LT(cornerError(b.corners, left), 0.1);
 }
 

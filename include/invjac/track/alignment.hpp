@@ -65,6 +65,8 @@ struct AlignmentOptions {
   // up to this many times before the octave stops.
   int max_halvings = 2;
   double min_inside = 0.5;      // fewer points inside the frame: give up
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 class InverseCompositionalAligner {
@@ -118,6 +120,12 @@ class InverseCompositionalAligner {
     // `inside_share` of them). Least squares: w = 1 inside, 0 outside.
     void leastSquares(const Eigen::VectorXf& I, const std::vector<char>& inside, double inside_share, Matrix10d& M,
                       Vector10d& g) const;
+    // Least squares with the mean of the template's and the frame's
+    // steepest descent (ESM): dx, dy are d(I o G)/dr at the points, s and
+    // N_inv the normalisation, gain the current one.
+    void secondOrder(const Eigen::VectorXf& I, const Eigen::VectorXf& dx, const Eigen::VectorXf& dy,
+                     const std::vector<char>& inside, double gain, double s, const Eigen::Matrix3d& N_inv, Matrix10d& M,
+                     Vector10d& g) const;
     // Robust: weights from the residuals of the gain and bias given, Huber
     // or Tukey's biweight; w, e and scratch are work space.
     void robust(const Eigen::VectorXf& I, const std::vector<char>& inside, bool tukey, double gain, double bias,
