@@ -32,9 +32,10 @@ FramePyramid framePyramid(const cv::Mat& frame, const Eigen::Matrix3d& H, double
   const int y0 = std::clamp(static_cast<int>(std::floor(y_lo - margin)), 0, frame.rows);
   const int x1 = std::clamp(static_cast<int>(std::ceil(x_hi + margin)) + 1, 0, frame.cols);
   const int y1 = std::clamp(static_cast<int>(std::ceil(y_hi + margin)) + 1, 0, frame.rows);
-  // Whole 2 x 2 blocks at every halving.
+  // Whole 2 x 2 blocks at every halving, and at least 8 x 8 pixels at the
+  // coarsest (a template mostly out of the frame has no coarse octave).
   const int w = (x1 - x0) / f * f, h = (y1 - y0) / f * f;
-  if (w < 2 * f || h < 2 * f) return p;
+  if (w < 8 * f || h < 8 * f) return p;
   cv::Mat level = frame(cv::Rect(x0, y0, w, h));
   for (int i = 1; i <= halvings; ++i) {
     cv::Mat half;

@@ -12,8 +12,9 @@ namespace invjac {
 // The frame around the template's quadrilateral (H: reference -> image,
 // width x height reference px) halved by 2 x 2 box averages, once per
 // halving: images[i] is halved i + 1 times, and to_octave[i] maps frame
-// coordinates to its pixels (pixel centres at integers on both). Fewer
-// images (none) when the neighbourhood is too small to halve.
+// coordinates to its pixels (pixel centres at integers on both). None
+// when the neighbourhood in the frame is too small to be 8 x 8 pixels at
+// the coarsest.
 struct FramePyramid {
   std::vector<cv::Mat> images;
   std::vector<Eigen::Matrix3d> to_octave;

@@ -171,16 +171,17 @@ void HyperplaneTracker::finalAlign(const cv::Mat& frame, Candidate& c, bool robu
   double side = 0;
   for (std::size_t i = 0; i < 4; ++i) side += 0.25 * (before[(i + 1) % 4] - before[i]).norm();
   // Least squares always; with outliers about (the robust pass won) the
-  // robust alignment too, and the verification samples choose: on mire-2, whose
-  // texture is a few blurred discs, the robust weights sometimes reject
-  // the disc edges that carry the geometry.
+  // robust alignment too, from where least squares ended (an occluder drags
+  // it by a few px at most), and the verification samples choose: on
+  // mire-2, whose texture is a few blurred discs, the robust weights
+  // sometimes reject the disc edges that carry the geometry.
   const Candidate start = c;
   for (const bool robust_weights : {false, true}) {
     if (robust_weights && !robust) break;
-    const InverseCompositionalAligner::Result r = aligner_->align(frame, start.state.H, robust_weights);
+    const InverseCompositionalAligner::Result r = aligner_->align(frame, c.state.H, robust_weights);
     if (iterations) *iterations += r.iterations;
     if (r.iterations == 0) continue;
-    const Candidate aligned = examine(frame, warp_->fromHomography(r.H, start.state));
+    const Candidate aligned = examine(frame, warp_->fromHomography(r.H, c.state));
     // The cascade brings the estimate within a few pixels: an alignment
     // that moves a corner much further fell into another minimum.
     const Corners after = warp_->imageCorners(aligned.state);

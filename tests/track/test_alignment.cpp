@@ -124,6 +124,23 @@ TEST(Alignment, MostPointsOutsideTheFrameGivesBackTheStart) {
   EXPECT_TRUE(r.H.isApprox(H));
 }
 
+// However little of the template's neighbourhood is left in the frame (a
+// sliver at a corner), the coarse octaves never sample an image too small
+// to take differences on: the alignment gives an answer, never an error.
+TEST(Alignment, ASliverOfTheTemplateInAFrameCornerIsNoError) {
+  const AlignmentFixture s = makeFixture();
+  for (int shift = 400; shift <= 640; shift += 8) {
+    Corners far = exampleQuad();
+    for (auto& c : far) c += Eigen::Vector2d(shift, 0.75 * shift);
+    const Eigen::Matrix3d H = homographyFromQuads(s.reference, far);
+    for (const bool robust : {false, true}) {
+      InverseCompositionalAligner::Result r;
+      EXPECT_NO_THROW(r = s.aligner.align(s.frame0, H, robust)) << shift;
+      EXPECT_TRUE(r.H.allFinite()) << shift;
+    }
+  }
+}
+
 TEST(Alignment, RefusesATexturelessOrTinyTemplate) {
   const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(90));
   const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(200, 200), exampleQuad());
