@@ -100,13 +100,9 @@ if(INVJAC_BUILD_PYTHON AND NOT INVJAC_SANITIZE)
   add_subdirectory(python)
 endif()
 
-if(INVJAC_BUILD_BENCH)
-  find_package(benchmark QUIET)
-  add_subdirectory(bench)
-endif()
-
 # Side-by-side comparison with ViSP: built only when ViSP is installed
 # (scripts/compare-visp.sh installs it); everything else builds without it.
+# Before bench/: invjac-bench links the comparison library when it exists.
 option(INVJAC_WITH_VISP "Build the ViSP comparison tool when ViSP is found" ON)
 if(INVJAC_WITH_VISP AND INVJAC_BUILD_APPS)
   find_package(VISP QUIET)
@@ -114,4 +110,9 @@ if(INVJAC_WITH_VISP AND INVJAC_BUILD_APPS)
     message(STATUS "invjac: ViSP ${VISP_VERSION} found, building the comparison tool")
     add_subdirectory(compare)
   endif()
+endif()
+
+if(INVJAC_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  add_subdirectory(bench)
 endif()

@@ -19,3 +19,9 @@ if(INVJAC_BUILD_APPS)
     target_link_libraries(${name} PRIVATE invjac::invjac invjac_cli nlohmann_json::nlohmann_json)
   endforeach()
 endif()
+# invjac-bench also scores ViSP's template trackers when the comparison
+# library is built (ViSP found; compare/ is added before this folder).
+if(TARGET invjac-bench AND TARGET invjac_compare)
+  target_link_libraries(invjac-bench PRIVATE invjac_compare)
+  target_compile_definitions(invjac-bench PRIVATE INVJAC_BENCH_VISP)
+endif()

@@ -10,6 +10,10 @@
 //     coordinate), each method aligns from there on the unperturbed frame,
 //     and a trial converges when it ends under 1 px of corner error.
 //     Prints a table and writes it as CSV.
+//   --pot DIR / --mtf FILE: sequences of the public planar-tracking
+//     benchmarks in their own formats (track/benchmark.hpp), scored as they
+//     score (P@5, P@15, mean e_AL, lost and silent frames) for every method
+//     in one run, with the benchmarks' precision plot as PNG.
 #include <CLI/CLI.hpp>
 
 #include "cli_checks.hpp"
@@ -23,26 +27,45 @@
 #include <sstream>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/baselines.hpp"
+#include "invjac/track/benchmark.hpp"
 #include "invjac/track/convergence.hpp"
 #include "invjac/track/run.hpp"
 #include "invjac/track/summary_io.hpp"
 #include "invjac/track/tracker.hpp"
 #include "invjac/track/synthetic_frame.hpp"
+#ifdef INVJAC_BENCH_VISP
+#include "visp_tracker.hpp"
+#endif
 
 using namespace invjac;
 
 namespace {
 
-std::unique_ptr<FrameTracker> makeTracker(const std::string& method) {
-  if (method == "invjac") return std::make_unique<HyperplaneTracker>(LearnConfig{});
+// The methods this build can run: ViSP's template trackers only when it
+// was built with ViSP (the comparison library).
+std::vector<std::string> availableMethods() {
+  std::vector<std::string> m = {"invjac", "ecc", "lk-ceres"};
+#ifdef INVJAC_BENCH_VISP
+  for (VispTrackerKind k : allVispTrackerKinds()) m.push_back(toString(k));
+#endif
+  return m;
+}
+
+std::unique_ptr<FrameTracker> makeTracker(const std::string& method, const LearnConfig& learn) {
+  if (method == "invjac") return std::make_unique<HyperplaneTracker>(learn);
   if (method == "ecc") return std::make_unique<EccTracker>();
   if (method == "lk-ceres") return std::make_unique<LucasKanadeTracker>();
+#ifdef INVJAC_BENCH_VISP
+  for (VispTrackerKind k : allVispTrackerKinds())
+    if (method == toString(k)) return std::make_unique<VispTemplateTracker>(k);
+#endif
   throw std::invalid_argument("unknown method " + method);
 }
 
@@ -66,8 +89,8 @@ void printRow(const std::string& seq, const std::string& method, const TrackSumm
 // Every method on every input; per frame and per method: corner error
 // against the reference, silent failures (ok while > 5 px off), lost frames,
 // learning and per-frame time; the time ratios against invjac in this run.
-nlohmann::ordered_json speed(std::vector<SpeedInput> inputs, const std::vector<std::string>& methods, int max_frames,
-                             bool quiet) {
+nlohmann::ordered_json speed(std::vector<SpeedInput> inputs, const std::vector<std::string>& methods,
+                             const LearnConfig& learn, int max_frames, bool quiet) {
   // Ordered: sequences and methods stay in the order they ran.
   nlohmann::ordered_json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::ordered_json::object()}};
   for (SpeedInput& in : inputs) {
@@ -80,7 +103,7 @@ nlohmann::ordered_json speed(std::vector<SpeedInput> inputs, const std::vector<s
                                  {"methods", nlohmann::ordered_json::object()}};
     std::map<std::string, double> per_frame;
     for (const std::string& method : order) {
-      std::unique_ptr<FrameTracker> t = makeTracker(method);
+      std::unique_ptr<FrameTracker> t = makeTracker(method, learn);
       FrameSource src(in.spec);
       TrackRunOptions ro;
       ro.progress = !quiet;
@@ -142,8 +165,7 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
   Progress progress("convergence study", sigmas.size() * methods.size() * static_cast<std::size_t>(trials), !quiet);
   std::map<std::string, std::vector<ConvergencePoint>> points;
   for (const auto& m : methods) {
-    const std::unique_ptr<FrameTracker> tracker =
-        m == "invjac" ? std::make_unique<HyperplaneTracker>(learn) : makeTracker(m);
+    const std::unique_ptr<FrameTracker> tracker = makeTracker(m, learn);
     tracker->initialize(frame, q0);
     points[m] = convergenceStudy(q0, alignmentOf(*tracker, frame), options, {[&] { progress.tick(); }, {}});
   }
@@ -176,12 +198,89 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
   return out;
 }
 
+void printScore(const std::string& seq, const std::string& method, const BenchmarkScore& b, double median_ms) {
+  std::printf("%-16s %-13s %6d %6.3f %6.3f %9.3f %5d %6d %10.3f\n", seq.c_str(), method.c_str(), b.scored, b.p5,
+              b.p15, b.mean_px, b.lost, b.silent, median_ms);
+}
+
+nlohmann::ordered_json scoreJson(const BenchmarkScore& b) {
+  // The precision curve at whole pixels, 0..20 (the plot draws it finer).
+  nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+  for (int t = 0; t <= 20; ++t) curve.push_back(precisionAt(b.errors, t));
+  return {{"scored", b.scored}, {"p5", b.p5},         {"p15", b.p15},
+          {"mean_px", std::isfinite(b.mean_px) ? nlohmann::ordered_json(b.mean_px) : nlohmann::ordered_json()},
+          {"lost", b.lost},     {"silent", b.silent}, {"precision_0_to_20px", curve}};
+}
+
+// Every method on every benchmark sequence from its first frame's
+// annotation, scored against it; the table on stdout, the precision plot
+// over the scored frames of all sequences pooled.
+nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences,
+                                 const std::vector<std::string>& methods, const LearnConfig& learn, int max_frames,
+                                 const std::string& plot_path, bool quiet) {
+  nlohmann::ordered_json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::ordered_json::object()}};
+  std::map<std::string, std::vector<double>> pooled;
+  std::printf("%-16s %-13s %6s %6s %6s %9s %5s %6s %10s\n", "sequence", "method", "scored", "P@5", "P@15",
+              "mean e_AL", "lost", "silent", "median ms");
+  for (const BenchmarkSequence& seq : sequences) {
+    nlohmann::ordered_json js = {{"format", seq.format}, {"frames", seq.frames}, {"methods", nlohmann::ordered_json::object()}};
+    for (const std::string& method : methods) {
+      const std::unique_ptr<FrameTracker> t = makeTracker(method, learn);
+      FrameSource src(seq.frames, seq.first_frame);
+      TrackRunOptions ro;
+      ro.progress = !quiet;
+      ro.max_frames = max_frames;
+      std::vector<TrackRow> rows;
+      TrackSummary s;
+      try {
+        s = runTracking(src, *t, seq.init, nullptr, ro, &rows);
+      } catch (const Interrupted&) {
+        throw;
+      } catch (const std::exception& e) {
+        // A method that refuses the template (or fails on it) is a result,
+        // not the end of the comparison.
+        js["methods"][method] = {{"error", e.what()}};
+        std::printf("%-16s %-13s refused: %s\n", seq.name.c_str(), method.c_str(), e.what());
+        continue;
+      }
+      const BenchmarkScore b = scoreTrack(rows, seq.reference);
+      printScore(seq.name, method, b, s.ms_per_frame_median);
+      std::fflush(stdout);
+      nlohmann::ordered_json m = scoreJson(b);
+      m["frames"] = s.frames;
+      m["learn_ms"] = s.learn_ms;
+      m["ms_per_frame_median"] = s.ms_per_frame_median;
+      js["methods"][method] = m;
+      pooled[method].insert(pooled[method].end(), b.errors.begin(), b.errors.end());
+    }
+    out["sequences"][seq.name] = js;
+  }
+  std::vector<std::pair<std::string, std::vector<double>>> curves;
+  nlohmann::ordered_json overall = nlohmann::ordered_json::object();
+  for (const std::string& method : methods) {
+    if (!pooled.count(method)) continue;
+    curves.emplace_back(method, pooled[method]);
+    overall[method] = {{"scored", pooled[method].size()}, {"p5", precisionAt(pooled[method], 5)},
+                       {"p15", precisionAt(pooled[method], 15)}};
+  }
+  out["all_sequences"] = overall;
+  if (!curves.empty()) {
+    const std::string title = sequences.size() == 1 ? "precision on " + sequences.front().name
+                                                    : "precision on " + std::to_string(sequences.size()) + " sequences";
+    saveLinePlot(plot_path, precisionPlot(curves, title));
+    out["precision_plot"] = plot_path;
+    std::printf("precision plot written to %s\n", plot_path.c_str());
+  }
+  return out;
+}
+
 int run(int argc, char** argv) {
-  CLI::App app{"Tracker speed and convergence against ECC and LK-Ceres, measured in the same run."};
+  CLI::App app{"Tracker speed, convergence and benchmark scores against ECC and LK-Ceres (and ViSP's trackers when "
+               "built with ViSP), measured in the same run."};
   bool conv = false, json = false, quiet = false;
   std::vector<std::string> inputs;
-  std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres";
-  std::vector<std::string> reals, real_inits, real_names;
+  std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres", plot = "precision.png";
+  std::vector<std::string> reals, real_inits, real_names, pots, mtfs;
   int max_frames = 0, trials = 100;
   std::uint64_t seed = 1, learn_seed = LearnConfig{}.seed;
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
@@ -192,10 +291,20 @@ int run(int argc, char** argv) {
                  "real footage (video or image pattern) without ground truth, ECC's track as the reference (repeatable)");
   app.add_option("--real-init", real_inits, "corners of each --real's first frame, x0,y0,...,x3,y3 (one per --real)");
   app.add_option("--real-name", real_names, "names of the --real footage in the table (default: their folders)");
+  app.add_option("--pot", pots,
+                 "POT-210 sequence folder(s): frames (or frames/) with *gt_points.txt and *flag.txt; scored as the "
+                 "benchmark does (repeatable)");
+  app.add_option("--mtf", mtfs,
+                 "MTF/UCSB/TMT annotation file(s) (header 'frame ulx uly urx ury lrx lry llx lly'), frames in the "
+                 "folder of the same name beside it (repeatable)");
+  app.add_option("--plot", plot, "precision plot (PNG) of the --pot/--mtf scores");
   app.add_option("--max-frames", max_frames, "frames of the sequence to use (0: all)")->check(CLI::Range(0, 1000000000));
   app.add_option("--sigmas", sigmas, "corner noise sigmas in px")->delimiter(',')->check(invjac::cli::positiveFinite());
   app.add_option("--trials", trials, "trials per sigma")->check(CLI::Range(1, 1000000));
-  app.add_option("--methods", methods_text, "comma-separated methods (invjac, ecc, lk-ceres)");
+  std::string known;
+  for (const std::string& m : availableMethods()) known += (known.empty() ? "" : ", ") + m;
+  app.add_option("--methods", methods_text,
+                 "comma-separated methods among " + known + " (default for --pot/--mtf: all of them)");
   app.add_option("--csv", csv, "CSV file for the convergence table");
   app.add_option("--seed", seed, "seed of the perturbations")->check(invjac::cli::nonNegativeInteger());
   app.add_option("--learn-seed", learn_seed, "seed of invjac's learning draws (how much the basin owes to one draw)")
@@ -207,18 +316,27 @@ int run(int argc, char** argv) {
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
+  const bool bench = !pots.empty() || !mtfs.empty();
+  if (bench && (conv || !inputs.empty() || !reals.empty()))
+    throw std::invalid_argument("--pot/--mtf make a run of their own: without --convergence, --input or --real");
   if (conv) invjac::checkOutputFile("--csv", csv);  // before hours of trials
+  if (bench && app.count("--methods") == 0) {
+    methods_text.clear();
+    for (const std::string& m : availableMethods()) methods_text += (methods_text.empty() ? "" : ",") + m;
+  }
   std::vector<std::string> methods;
   std::stringstream ss(methods_text);
+  const std::vector<std::string> available = availableMethods();
   for (std::string m; std::getline(ss, m, ',');) {
-    if (m != "invjac" && m != "ecc" && m != "lk-ceres") throw std::invalid_argument("unknown method " + m);
+    if (std::find(available.begin(), available.end(), m) == available.end())
+      throw std::invalid_argument("unknown method " + m + " (this build has " + known + ")");
     methods.push_back(m);
   }
   LearnConfig learn;
   learn.seed = learn_seed;
   if (!ranges.empty()) learn.ranges = ranges;
   std::vector<SpeedInput> speed_inputs;
-  if (!conv) {
+  if (!conv && !bench) {
     if (inputs.empty() && reals.empty()) inputs.push_back("datasets/slow");
     for (const std::string& dir : inputs) speed_inputs.push_back(folderInput(dir));
     if (real_inits.size() != reals.size()) throw std::invalid_argument("give one --real-init per --real");
@@ -235,8 +353,24 @@ int run(int argc, char** argv) {
       speed_inputs.push_back(in);
     }
   }
-  const std::string result = conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet).dump(2)
-                                   : speed(speed_inputs, methods, max_frames, quiet).dump(2);
+  std::vector<BenchmarkSequence> sequences;
+  if (bench) {
+    // The annotations are read (cheap) so that the plot is checked against
+    // every input before any tracking.
+    for (const std::string& p : pots) sequences.push_back(readPotSequence(p));
+    for (const std::string& m : mtfs) sequences.push_back(readMtfSequence(m));
+    OutputPlan outputs;
+    for (const BenchmarkSequence& seq : sequences) {
+      outputs.inputFolder(seq.name + "'s frames folder", seq.frames_folder);
+      for (const std::string& f : seq.annotation_files) outputs.input(seq.name + "'s annotation", f);
+    }
+    invjac::checkOutputFile("--plot", plot, {".png"});
+    outputs.output("--plot", plot);
+    outputs.check();
+  }
+  const std::string result = bench  ? benchmark(sequences, methods, learn, max_frames, plot, quiet).dump(2)
+                             : conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet).dump(2)
+                                    : speed(speed_inputs, methods, learn, max_frames, quiet).dump(2);
   if (json) std::printf("%s\n", result.c_str());
   return 0;
 }

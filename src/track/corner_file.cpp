@@ -9,24 +9,10 @@
 #include "invjac/track/homography.hpp"
 #include "invjac/track/sequence_defaults.hpp"
 #include "invjac/track/track_file.hpp"
+#include "text_fields.hpp"
 
 namespace invjac {
 namespace {
-
-// The fields of a line, whatever separates them (commas, semicolons, blanks).
-std::vector<std::string> fieldsOf(const std::string& text) {
-  std::vector<std::string> fields;
-  std::string token;
-  for (char c : text + " ") {
-    if (c == ',' || c == ';' || std::isspace(static_cast<unsigned char>(c))) {
-      if (!token.empty()) fields.push_back(token);
-      token.clear();
-    } else {
-      token += c;
-    }
-  }
-  return fields;
-}
 
 std::string joined(const std::vector<std::string>& fields) {
   std::string text;
@@ -36,15 +22,15 @@ std::string joined(const std::vector<std::string>& fields) {
 
 }  // namespace
 
-Corners parseCorners(const std::string& text) { return parseQuad(joined(fieldsOf(text))); }
+Corners parseCorners(const std::string& text) { return parseQuad(joined(textFields(text))); }
 
 Corners readCornerFile(const std::string& path, const std::string& what) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(what + " " + path + ": cannot open the file");
   std::string line;
-  while (std::getline(in, line) && fieldsOf(line).empty()) {
+  while (std::getline(in, line) && textFields(line).empty()) {
   }
-  std::vector<std::string> fields = fieldsOf(line);
+  std::vector<std::string> fields = textFields(line);
   if (fields.empty()) throw std::runtime_error(what + " " + path + ": no corners in the file");
   if (fields.front() == "frame") {
     const std::vector<TrackRow> rows = readCornerTrack(path);
