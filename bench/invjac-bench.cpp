@@ -199,8 +199,10 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
 }
 
 void printScore(const std::string& seq, const std::string& method, const BenchmarkScore& b, double median_ms) {
-  std::printf("%-16s %-13s %6d %6.3f %6.3f %9.3f %5d %6d %10.3f\n", seq.c_str(), method.c_str(), b.scored, b.p5,
-              b.p15, b.mean_px, b.lost, b.silent, median_ms);
+  char mean[32] = "-";  // no frame tracked
+  if (std::isfinite(b.mean_px)) std::snprintf(mean, sizeof mean, "%.3f", b.mean_px);
+  std::printf("%-16s %-13s %6d %6.3f %6.3f %9s %5d %6d %10.3f\n", seq.c_str(), method.c_str(), b.scored, b.p5, b.p15,
+              mean, b.lost, b.silent, median_ms);
 }
 
 nlohmann::ordered_json scoreJson(const BenchmarkScore& b) {
@@ -223,6 +225,9 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
   std::printf("%-16s %-13s %6s %6s %6s %9s %5s %6s %10s\n", "sequence", "method", "scored", "P@5", "P@15",
               "mean e_AL", "lost", "silent", "median ms");
   for (const BenchmarkSequence& seq : sequences) {
+    // Two sequences of one name (folders of different data sets) keep both.
+    std::string key = seq.name;
+    for (int k = 2; out["sequences"].contains(key); ++k) key = seq.name + "#" + std::to_string(k);
     nlohmann::ordered_json js = {{"format", seq.format}, {"frames", seq.frames}, {"methods", nlohmann::ordered_json::object()}};
     for (const std::string& method : methods) {
       const std::unique_ptr<FrameTracker> t = makeTracker(method, learn);
@@ -240,11 +245,11 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
         // A method that refuses the template (or fails on it) is a result,
         // not the end of the comparison.
         js["methods"][method] = {{"error", e.what()}};
-        std::printf("%-16s %-13s refused: %s\n", seq.name.c_str(), method.c_str(), e.what());
+        std::printf("%-16s %-13s refused: %s\n", key.c_str(), method.c_str(), e.what());
         continue;
       }
       const BenchmarkScore b = scoreTrack(rows, seq.reference);
-      printScore(seq.name, method, b, s.ms_per_frame_median);
+      printScore(key, method, b, s.ms_per_frame_median);
       std::fflush(stdout);
       nlohmann::ordered_json m = scoreJson(b);
       m["frames"] = s.frames;
@@ -253,7 +258,7 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
       js["methods"][method] = m;
       pooled[method].insert(pooled[method].end(), b.errors.begin(), b.errors.end());
     }
-    out["sequences"][seq.name] = js;
+    out["sequences"][key] = js;
   }
   std::vector<std::pair<std::string, std::vector<double>>> curves;
   nlohmann::ordered_json overall = nlohmann::ordered_json::object();
@@ -334,6 +339,7 @@ int run(int argc, char** argv) {
   }
   LearnConfig learn;
   learn.seed = learn_seed;
+  learn.progress = !quiet;
   if (!ranges.empty()) learn.ranges = ranges;
   std::vector<SpeedInput> speed_inputs;
   if (!conv && !bench) {

@@ -11,6 +11,8 @@ packages=(
   pybind11-dev python3-pybind11 python3-numpy python3-pytest
   # --select / --show tests under a virtual display: synthetic input, screenshots
   xvfb xdotool python3-pil
+  # ViSP's real footage (mire-2, cube, video/cube.mpeg) for the real-video sweep (75 MB download)
+  visp-images-data
 )
 # Extra packages for optional steps (e.g. ffmpeg-less video writing is handled by OpenCV).
 packages+=("$@")
