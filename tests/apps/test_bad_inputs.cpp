@@ -63,6 +63,15 @@ void makeSequence(const fs::path& dir) {
   for (const char* f : {"camera.json", "target.json", "texture.png"}) fs::copy_file(testing::datasetDir("slow") / f, dir / f);
 }
 
+// A POT-210 folder: frames/00000001.png, 00000002.png (datasets/slow's
+// first two), gt_points.txt with frame 1's row and `second_row`.
+void makePotSequence(const fs::path& dir, const std::string& second_row) {
+  fs::create_directories(dir / "frames");
+  fs::copy_file(testing::datasetDir("slow") / "frames" / "0000.png", dir / "frames" / "00000001.png");
+  fs::copy_file(testing::datasetDir("slow") / "frames" / "0001.png", dir / "frames" / "00000002.png");
+  writeFile(dir / "gt_points.txt", "213 124 479 127 490 395 214 406\n" + second_row);
+}
+
 std::string noiseBytes() {
   std::string noise(3000, '\0');
   for (std::size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<char>((i * 2654435761u) >> 13);
@@ -115,6 +124,9 @@ const std::map<std::string, Builder>& builders() {
          }
          writeFile(p, bytesOf(full).substr(0, fs::file_size(full) / 2));
        }},
+      // POT-210 sequence folders (invjac-bench --pot): two frames, and one with a short annotation row.
+      {"pot", [](const fs::path& p) { makePotSequence(p, "213 124 479 127 490 395 214 406\n"); }},
+      {"pot_bad", [](const fs::path& p) { makePotSequence(p, "213 124 479 127 490 395\n"); }},
       // Ground-truth CSVs.
       {"gt_header.csv", text("frame,x,y\n0,1,2\n")},
       {"gt_truncated.csv", text(gt.substr(0, gt.find('\n', gt.find('\n') + 1) + 20))},
@@ -460,6 +472,14 @@ const std::vector<BadInput>& table() {
       {"bench_seed_negative", B, {"--convergence", "--seed", "-1", "--csv", "@/conv.csv"},
        "'-1' is not a non-negative integer", "@/conv.csv"},
       {"bench_csv_directory_missing", B, {"--convergence", "--csv", "@/nodir/conv.csv"}, "directory '", "@/nodir"},
+      // invjac-bench --pot: the annotation and the plot are checked before any tracking.
+      {"bench_pot_missing", B, {"--pot", "@/nopot", "--plot", "@/p.png"}, "not a directory", "@/p.png"},
+      {"bench_pot_short_row", B, {"--pot", "@/pot_bad", "--plot", "@/p.png"}, "row 2: 8 numbers expected", "@/p.png"},
+      {"bench_plot_extension", B, {"--pot", "@/pot", "--plot", "@/p.jpg"}, "unknown extension '.jpg'", "@/p.jpg"},
+      {"bench_plot_in_frames_folder", B, {"--pot", "@/pot", "--plot", "@/pot/frames/p.png"},
+       "an output never replaces an input", "@/pot/frames/p.png"},
+      {"bench_pot_with_convergence", B, {"--pot", "@/pot", "--convergence", "--csv", "@/conv.csv"},
+       "make a run of their own", "@/conv.csv"},
   };
   return t;
 }
@@ -585,13 +605,13 @@ TEST(AppBadInputs, Bench) {
 TEST(AppGoodInput, EveryAppSucceedsOnValidInput) {
   const testing::TempDir tmp("apps_good");
   const std::string d = tmp.str();
-  makeInputs(d, {"@/seq"});
+  makeInputs(d, {"@/seq", "@/pot"});
   struct Run {
     const char* app;
     std::vector<std::string> args;
     std::string output;
   };
-  const std::vector<Run> runs = {
+  std::vector<Run> runs = {
       {T, {"--input", d + "/seq", "--output", d + "/out.csv", "--quiet", "--threads", "1", "--points", "144"},
        d + "/out.csv"},
       {S, {"--scenario", "paper-rot50", "--out", d + "/servo", "--quiet", "--no-cache", "--method", "jplus-points"},
@@ -599,6 +619,9 @@ TEST(AppGoodInput, EveryAppSucceedsOnValidInput) {
       {D, {"--out", d + "/ds", "--quiet", "--frames", "3", "--threads", "1"}, d + "/ds/meta.json"},
       {P, {"--json"}, ""},
   };
+  if (fs::exists(testing::appPath(B)))  // not built in every configuration
+    runs.push_back({B, {"--pot", d + "/pot", "--methods", "ecc", "--plot", d + "/precision.png", "--quiet"},
+                    d + "/precision.png"});
   for (const Run& run : runs) {
     const testing::AppResult r = testing::runApp(run.app, run.args, d, 60);
     EXPECT_TRUE(r.exited && r.exit_code == 0) << run.app << ": " << r.err;

@@ -63,22 +63,27 @@ struct RealSequence {
   std::string skip;                 // why it cannot run here ("" : it can)
 };
 
-// The frames (at most max_frames: the reference is cut there too).
-void loadFrames(const std::string& spec, int first, int max_frames, RealSequence& seq) {
+// Under the sanitizers the first 25 frames (same assertions).
+int maxFrames() { return testing::sanitized() ? 25 : 0; }
+
+// The frames up to the reference's last scored one (no frame after it can
+// fail), at most maxFrames() of them; the reference is cut there too.
+void loadFrames(const std::string& spec, int first, RealSequence& seq) {
+  int last_scored = -1;
+  for (const TrackRow& r : seq.reference)
+    if (r.ok) last_scored = r.frame;
   FrameSource src(spec, first);
   cv::Mat f;
-  while ((max_frames <= 0 || static_cast<int>(seq.frames.size()) < max_frames) && src.read(f)) {
+  while ((maxFrames() <= 0 || static_cast<int>(seq.frames.size()) < maxFrames()) && src.read(f)) {
     seq.frames.push_back(f.clone());
     seq.numbers.push_back(src.index());
+    if (src.index() >= last_scored) break;
   }
   const int last = seq.numbers.empty() ? -1 : seq.numbers.back();
   seq.reference.erase(std::remove_if(seq.reference.begin(), seq.reference.end(),
                                      [&](const TrackRow& r) { return r.frame > last; }),
                       seq.reference.end());
 }
-
-// Under the sanitizers the first 25 frames (same assertions).
-int maxFrames() { return testing::sanitized() ? 25 : 0; }
 
 RealSequence loadEntry(const nlohmann::json& e) {
   RealSequence seq;
@@ -87,7 +92,7 @@ RealSequence loadEntry(const nlohmann::json& e) {
     const BenchmarkSequence pot = readPotSequence((kSource / e.at("pot").get<std::string>()).string());
     seq.reference = e.contains("part") ? partOfReference(pot.reference, cornersFrom(e.at("part"))) : pot.reference;
     seq.init = seq.reference.front().corners;  // frame 1 is annotated (the reader checks)
-    loadFrames(pot.frames, pot.first_frame, maxFrames(), seq);
+    loadFrames(pot.frames, pot.first_frame, seq);
     return seq;
   }
   const fs::path frames = vispImages() / e.at("visp").get<std::string>();
@@ -98,7 +103,7 @@ RealSequence loadEntry(const nlohmann::json& e) {
   }
   seq.init = cornersFrom(e.at("init"));
   seq.reference = readCornerTrack((kSource / "datasets/real/visp" / seq.name / "reference.csv").string());
-  loadFrames(frames.string(), -1, maxFrames(), seq);
+  loadFrames(frames.string(), -1, seq);
   return seq;
 }
 
@@ -180,7 +185,7 @@ TEST_P(RealSweep, NoFrameOkWhileOff) {
   parallelFor(s.size(), [&](std::size_t i) { runs[i] = track(seq, s[i]); });
   for (const SweepRun& r : runs) {
     const BenchmarkScore& b = r.score;
-    std::printf("real sweep %-12s seed %d: %zu frames, scored %3d, P@5 %.2f, mean %.2f px, lost %3d, silent %2d%s%s\n",
+    std::printf("real sweep %-12s seed %d: %3zu frames, scored %3d, P@5 %.2f, mean %.2f px, lost %3d, silent %2d%s%s\n",
                 seq.name.c_str(), r.seed, seq.frames.size(), b.scored, b.p5, b.mean_px, b.lost, b.silent,
                 b.silent ? " at frames " : "", framesText(r.silent_frames).c_str());
     // A sweep entry that scores almost nothing tests nothing.
