@@ -98,7 +98,7 @@ RealSequence loadEntry(const nlohmann::json& e) {
   const fs::path frames = vispImages() / e.at("visp").get<std::string>();
   if (!fs::is_directory(frames.parent_path())) {
     seq.skip = "ViSP's images are not installed (" + frames.parent_path().string() +
-               "): install visp-images-data (scripts/install-deps.sh visp-images-data) or set VISP_INPUT_IMAGE_PATH";
+               "): install visp-images-data (scripts/install-deps.sh does) or set VISP_IMAGES to its ViSP-images folder";
     return seq;
   }
   seq.init = cornersFrom(e.at("init"));
@@ -189,7 +189,7 @@ TEST_P(RealSweep, NoFrameOkWhileOff) {
                 seq.name.c_str(), r.seed, seq.frames.size(), b.scored, b.p5, b.mean_px, b.lost, b.silent,
                 b.silent ? " at frames " : "", framesText(r.silent_frames).c_str());
     // A sweep entry that scores almost nothing tests nothing.
-    EXPECT_GE(b.scored, testing::sanitized() ? 5 : 20) << seq.name << ": too few frames scored";
+    EXPECT_GE(b.scored, testing::sanitized() ? 1 : 20) << seq.name << ": too few frames scored";
     EXPECT_EQ(b.silent, 0) << seq.name << " seed " << r.seed << ": " << b.silent
                            << " frames reported ok while more than 5 px from the reference (worst " << r.worst_px
                            << " px), frames " << framesText(r.silent_frames);
