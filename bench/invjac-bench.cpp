@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -198,11 +199,17 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
   return out;
 }
 
+// A number with 3 decimals, or "-" for none (NaN).
+std::string orDash(double v) {
+  if (!std::isfinite(v)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", v);
+  return text;
+}
+
 void printScore(const std::string& seq, const std::string& method, const BenchmarkScore& b, double median_ms) {
-  char mean[32] = "-";  // no frame tracked
-  if (std::isfinite(b.mean_px)) std::snprintf(mean, sizeof mean, "%.3f", b.mean_px);
-  std::printf("%-16s %-13s %6d %6.3f %6.3f %9s %5d %6d %10.3f\n", seq.c_str(), method.c_str(), b.scored, b.p5, b.p15,
-              mean, b.lost, b.silent, median_ms);
+  std::printf("%-16s %-13s %6d %6.3f %6.3f %9s %5d %6d %10s\n", seq.c_str(), method.c_str(), b.scored, b.p5, b.p15,
+              orDash(b.mean_px).c_str(), b.lost, b.silent, orDash(median_ms).c_str());
 }
 
 nlohmann::ordered_json scoreJson(const BenchmarkScore& b) {
@@ -222,6 +229,7 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
                                  const std::string& plot_path, bool quiet) {
   nlohmann::ordered_json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::ordered_json::object()}};
   std::map<std::string, std::vector<double>> pooled;
+  std::map<std::string, BenchmarkScore> totals;  // lost and silent over all the sequences
   std::printf("%-16s %-13s %6s %6s %6s %9s %5s %6s %10s\n", "sequence", "method", "scored", "P@5", "P@15",
               "mean e_AL", "lost", "silent", "median ms");
   for (const BenchmarkSequence& seq : sequences) {
@@ -248,7 +256,14 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
         std::printf("%-16s %-13s refused: %s\n", key.c_str(), method.c_str(), e.what());
         continue;
       }
-      const BenchmarkScore b = scoreTrack(rows, seq.reference);
+      // --max-frames scores the frames it keeps; otherwise a track cut short
+      // fails the frames it misses.
+      std::vector<TrackRow> reference = seq.reference;
+      if (max_frames > 0 && !rows.empty())
+        reference.erase(std::remove_if(reference.begin(), reference.end(),
+                                       [&](const TrackRow& r) { return r.frame > rows.back().frame; }),
+                        reference.end());
+      const BenchmarkScore b = scoreTrack(rows, reference);
       printScore(key, method, b, s.ms_per_frame_median);
       std::fflush(stdout);
       nlohmann::ordered_json m = scoreJson(b);
@@ -257,6 +272,8 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
       m["ms_per_frame_median"] = s.ms_per_frame_median;
       js["methods"][method] = m;
       pooled[method].insert(pooled[method].end(), b.errors.begin(), b.errors.end());
+      totals[method].lost += b.lost;
+      totals[method].silent += b.silent;
     }
     out["sequences"][key] = js;
   }
@@ -265,8 +282,15 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
   for (const std::string& method : methods) {
     if (!pooled.count(method)) continue;
     curves.emplace_back(method, pooled[method]);
-    overall[method] = {{"scored", pooled[method].size()}, {"p5", precisionAt(pooled[method], 5)},
-                       {"p15", precisionAt(pooled[method], 15)}};
+    BenchmarkScore& all = totals[method];
+    all.errors = pooled[method];
+    all.scored = static_cast<int>(all.errors.size());
+    all.p5 = precisionAt(all.errors, 5);
+    all.p15 = precisionAt(all.errors, 15);
+    all.mean_px = std::numeric_limits<double>::quiet_NaN();  // a mean over sequences of other sizes says little
+    overall[method] = {{"scored", all.scored}, {"p5", all.p5}, {"p15", all.p15}, {"lost", all.lost},
+                       {"silent", all.silent}};
+    if (sequences.size() > 1) printScore("all", method, all, std::numeric_limits<double>::quiet_NaN());
   }
   out["all_sequences"] = overall;
   if (!curves.empty()) {
@@ -321,6 +345,7 @@ int run(int argc, char** argv) {
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
+  if (quiet) Progress::setEnabled(false);
   const bool bench = !pots.empty() || !mtfs.empty();
   if (bench && (conv || !inputs.empty() || !reals.empty()))
     throw std::invalid_argument("--pot/--mtf make a run of their own: without --convergence, --input or --real");

@@ -87,14 +87,16 @@ std::string patternFor(const fs::path& dir, const NumberedName& n, bool fixed_wi
   return (dir / (n.prefix + field + n.suffix)).string();
 }
 
-// The one series of numbered images in `dir` (nullopt-like empty pattern
-// when there is none); throws when there are several.
+// The one series of numbered images in `dir` (an empty pattern when there
+// is none; names starting with a dot, temporary files, are not frames);
+// throws when there are several.
 ImageSeries findImageSeries(const fs::path& dir, const std::string& what) {
   std::map<std::pair<std::string, std::string>, std::vector<NumberedName>> groups;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (!e.is_regular_file(ec) || !isImageFile(e.path())) continue;
-    const NumberedName n = splitNumbered(e.path().filename().string());
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file(ec) || !isImageFile(e.path()) || name.front() == '.') continue;
+    const NumberedName n = splitNumbered(name);
     if (n.valid() && n.number() >= 0) groups[{n.prefix, n.suffix}].push_back(n);
   }
   ImageSeries series;
