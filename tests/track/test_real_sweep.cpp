@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -191,8 +192,8 @@ TEST_P(RealSweep, NoFrameOkWhileOff) {
     // A sweep entry that scores almost nothing tests nothing.
     EXPECT_GE(b.scored, testing::sanitized() ? 1 : 20) << seq.name << ": too few frames scored";
     EXPECT_EQ(b.silent, 0) << seq.name << " seed " << r.seed << ": " << b.silent
-                           << " frames reported ok while more than 5 px from the reference (worst " << r.worst_px
-                           << " px), frames " << framesText(r.silent_frames);
+                           << " frames reported ok while more than 5 px from the reference (worst "
+                           << std::round(r.worst_px * 10) / 10 << " px), frames " << framesText(r.silent_frames);
   }
   std::fflush(stdout);
 }
