@@ -9,10 +9,12 @@
 
 #include "cli_checks.hpp"
 
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/scene/dataset.hpp"
+#include "invjac/scene/sequence.hpp"
 
 int main(int argc, char** argv) {
   invjac::installInterruptHandler();
@@ -42,8 +44,13 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print a machine-readable summary as the last thing on stdout");
   CLI11_PARSE(app, argc, argv);
 
+  const invjac::NewFolder created(opt.out_dir);
   try {
-    invjac::checkOutputDirectory("--out", opt.out_dir);  // before rendering anything
+    invjac::checkSequenceOutputFolder("--out", opt.out_dir);  // before rendering anything
+    invjac::OutputPlan plan;
+    plan.input("texture (--texture)", opt.texture_path);
+    plan.outputFolder("--out", opt.out_dir);
+    plan.check();
     opt.motion = invjac::parseMotionModel(motion);
     opt.progress = !quiet;
     invjac::Progress::setEnabled(!quiet);
@@ -62,8 +69,9 @@ int main(int argc, char** argv) {
     return invjac::interruptExitCode();
   } catch (const std::exception& e) {
     std::fflush(stdout);
+    created.removeIfNew();  // no partial folder
     std::cerr << "invjac-make-dataset: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return invjac::finishStandardOutput("invjac-make-dataset", 0);
 }

@@ -11,9 +11,12 @@
 
 #include "cli_checks.hpp"
 
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/scene/heldout.hpp"
+#include "invjac/scene/sequence.hpp"
 
 int main(int argc, char** argv) {
   invjac::installInterruptHandler();
@@ -22,6 +25,7 @@ int main(int argc, char** argv) {
                "Camera 320x240, f = 250 px."};
   invjac::HeldoutOptions o;
   bool json = false, quiet = false;
+  app.set_version_flag("--version", std::string("invjac-make-heldout ") + INVJAC_VERSION);
   app.add_option("--out", o.out_dir, "output sequence folder (created)")->required();
   app.add_option("--texture", o.texture_path, "target texture: an image file, or 'text' for a drawn page of text")
       ->required();
@@ -51,7 +55,14 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print meta.json as the last thing on stdout");
   CLI11_PARSE(app, argc, argv);
 
+  const invjac::NewFolder created(o.out_dir);
   try {
+    invjac::checkSequenceOutputFolder("--out", o.out_dir);  // before rendering anything
+    invjac::OutputPlan plan;
+    if (o.texture_path != "text") plan.input("texture (--texture)", o.texture_path);
+    plan.input("occluder texture (--occluder-texture)", o.occluder_texture_path);
+    plan.outputFolder("--out", o.out_dir);
+    plan.check();
     o.progress = !quiet;
     invjac::Progress::setEnabled(!quiet);
     const invjac::HeldoutSummary s = invjac::generateHeldoutSequence(o);
@@ -69,8 +80,9 @@ int main(int argc, char** argv) {
     return invjac::interruptExitCode();
   } catch (const std::exception& e) {
     std::fflush(stdout);
+    created.removeIfNew();  // no partial folder
     std::cerr << "invjac-make-heldout: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return invjac::finishStandardOutput("invjac-make-heldout", 0);
 }

@@ -12,6 +12,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 
 namespace fs = std::filesystem;
 
@@ -78,19 +80,33 @@ void save(const std::string& path, const cv::Mat& image, const std::vector<int>&
 int main(int argc, char** argv) {
   CLI::App app{"Writes the textures of the held-out servo scenes (datasets/servo-heldout)."};
   std::string out, visp = "/usr/share/visp-images-data/ViSP-images";
+  app.set_version_flag("--version", std::string("invjac-make-textures ") + INVJAC_VERSION);
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--visp-images", visp, "ViSP-images folder (Klimt/, Solvay/)");
   CLI11_PARSE(app, argc, argv);
+  invjac::ignoreFileSizeSignal();
+  const invjac::NewFolder created(out);
   try {
+    const std::string klimt = visp + "/Klimt/Klimt.pgm";
+    const std::string solvay = visp + "/Solvay/Solvay_conference_1927_Version2_640x440.png";
+    const std::vector<std::string> names = {"text.png", "blobs.png", "dots.png", "klimt.jpg", "solvay.jpg"};
+    invjac::checkOutputDirectory("--out", out);  // before any work
+    invjac::OutputPlan plan;
+    plan.inputFolder("ViSP images folder (--visp-images)", visp);
+    plan.input("Klimt photograph", klimt);
+    plan.input("Solvay photograph", solvay);
+    for (const std::string& n : names) plan.output("--out", out + "/" + n);
+    plan.check();
     invjac::createDirectories(out, "output folder");
-    save(out + "/text.png", textTexture());
-    save(out + "/blobs.png", blobTexture());
-    save(out + "/dots.png", dotTexture());
+    save(out + "/" + names[0], textTexture());
+    save(out + "/" + names[1], blobTexture());
+    save(out + "/" + names[2], dotTexture());
     const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, 90};
-    save(out + "/klimt.jpg", photo(visp + "/Klimt/Klimt.pgm", 279), jpeg);
-    save(out + "/solvay.jpg", photo(visp + "/Solvay/Solvay_conference_1927_Version2_640x440.png", 512), jpeg);
-    return 0;
+    save(out + "/" + names[3], photo(klimt, 279), jpeg);
+    save(out + "/" + names[4], photo(solvay, 512), jpeg);
+    return invjac::finishStandardOutput("invjac-make-textures", 0);
   } catch (const std::exception& e) {
+    created.removeIfNew();  // no partial folder
     std::fprintf(stderr, "invjac-make-textures: error: %s\n", e.what());
     return 1;
   }

@@ -10,6 +10,9 @@
 
 #include "cli_checks.hpp"
 
+#include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
+
 #include "invjac/paper/section2.hpp"
 
 namespace {
@@ -117,6 +120,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of every random draw")->check(invjac::cli::nonNegativeInteger());
   app.add_flag("--json", json, "print a machine-readable summary as the last thing on stdout");
   CLI11_PARSE(app, argc, argv);
+  invjac::ignoreFileSizeSignal();
   qs.seed = rs.seed = seed;
   if (!std::isfinite(qs.half_range)) {
     std::cerr << "invjac-paper: error: --half-range must be finite\n";
@@ -148,5 +152,5 @@ int main(int argc, char** argv) {
     std::cerr << "invjac-paper: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return invjac::finishStandardOutput("invjac-paper", 0);
 }

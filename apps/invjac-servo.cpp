@@ -167,11 +167,11 @@ void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::str
 }
 
 int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
-                    const std::string& cache, int trials, const std::string& levels, bool relative, int max_iterations,
-                    bool json_out) {
+                    const std::string& cache, int trials, const std::string& levels, bool levels_given, bool relative,
+                    int max_iterations, bool json_out) {
   StudyOptions so;
   if (relative) so.levels = defaultRelativeStudyLevels();
-  if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
+  if (levels_given) so.levels = parseStudyLevels(levels);  // before creating anything ("" refused)
   createDirectories(out, "output directory");
   const json symmetry = rollSymmetry(sc, methods);
   const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
@@ -245,8 +245,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
+  const NewFolder created(out);
   try {
-    checkServoOutputFolder(out);  // before learning anything
+    checkServoOutputs(out, scenarioInputFiles(scenario));  // before learning anything
     const Scenario sc = loadScenario(scenario);
     const std::vector<std::string> list = parseMethodList(methods);
     if (no_cache) {
@@ -256,12 +257,16 @@ int main(int argc, char** argv) {
       if (cache.empty())
         std::cerr << "invjac-servo: warning: neither XDG_CACHE_HOME nor HOME is set; no cache, every J⊕ is learned\n";
     }
-    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, relative, study_iterations, json_out);
-    return runScenario(sc, list, out, cache, video, json_out);
+    if (study)
+      return finishStandardOutput(
+          "invjac-servo", runStudyCommand(sc, list, out, cache, trials, levels, app.count("--levels") > 0, relative,
+                                          study_iterations, json_out));
+    return finishStandardOutput("invjac-servo", runScenario(sc, list, out, cache, video, json_out));
   } catch (const Interrupted& e) {
     std::cerr << "invjac-servo: " << e.what() << "\n";
     return interruptExitCode();
   } catch (const std::exception& e) {
+    created.removeIfNew();  // no partial folder
     std::cerr << "invjac-servo: error: " << e.what() << "\n";
     return 1;
   }

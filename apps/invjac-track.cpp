@@ -43,6 +43,8 @@ using namespace invjac;
 namespace {
 
 std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
+  if (text.empty() || text.front() == ',' || text.back() == ',')
+    throw std::invalid_argument(what + " \"" + text + "\": an empty number");
   std::vector<double> v;
   std::stringstream ss(text);
   std::string item;
@@ -76,8 +78,14 @@ std::string cornerText(const std::string& text) {
 // --init-file: the first non-blank line holding 8 corner numbers, or a track
 // / ground-truth CSV (its frame-0 row, else its first row).
 Corners cornersFromFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("--init-file " + path + ": cannot open the file");
+  std::string text;
+  try {
+    text = readText(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("--init-file " + path + ": " + e.what());
+  }
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // the byte-order mark spreadsheet programs write
+  std::istringstream in(text);
   std::string line;
   while (std::getline(in, line) && cornerText(line).empty()) {
   }
@@ -235,34 +243,25 @@ void checkArgs(const Args& a, const CLI::App& app) {
   // CLI11's range checks let NaN through.
   if (!(a.min_correlation >= -1 && a.min_correlation <= 1))
     throw std::invalid_argument("--min-correlation must be in [-1, 1]");
+  // Given but empty: a mistake, not "use the default".
+  for (const char* o : {"--init", "--init-file", "--gt", "--camera", "--target-size", "--model", "--ranges"})
+    if (app.count(o) && app[o]->as<std::string>().empty()) throw std::invalid_argument(std::string(o) + " \"\": empty value");
   if (a.select) gui::requireDisplay("--select");
   if (a.show) gui::requireDisplay("--show");
-  checkOutputFile("--output", a.output);
-  if (app.count("--overlay")) OverlayWriter::checkTarget("--overlay", a.overlay);
-  if (app.count("--save-model")) checkOutputFile("--save-model", a.save_model);
   OutputPlan plan;
-  const std::string folder = FrameSource::isSequenceFolder(a.input) ? a.input : "";
-  if (!folder.empty()) {
-    plan.inputFolder("input sequence's frames folder", (fs::path(folder) / "frames").string());
-    for (const char* f : {"groundtruth.csv", "camera.json", "target.json", "texture.png", "poses.csv", "meta.json"})
-      plan.input(std::string("input sequence's ") + f, (fs::path(folder) / f).string());
-  } else if (a.input.find('%') != std::string::npos) {
-    // Overlay frames are NNNN.png: never in the folder of the input images.
-    if (!a.overlay.empty() && !OverlayWriter::isVideoPath(a.overlay) &&
-        resolvedPath(a.overlay) == resolvedPath(fs::path(a.input).parent_path().empty() ? "." : fs::path(a.input).parent_path().string()))
-      throw std::invalid_argument("--overlay " + a.overlay + ": is the folder of the input images " + a.input +
-                                  "; an output never replaces an input");
-  } else {
-    plan.input("input video", a.input);
-  }
+  FrameSource::addInputs(plan, "input", a.input);
   plan.input("ground truth (--gt)", a.gt_path);
   plan.input("corner file (--init-file)", a.init_file);
   plan.input("camera file (--camera)", a.camera_path);
   plan.input("model (--model)", a.model_path);
   plan.output("--output", a.output);
-  plan.output("--overlay", a.overlay);
+  if (OverlayWriter::isVideoPath(a.overlay)) plan.output("--overlay", a.overlay);
+  else plan.outputFolder("--overlay", a.overlay);
   plan.output("--save-model", a.save_model);
   plan.check();
+  checkOutputFile("--output", a.output);
+  if (app.count("--overlay")) OverlayWriter::checkTarget("--overlay", a.overlay);
+  if (app.count("--save-model")) checkOutputFile("--save-model", a.save_model);
 }
 
 // The first frame, for --select (a second reader: the tracking loop reads the source from its start).
@@ -403,7 +402,9 @@ void printSummary(std::FILE* out, const TrackSummary& s, const std::string& outp
   if (s.unreadable_frames > 0) std::fprintf(out, ", %d unreadable", s.unreadable_frames);
   std::fprintf(out, "\nlearning %.1f ms; tracking %.4f ms/frame mean, %.4f median\n", s.learn_ms, s.ms_per_frame_mean,
               s.ms_per_frame_median);
-  if (s.has_gt)
+  if (s.has_gt && s.gt_frames == 0)
+    std::fprintf(out, "corner error: no frame to compare (no ground-truth row matches a tracked frame)\n");
+  else if (s.has_gt)
     std::fprintf(out,
                  "corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px; %d "
                  "reported ok while over 5 px off\n",
@@ -533,7 +534,7 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   installInterruptHandler();
   try {
-    return run(argc, argv);
+    return finishStandardOutput("invjac-track", run(argc, argv));
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
     return interruptExitCode();

@@ -17,5 +17,6 @@ if(INVJAC_BUILD_APPS)
     add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
     target_link_libraries(${name} PRIVATE invjac::invjac CLI11::CLI11 nlohmann_json::nlohmann_json)
+    target_compile_definitions(${name} PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")  # --version
   endforeach()
 endif()

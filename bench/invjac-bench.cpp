@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
 #include "invjac/core/output_path.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
@@ -229,17 +230,30 @@ int run(int argc, char** argv) {
       ->check(invjac::cli::positiveFinite());
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.set_version_flag("--version", std::string("invjac-bench ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
-  if (conv) invjac::checkOutputFile("--csv", csv);  // before hours of trials
+  invjac::ignoreFileSizeSignal();
+  // Every input and output checked before hours of trials.
+  OutputPlan plan;
+  for (const std::string& dir : inputs) FrameSource::addInputs(plan, "--input", dir);
+  for (const std::string& r : reals) FrameSource::addInputs(plan, "--real", r);
+  if (conv || app.count("--csv")) {
+    invjac::checkOutputFile("--csv", csv);
+    plan.output("--csv", csv);
+  }
+  plan.check();
   std::vector<std::string> methods;
   std::stringstream ss(methods_text);
   for (std::string m; std::getline(ss, m, ',');) {
-    if (m != "invjac" && m != "ecc" && m != "lk-ceres") throw std::invalid_argument("unknown method " + m);
+    if (m != "invjac" && m != "ecc" && m != "lk-ceres")
+      throw std::invalid_argument("--methods: unknown method '" + m + "' (invjac, ecc, lk-ceres)");
     methods.push_back(m);
   }
+  if (methods.empty() || methods_text.back() == ',') throw std::invalid_argument("--methods \"" + methods_text + "\": an empty method");
   LearnConfig learn;
   learn.seed = learn_seed;
   if (!ranges.empty()) learn.ranges = ranges;
+  learn.validate();  // --ranges 2,3: refused now, not after the speed runs
   std::vector<SpeedInput> speed_inputs;
   if (!conv) {
     if (inputs.empty() && reals.empty()) inputs.push_back("datasets/slow");
@@ -261,7 +275,7 @@ int run(int argc, char** argv) {
   const std::string result = conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet).dump(2)
                                    : speed(speed_inputs, methods, max_frames, quiet).dump(2);
   if (json) std::printf("%s\n", result.c_str());
-  return 0;
+  return finishStandardOutput("invjac-bench", 0);
 }
 
 }  // namespace

@@ -24,6 +24,8 @@
 
 #include "invjac/core/angles.hpp"
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/stopwatch.hpp"
@@ -78,15 +80,22 @@ int main(int argc, char** argv) {
   int threads = 0, repeats = 1, study_trials = 0;
   bool profile = true;
   app.add_option("--scenario", scenario, "paper scenario name or scenario .json");
-  app.add_option("--threads", threads, "learning threads (0: all cores)");
+  app.add_option("--threads", threads, "learning threads (0: all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--repeats", repeats, "end-to-end repeats (the fastest is kept)")->check(CLI::Range(1, 100));
   app.add_flag("!--no-profile", profile, "skip the per-stage profile");
   app.add_option("--json", json_path, "write the numbers as JSON");
   app.add_option("--study-trials", study_trials,
                  "also run the study (relative default levels, 300 iterations) with both learned laws")
       ->check(CLI::Range(0, 100000));
+  app.set_version_flag("--version", std::string("invjac-learn-servo ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
+  ignoreFileSizeSignal();
   try {
+    if (!json_path.empty()) checkOutputFile("--json", json_path);  // before minutes of learning
+    OutputPlan plan;
+    for (const std::string& f : scenarioInputFiles(scenario)) plan.input("scenario file", f);
+    plan.output("--json", json_path);
+    plan.check();
     Progress::setEnabled(false);
     const Scenario sc = loadScenario(scenario);
     ServoContext ctx = sc.context("", threads, false);
@@ -253,7 +262,7 @@ int main(int argc, char** argv) {
       out["study"] = levels;
     }
     if (!json_path.empty()) writeTextAtomic(json_path, out.dump(2) + "\n");
-    return 0;
+    return finishStandardOutput("invjac-learn-servo", 0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "invjac-learn-servo: error: %s\n", e.what());
     return 1;

@@ -16,6 +16,9 @@
 #include <ctime>
 #include <numeric>
 
+#include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
@@ -59,7 +62,13 @@ int run(int argc, char** argv) {
   app.add_option("--align-points", align.points, "final alignment points")->check(CLI::Range(9, 1000000));
   app.add_option("--align-candidates", align.candidates, "grid candidates per alignment point")->check(CLI::Range(1, 64));
   app.add_option("--align-stop", align.min_update_px, "alignment stop rule, px")->check(CLI::Range(0.0, 10.0));
+  app.set_version_flag("--version", std::string("invjac-profile ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
+  ignoreFileSizeSignal();
+  OutputPlan plan;  // no outputs: the inputs must be files that can be read (no FIFO)
+  FrameSource::addInputs(plan, "--input", input);
+  plan.input("corner track (--reference)", reference);
+  plan.check();
 
   FrameSource src(input);
   std::vector<cv::Mat> frames;
@@ -145,7 +154,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return run(argc, argv);
+    return finishStandardOutput("invjac-profile", run(argc, argv));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "invjac-profile: error: %s\n", e.what());
     return 1;

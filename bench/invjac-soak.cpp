@@ -16,6 +16,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/stopwatch.hpp"
@@ -171,6 +172,7 @@ int main(int argc, char** argv) {
   app.add_option("--servo-window", servo_window, "servo runs per reported window")->check(CLI::Range(1, 1000000));
   app.add_flag("--json", json_out, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.set_version_flag("--version", std::string("invjac-soak ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   try {
@@ -197,7 +199,7 @@ int main(int argc, char** argv) {
                        {{"runs", intensity_runs}, {"windows", toJson(intensity)}, {"drift", drift(intensity)}}}};
       std::cout << j.dump(2) << std::endl;
     }
-    return interrupted() ? interruptExitCode() : 0;
+    return finishStandardOutput("invjac-soak", interrupted() ? interruptExitCode() : 0);
   } catch (const Interrupted&) {
     std::cerr << "invjac-soak: interrupted\n";
     return interruptExitCode();

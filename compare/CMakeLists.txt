@@ -26,6 +26,7 @@ foreach(src ${INVJAC_COMPARE_MAINS})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
   target_link_libraries(${name} PRIVATE invjac_compare CLI11::CLI11)
+  target_compile_definitions(${name} PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")  # --version
 endforeach()
 
 # test_compare: the ViSP adapters (built with the tools, so only with ViSP).

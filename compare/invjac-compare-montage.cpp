@@ -11,6 +11,9 @@
 #include <sstream>
 
 #include "figures.hpp"
+#include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 
 namespace fs = std::filesystem;
 using namespace invjac;
@@ -26,8 +29,15 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "PNG to write")->required();
   app.add_option("--title", title, "title above the panels");
   app.add_option("--panel-width", panel_width, "width of a panel in pixels")->check(CLI::Range(32, 2000));
+  app.set_version_flag("--version", std::string("invjac-compare-montage ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
+  ignoreFileSizeSignal();
   try {
+    checkOutputFile("--out", out);  // before any work
+    OutputPlan plan;
+    for (const std::string& d : dirs) plan.inputFolder("overlay folder (--dir)", d);
+    plan.output("--out", out);
+    plan.check();
     if (!labels.empty() && labels.size() != dirs.size())
       throw std::invalid_argument("--label: give one per --dir (" + std::to_string(dirs.size()) + ")");
     std::vector<int> frames;
@@ -65,7 +75,7 @@ int main(int argc, char** argv) {
         cells.push_back({static_cast<int>(r), static_cast<int>(c), panel});
       }
     savePng(out, placeCells(cells, title));
-    return 0;
+    return finishStandardOutput("invjac-compare-montage", 0);
   } catch (const std::exception& e) {
     std::cerr << "invjac-compare-montage: error: " << e.what() << "\n";
     return 1;

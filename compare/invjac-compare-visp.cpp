@@ -22,9 +22,12 @@
 #include <visp3/core/vpConfig.h>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/servo/matrix_cache.hpp"
+#include "invjac/servo/scenario_io.hpp"
 #include "servo_compare.hpp"
 #include "tracking_compare.hpp"
 
@@ -182,6 +185,13 @@ int run(Args& a) {
     a.cache.clear();
   else if (a.cache.empty())
     a.cache = defaultCacheDirectory();
+  checkOutputDirectory("--out", a.out);  // before any work
+  OutputPlan plan;
+  plan.inputFolder("--datasets folder", a.datasets_dir);
+  plan.inputFolder("--visp-images folder", a.visp_images);
+  for (const std::string& f : scenarioInputFiles(a.study_scenario)) plan.input("study scenario", f);
+  plan.outputFolder("--out", a.out);
+  plan.check();
   createDirectories(a.out + "/img");
 
   json summary = {{"tool", "invjac-compare-visp"},
@@ -194,7 +204,7 @@ int run(Args& a) {
   summary["seconds"] = watch.seconds();
   writeTextAtomic(a.out + "/compare.json", summary.dump(2) + "\n");
   if (a.json_out) std::cout << summary.dump(2) << std::endl;
-  return 0;
+  return finishStandardOutput("invjac-compare-visp", 0);
 }
 
 }  // namespace
@@ -203,7 +213,9 @@ int main(int argc, char** argv) {
   CLI::App app{"invjac against ViSP (template trackers, vpServo, photometric servoing) on the same frames and scenes."};
   Args a;
   addOptions(app, a);
+  app.set_version_flag("--version", std::string("invjac-compare-visp ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
+  ignoreFileSizeSignal();
   if (a.quiet) Progress::setEnabled(false);
   try {
     return run(a);

@@ -76,6 +76,7 @@ class Tracker {
       std::lock_guard<std::mutex> lock(mutex_);
       tracker_->initialize(gray, c);
       initialized_ = true;
+      frame_size_ = gray.size();
       const TrackerModel& m = tracker_->model();
       if (camera_ && size_ && m.config.warp == WarpType::Homography)
         corner_pose_ = std::make_unique<PoseWarp>(m.config.template_width, m.config.template_height, *camera_,
@@ -89,6 +90,12 @@ class Tracker {
   TrackResult track(const py::object& frame) {
     py::object keep;
     const cv::Mat gray = grayImage(frame, keep, "frame");
+    // Another size would be sampled as if nothing changed (the learned
+    // positions are in the first frame's pixels).
+    if (initialized_ && gray.size() != frame_size_)
+      throw std::invalid_argument("frame: " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                                  ", but the tracker was initialized on " + std::to_string(frame_size_.width) + "x" +
+                                  std::to_string(frame_size_.height) + " frames");
     TrackStep step;
     double ms = 0;
     std::optional<Pose> pose;
@@ -146,6 +153,7 @@ class Tracker {
   std::optional<std::array<double, 2>> size_;
   std::unique_ptr<PoseWarp> corner_pose_;
   bool initialized_ = false;
+  cv::Size frame_size_;
   std::mutex mutex_;
 };
 

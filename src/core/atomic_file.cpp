@@ -1,6 +1,7 @@
 #include "invjac/core/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -9,10 +10,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
+#include <utility>
+
+#include "invjac/core/interrupt.hpp"
+#include "invjac/core/resolved_path.hpp"
 
 namespace fs = std::filesystem;
 
@@ -27,7 +30,9 @@ std::string errnoText(int e) { return std::strerror(e); }
 
 bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
-// write(2) until every byte is out; EINTR is retried, anything else names the file.
+// write(2) until every byte is out; EINTR is retried, anything else names
+// the file. A FIFO opened non-blocking that is full (EAGAIN) is waited on
+// with the interrupt flag polled, so Ctrl-C still stops the run.
 void writeAll(int fd, const std::string& data, const std::string& path) {
   const char* p = data.data();
   std::size_t left = data.size();
@@ -35,6 +40,12 @@ void writeAll(int fd, const std::string& data, const std::string& path) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        if (interrupted()) throw Interrupted("interrupted while writing " + path);
+        struct pollfd pfd {fd, POLLOUT, 0};
+        ::poll(&pfd, 1, 20);
+        continue;
+      }
       fail(path, errnoText(errno));
     }
     if (n == 0) fail(path, "short write (0 of " + std::to_string(left) + " bytes)");
@@ -54,6 +65,28 @@ void syncAndClose(int fd, const std::string& path, bool regular) {
     }
   }
   if (::close(fd) != 0 && errno != EINTR) fail(path, "close: " + errnoText(errno));
+}
+
+// How long a FIFO output waits for a process to open it for reading.
+constexpr int kFifoReaderWaitMs = 2000;
+
+// Opens a write-through target. A FIFO is opened without blocking: with no
+// reader yet, it waits for one (the interrupt flag polled) for
+// kFifoReaderWaitMs, then fails: never a hang in open(2).
+int openThrough(const std::string& target, const std::string& path) {
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0 || !S_ISFIFO(st.st_mode)) return ::open(target.c_str(), O_WRONLY | O_CLOEXEC);
+  for (int waited = 0;; waited += 20) {
+    const int fd = ::open(target.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0 || errno != ENXIO) return fd;
+    if (waited == 0)
+      std::fprintf(stderr, "invjac: waiting up to %d s for a process to open the FIFO %s for reading\n",
+                   kFifoReaderWaitMs / 1000, path.c_str());
+    if (interrupted()) throw Interrupted("interrupted while waiting for a reader of " + path);
+    if (waited >= kFifoReaderWaitMs)
+      fail(path, "no process opened the FIFO for reading (waited " + std::to_string(kFifoReaderWaitMs / 1000) + " s)");
+    ::usleep(20000);
+  }
 }
 
 void syncFile(const std::string& file, const std::string& path) {
@@ -77,15 +110,13 @@ bool isStdoutPath(const std::string& path) {
 }
 
 std::string followSymlinks(const std::string& path) {
-  fs::path p(path);
-  for (int hops = 0; hops < 40; ++hops) {
-    std::error_code ec;
-    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p.string();
-    const fs::path to = fs::read_symlink(p, ec);
-    if (ec) return p.string();
-    p = to.is_absolute() ? to : (p.parent_path() / to).lexically_normal();
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return path;
+  try {
+    return resolvedPath(path);  // each link relative to its own folder, as the kernel reads it
+  } catch (const std::runtime_error&) {
+    fail(path, "too many levels of symbolic links");
   }
-  throw std::runtime_error("cannot write '" + path + "': too many levels of symbolic links");
 }
 
 bool writesThrough(const std::string& path) {
@@ -172,8 +203,7 @@ void writeTextAtomic(const std::string& path, const std::string& content, bool s
   }
   AtomicFile file(path);
   const bool through = file.writesThrough();
-  // A FIFO blocks here until a reader opens it, as a shell redirection would.
-  const int fd = through ? ::open(file.tempPath().c_str(), O_WRONLY | O_CLOEXEC)
+  const int fd = through ? openThrough(file.tempPath(), path)
                          : ::open(file.tempPath().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) fail(path, errnoText(errno));
   try {
@@ -190,6 +220,28 @@ void writeTextAtomic(const std::string& path, const std::string& content, bool s
   file.commit(sync);
 }
 
+int finishStandardOutput(const char* app, int status) {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int e = errno;
+  if (flushed && !std::ferror(stdout) && !std::cout.bad()) return status;
+  std::fprintf(stderr, "%s: error: cannot write the standard output: %s\n", app,
+               e != 0 ? errnoText(e).c_str() : "an earlier write failed");
+  return status == 0 ? 1 : status;
+}
+
+NewFolder::NewFolder(std::string dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  existed_ = dir_.empty() || fs::exists(fs::symlink_status(dir_, ec));
+}
+
+void NewFolder::removeIfNew() const {
+  if (existed_) return;
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
 void createDirectories(const std::string& dir, const std::string& what) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -197,15 +249,41 @@ void createDirectories(const std::string& dir, const std::string& what) {
     throw std::runtime_error("cannot create " + what + " '" + dir + "'" + (ec ? ": " + ec.message() : ""));
 }
 
+InputFile::InputFile(const std::string& path) : path_(path) {
+  // Non-blocking: opening a FIFO for reading would wait for a writer forever
+  // (and the first Ctrl-C with it); fstat then refuses anything but a file.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) {
+    const int e = errno;
+    if (e == ENOENT || e == ENOTDIR) throw std::runtime_error("file not found: '" + path + "'");
+    throw std::runtime_error("cannot read '" + path + "': " + errnoText(e));
+  }
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    if (S_ISDIR(st.st_mode)) throw std::runtime_error("'" + path + "' is a directory, expected a file");
+    throw std::runtime_error("'" + path + "' is " + nonRegularKind(path) + ", not a regular file");
+  }
+  size_ = static_cast<std::size_t>(st.st_size);
+}
+
+InputFile::~InputFile() { ::close(fd_); }
+
+std::size_t InputFile::read(char* buffer, std::size_t capacity) {
+  for (;;) {
+    const ssize_t n = ::read(fd_, buffer, capacity);
+    if (n >= 0) return static_cast<std::size_t>(n);
+    if (errno != EINTR && errno != EAGAIN) throw std::runtime_error("cannot read '" + path_ + "': " + errnoText(errno));
+  }
+}
+
 std::string readText(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw std::runtime_error("file not found: '" + path + "'");
-  if (fs::is_directory(path, ec)) throw std::runtime_error("'" + path + "' is a directory, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  InputFile file(path);
+  std::string data;
+  data.reserve(file.size());
+  char buf[1 << 16];
+  while (const std::size_t n = file.read(buf, sizeof buf)) data.append(buf, n);
+  return data;
 }
 
 }  // namespace invjac

@@ -30,7 +30,10 @@ extern "C" void onInterrupt(int sig) {
 
 }  // namespace
 
+void ignoreFileSizeSignal() { std::signal(SIGXFSZ, SIG_IGN); }
+
 void installInterruptHandler() {
+  ignoreFileSizeSignal();
   struct sigaction sa {};
   sa.sa_handler = onInterrupt;
   sigemptyset(&sa.sa_mask);

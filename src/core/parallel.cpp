@@ -37,6 +37,7 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t)>& body, in
   std::atomic<bool> stopped{false};
   auto run = [&] {
     while (!failed.load(std::memory_order_relaxed)) {
+      // Checked before every index too (an index can take seconds).
       if (interrupted()) {
         stopped = true;
         break;
@@ -45,7 +46,7 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t)>& body, in
       if (begin >= n) break;
       const std::size_t end = std::min(n, begin + chunk);
       try {
-        for (std::size_t i = begin; i < end; ++i) body(i);
+        for (std::size_t i = begin; i < end && !interrupted(); ++i) body(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -1,10 +1,16 @@
 #include "invjac/geometry/camera.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace invjac {
+namespace {
+
+constexpr double kMinFocalPx = 1e-2, kMaxFocalPx = 1e7;
+
+}  // namespace
 
 void PinholeCamera::validate() const {
   auto positive = [](double v, const char* name) {
@@ -21,6 +27,27 @@ void PinholeCamera::validate() const {
   if (width > 20000 || height > 20000)
     throw std::invalid_argument("camera: image size " + std::to_string(width) + "x" + std::to_string(height) +
                                 " is absurd (limit 20000)");
+  // Denormal or astronomic focal lengths overflow every projection (poses
+  // come out non-finite); a principal point far off the image is a typo.
+  auto focal = [](double v, const char* name) {
+    if (v < kMinFocalPx || v > kMaxFocalPx) {
+      std::ostringstream os;
+      os << "camera: " << name << " = " << v << " px is out of range [" << kMinFocalPx << ", " << kMaxFocalPx << "]";
+      throw std::invalid_argument(os.str());
+    }
+  };
+  focal(fx, "fx");
+  focal(fy, "fy");
+  auto centre = [](double c, int size, const char* name) {
+    if (c < -size || c > 2.0 * size) {
+      std::ostringstream os;
+      os << "camera: " << name << " = " << c << " px lies far outside the image (at most one image size beyond "
+         << "its edges, [" << -size << ", " << 2 * size << "])";
+      throw std::invalid_argument(os.str());
+    }
+  };
+  centre(cx, width, "cx");
+  centre(cy, height, "cy");
 }
 
 Eigen::Matrix3d PinholeCamera::K() const {

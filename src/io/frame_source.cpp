@@ -12,6 +12,8 @@
 #include <vector>
 #include <stdexcept>
 
+#include "invjac/io/image_file.hpp"
+
 namespace invjac {
 
 namespace fs = std::filesystem;
@@ -53,7 +55,12 @@ FrameSource::Status FrameSource::nextImage(cv::Mat& frame) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return Status::End;
   number_ = next_number_++;
-  frame = cv::imread(path, cv::IMREAD_UNCHANGED);
+  try {
+    frame = readImageFile(path, cv::IMREAD_UNCHANGED);
+  } catch (const std::exception& e) {
+    unreadable_ = std::string("frame source: ") + e.what();
+    return Status::Unreadable;
+  }
   if (frame.empty()) {
     unreadable_ = "frame source: cannot read image " + path + " (corrupt, truncated or not an image)";
     return Status::Unreadable;
@@ -136,6 +143,18 @@ double FrameSource::fps() const {
   if (!pattern_.empty() || !capture_.isOpened()) return 0;
   const double f = capture_.get(cv::CAP_PROP_FPS);
   return std::isfinite(f) && f > 0 && f < 1000 ? f : 0;
+}
+
+void FrameSource::addInputs(OutputPlan& plan, const std::string& what, const std::string& spec) {
+  std::error_code ec;
+  if (isSequenceFolder(spec)) {
+    plan.inputFolder(what + " sequence's frames folder", (fs::path(spec) / "frames").string());
+    plan.inputTree(what + " sequence's", spec);
+  } else if (spec.find('%') != std::string::npos) {
+    plan.inputPattern(what + " image pattern", spec);
+  } else if (!fs::is_directory(spec, ec)) {  // a folder that is no sequence: the constructor says so
+    plan.input(what + " video", spec, true);
+  }
 }
 
 bool FrameSource::isSequenceFolder(const std::string& path) {

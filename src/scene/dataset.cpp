@@ -49,20 +49,6 @@ struct OccluderPath {
 
 Eigen::Vector2d centreOf(const Corners& c) { return 0.25 * (c[0] + c[1] + c[2] + c[3]); }
 
-// Regenerating into an existing sequence folder: its ground truth, poses and
-// meta.json (written last, they mark the folder complete) and frames beyond
-// the new count would describe the old sequence, so they go first; an
-// interrupted or failed run then leaves no stale mixture.
-void removeStaleSequenceFiles(const std::string& dir, int frames) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  for (const char* f : {"meta.json", "groundtruth.csv", "poses.csv"}) fs::remove(fs::path(dir) / f, ec);
-  for (int i = frames;; ++i) {
-    const fs::path p = fs::path(dir) / "frames" / frameFileName(static_cast<std::size_t>(i));
-    if (!fs::remove(p, ec)) break;
-  }
-}
-
 void validate(const DatasetOptions& opt) {
   if (opt.out_dir.empty()) throw std::invalid_argument("generateDataset: no output folder");
   if (opt.frames < 2 || opt.frames > 100000)
@@ -219,7 +205,7 @@ DatasetSummary generateDataset(const DatasetOptions& opt) {
   const Scene sc = makeScene(opt, target);
   const SequenceWriter writer(opt.out_dir, opt.camera, target);
   const int written = opt.write_frames > 0 ? opt.write_frames : opt.frames;
-  removeStaleSequenceFiles(opt.out_dir, written);
+  writer.removeStale(static_cast<std::size_t>(written));
   renderFrames(opt, sc, target, writer, written);
 
   int first_out = -1, last_out = -1;

@@ -14,6 +14,7 @@
 #include "invjac/core/parallel.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
+#include "invjac/io/image_file.hpp"
 #include "invjac/scene/motion.hpp"
 #include "invjac/scene/perturb.hpp"
 #include "invjac/scene/raycast.hpp"
@@ -43,12 +44,22 @@ void validate(const HeldoutOptions& o) {
   o.camera.validate();
 }
 
+cv::Mat readHeldoutImage(const std::string& path, const std::string& what) {
+  cv::Mat img;
+  try {
+    img = readImageFile(path, cv::IMREAD_GRAYSCALE);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("heldout: cannot read " + what + " image '" + path + "': " + e.what());
+  }
+  if (img.empty()) throw std::runtime_error("heldout: cannot read " + what + " image '" + path + "'");
+  return img;
+}
+
 // Ray casting reads the texture at most ~supersampling times per texel side;
 // beyond that it would alias, so the texture is brought to about twice the
 // target's nominal size in the image first (area averaging).
 cv::Mat loadTexture(const HeldoutOptions& o) {
-  cv::Mat img = o.texture_path == "text" ? drawTextTexture(640, 480) : cv::imread(o.texture_path, cv::IMREAD_GRAYSCALE);
-  if (img.empty()) throw std::runtime_error("heldout: cannot read texture image '" + o.texture_path + "'");
+  cv::Mat img = o.texture_path == "text" ? drawTextTexture(640, 480) : readHeldoutImage(o.texture_path, "texture");
   if (!o.crop.empty()) {
     const cv::Rect r(o.crop[0], o.crop[1], o.crop[2], o.crop[3]);
     if (r.width < 8 || r.height < 8 || (r & cv::Rect(0, 0, img.cols, img.rows)) != r)
@@ -87,8 +98,7 @@ cv::Mat backgroundTexture(std::uint64_t seed) {
 cv::Mat occluderTexture(const HeldoutOptions& o) {
   cv::Mat img;
   if (!o.occluder_texture_path.empty()) {
-    img = cv::imread(o.occluder_texture_path, cv::IMREAD_GRAYSCALE);
-    if (img.empty()) throw std::runtime_error("heldout: cannot read occluder image '" + o.occluder_texture_path + "'");
+    img = readHeldoutImage(o.occluder_texture_path, "occluder");
     cv::resize(img, img, cv::Size(128, std::max(8, 128 * img.rows / img.cols)), 0, 0, cv::INTER_AREA);
   } else {
     img = cv::Mat(96, 128, CV_8UC1, cv::Scalar(70));
@@ -334,18 +344,23 @@ HeldoutSummary generate(const HeldoutOptions& o) {
   const Scene sc = makeScene(o);
   const PlanarTarget target(sc.texture8, sc.planes[0].width_m, sc.planes[0].height_m);
   const SequenceWriter writer(o.out_dir, o.camera, target);
-  // A rerun into an existing folder: the files that mark it complete go first.
-  for (const char* f : {"meta.json", "groundtruth.csv", "poses.csv"}) std::remove((o.out_dir + "/" + f).c_str());
+  writer.removeStale(static_cast<std::size_t>(o.frames));
 
   Progress progress("ray casting " + std::to_string(o.frames) + " frames", static_cast<std::size_t>(o.frames),
                     o.progress);
-  parallelFor(
-      static_cast<std::size_t>(o.frames),
-      [&](std::size_t i) {
-        writer.writeFrame(i, renderFrame(o, sc, static_cast<int>(i)));
-        progress.tick();
-      },
-      o.threads);
+  try {
+    parallelFor(
+        static_cast<std::size_t>(o.frames),
+        [&](std::size_t i) {
+          writer.writeFrame(i, renderFrame(o, sc, static_cast<int>(i)));
+          progress.tick();
+        },
+        o.threads);
+  } catch (const Interrupted&) {
+    // Every frame file is whole (atomic writes), but the files that mark the folder done are not written.
+    throw Interrupted("interrupted: sequence folder '" + o.out_dir +
+                      "' is incomplete (some frames, no groundtruth.csv, poses.csv or meta.json)");
+  }
   progress.finish();
 
   HeldoutSummary sum;

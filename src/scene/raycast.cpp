@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "invjac/core/interrupt.hpp"
+
 namespace invjac {
 // Named, so that a unity build does not merge these helpers with other files' anonymous ones.
 namespace raycast_detail {
@@ -114,6 +116,8 @@ cv::Mat render(const PinholeCamera& camera, const std::vector<RaycastPlane>& pla
   const int n = o.supersampling, rays = n * n;
   cv::Mat out(camera.height, camera.width, CV_32FC1);
   for (int y = 0; y < camera.height; ++y) {
+    // A frame of many rays per pixel takes seconds: Ctrl-C stops it within a row.
+    if (interrupted()) throw Interrupted("interrupted while ray casting");
     float* row = out.ptr<float>(y);
     for (int x = 0; x < camera.width; ++x) {
       const auto pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(camera.width) +

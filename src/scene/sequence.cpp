@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/io/plot.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/csv.hpp"
+#include "invjac/io/image_file.hpp"
 #include "invjac/scene/target_io.hpp"
 #include "invjac/io/json.hpp"
 
@@ -150,13 +153,78 @@ const PlanarTarget& SequenceReader::target() const {
 cv::Mat SequenceReader::frame(std::size_t i) const {
   if (i >= size())
     throw std::out_of_range("sequence '" + dir_ + "': frame " + std::to_string(i) + " of " + std::to_string(size()));
-  const cv::Mat img = cv::imread(frame_paths_[i], cv::IMREAD_GRAYSCALE);
+  const cv::Mat img = readImageFile(frame_paths_[i], cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw std::runtime_error("cannot read frame '" + frame_paths_[i] + "'");
   if (img.cols != camera_.width || img.rows != camera_.height)
     throw std::runtime_error("frame '" + frame_paths_[i] + "' is " + std::to_string(img.cols) + "x" +
                              std::to_string(img.rows) + ", camera.json says " + std::to_string(camera_.width) + "x" +
                              std::to_string(camera_.height));
   return img;
+}
+
+namespace {
+
+bool isFrameFile(const fs::path& name) {
+  const std::string stem = name.stem().string();
+  return name.extension() == ".png" && stem.size() >= 4 && stem.find_first_not_of("0123456789") == std::string::npos;
+}
+
+// `.<stem>.tmp<pid>_<n><ext>`: left by a killed atomic write (core/atomic_file).
+bool isTemporaryFile(const fs::path& name) {
+  const std::string n = name.string();
+  return n.size() > 1 && n[0] == '.' && n.find(".tmp") != std::string::npos;
+}
+
+[[noreturn]] void refuseFolder(const std::string& option, const std::string& dir, const std::string& why) {
+  throw std::invalid_argument(option + " " + dir + ": " + why + "; give an empty or new folder");
+}
+
+}  // namespace
+
+void checkSequenceOutputFolder(const std::string& option, const std::string& dir) {
+  checkOutputDirectory(option, dir);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  static const std::vector<std::string> files = {"camera.json", "target.json",  "texture.png", "groundtruth.csv",
+                                                 "poses.csv",   "meta.json"};
+  const auto notOurs = [&](const fs::path& p) {
+    refuseFolder(option, dir, p.string() + " was not written by invjac-make-dataset or invjac-make-heldout");
+  };
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const fs::path name = e.path().filename();
+    if (isTemporaryFile(name)) continue;
+    if (name == "frames" && e.is_directory(ec) && !e.is_symlink(ec)) {
+      for (const auto& f : fs::directory_iterator(e.path(), ec))
+        if (!(f.is_regular_file(ec) && !f.is_symlink(ec) && (isFrameFile(f.path().filename()) || isTemporaryFile(f.path().filename()))))
+          notOurs(f.path());
+      continue;
+    }
+    if (std::find(files.begin(), files.end(), name.string()) == files.end() || !e.is_regular_file(ec) ||
+        e.is_symlink(ec))
+      notOurs(e.path());
+  }
+  const fs::path d(dir);
+  if (!fs::exists(d / "groundtruth.csv", ec) && !fs::exists(d / "poses.csv", ec)) return;  // no sequence (yet)
+  std::string generator;
+  try {
+    const auto meta = nlohmann::json::parse(readText((d / "meta.json").string()));
+    generator = meta.at("generator").get<std::string>();
+  } catch (const std::exception&) {
+  }
+  if (generator != "invjac-make-dataset" && generator != "invjac-make-heldout")
+    refuseFolder(option, dir,
+                 "it holds a sequence that invjac-make-dataset or invjac-make-heldout did not generate (its "
+                 "meta.json does not name them)");
+}
+
+void SequenceWriter::removeStale(std::size_t frames) const {
+  std::error_code ec;
+  for (const char* f : {"meta.json", "groundtruth.csv", "poses.csv"}) fs::remove(fs::path(dir_) / f, ec);
+  for (const auto& e : fs::directory_iterator(fs::path(dir_) / "frames", ec)) {
+    const fs::path name = e.path().filename();
+    const std::string stem = name.stem().string();
+    if (isFrameFile(name) && (stem.size() > 18 || std::stoull(stem) >= frames)) fs::remove(e.path(), ec);
+  }
 }
 
 SequenceWriter::SequenceWriter(const std::string& dir, const PinholeCamera& camera, const PlanarTarget& target)

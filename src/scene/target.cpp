@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "invjac/io/image_file.hpp"
+
 namespace invjac {
 
 PlanarTarget::PlanarTarget(const cv::Mat& texture, double width_m, double height_m)
@@ -33,7 +35,12 @@ PlanarTarget::PlanarTarget(const cv::Mat& texture, double width_m, double height
 }
 
 PlanarTarget PlanarTarget::fromImageFile(const std::string& path, double width_m, double height_m) {
-  const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  cv::Mat image;
+  try {
+    image = readImageFile(path, cv::IMREAD_GRAYSCALE);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("target: cannot read texture image '" + path + "': " + e.what());
+  }
   if (image.empty()) throw std::runtime_error("target: cannot read texture image '" + path + "'");
   return PlanarTarget(image, width_m, height_m);
 }

@@ -47,6 +47,8 @@ std::unique_ptr<ServoLaw> makeLaw(const std::string& method, const ServoContext&
 
 std::vector<std::string> parseMethodList(const std::string& list) {
   if (list == "all") return methodNames();
+  if (!list.empty() && (list.front() == ',' || list.back() == ','))
+    throw std::invalid_argument("empty method name in '" + list + "'");
   std::vector<std::string> out;
   std::stringstream ss(list);
   std::string item;

@@ -5,32 +5,38 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
-#include "hash.hpp"
+#include "core/hash.hpp"
 #include "invjac/core/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 
 namespace invjac {
 namespace {
-constexpr char kMagic[8] = {'I', 'J', 'M', 'A', 'T', '0', '0', '1'};
+
+// Version 2 ends with a checksum of everything before it; version 1 files
+// (no checksum) are misses, relearned and replaced.
+constexpr char kMagic[8] = {'I', 'J', 'M', 'A', 'T', '0', '0', '2'};
+constexpr char kMagicV1[8] = {'I', 'J', 'M', 'A', 'T', '0', '0', '1'};
+constexpr std::int64_t kMaxEntries = std::int64_t{1} << 28;  // 2 GB of doubles
+
+// What a damaged entry says on stderr before it is relearned.
+void warnCorrupt(const std::string& file, const std::string& why) {
+  std::fprintf(stderr, "invjac: warning: cache entry %s is damaged (%s); learning again and replacing it\n",
+               file.c_str(), why.c_str());
 }
 
-std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t seed) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  std::uint64_t h = seed;
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
+template <typename T>
+T readAt(const std::string& bytes, std::size_t offset) {
+  T v{};
+  std::memcpy(&v, bytes.data() + offset, sizeof v);
+  return v;
 }
 
-std::uint64_t fnv1a64(const std::string& text) { return fnv1a64(text.data(), text.size()); }
+}  // namespace
 
 std::string describe(const PinholeCamera& c) {
   std::ostringstream s;
@@ -76,24 +82,52 @@ std::string MatrixCache::path(const std::string& name, const std::string& key) c
 
 std::optional<Eigen::MatrixXd> MatrixCache::load(const std::string& name, const std::string& key) const {
   if (!enabled()) return std::nullopt;
-  std::ifstream in(path(name, key), std::ios::binary);
-  if (!in) return std::nullopt;
-  char magic[8];
-  std::uint64_t key_hash = 0, key_len = 0;
-  std::int64_t rows = 0, cols = 0;
-  in.read(magic, 8);
-  in.read(reinterpret_cast<char*>(&key_hash), sizeof key_hash);
-  in.read(reinterpret_cast<char*>(&key_len), sizeof key_len);
-  if (!in || std::memcmp(magic, kMagic, 8) != 0 || key_len != key.size() || key_len > (1u << 20)) return std::nullopt;
-  std::string stored(key_len, '\0');
-  in.read(stored.data(), static_cast<std::streamsize>(key_len));
-  in.read(reinterpret_cast<char*>(&rows), sizeof rows);
-  in.read(reinterpret_cast<char*>(&cols), sizeof cols);
+  const std::string file = path(name, key);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  std::string bytes;
+  try {
+    bytes = readText(file);  // never blocks (a FIFO is refused)
+  } catch (const std::exception& e) {
+    warnCorrupt(file, e.what());
+    return std::nullopt;
+  }
+  // Every size is checked against the file's own length before anything is
+  // allocated from it, and the checksum before anything is used.
+  constexpr std::size_t kFixed = 8 + 8 + 8 + 8 + 8 + 8;  // magic, key hash, key length, rows, cols, checksum
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kMagicV1, 8) == 0) return std::nullopt;  // older format
+  if (bytes.size() < kFixed || std::memcmp(bytes.data(), kMagic, 8) != 0) {
+    warnCorrupt(file, bytes.size() < kFixed ? "truncated" : "bad magic");
+    return std::nullopt;
+  }
+  const auto key_len = readAt<std::uint64_t>(bytes, 16);
+  if (key_len > bytes.size() - kFixed) {
+    warnCorrupt(file, "key length " + std::to_string(key_len) + " beyond the file's " + std::to_string(bytes.size()) +
+                          " bytes");
+    return std::nullopt;
+  }
+  const std::size_t dims = 24 + static_cast<std::size_t>(key_len);
+  const auto rows = readAt<std::int64_t>(bytes, dims), cols = readAt<std::int64_t>(bytes, dims + 8);
+  const std::size_t payload = bytes.size() - kFixed - static_cast<std::size_t>(key_len);
+  if (rows < 0 || cols < 0 || rows > kMaxEntries || cols > kMaxEntries || (rows > 0 && cols > kMaxEntries / rows) ||
+      static_cast<std::size_t>(rows * cols) * sizeof(double) != payload) {
+    warnCorrupt(file, "a " + std::to_string(rows) + " x " + std::to_string(cols) + " matrix does not fit its " +
+                          std::to_string(payload) + " bytes");
+    return std::nullopt;
+  }
+  const std::size_t body = bytes.size() - 8;
+  if (readAt<std::uint64_t>(bytes, body) != fnv1a64(bytes.data(), body)) {
+    warnCorrupt(file, "checksum mismatch");
+    return std::nullopt;
+  }
   // The full key is stored, so a hash collision is a miss, not a wrong matrix.
-  if (!in || stored != key || rows < 0 || cols < 0 || rows * cols > (std::int64_t{1} << 28)) return std::nullopt;
+  if (bytes.compare(24, static_cast<std::size_t>(key_len), key) != 0 || key_len != key.size()) return std::nullopt;
   Eigen::MatrixXd M(rows, cols);
-  in.read(reinterpret_cast<char*>(M.data()), static_cast<std::streamsize>(sizeof(double) * static_cast<std::size_t>(M.size())));
-  if (!in || !M.allFinite()) return std::nullopt;
+  std::memcpy(M.data(), bytes.data() + dims + 16, payload);
+  if (!M.allFinite()) {
+    warnCorrupt(file, "non-finite values");
+    return std::nullopt;
+  }
   return M;
 }
 
@@ -111,6 +145,8 @@ bool MatrixCache::store(const std::string& name, const std::string& key, const E
   put(&rows, sizeof rows);
   put(&cols, sizeof cols);
   put(M.data(), sizeof(double) * static_cast<std::size_t>(M.size()));
+  const std::uint64_t checksum = fnv1a64(bytes.data(), bytes.size());
+  put(&checksum, sizeof checksum);
   try {
     createDirectories(dir_, "cache directory");
     writeTextAtomic(file, bytes);

@@ -37,7 +37,11 @@ void checkServoOutputFolder(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) return;
   for (const std::string& m : methodNames()) {
     const fs::path method = fs::path(dir) / m;
-    if (!fs::exists(method, ec)) continue;
+    if (!fs::exists(method, ec)) {
+      if (fs::is_symlink(fs::symlink_status(method, ec)))
+        throw std::invalid_argument("--out " + dir + ": " + method.string() + " is a link to nothing");
+      continue;
+    }
     if (!fs::is_directory(method, ec))
       throw std::invalid_argument("--out " + dir + ": " + method.string() + " is not a method folder");
     for (const auto& e : fs::directory_iterator(method, ec))
@@ -47,11 +51,31 @@ void checkServoOutputFolder(const std::string& dir) {
   }
 }
 
+void checkServoOutputs(const std::string& dir, const std::vector<std::string>& scenario_files) {
+  checkServoOutputFolder(dir);
+  OutputPlan plan;
+  for (std::size_t i = 0; i < scenario_files.size(); ++i)
+    plan.input(i == 0 ? "scenario (--scenario)" : "scenario's texture", scenario_files[i]);
+  for (const char* f : {"summary.json", "study.csv", "study_rates.csv", "study.json", "success_tilt.png",
+                        "success_roll.png"})
+    plan.output("--out", (fs::path(dir) / f).string());
+  for (const std::string& m : methodNames()) plan.outputFolder("--out", (fs::path(dir) / m).string());
+  plan.check();
+}
+
 void clearServoOutputFolder(const std::string& dir) {
   checkServoOutputFolder(dir);
   std::error_code ec;
   fs::remove(fs::path(dir) / "summary.json", ec);
-  for (const std::string& m : methodNames()) fs::remove_all(fs::path(dir) / m, ec);
+  for (const std::string& m : methodNames()) {
+    const fs::path method = fs::path(dir) / m;
+    if (!fs::is_symlink(fs::symlink_status(method, ec))) {
+      fs::remove_all(method, ec);
+      continue;
+    }
+    // A link the user made (to a folder elsewhere) stays; what it holds of ours goes.
+    for (const auto& e : fs::directory_iterator(method, ec)) fs::remove_all(e.path(), ec);
+  }
 }
 
 }  // namespace invjac

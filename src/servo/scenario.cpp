@@ -17,9 +17,18 @@ void checkPositive(double v, const std::string& what) {
 void checkNonNegative(double v, const std::string& what) {
   if (!std::isfinite(v) || v < 0) throw std::invalid_argument("scenario: " + what + " must be non-negative and finite");
 }
+// Beyond these the scene's numbers overflow (a 1e300 m target makes the
+// learning's ridge NaN): refused before any work, naming the field.
+constexpr double kMaxTranslationM = 1e4, kMinTargetM = 1e-4, kMaxTargetM = 1e3, kMaxLambda = 10;
+
 void checkPose(const Pose& p, const std::string& what) {
   if (!p.rotation().allFinite() || !p.translation().allFinite())
     throw std::invalid_argument("scenario: " + what + " is not finite");
+  if (p.translation().cwiseAbs().maxCoeff() > kMaxTranslationM) {
+    std::ostringstream os;
+    os << "scenario: " << what << ".translation_m must lie within " << kMaxTranslationM << " m";
+    throw std::invalid_argument(os.str());
+  }
 }
 template <typename T>
 void checkRange(const std::optional<T>& v, T lo, T hi, const std::string& what) {
@@ -66,8 +75,28 @@ void validateLearning(const PointsLearningSettings& p, const IntensityLearningSe
 
 void Scenario::validate() const {
   camera.validate();
+  // Every iteration renders and blurs the whole view: refused before the
+  // first one rather than after minutes of it.
+  const double pixels = static_cast<double>(camera.width) * camera.height;
+  if (pixels > kMaxServoViewPixels)
+    throw std::invalid_argument("scenario: camera: " + std::to_string(camera.width) + "x" +
+                                std::to_string(camera.height) + " is " + std::to_string(std::lround(pixels / 1e6)) +
+                                " Mpx; a servo view may have at most " +
+                                std::to_string(std::lround(kMaxServoViewPixels / 1e6)) + " Mpx");
   if (!target) throw std::invalid_argument("scenario: no target");
   checkPositive(lambda, "lambda");
+  if (lambda > kMaxLambda) {
+    std::ostringstream os;
+    os << "scenario: lambda must be at most " << kMaxLambda << " (a gain per iteration), got " << lambda;
+    throw std::invalid_argument(os.str());
+  }
+  for (const double side : {target->widthMetres(), target->heightMetres()})
+    if (!(side >= kMinTargetM && side <= kMaxTargetM)) {
+      std::ostringstream os;
+      os << "scenario: target.width_m and target.height_m must lie in [" << kMinTargetM << ", " << kMaxTargetM
+         << "] m, got " << target->widthMetres() << " x " << target->heightMetres();
+      throw std::invalid_argument(os.str());
+    }
   if (max_iterations < 1 || max_iterations > 1000000)
     throw std::invalid_argument("scenario: max_iterations must be in [1, 1000000]");
   validateLearning(points, intensity);

@@ -149,6 +149,24 @@ Scenario loadScenarioFile(const std::string& path) {
   return scenarioFromJson(text, p.parent_path().string(), p.stem().string());
 }
 
+std::vector<std::string> scenarioInputFiles(const std::string& name_or_path) {
+  for (const auto& n : paperScenarioNames())
+    if (n == name_or_path) return {};
+  std::error_code ec;
+  if (!fs::is_regular_file(name_or_path, ec)) return {name_or_path};  // missing or not a file: the loader says so
+  std::vector<std::string> files = {name_or_path};
+  try {
+    const json j = json::parse(readText(name_or_path));
+    const std::string texture = j.at("target").at("texture").get<std::string>();
+    if (texture != "builtin")
+      files.push_back(fs::path(texture).is_absolute() ? texture
+                                                      : (fs::path(name_or_path).parent_path() / texture).string());
+  } catch (const std::exception&) {
+    // no texture named, or a malformed file the loader reports
+  }
+  return files;
+}
+
 Scenario loadScenario(const std::string& name_or_path) {
   for (const auto& n : paperScenarioNames())
     if (n == name_or_path) return paperScenario(n);

@@ -118,6 +118,9 @@ std::vector<StudyLevel> defaultRelativeStudyLevels() {
 }
 
 std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
+  if (text.empty()) throw std::invalid_argument("study levels: none given");
+  if (text.front() == ',' || text.back() == ',' || text.find(",,") != std::string::npos)
+    throw std::invalid_argument("study levels '" + text + "': an empty level");
   std::vector<StudyLevel> out;
   std::stringstream ss(text);
   std::string item;

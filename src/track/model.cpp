@@ -7,11 +7,16 @@
 namespace invjac {
 namespace {
 constexpr double kMaxTemplatePixels = 16e6;  // 4096 x 4096
+constexpr std::size_t kMaxCascadeLevels = 16;
 }  // namespace
 
 void LearnConfig::validate() const {
   if (points < 9) throw std::invalid_argument("tracker: points must be at least 9, got " + std::to_string(points));
   if (ranges.empty()) throw std::invalid_argument("tracker: at least one cascade range is needed");
+  // Each level is a learning of its own: 900 of them would take hours before the first frame.
+  if (ranges.size() > kMaxCascadeLevels)
+    throw std::invalid_argument("tracker: at most " + std::to_string(kMaxCascadeLevels) + " cascade levels, got " +
+                                std::to_string(ranges.size()));
   for (double r : ranges)
     if (!(r > 0 && r < 1)) throw std::invalid_argument("tracker: cascade ranges must lie in (0, 1) of the template size");
   if (samples_per_level < 0) throw std::invalid_argument("tracker: samples_per_level must be >= 0");

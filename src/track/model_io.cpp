@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/hash.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/track/features.hpp"
@@ -19,8 +21,10 @@ namespace {
 
 constexpr char kMagic[8] = {'I', 'N', 'V', 'J', 'A', 'C', 'T', 'M'};
 // Version 2 carries each level's precision matrix (missing-sample
-// prediction); version 1 files, which lack it, are still read.
-constexpr std::uint32_t kVersion = 2;
+// prediction), version 3 a checksum of the whole file after the payload;
+// files of versions 1 (no precision) and 2 (no checksum) are still read.
+constexpr std::uint32_t kVersion = 3;
+constexpr std::size_t kChecksumBytes = 8;
 
 template <typename T>
 void put(std::string& out, const T& v) {
@@ -62,15 +66,16 @@ std::size_t payloadFloats(std::size_t m, std::size_t n, std::size_t levels, std:
   return 2 * m + 2 * m + levels * n * m + precisions * m * m;
 }
 
+// Refuses a folder, a FIFO or a device up front (reading one would fail
+// obscurely or block); a missing file keeps its own message.
 std::string readWholeFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
-  if (!f) throw std::runtime_error("load model " + path + ": cannot open the file");
-  const std::streamoff size = f.tellg();
-  if (size < 0) throw std::runtime_error("load model " + path + ": cannot read the file");
-  std::string data(static_cast<std::size_t>(size), '\0');
-  f.seekg(0);
-  if (!f.read(data.data(), size)) throw std::runtime_error("load model " + path + ": cannot read the file");
-  return data;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error("load model " + path + ": cannot open the file");
+  try {
+    return readText(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("load model " + path + ": " + e.what());
+  }
 }
 
 // The fixed 20-byte prefix (magic, version, header length) and the JSON header.
@@ -86,7 +91,7 @@ ModelHeader readHeader(const std::string& data, const std::string& err) {
   ModelHeader h;
   std::memcpy(&h.version, data.data() + 8, 4);
   std::memcpy(&h.length, data.data() + 12, 8);
-  if (h.version != 1 && h.version != kVersion)
+  if (h.version < 1 || h.version > kVersion)
     throw std::runtime_error(err + "unsupported model version " + std::to_string(h.version) + " (this build reads " +
                              std::to_string(kVersion) + ")");
   if (h.length > data.size() - 20) throw std::runtime_error(err + "truncated file (header)");
@@ -104,20 +109,34 @@ struct PayloadShape {
   std::vector<bool> has_precision;  // per level
 };
 
+// An integer field in [lo, hi]: get<int>() would wrap 2^62 to 0 unnoticed.
+long long integerField(const nlohmann::json& j, const char* key, long long lo, long long hi) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer()) throw std::runtime_error(std::string(key) + " must be an integer");
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<unsigned long long>();
+    if (u <= static_cast<unsigned long long>(hi) && static_cast<long long>(u) >= lo) return static_cast<long long>(u);
+  } else if (const auto x = v.get<long long>(); x >= lo && x <= hi) {
+    return x;
+  }
+  throw std::runtime_error(std::string(key) + " " + v.dump() + " is out of range [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "]");
+}
+
 void readConfig(const nlohmann::json& j, TrackerModel& model, PayloadShape& shape) {
   LearnConfig& c = model.config;
   c.warp = warpTypeFromString(j.at("warp").get<std::string>());
   c.layout = sampleLayoutFromString(j.at("layout").get<std::string>());
-  shape.points = j.at("points").get<std::size_t>();
+  shape.points = static_cast<std::size_t>(integerField(j, "points", 0, std::int64_t{1} << 16));
   c.points = static_cast<int>(shape.points);
   c.normalize = j.at("normalize").get<bool>();
   c.ranges = j.at("ranges").get<std::vector<double>>();
-  c.samples_per_level = j.at("samples_per_level").get<int>();
+  c.samples_per_level = static_cast<int>(integerField(j, "samples_per_level", 0, std::numeric_limits<int>::max()));
   c.relative_ridge = j.at("relative_ridge").get<double>();
   c.seed = j.at("seed").get<std::uint64_t>();
-  c.template_width = j.at("template_width").get<int>();
-  c.template_height = j.at("template_height").get<int>();
-  shape.parameters = j.at("parameters").get<std::size_t>();
+  c.template_width = static_cast<int>(integerField(j, "template_width", 1, std::numeric_limits<int>::max()));
+  c.template_height = static_cast<int>(integerField(j, "template_height", 1, std::numeric_limits<int>::max()));
+  shape.parameters = static_cast<std::size_t>(integerField(j, "parameters", 0, 64));
   model.learn_ms = j.value("learn_ms", 0.0);
   if (c.warp != WarpType::Pose) return;
   c.camera = parseCameraJson(j.at("camera").dump(), "the model's camera");
@@ -139,7 +158,7 @@ PayloadShape readHeaderModel(const ModelHeader& h, TrackerModel& model, const st
     for (const auto& l : j.at("levels")) {
       CascadeLevel lv;
       lv.range = l.at("range").get<double>();
-      lv.rank = l.at("rank").get<int>();
+      lv.rank = static_cast<int>(integerField(l, "rank", 0, std::numeric_limits<int>::max()));
       lv.train_residual = l.at("train_residual").get<double>();
       shape.has_precision.push_back(h.version >= 2 && l.at("precision").get<bool>());
       shape.precisions += shape.has_precision.back() ? 1 : 0;
@@ -169,16 +188,26 @@ void readPayload(const char* p, const PayloadShape& shape, TrackerModel& model, 
     std::memcpy(dst, p, count * sizeof(float));
     p += count * sizeof(float);
   };
+  // Sample points lie on the template (reference pixels, [0, W] x [0, H]):
+  // a NaN or 1e30 one would sample outside every image, silently.
+  const double w = model.config.template_width, h = model.config.template_height;
   model.points.resize(m);
   for (std::size_t k = 0; k < m; ++k) {
     float xy[2];
     take(xy, 2);
-    model.points[k] = Eigen::Vector2d(static_cast<double>(xy[0]), static_cast<double>(xy[1]));
+    const Eigen::Vector2d q(static_cast<double>(xy[0]), static_cast<double>(xy[1]));
+    if (!(q.x() >= -1 && q.x() <= w + 1 && q.y() >= -1 && q.y() <= h + 1))
+      throw std::runtime_error(err + "sample point " + std::to_string(k) + " (" + std::to_string(q.x()) + ", " +
+                               std::to_string(q.y()) + ") lies off the " + std::to_string(model.config.template_width) +
+                               "x" + std::to_string(model.config.template_height) + " template (corrupt file)");
+    model.points[k] = q;
   }
   model.reference.resize(static_cast<Eigen::Index>(m));
   model.reference_raw.resize(static_cast<Eigen::Index>(m));
   take(model.reference.data(), m);
   take(model.reference_raw.data(), m);
+  if (!model.reference.allFinite() || !model.reference_raw.allFinite())
+    throw std::runtime_error(err + "non-finite reference values (corrupt file)");
   for (CascadeLevel& l : model.levels) {
     Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(n, m);
     take(J.data(), n * m);
@@ -232,6 +261,7 @@ void saveTrackerModel(const std::string& path, const TrackerModel& model) {
   }
   for (const CascadeLevel& l : model.levels)
     if (l.precision.size() > 0) putFloats(out, l.precision.data(), m * m);
+  put(out, fnv1a64(out.data(), out.size()));
   writeTextAtomic(path, out);  // checked to the end: a full disk names the file and errno
 }
 
@@ -242,11 +272,18 @@ TrackerModel loadTrackerModel(const std::string& path) {
   TrackerModel model;
   const PayloadShape shape = readHeaderModel(h, model, err);
   const std::size_t expected =
-      20 + h.length + payloadFloats(shape.points, shape.parameters, model.levels.size(), shape.precisions) * sizeof(float);
+      20 + h.length + payloadFloats(shape.points, shape.parameters, model.levels.size(), shape.precisions) * sizeof(float) +
+      (h.version >= 3 ? kChecksumBytes : 0);
   if (data.size() < expected)
     throw std::runtime_error(err + "truncated file (" + std::to_string(data.size()) + " of " + std::to_string(expected) +
                              " bytes)");
   if (data.size() > expected) throw std::runtime_error(err + "unexpected trailing bytes after the model");
+  if (h.version >= 3) {
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, data.data() + expected - kChecksumBytes, kChecksumBytes);
+    if (stored != fnv1a64(data.data(), expected - kChecksumBytes))
+      throw std::runtime_error(err + "checksum mismatch (a damaged file)");
+  }
   readPayload(data.data() + 20 + h.length, shape, model, err);
   return model;
 }

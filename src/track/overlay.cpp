@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <stdexcept>
 
 #include "invjac/core/atomic_file.hpp"
@@ -40,6 +41,11 @@ bool isFrameName(const fs::path& name) {
 
 const std::vector<std::string> kVideoExtensions = {".mp4", ".avi", ".mkv", ".mov"};
 
+// Marks a frame directory as this writer's: NNNN.png files are what a
+// sequence's frames/ or a user's own frames hold too, so the names alone
+// cannot say whose they are.
+constexpr const char* kMarker = ".invjac-overlay";
+
 }  // namespace
 
 bool OverlayWriter::isVideoPath(const std::string& target) {
@@ -51,16 +57,29 @@ void OverlayWriter::checkTarget(const std::string& option, const std::string& ta
   if (target.empty()) throw std::invalid_argument(option + " \"\": empty path");
   std::error_code ec;
   const bool is_dir = fs::is_directory(target, ec);
+  if (is_dir && isVideoPath(target))
+    throw std::invalid_argument(option + " " + target + ": is a directory, but its extension names a video file");
   if (!is_dir && (isVideoPath(target) || !fs::path(target).extension().empty())) {
     checkOutputFile(option, target, kVideoExtensions);  // also names an unknown extension
+    // The encoder seeks in its file: a FIFO would block it, a device take garbage.
+    if (const std::string kind = nonRegularKind(target); !kind.empty())
+      throw std::invalid_argument(option + " " + target + ": is " + kind + "; a video is written to a regular file");
     return;
   }
   checkOutputDirectory(option, target);
   if (!is_dir) return;
-  for (const auto& e : fs::directory_iterator(target, ec))
-    if (!e.is_regular_file() || !isFrameName(e.path().filename()))
-      throw std::invalid_argument(option + " " + target + ": the directory holds '" + e.path().filename().string() +
+  const bool ours = fs::is_regular_file(fs::path(target) / kMarker, ec);
+  for (const auto& e : fs::directory_iterator(target, ec)) {
+    const fs::path name = e.path().filename();
+    if (name == kMarker) continue;
+    if (!e.is_regular_file() || !isFrameName(name))
+      throw std::invalid_argument(option + " " + target + ": the directory holds '" + name.string() +
                                   "', which is not an overlay frame (NNNN.png); give an empty or new directory");
+    if (!ours)
+      throw std::invalid_argument(option + " " + target + ": the directory holds '" + name.string() +
+                                  "', which invjac-track did not write (no " + kMarker +
+                                  " beside it); give an empty or new directory");
+  }
 }
 
 OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(target), fps_(fps) {
@@ -73,10 +92,12 @@ OverlayWriter::OverlayWriter(const std::string& target, double fps) : target_(ta
     file_ = std::make_unique<AtomicFile>(target);
   } else {
     createDirectories(target, "overlay directory");
-    // The previous run's frames go: a shorter run must not leave its tail.
+    // The previous run's frames go (checkTarget made sure they are ours): a
+    // shorter run must not leave its tail.
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(target, ec))
       if (e.is_regular_file() && isFrameName(e.path().filename())) fs::remove(e.path(), ec);
+    writeTextAtomic((fs::path(target) / kMarker).string(), "frames written by invjac-track --overlay\n", false);
   }
 }
 
@@ -118,7 +139,12 @@ void OverlayWriter::write(const cv::Mat& gray, const TrackRow& row, const TrackR
     if (!writer_.isOpened()) {
       const std::string e = lowerExtension(target_);
       const int fourcc = e == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-      writer_.open(file_->tempPath(), fourcc, fps_, img.size(), true);
+      // FFmpeg as for reading: other back-ends (GStreamer) print their own
+      // errors on a failure, before ours.
+      if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG))
+        writer_.open(file_->tempPath(), cv::CAP_FFMPEG, fourcc, fps_, img.size(), true);
+      else
+        writer_.open(file_->tempPath(), fourcc, fps_, img.size(), true);
       if (!writer_.isOpened())
         throw std::runtime_error("overlay: cannot open video writer for " + target_ +
                                  " (codec unavailable?); give a directory to write PNG frames instead");

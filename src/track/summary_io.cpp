@@ -13,11 +13,14 @@ nlohmann::json toJson(const TrackSummary& s) {
                       {"ms_per_frame_mean", s.ms_per_frame_mean},
                       {"ms_per_frame_median", s.ms_per_frame_median}};
   if (s.has_gt) {
-    j["corner_error_mean_px"] = s.corner_error_mean_px;
-    j["corner_error_median_px"] = s.corner_error_median_px;
-    j["corner_error_max_px"] = s.corner_error_max_px;
-    j["share_under_5px"] = s.share_under_5px;
+    // No ground-truth row for any tracked frame: no error to report, not 0 px.
+    const auto measured = [&](double v) { return s.gt_frames > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["corner_error_mean_px"] = measured(s.corner_error_mean_px);
+    j["corner_error_median_px"] = measured(s.corner_error_median_px);
+    j["corner_error_max_px"] = measured(s.corner_error_max_px);
+    j["share_under_5px"] = measured(s.share_under_5px);
     j["silent_failures"] = s.silent_failures;
+    j["gt_frames"] = s.gt_frames;
   }
   return j;
 }

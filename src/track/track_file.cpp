@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/io/csv.hpp"
@@ -13,6 +14,7 @@ namespace {
 
 const std::vector<std::string> kCornerColumns = {"frame", "x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3"};
 const std::vector<std::string> kPoseColumns = {"tx", "ty", "tz", "ux", "uy", "uz", "reprojection_px"};
+constexpr double kMaxCornerPx = 1e6;
 
 bool allFinite(const Corners& q) {
   for (const auto& p : q)
@@ -55,18 +57,23 @@ void writeTrackCsv(const std::string& path, const std::vector<TrackRow>& rows) {
 }
 
 std::vector<TrackRow> readCornerTrack(const std::string& path) {
-  const CsvTable t = parseCsv(readText(path), path);
-  const bool has_status = t.header.size() >= 10 && t.header[9] == "status";
-  const bool has_pose = has_status && t.header.size() == 10 + kPoseColumns.size() &&
-                        std::equal(kPoseColumns.begin(), kPoseColumns.end(), t.header.begin() + 10);
-  if (!(t.header.size() == 9 || (has_status && (t.header.size() == 10 || has_pose))) ||
-      !std::equal(kCornerColumns.begin(), kCornerColumns.end(), t.header.begin()))
-    throw std::runtime_error(path + ": header must be frame,x0,y0,x1,y1,x2,y2,x3,y3[,status[,tx,ty,tz,ux,uy,uz,reprojection_px]]");
+  // Streamed row by row: a ground truth of millions of rows holds its rows,
+  // never its text or a table of strings besides.
   std::vector<TrackRow> rows;
-  rows.reserve(t.rows.size());
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const std::vector<std::string>& f = t.rows[i];
-    const std::string where = path + " row " + std::to_string(i + 1);
+  bool checked = false, has_status = false, has_pose = false;
+  const auto checkHeader = [&](const std::vector<std::string>& header) {
+    has_status = header.size() >= 10 && header[9] == "status";
+    has_pose = has_status && header.size() == 10 + kPoseColumns.size() &&
+               std::equal(kPoseColumns.begin(), kPoseColumns.end(), header.begin() + 10);
+    if (!(header.size() == 9 || (has_status && (header.size() == 10 || has_pose))) ||
+        !std::equal(kCornerColumns.begin(), kCornerColumns.end(), header.begin()))
+      throw std::runtime_error(path + ": header must be frame,x0,y0,x1,y1,x2,y2,x3,y3[,status[,tx,ty,tz,ux,uy,uz,reprojection_px]]");
+    checked = true;
+  };
+  const auto header = forEachCsvRow(path, [&](const std::vector<std::string>& h, const std::vector<std::string>& f,
+                                              std::size_t row) {
+    if (!checked) checkHeader(h);
+    const std::string where = path + " row " + std::to_string(row);
     TrackRow r;
     const long long frame = parseInteger(f[0], where + " frame");
     if (frame < 0 || frame > std::numeric_limits<int>::max())
@@ -88,9 +95,16 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       r.corners.fill(Eigen::Vector2d(nan, nan));
     } else {
-      for (std::size_t k = 0; k < 4; ++k)
-        r.corners[k] = Eigen::Vector2d(parseNumber(f[1 + 2 * k], where + " " + t.header[1 + 2 * k]),
-                                       parseNumber(f[2 + 2 * k], where + " " + t.header[2 + 2 * k]));
+      for (std::size_t k = 0; k < 4; ++k) {
+        const double x = parseNumber(f[1 + 2 * k], where + " " + h[1 + 2 * k]);
+        const double y = parseNumber(f[2 + 2 * k], where + " " + h[2 + 2 * k]);
+        // A corner a million pixels off is no image position (and 1e308 overflows every distance).
+        for (const auto& [v, c] : {std::pair<double, std::size_t>{x, 1 + 2 * k}, {y, 2 + 2 * k}})
+          if (std::abs(v) > kMaxCornerPx)
+            throw std::runtime_error(where + " " + h[c] + ": " + f[c] + " lies beyond " + formatNumber(kMaxCornerPx) +
+                                     " px");
+        r.corners[k] = Eigen::Vector2d(x, y);
+      }
     }
     if (has_pose) {
       bool none = true;
@@ -103,7 +117,8 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
       }
     }
     rows.push_back(r);
-  }
+  });
+  if (!checked) checkHeader(header);
   return rows;
 }
 

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,11 +43,18 @@ struct AppResult {
   double seconds = 0;
 };
 
+// How the child runs, beyond its arguments.
+struct SpawnOptions {
+  std::string stdout_path;         // its standard output goes there (e.g. a device node made by the test)
+  long long file_size_limit = 0;   // RLIMIT_FSIZE in bytes, as `ulimit -f` sets it (0: none)
+};
+
 class ChildProcess {
  public:
   // Starts `app` (a name under INVJAC_BINARY_DIR/apps) with `args`; its
   // stdout/stderr go to files under `capture_dir`.
-  ChildProcess(const std::string& app, const std::vector<std::string>& args, const std::string& capture_dir)
+  ChildProcess(const std::string& app, const std::vector<std::string>& args, const std::string& capture_dir,
+               const SpawnOptions& options = {})
       : out_path_(capture_dir + "/" + std::filesystem::path(app).filename().string() + ".stdout"),
         err_path_(capture_dir + "/" + std::filesystem::path(app).filename().string() + ".stderr") {
     std::vector<std::string> argv_s = {appPath(app)};
@@ -54,12 +62,32 @@ class ChildProcess {
     std::vector<char*> argv;
     for (auto& a : argv_s) argv.push_back(a.data());
     argv.push_back(nullptr);
+    // Standard input: an empty file of ours (never the machine's /dev/null).
+    const std::string in_path = capture_dir + "/.stdin";
+    { std::ofstream touch(in_path, std::ios::app); }
+    const std::string& stdout_path = options.stdout_path.empty() ? out_path_ : options.stdout_path;
+    if (!options.stdout_path.empty()) std::ofstream(out_path_, std::ios::trunc).flush();
+    start_ = std::chrono::steady_clock::now();
+    if (options.file_size_limit > 0) {
+      // A limit only the child gets: fork, limit, exec (posix_spawn cannot set one).
+      pid_ = ::fork();
+      if (pid_ < 0) throw std::runtime_error("cannot fork");
+      if (pid_ == 0) {
+        const rlimit lim{static_cast<rlim_t>(options.file_size_limit), static_cast<rlim_t>(options.file_size_limit)};
+        ::setrlimit(RLIMIT_FSIZE, &lim);
+        const int in = ::open(in_path.c_str(), O_RDONLY), out = ::open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+                  err = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        ::dup2(in, 0), ::dup2(out, 1), ::dup2(err, 2);
+        ::execve(argv[0], argv.data(), environ);
+        ::_exit(127);
+      }
+      return;
+    }
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 0, in_path.c_str(), O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&fa, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    start_ = std::chrono::steady_clock::now();
     const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) throw std::runtime_error("cannot start " + argv_s[0] + ": " + std::to_string(rc));
@@ -138,8 +166,8 @@ class ChildProcess {
 };
 
 inline AppResult runApp(const std::string& app, const std::vector<std::string>& args, const std::string& capture_dir,
-                        double timeout_s) {
-  ChildProcess p(app, args, capture_dir);
+                        double timeout_s, const SpawnOptions& options = {}) {
+  ChildProcess p(app, args, capture_dir, options);
   return p.wait(timeout_s);
 }
 

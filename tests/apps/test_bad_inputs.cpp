@@ -40,7 +40,17 @@ struct BadInput {
   bool existing = false;          // output exists beforehand with kPrevious
   bool needs_model = false;       // a model file @/model.bin learned on @/seq (144 points)
   bool needs_non_root = false;    // permissions do not stop root
+  // Files made before the run (inputs, links) that must keep their bytes
+  // and kind (a link stays a link to the same place).
+  std::vector<std::string> kept = {};
+  long long file_size_limit = 0;  // `ulimit -f` for the run, in bytes
 };
+
+// A row run under `ulimit -f` (RLIMIT_FSIZE) of `bytes`.
+BadInput limited(BadInput row, long long bytes) {
+  row.file_size_limit = bytes;
+  return row;
+}
 
 std::string bytesOf(const fs::path& p) { return testing::slurp(p.string()); }
 
@@ -82,6 +92,7 @@ const std::map<std::string, Builder>& builders() {
   static const std::string gt = bytesOf(testing::datasetDir("slow") / "groundtruth.csv");
   static const std::string camera = bytesOf(testing::datasetDir("slow") / "camera.json");
   auto text = [](std::string t) { return [t](const fs::path& p) { writeFile(p, t); }; };
+  const Builder fifo = [](const fs::path& p) { ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0) << "mkfifo " << p; };
   static const std::map<std::string, Builder> b = {
       {"seq", makeSequence},
       {"notseq", [](const fs::path& p) { fs::create_directories(p); }},
@@ -183,6 +194,13 @@ const std::map<std::string, Builder>& builders() {
                               cv::IMREAD_GRAYSCALE));
        }},
       {"full", [](const fs::path& p) { ASSERT_EQ(::mknod(p.c_str(), S_IFCHR | 0666, makedev(1, 7)), 0) << "mknod"; }},
+      // FIFOs nobody writes to or reads from: an open(2) of one blocks.
+      {"fifo.csv", fifo},
+      {"fifo.bin", fifo},
+      {"fifo.json", fifo},
+      {"fifo.png", fifo},
+      {"fifo.mp4", fifo},
+      {"fifo.out", fifo},
       {"foreign_dir", [](const fs::path& p) { writeFile(p / "notes.txt", "mine\n"); }},
       {"servo_used", [](const fs::path& p) { writeFile(p / "jplus-points" / "notes.txt", "mine\n"); }},
       {"gt_duplicate.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n")},
@@ -193,6 +211,45 @@ const std::map<std::string, Builder>& builders() {
        [](const fs::path& p) {
          makeSequence(p);
          writeFile(p / "groundtruth.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n1,1,2,3,4,5,6,7,8\n0,1,2,3,4,5,6,7,8\n");
+       }},
+      // The frames of an image pattern, and links, folders and
+      // sequences an output must not replace.
+      {"pv",
+       [](const fs::path& p) {
+         fs::create_directories(p);
+         for (int i = 0; i < 5; ++i) {
+           const std::string f = "000" + std::to_string(i) + ".png";
+           fs::copy_file(testing::datasetDir("slow") / "frames" / f, p / f);
+         }
+       }},
+      // ld -> real/sub and real/sub/out.csv -> ../gt.csv: the kernel reads
+      // the second link in real/sub, so ld/out.csv is real/gt.csv (not ./gt.csv).
+      {"links",
+       [](const fs::path& p) {
+         fs::create_directories(p / "real/sub");
+         fs::create_directory_symlink("real/sub", p / "ld");
+         fs::create_symlink("../gt.csv", p / "real/sub/out.csv");
+         writeFile(p / "real/gt.csv", bytesOf(testing::datasetDir("slow") / "groundtruth.csv"));
+         writeFile(p / "gt.csv", bytesOf(testing::datasetDir("slow") / "groundtruth.csv"));
+       }},
+      {"seq2", makeSequence},
+      {"sv", [](const fs::path& p) { writeFile(p / "summary.json", "{}\n"); }},
+      {"s.json", text("{}\n")},
+      {"userseq",
+       [](const fs::path& p) {
+         makeSequence(p);
+         writeFile(p / "notes.txt", "my notes\n");
+       }},
+      {"oldseq", makeSequence},
+      {"texdir", [](const fs::path& p) { writeFile(p / "texture.png", bytesOf(testing::datasetDir("slow") / "texture.png")); }},  // a sequence no generator wrote (no meta.json)
+      {"dupl", [](const fs::path& p) {
+         fs::create_directories(p);
+         fs::create_symlink("dup.csv", p / "link.csv");  // dangling until --output writes dup.csv
+       }},
+      {"hard",
+       [](const fs::path& p) {
+         writeFile(p / "gt.csv", bytesOf(testing::datasetDir("slow") / "groundtruth.csv"));
+         fs::create_hard_link(p / "gt.csv", p / "out.csv");
        }},
       // Frames 0 and 1 8-bit, frame 2 the same image in 16 bits.
       {"depths",
@@ -225,6 +282,8 @@ const char* S = "invjac-servo";
 const char* D = "invjac-make-dataset";
 const char* P = "invjac-paper";
 const char* B = "../bench/invjac-bench";
+const char* L = "../bench/invjac-learn-servo";
+const char* H = "invjac-make-heldout";
 
 std::vector<std::string> track(std::vector<std::string> extra, const std::string& input = "@/seq") {
   std::vector<std::string> a = {"--input", input, "--output", "@/out.csv", "--quiet", "--threads", "1"};
@@ -459,6 +518,85 @@ const std::vector<BadInput>& table() {
       {"bench_seed_negative", B, {"--convergence", "--seed", "-1", "--csv", "@/conv.csv"},
        "'-1' is not a non-negative integer", "@/conv.csv"},
       {"bench_csv_directory_missing", B, {"--convergence", "--csv", "@/nodir/conv.csv"}, "directory '", "@/nodir"},
+
+      // Data loss: an output never replaces an input, whatever
+      // the spelling (pattern frames, links read as the kernel reads them,
+      // hard links), a folder a tool fills holds only what it wrote, and two
+      // outputs never share a file.
+      {"track_output_onto_a_pattern_frame", T,
+       {"--input", "@/pv/%04d.png", "--init", kInit, "--output", "@/pv/0000.png", "--quiet"},
+       "is the input image pattern frame", "@/pv/0000.png", false, false, false, {"@/pv/0000.png"}},
+      {"track_save_model_onto_a_pattern_frame", T, track({"--init", kInit, "--save-model", "@/pv/0003.png"}, "@/pv/%04d.png"),
+       "is the input image pattern frame", "@/out.csv", false, false, false, {"@/pv/0003.png"}},
+      {"track_output_named_like_a_later_pattern_frame", T,
+       {"--input", "@/pv/%04d.png", "--init", kInit, "--output", "@/pv/0005.png", "--quiet"},
+       "would be read as a frame of the input image pattern", "@/pv/0005.png"},
+      {"track_overlay_into_the_pattern_folder", T, track({"--init", kInit, "--overlay", "@/pv"}, "@/pv/%04d.png"),
+       "holds the input image pattern frame", "@/out.csv", false, false, false, {"@/pv/0001.png"}},
+      {"track_output_through_a_link_in_a_linked_folder", T,
+       track({"--gt", "@/links/real/gt.csv", "--output", "@/links/ld/out.csv"}),
+       "is the ground truth (--gt)", "@/out.csv", false, false, false,
+       {"@/links/real/gt.csv", "@/links/gt.csv", "@/links/ld", "@/links/real/sub/out.csv"}},
+      {"track_output_a_hard_link_of_the_ground_truth", T,
+       {"--input", "@/seq", "--gt", "@/hard/gt.csv", "--output", "@/hard/out.csv", "--quiet"},
+       "is the ground truth (--gt)", "@/hard/out.csv", false, false, false, {"@/hard/gt.csv"}},
+      {"track_overlay_into_another_sequences_frames", T, track({"--overlay", "@/seq2/frames"}),
+       "which invjac-track did not write", "@/out.csv", false, false, false,
+       {"@/seq2/frames/0000.png", "@/seq2/frames/0004.png"}},
+      {"track_two_outputs_one_file_through_a_link", T,
+       {"--input", "@/seq", "--output", "@/dupl/dup.csv", "--save-model", "@/dupl/link.csv", "--quiet"},
+       "is also given to --output", "@/dupl/dup.csv", false, false, false, {"@/dupl/link.csv"}},
+      {"track_model_inside_the_overlay_folder", T, track({"--save-model", "@/ovy/0001.png", "--overlay", "@/ovy"}),
+       "lies in the folder --overlay fills", "@/ovy"},
+      {"servo_out_holding_its_scenario", S, {"--scenario", "@/sv/summary.json", "--out", "@/sv", "--quiet", "--no-cache",
+       "--method", "jplus-points"}, "is the scenario (--scenario)", "@/sv/summary.json", false, false, false,
+       {"@/sv/summary.json"}},
+      {"dataset_out_a_folder_of_other_files", D, {"--out", "@/userseq", "--quiet", "--frames", "3"},
+       "userseq/notes.txt was not written by invjac-make-dataset", "@/userseq/meta.json", false, false, false,
+       {"@/userseq/groundtruth.csv", "@/userseq/frames/0003.png", "@/userseq/notes.txt"}},
+      {"dataset_out_a_sequence_it_did_not_generate", D, {"--out", "@/oldseq", "--quiet", "--frames", "3"},
+       "holds a sequence that invjac-make-dataset or invjac-make-heldout did not generate", "@/oldseq/meta.json",
+       false, false, false, {"@/oldseq/groundtruth.csv", "@/oldseq/frames/0004.png"}},
+      {"dataset_texture_inside_the_out_folder", D, {"--out", "@/texdir", "--quiet", "--frames", "3", "--texture",
+       "@/texdir/texture.png"}, "holds the texture (--texture)", "@/texdir/meta.json", false, false, false,
+       {"@/texdir/texture.png"}},
+      {"heldout_out_a_folder_of_other_files", H, {"--out", "@/userseq", "--quiet", "--frames", "3", "--texture", "text"},
+       "userseq/notes.txt was not written by invjac-make-dataset", "@/userseq/meta.json", false, false, false,
+       {"@/userseq/groundtruth.csv", "@/userseq/frames/0001.png"}},
+      {"bench_csv_onto_the_ground_truth", B, {"--convergence", "--input", "@/seq", "--csv", "@/seq/groundtruth.csv"},
+       "is the --input sequence's groundtruth.csv", "@/seq/groundtruth.csv", false, false, false,
+       {"@/seq/groundtruth.csv"}},
+      {"bench_csv_onto_a_frame", B, {"--convergence", "--input", "@/seq", "--csv", "@/seq/frames/0002.png"},
+       "lies in the --input sequence's frames folder", "@/seq/frames/0002.png", false, false, false,
+       {"@/seq/frames/0002.png"}},
+      {"learn_servo_json_onto_its_scenario", L, {"--scenario", "@/s.json", "--json", "@/s.json"},
+       "is the scenario file", "@/s.json", false, false, false, {"@/s.json"}},
+
+      // Hangs: a FIFO where a file is read is refused before any
+      // open(2) (which would block until a writer comes); one taking an
+      // output waits for a reader for 2 s, then fails.
+      {"track_gt_a_fifo", T, track({"--gt", "@/fifo.csv"}), "ground truth (--gt) @/fifo.csv: is a FIFO (named pipe), not a regular file",
+       "@/out.csv", false, false, false, {"@/fifo.csv"}},
+      {"track_init_file_a_fifo", T, track({"--init-file", "@/fifo.csv"}), "is a FIFO (named pipe), not a regular file",
+       "@/out.csv"},
+      {"track_model_a_fifo", T, track({"--model", "@/fifo.bin"}), "model (--model) @/fifo.bin: is a FIFO", "@/out.csv"},
+      {"track_input_a_fifo", T, track({"--init", kInit}, "@/fifo.mp4"), "input video @/fifo.mp4: is a FIFO", "@/out.csv"},
+      {"track_camera_a_fifo", T, pose({}, "@/fifo.json"), "camera file (--camera) @/fifo.json: is a FIFO", "@/out.csv"},
+      {"track_overlay_a_fifo", T, track({"--overlay", "@/fifo.mp4"}), "a video is written to a regular file", "@/out.csv"},
+      {"track_output_a_fifo_nobody_reads", T,
+       {"--input", "@/seq", "--output", "@/fifo.out", "--quiet", "--threads", "1", "--points", "144"},
+       "no process opened the FIFO for reading", "@/fifo.out"},
+      {"servo_scenario_a_fifo", S, servo("@/fifo.json"), "scenario (--scenario) @/fifo.json: is a FIFO", "@/servo"},
+      {"dataset_texture_a_fifo", D, dataset({"--texture", "@/fifo.png"}), "texture (--texture) @/fifo.png: is a FIFO", "@/ds"},
+      {"heldout_texture_a_fifo", H, dataset({"--texture", "@/fifo.png"}), "texture (--texture) @/fifo.png: is a FIFO", "@/ds"},
+      {"learn_servo_scenario_a_fifo", L, {"--scenario", "@/fifo.json"}, "scenario file @/fifo.json: is a FIFO", ""},
+      // `ulimit -f`: the write fails with "File too large" (SIGXFSZ is
+      // ignored), the temporary file goes, a generator's new folder too.
+      limited({"track_save_model_too_large_for_ulimit", T, track({"--points", "144", "--save-model", "@/big.bin"}),
+               "File too large", "@/big.bin"}, 8192),
+      limited({"dataset_too_large_for_ulimit", D, dataset({"--threads", "1"}), "File too large", "@/ds"}, 8192),
+      limited({"heldout_too_large_for_ulimit", H, dataset({"--threads", "1", "--texture", "text", "--supersampling", "1"}),
+               "File too large", "@/ds"}, 4096),
   };
   return t;
 }
@@ -480,6 +618,7 @@ void runCase(const BadInput& c, const std::string& dir) {
   std::vector<std::string> named = c.args;
   named.push_back(c.output);
   if (c.needs_model) named.push_back("@/seq");
+  named.insert(named.end(), c.kept.begin(), c.kept.end());
   makeInputs(dir, named);
   if (c.needs_model && !fs::exists(dir + "/model.bin")) {
     const testing::AppResult m = testing::runApp(T,
@@ -499,8 +638,23 @@ void runCase(const BadInput& c, const std::string& dir) {
   const std::string bytes_before = had && S_ISREG(before.st_mode) ? bytesOf(output) : "";
   std::vector<std::string> args;
   for (const auto& a : c.args) args.push_back(expand(a, dir));
+  // Each kept file as it was: its kind, its bytes or its link's target.
+  const auto state = [](const std::string& p) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) return std::string("missing");
+    if (S_ISLNK(st.st_mode)) return "link to " + fs::read_symlink(p).string();
+    if (S_ISREG(st.st_mode)) return "file " + bytesOf(p);
+    return "kind " + std::to_string(st.st_mode & S_IFMT);
+  };
+  std::vector<std::string> kept_before;
+  for (const auto& k : c.kept) {
+    kept_before.push_back(state(expand(k, dir)));
+    EXPECT_NE(kept_before.back(), "missing") << k << " is not made by any builder";
+  }
 
-  const testing::AppResult r = testing::runApp(c.app, args, dir, 60);
+  testing::SpawnOptions spawn;
+  spawn.file_size_limit = c.file_size_limit;
+  const testing::AppResult r = testing::runApp(c.app, args, dir, 60, spawn);
   std::string cmd = c.app;
   for (const auto& a : args) cmd += " " + a;
   SCOPED_TRACE(cmd);
@@ -509,13 +663,13 @@ void runCase(const BadInput& c, const std::string& dir) {
   {
     std::istringstream lines(r.err);
     for (std::string l; std::getline(lines, l);)
-      if (l.find(c.expect) != std::string::npos) said = l;
+      if (l.find(expand(c.expect, dir)) != std::string::npos) said = l;
   }
   std::printf("[ row      ] %-40s exit %3d in %.2f s: %s\n", c.name.c_str(), r.exit_code, r.seconds, said.c_str());
   EXPECT_FALSE(r.timed_out) << "hung for " << r.seconds << " s";
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "\n" << r.err;
   EXPECT_NE(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr:\n" << r.err;
+  EXPECT_NE(r.err.find(expand(c.expect, dir)), std::string::npos) << "stderr:\n" << r.err;
   if (had) {
     struct stat after {};
     ASSERT_EQ(::lstat(output.c_str(), &after), 0) << output << " was removed";
@@ -534,6 +688,8 @@ void runCase(const BadInput& c, const std::string& dir) {
       EXPECT_EQ(fs::exists(output), existed) << output << " was created";
     }
   }
+  for (std::size_t i = 0; i < c.kept.size(); ++i)
+    EXPECT_TRUE(state(expand(c.kept[i], dir)) == kept_before[i]) << c.kept[i] << " was changed or replaced";
   // No temporary file of an atomic write left behind anywhere.
   for (const auto& e : fs::recursive_directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
@@ -553,7 +709,7 @@ void runTable(const std::string& label, const std::function<bool(const BadInput&
     runCase(c, tmp.str());
     ++rows;
   }
-  EXPECT_GT(rows, 5);
+  EXPECT_GT(rows, 2);
 }
 void runTable(const std::string& app) {
   runTable(app, [&](const BadInput& c) { return c.app == app; });
@@ -573,10 +729,11 @@ TEST(AppBadInputs, TrackCameraTargetAndModelFiles) {
 TEST(AppBadInputs, Servo) { runTable(S); }
 TEST(AppBadInputs, MakeDataset) { runTable(D); }
 TEST(AppBadInputs, Paper) { runTable(P); }
+TEST(AppBadInputs, MakeHeldout) { runTable(H); }
 TEST(AppBadInputs, Bench) {
   // The timing apps are not built in every configuration (not under the sanitizers).
   if (!fs::exists(testing::appPath(B))) GTEST_SKIP() << testing::appPath(B) << " is not built";
-  runTable("bench", [](const BadInput& c) { return c.app == B; });
+  runTable("bench", [](const BadInput& c) { return c.app == B || c.app == L; });
 }
 
 // The same harness on good inputs: every app succeeds and writes its outputs,
@@ -724,6 +881,80 @@ TEST(AppOutputs, ServoReusedFolderIsClearedAndACacheFileDoesNotStopIt) {
   const std::string summary = bytesOf(d + "/servo/summary.json");
   EXPECT_NE(summary.find("jplus-points"), std::string::npos);
   EXPECT_EQ(summary.find("ibvs-mean"), std::string::npos);
+}
+
+// --json (or any result) on a standard output that cannot take it: the
+// run fails with the reason instead of exiting 0 with the results lost. The
+// device is made here (mknod 1,7: a full disk), never the machine's.
+TEST(AppOutputs, AFullStandardOutputIsAnError) {
+  const testing::TempDir tmp("apps_full_stdout");
+  const std::string d = tmp.str();
+  makeInputs(d, {"@/seq", "@/full"});
+  testing::SpawnOptions full;
+  full.stdout_path = d + "/full";
+  struct Run {
+    const char* app;
+    std::vector<std::string> args;
+  };
+  const std::vector<Run> runs = {
+      {T, {"--input", d + "/seq", "--output", d + "/out.csv", "--quiet", "--threads", "1", "--points", "144", "--json"}},
+      {S, {"--scenario", "paper-rot50", "--out", d + "/servo", "--quiet", "--no-cache", "--method", "jplus-points",
+           "--json"}},
+      {D, {"--out", d + "/ds", "--quiet", "--frames", "3", "--threads", "1", "--json"}},
+      {P, {"--json", "--probes", "20", "--perturbations", "40"}},
+  };
+  for (const Run& run : runs) {
+    SCOPED_TRACE(run.app);
+    const testing::AppResult r = testing::runApp(run.app, run.args, d, 60, full);
+    ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(std::string(run.app) + ": error: cannot write the standard output: No space left on device"),
+              std::string::npos)
+        << r.err;
+  }
+  struct stat st {};
+  ASSERT_EQ(::lstat((d + "/full").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+// What must still work once outputs are checked as the kernel
+// resolves paths. A link inside a linked folder is written at its real
+// target (never at the file its text seems to name); a symlinked servo
+// method folder stays a link; an overlay folder is reused.
+TEST(AppOutputs, LinksAreWrittenWhereTheKernelPointsAndKept) {
+  const testing::TempDir tmp("apps_links");
+  const std::string d = tmp.str();
+  makeInputs(d, {"@/seq", "@/links"});
+  const std::string gt_before = bytesOf(d + "/links/gt.csv");
+  testing::AppResult r = testing::runApp(
+      T, {"--input", d + "/seq", "--gt", d + "/links/gt.csv", "--output", d + "/links/ld/out.csv", "--quiet",
+          "--threads", "1", "--points", "144", "--overlay", d + "/ov"},
+      d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(bytesOf(d + "/links/gt.csv"), gt_before);  // the ground truth the lexical reading would have hit
+  EXPECT_EQ(bytesOf(d + "/links/real/gt.csv").rfind("frame,x0", 0), 0u);
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d + "/links/ld")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d + "/links/real/sub/out.csv")));
+  // The overlay folder is the writer's now: a second run replaces its frames.
+  EXPECT_TRUE(fs::exists(d + "/ov/.invjac-overlay"));
+  r = testing::runApp(T, {"--input", d + "/seq", "--output", d + "/t2.csv", "--quiet", "--threads", "1", "--points",
+                          "144", "--overlay", d + "/ov", "--max-frames", "2"},
+                      d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d + "/ov/0001.png"));
+  EXPECT_FALSE(fs::exists(d + "/ov/0002.png"));
+
+  // A servo method folder that is a link to a folder elsewhere.
+  fs::create_directories(d + "/elsewhere");
+  fs::create_directories(d + "/servo");
+  fs::create_directory_symlink("../elsewhere", d + "/servo/jplus-points");
+  for (int run = 0; run < 2; ++run) {
+    r = testing::runApp(
+        S, {"--scenario", "paper-rot50", "--out", d + "/servo", "--quiet", "--no-cache", "--method", "jplus-points"}, d, 60);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d + "/servo/jplus-points"))) << "run " << run;
+    EXPECT_TRUE(fs::exists(d + "/elsewhere/trajectory.csv")) << "run " << run;
+  }
 }
 
 }  // namespace

@@ -3,7 +3,10 @@
 // (parseable, consistent) or absent — never a half-written file.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <chrono>
+#include <thread>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -175,6 +178,54 @@ TEST(Interrupt, TrackerStopsDuringADenseSolve) {
   EXPECT_EQ(j.at("frames").get<int>(), 0);
   EXPECT_FALSE(fs::exists(d + "/track.csv"));
   expectNoTemporaries(d);
+}
+
+// Ray casting a held-out frame takes seconds (many rays per pixel
+// and instants per exposure); the first SIGINT stops it within a row, and
+// the message says the folder is incomplete.
+TEST(Interrupt, HeldoutStopsWithinASecondSayingTheFolderIsIncomplete) {
+  const testing::TempDir tmp("interrupt_heldout");
+  const std::string d = tmp.str();
+  testing::ChildProcess p("invjac-make-heldout",
+                          {"--out", d + "/h", "--texture", "text", "--frames", "20", "--supersampling", "6",
+                           "--exposure", "0.8", "--threads", "2"},
+                          d);
+  ASSERT_TRUE(p.waitForStderr("ray casting", 60)) << p.stderrSoFar();
+  const auto sent = std::chrono::steady_clock::now();
+  p.signal(SIGINT);
+  const testing::AppResult r = p.wait(60);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  std::printf("stopped %.2f s after SIGINT while ray casting\n", after);
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << r.err;
+  EXPECT_LT(after, 1.0);
+  EXPECT_NE(r.err.find("is incomplete"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/h/groundtruth.csv"));
+  expectNoTemporaries(d);
+}
+
+// A FIFO output nobody reads yet: the app waits for a reader (2 s at most)
+// but the first SIGINT ends the wait at once.
+TEST(Interrupt, AWaitForAFifoReaderStopsAtTheFirstSignal) {
+  const testing::TempDir tmp("interrupt_fifo");
+  const std::string d = tmp.str();
+  ASSERT_EQ(::mkfifo((d + "/out.fifo").c_str(), 0600), 0);
+  testing::ChildProcess t("invjac-track",
+                          {"--input", testing::datasetDir("slow").string(), "--output", d + "/out.fifo", "--points",
+                           "144", "--threads", "1", "--max-frames", "3"},
+                          d);
+  ASSERT_TRUE(t.waitForStderr("for a process to open the FIFO", 60)) << t.stderrSoFar();
+  const auto sent = std::chrono::steady_clock::now();
+  t.signal(SIGINT);
+  const testing::AppResult r = t.wait(60);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << r.err;
+  EXPECT_LT(after, 1.0);
+  EXPECT_NE(r.err.find("interrupted while waiting for a reader of " + d + "/out.fifo"), std::string::npos) << r.err;
+  struct stat st {};
+  ASSERT_EQ(::stat((d + "/out.fifo").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
 }
 
 }  // namespace

@@ -43,8 +43,10 @@ def test_bad_frames(tracker, scene, frame, message):
 def test_frame_of_another_size(scene):
     frames, corners = scene
     t = invjac.Tracker(frames[0], corners, points=200)
-    r = t.track(np.zeros((10, 10), np.uint8))  # the target is not in it: lost, not a crash
-    assert r.status == "lost" and "out of view" in r.reason
+    # The learned positions are the first frame's pixels: another size is a mistake, not a lost frame.
+    with pytest.raises(ValueError, match="10x10, but the tracker was initialized on 640x480 frames"):
+        t.track(np.zeros((10, 10), np.uint8))
+    assert t.track(frames[1]).ok  # and the tracker goes on
 
 
 def test_non_contiguous_views_work(scene):

@@ -1,12 +1,18 @@
 // Track files, frame sources and model files: round trips and clear errors.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <cstring>
+#include <utility>
+#include <vector>
 
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/hash.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/io/frame_source.hpp"
 #include "invjac/track/track_file.hpp"
@@ -176,6 +182,71 @@ TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
   pose.warp = WarpType::Pose;
   EXPECT_EQ(checkModelFits(*model_, pose).mismatch, ModelMismatch::Warp);
   EXPECT_NE(checkModelFits(*model_, pose).message.find("homography"), std::string::npos);
+}
+
+// A model file that lies is refused, naming the file (docs/design.md,
+// "Tracker model files"): damage anywhere (the checksum), and what a file
+// with a matching checksum may still claim: sample points off the
+// template (NaN, 1e30), absurd counts, a header longer than the file.
+TEST_F(ModelFiles, DamagedOrLyingModelsAreRefused) {
+  const testing::TempDir tmp("track_model_damage");
+  const std::string dir = tmp.str();
+  saveTrackerModel(dir + "/m.bin", *model_);
+  const std::string good = readText(dir + "/m.bin");
+  std::uint64_t header_length = 0;
+  std::memcpy(&header_length, good.data() + 12, 8);
+  const std::string header = good.substr(20, header_length);
+  const std::string payload = good.substr(20 + header_length, good.size() - 20 - header_length - 8);
+  // A file with this header and payload and a correct checksum.
+  auto rebuilt = [&](const std::string& h, const std::string& p) {
+    std::string out = good.substr(0, 12);
+    const std::uint64_t n = h.size();
+    out.append(reinterpret_cast<const char*>(&n), 8);
+    out += h + p;
+    const std::uint64_t sum = fnv1a64(out.data(), out.size());
+    out.append(reinterpret_cast<const char*>(&sum), 8);
+    return out;
+  };
+  auto withPoint = [&](float x) {
+    std::string p = payload;
+    std::memcpy(p.data() + 8 * 7, &x, sizeof x);  // the x of sample point 7
+    return rebuilt(header, p);
+  };
+  auto withHeaderValue = [&](const std::string& key, const std::string& value) {
+    const std::size_t at = header.find("\"" + key + "\":");
+    const std::size_t from = at + key.size() + 3, to = header.find_first_of(",}", from);
+    return rebuilt(header.substr(0, from) + value + header.substr(to), payload);
+  };
+  std::string flipped = good;
+  flipped[20 + header_length + 4000] = static_cast<char>(flipped[20 + header_length + 4000] ^ 0x04);
+  std::string long_header = good;
+  const std::uint64_t huge = std::uint64_t{1} << 62;
+  std::memcpy(long_header.data() + 12, &huge, 8);
+  const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> cases = {
+      {"zeroed", {std::string(good.size(), '\0'), "bad magic"}},
+      {"one bit flipped in a J+", {flipped, "checksum mismatch"}},
+      {"truncated", {good.substr(0, good.size() - 1), "truncated file"}},
+      {"header longer than the file", {long_header, "truncated file (header)"}},
+      {"NaN sample point", {withPoint(std::nanf("")), "sample point 7"}},
+      {"1e30 sample point", {withPoint(1e30f), "lies off the 151x127 template"}},
+      {"samples_per_level 2^62", {withHeaderValue("samples_per_level", "4611686018427387904"), "samples_per_level 4611686018427387904 is out of range"}},
+      {"negative points", {withHeaderValue("points", "-100"), "points -100 is out of range"}},
+      {"template of 2^40 pixels", {withHeaderValue("template_width", "1099511627776"), "template_width"}},
+  };
+  for (const auto& [what, c] : cases) {
+    SCOPED_TRACE(what);
+    writeTextAtomic(dir + "/bad.bin", c.first);
+    const std::string e = errorOf([&] { loadTrackerModel(dir + "/bad.bin"); });
+    EXPECT_NE(e.find("load model " + dir + "/bad.bin: "), std::string::npos) << e;
+    EXPECT_NE(e.find(c.second), std::string::npos) << e;
+  }
+  // The untouched rebuild loads: the cases above fail for what they changed.
+  writeTextAtomic(dir + "/same.bin", rebuilt(header, payload));
+  EXPECT_EQ(loadTrackerModel(dir + "/same.bin").points.size(), model_->points.size());
+  // A folder or a FIFO as --model: a clear message, never a hang.
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir); }).find("is a directory"), std::string::npos);
+  ASSERT_EQ(::mkfifo((dir + "/fifo.bin").c_str(), 0600), 0);
+  EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/fifo.bin"); }).find("is a FIFO"), std::string::npos);
 }
 
 }  // namespace

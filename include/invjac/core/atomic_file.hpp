@@ -64,11 +64,56 @@ void writeAtomic(const std::string& path, const std::function<void(const std::st
 // left on device". "-" and /dev/stdout stream it to the standard output.
 void writeTextAtomic(const std::string& path, const std::string& content, bool sync = true);
 
+// The last step of an app's main: flushes the standard output (printf and
+// std::cout) and checks that everything printed reached it, so that
+// `--json > file` on a full disk is an error, not a lost result. Returns
+// `status` when it did; otherwise prints "<app>: error: cannot write the
+// standard output: <errno text>" on stderr and returns 1 (or `status` when
+// that already says failure).
+int finishStandardOutput(const char* app, int status);
+
+// A folder a run is about to fill: remembers whether it exists now, so that
+// a run that fails (a full disk, `ulimit -f`, a bad texture found late)
+// can remove the folder it created instead of leaving a partial one. An
+// interrupted run keeps what it wrote and says so instead.
+class NewFolder {
+ public:
+  explicit NewFolder(std::string dir);
+  // Removes the folder and everything in it when it did not exist at
+  // construction; nothing otherwise.
+  void removeIfNew() const;
+
+ private:
+  std::string dir_;
+  bool existed_;
+};
+
 // Creates `dir` and its parents when missing. Throws std::runtime_error
 // "cannot create <what> '<dir>': <reason>" when it is not a directory after.
 void createDirectories(const std::string& dir, const std::string& what = "directory");
 
-// Reads a whole text file; throws std::runtime_error naming the path.
+// A regular file open for reading. Never blocks: a FIFO (which would wait
+// for a writer), a device, a socket or a folder is refused at once. Throws
+// std::runtime_error "file not found: '<path>'", "'<path>' is a directory,
+// expected a file", "'<path>' is a FIFO (named pipe), not a regular file"
+// or "cannot read '<path>': <errno text>".
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path);
+  ~InputFile();
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+  std::size_t size() const { return size_; }  // when opened
+  // Up to `capacity` bytes; 0 at the end.
+  std::size_t read(char* buffer, std::size_t capacity);
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::size_t size_ = 0;
+};
+
+// Reads a whole file (text or bytes) through InputFile.
 std::string readText(const std::string& path);
 
 }  // namespace invjac

@@ -18,8 +18,16 @@ class Interrupted : public std::runtime_error {
   explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
 };
 
-// Installs the handlers (idempotent). Apps call it first thing in main.
+// Installs the handlers (idempotent) and ignoreFileSizeSignal(). Apps call
+// it first thing in main.
 void installInterruptHandler();
+
+// Ignores SIGXFSZ: a write beyond `ulimit -f` then fails with EFBIG ("File
+// too large"), which the atomic writes report and clean up after, instead of
+// killing the process with a hidden temporary file left behind. Tools that
+// keep the default Ctrl-C (they have no loop that polls interrupted()) call
+// this alone.
+void ignoreFileSizeSignal();
 
 // True once SIGINT or SIGTERM has arrived (or requestInterrupt was called).
 bool interrupted();

@@ -2,6 +2,7 @@
 // Minimal CSV for invjac's own files: a header row, then rows of plain
 // fields (no quoting: names and numbers only). Numbers are written in the
 // shortest form that reads back to the same double.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,13 @@ struct CsvTable {
 // `context` and the line, also for control characters inside a line.
 CsvTable parseCsv(const std::string& text, const std::string& context = "CSV");
 CsvTable readCsv(const std::string& path);
+// Streams a CSV file through the same rules: `on_row(header, fields, row)`
+// for each data row (row numbered from 1), the file read in 1 MB blocks,
+// so a file of millions of rows costs one line of memory here. Returns the
+// header (also when there is no row).
+using CsvRowHandler = std::function<void(const std::vector<std::string>& header,
+                                         const std::vector<std::string>& fields, std::size_t row)>;
+std::vector<std::string> forEachCsvRow(const std::string& path, const CsvRowHandler& on_row);
 // Throws std::invalid_argument for what would not read back the same: a
 // field holding a comma or a control character, a row of one empty field.
 std::string formatCsv(const CsvTable& table);

@@ -7,6 +7,8 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
+#include "invjac/core/output_path.hpp"
+
 namespace invjac {
 
 class FrameSource {
@@ -51,6 +53,12 @@ class FrameSource {
 
   // True when `path` is a sequence folder (a directory with frames/).
   static bool isSequenceFolder(const std::string& path);
+
+  // What a source `spec` reads, for the output checks made before any work:
+  // a sequence folder's frames folder and every file in it, every frame of
+  // an image pattern, a video file (or a device); a camera index, nothing.
+  // `what` names the source in the messages ("input", "--real").
+  static void addInputs(OutputPlan& plan, const std::string& what, const std::string& spec);
 
  private:
   Status nextImage(cv::Mat& frame);  // image pattern: the next numbered file, End when missing

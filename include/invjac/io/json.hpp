@@ -4,20 +4,46 @@
 // failure is a std::runtime_error whose message starts with the context.
 #include <cmath>
 #include <initializer_list>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace invjac::io {
 
 // Any nlohmann exception (syntax errors, but also out_of_range for numbers
 // such as 1e999) becomes a runtime_error naming the file.
+// A key given twice in one object is an error too (nlohmann keeps the last
+// one silently): "<context>: duplicate field 'camera.fx'".
 inline nlohmann::json parseJson(const std::string& text, const std::string& context) {
+  struct Level {
+    std::set<std::string> keys;
+    std::string last;
+  };
+  std::vector<Level> open;  // the objects being read, innermost last
+  std::string duplicate;
+  using Event = nlohmann::json::parse_event_t;
+  const nlohmann::json::parser_callback_t check = [&](int, Event event, nlohmann::json& parsed) {
+    if (event == Event::object_start) {
+      open.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!open.empty()) open.pop_back();
+    } else if (event == Event::key && !open.empty()) {
+      open.back().last = parsed.get<std::string>();
+      if (!open.back().keys.insert(open.back().last).second && duplicate.empty())
+        for (const Level& l : open) duplicate += (duplicate.empty() ? "" : ".") + l.last;
+    }
+    return true;
+  };
+  nlohmann::json j;
   try {
-    return nlohmann::json::parse(text);
+    j = nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(context + ": malformed JSON: " + e.what());
   }
+  if (!duplicate.empty()) throw std::runtime_error(context + ": duplicate field '" + duplicate + "'");
+  return j;
 }
 
 inline nlohmann::json parseJsonObject(const std::string& text, const std::string& context) {

@@ -64,6 +64,11 @@ class SequenceWriter {
   SequenceWriter(const std::string& dir, const PinholeCamera& camera, const PlanarTarget& target);
 
   const std::string& directory() const { return dir_; }
+  // A rerun into an existing folder: groundtruth.csv, poses.csv and
+  // meta.json (written last, they mark the folder complete) and every frame
+  // numbered `frames` or above would describe the old sequence, so they go
+  // first; an interrupted or failed run then leaves no stale mixture.
+  void removeStale(std::size_t frames) const;
   // Writes frames/NNNN.png (8-bit gray of the camera's size). Thread-safe for distinct indices.
   void writeFrame(std::size_t index, const cv::Mat& image) const;
   // groundtruth.csv, poses.csv (if poses is non-empty) and meta.json (if
@@ -75,6 +80,16 @@ class SequenceWriter {
   std::string dir_;
   PinholeCamera camera_;
 };
+
+// An output folder for a generator (invjac-make-dataset, -heldout), checked
+// before any work: checkOutputDirectory, and an existing folder may hold
+// only what the generators write (frames/NNNN.png, camera.json,
+// target.json, texture.png, groundtruth.csv, poses.csv, meta.json; the
+// hidden temporary files of an interrupted write), and a complete sequence
+// in it must have been generated (its meta.json names invjac-make-dataset
+// or invjac-make-heldout): a user's sequence is never replaced. Throws
+// std::invalid_argument "<option> <dir>: ...".
+void checkSequenceOutputFolder(const std::string& option, const std::string& dir);
 
 // Ground-truth CSV alone (also what trackers compare against).
 std::vector<Corners> readGroundTruthCsv(const std::string& path);

@@ -30,7 +30,13 @@ class MatrixCache {
   bool enabled() const { return !dir_.empty(); }
   // File of a key: DIR/<name>-<16 hex digits of the hash>.bin
   std::string path(const std::string& name, const std::string& key) const;
-  // A missing, truncated or mismatching file is a miss (never an error).
+  // A missing file, one of an older format or for another key (a hash
+  // collision) is a miss. A damaged one (truncated, sizes that do not fit
+  // the file, a checksum that does not match, non-finite values) is a miss
+  // with a warning on stderr; the caller learns again and store() replaces
+  // it. Never an error, and nothing is allocated from unchecked sizes.
+  // File: magic "IJMAT002", key hash, key length, key, rows, cols (64-bit),
+  // the column-major doubles, then FNV-1a 64 of all the bytes before it.
   std::optional<Eigen::MatrixXd> load(const std::string& name, const std::string& key) const;
   // Writes atomically, creating the directory. A cache that cannot be
   // written (a file in the way, read-only, full) is not the run's failure:

@@ -5,6 +5,7 @@
 // that matches its method folders, so the previous run's are cleared first,
 // and a folder holding files invjac-servo did not write is refused.
 #include <string>
+#include <vector>
 
 namespace invjac {
 
@@ -13,8 +14,16 @@ namespace invjac {
 // it holds a file invjac-servo does not write. Changes nothing.
 void checkServoOutputFolder(const std::string& dir);
 
+// checkServoOutputFolder, then the files and folders a run writes in DIR
+// (summary.json, the study's files, every method folder) against the files
+// it reads (the scenario file and its texture: scenarioInputFiles), with
+// core/output_path's OutputPlan: none may be another, lie in another or
+// hold an input.
+void checkServoOutputs(const std::string& dir, const std::vector<std::string>& scenario_files);
+
 // Removes what a previous run left in DIR: summary.json and every method
-// folder (after checkServoOutputFolder). Files that are not ours stay.
+// folder (after checkServoOutputFolder). Files that are not ours stay; a
+// method folder that is a symbolic link stays a link (its content goes).
 void clearServoOutputFolder(const std::string& dir);
 
 }  // namespace invjac

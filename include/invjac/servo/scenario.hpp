@@ -12,6 +12,10 @@
 
 namespace invjac {
 
+// The largest camera a scenario may have (16 Mpx, the tracker's template
+// limit too): each servo iteration renders and blurs the whole view.
+constexpr double kMaxServoViewPixels = 16e6;
+
 struct Scenario {
   std::string name;
   // Defaults are the paper's set-up: 640x480, focal 500 px, principal point

@@ -6,6 +6,7 @@
 // malformed file, unknown fields and wrong types are std::runtime_error,
 // impossible values std::invalid_argument.
 #include <string>
+#include <vector>
 
 #include "invjac/servo/scenario.hpp"
 
@@ -16,5 +17,8 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
 Scenario loadScenarioFile(const std::string& path);
 // A paper scenario name, or else a path to a scenario file.
 Scenario loadScenario(const std::string& name_or_path);
+// The files loadScenario reads: none for a paper scenario, else the file
+// and the texture image it names (for the output checks, before loading).
+std::vector<std::string> scenarioInputFiles(const std::string& name_or_path);
 
 }  // namespace invjac

@@ -21,7 +21,8 @@ class OverlayWriter {
   // Throws std::runtime_error when the directory cannot be created; the
   // video writer is opened on the first frame (its size is needed) and a
   // failure to open it throws naming the file and the codec.
-  // A frame directory is emptied of a previous run's frames (NNNN.png).
+  // A frame directory is emptied of a previous run's frames (NNNN.png) and
+  // marked as the writer's (.invjac-overlay).
   explicit OverlayWriter(const std::string& target, double fps = 30.0);
   ~OverlayWriter();
   void write(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt);
@@ -32,7 +33,8 @@ class OverlayWriter {
   // Checks a target before any work (throws std::invalid_argument "<option>
   // <target>: <reason>"): a video needs a known extension and a writable
   // directory; anything else is a frame directory, refused when it holds
-  // files this writer did not write (anything but NNNN.png).
+  // files this writer did not write: anything but NNNN.png, and NNNN.png
+  // without the marker file (.invjac-overlay) the writer leaves beside them.
   static void checkTarget(const std::string& option, const std::string& target);
   static bool isVideoPath(const std::string& target);
   bool isVideo() const { return video_; }

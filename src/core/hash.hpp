@@ -1,6 +1,7 @@
 #pragma once
-// The matrix cache's key hash (private: the file names it makes are the
-// contract, not the function).
+// FNV-1a 64: the matrix cache's key hash (its file names) and the checksum
+// of cache entries and tracker model files. Private: the files it names and
+// checks are the contract, not the function.
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -1,10 +1,10 @@
-// The matrix cache names its files by this hash: it must not change across
+// The matrix cache names its files by this hash (and checks entries and model files with it): it must not change across
 // platforms or releases (published FNV-1a test vectors).
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "servo/hash.hpp"
+#include "core/hash.hpp"
 
 namespace invjac {
 namespace {
