@@ -125,9 +125,14 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
     const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     const std::string dir = out + "/" + m;
     createDirectories(dir, "output directory");
-    writeTrajectoryCsv(dir + "/trajectory.csv", r);
-    writeFigures(dir, r, sc);
-    if (video) writeViews(dir, r);
+    try {
+      writeTrajectoryCsv(dir + "/trajectory.csv", r);
+      writeFigures(dir, r, sc);
+      if (video) writeViews(dir, r);
+    } catch (...) {
+      clearServoMethodFolder(dir);  // no partial method folder (a full disk)
+      throw;
+    }
     summary["methods"][m] = toJson(r);
     std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.4f %11.2f\n", m.c_str(), r.converged() ? "yes" : "no",
                 r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,

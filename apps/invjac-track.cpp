@@ -78,14 +78,14 @@ std::string cornerText(const std::string& text) {
 // --init-file: the first non-blank line holding 8 corner numbers, or a track
 // / ground-truth CSV (its frame-0 row, else its first row).
 Corners cornersFromFile(const std::string& path) {
-  std::string text;
+  std::string content;
   try {
-    text = readText(path);
+    content = readText(path);
   } catch (const std::exception& e) {
     throw std::runtime_error("--init-file " + path + ": " + e.what());
   }
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // the byte-order mark spreadsheet programs write
-  std::istringstream in(text);
+  if (content.rfind("\xEF\xBB\xBF", 0) == 0) content.erase(0, 3);  // the byte-order mark spreadsheet programs write
+  std::istringstream in(content);
   std::string line;
   while (std::getline(in, line) && cornerText(line).empty()) {
   }

@@ -226,8 +226,9 @@ int finishStandardOutput(const char* app, int status) {
   const bool flushed = std::fflush(stdout) == 0;
   const int e = errno;
   if (flushed && !std::ferror(stdout) && !std::cout.bad()) return status;
-  std::fprintf(stderr, "%s: error: cannot write the standard output: %s\n", app,
-               e != 0 ? errnoText(e).c_str() : "an earlier write failed");
+  // An earlier flush failed (stdio keeps no errno of it): say what it can mean.
+  std::fprintf(stderr, "%s: error: cannot write the standard output: %s; what it printed is incomplete\n", app,
+               !flushed && e != 0 ? errnoText(e).c_str() : "a write failed (a full disk?)");
   return status == 0 ? 1 : status;
 }
 

@@ -54,6 +54,21 @@ void checkNameLengths(const std::string& option, const std::string& path, std::s
   if (path.size() + extra_on_last >= PATH_MAX) refuse(option, path, "the path is longer than the system allows");
 }
 
+// Paths end up in JSON summaries (meta.json's texture, summary.json's
+// scenario), which must be UTF-8: a name that is not fails up front, not
+// when the summary is written after the work.
+bool validUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size() || (n == 2 && c < 0xC2)) return false;
+    for (std::size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    i += n;
+  }
+  return true;
+}
+
 bool within(const std::string& inner, const std::string& outer) {
   const fs::path i(inner), o(outer);
   auto it = i.begin();
@@ -140,7 +155,8 @@ bool liesIn(const std::string& resolved, const std::string& folder_resolved, con
 
 }  // namespace
 
-OutputPlan::Entry OutputPlan::entry(const std::string& label, const std::string& path) {
+OutputPlan::Entry OutputPlan::entry(const std::string& label, const std::string& path, bool named) {
+  if (named && !validUtf8(path)) refuse(label, path, "the path is not valid UTF-8 (the run's JSON files could not name it)");
   Entry e{label, path, resolvedPath(path), fileId(path)};
   return e;
 }
@@ -161,7 +177,7 @@ void OutputPlan::inputTree(const std::string& what, const std::string& dir) {
   // Links to folders are not entered (no loops); links to files are inputs.
   for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-    if (!it->is_directory(ec)) inputs_.push_back(entry(what + " " + it->path().filename().string(), it->path().string()));
+    if (!it->is_directory(ec)) inputs_.push_back(entry(what + " " + it->path().filename().string(), it->path().string(), false));
 }
 
 void OutputPlan::inputPattern(const std::string& what, const std::string& pattern) {
@@ -174,7 +190,7 @@ void OutputPlan::inputPattern(const std::string& what, const std::string& patter
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec))
     if (matchesImagePattern(name, e.path().filename().string()))
-      inputs_.push_back(entry(what + " frame", e.path().string()));
+      inputs_.push_back(entry(what + " frame", e.path().string(), false));
 }
 
 void OutputPlan::output(const std::string& option, const std::string& path) {

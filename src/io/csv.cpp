@@ -132,6 +132,8 @@ std::string formatCsv(const CsvTable& table) {
     }
     out += '\n';
   };
+  if (!table.header.empty() && table.header[0].rfind(kUtf8Bom, 0) == 0)
+    throw std::invalid_argument("formatCsv: the header starts with a byte-order mark, which would read back as none");
   line(table.header);
   for (const auto& row : table.rows) line(row);
   return out;

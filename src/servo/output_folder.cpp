@@ -63,19 +63,21 @@ void checkServoOutputs(const std::string& dir, const std::vector<std::string>& s
   plan.check();
 }
 
+void clearServoMethodFolder(const std::string& method_dir) {
+  std::error_code ec;
+  if (!fs::is_symlink(fs::symlink_status(method_dir, ec))) {
+    fs::remove_all(method_dir, ec);
+    return;
+  }
+  // A link the user made (to a folder elsewhere) stays; what it holds of ours goes.
+  for (const auto& e : fs::directory_iterator(method_dir, ec)) fs::remove_all(e.path(), ec);
+}
+
 void clearServoOutputFolder(const std::string& dir) {
   checkServoOutputFolder(dir);
   std::error_code ec;
   fs::remove(fs::path(dir) / "summary.json", ec);
-  for (const std::string& m : methodNames()) {
-    const fs::path method = fs::path(dir) / m;
-    if (!fs::is_symlink(fs::symlink_status(method, ec))) {
-      fs::remove_all(method, ec);
-      continue;
-    }
-    // A link the user made (to a folder elsewhere) stays; what it holds of ours goes.
-    for (const auto& e : fs::directory_iterator(method, ec)) fs::remove_all(e.path(), ec);
-  }
+  for (const std::string& m : methodNames()) clearServoMethodFolder((fs::path(dir) / m).string());
 }
 
 }  // namespace invjac

@@ -101,8 +101,8 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
         // A corner a million pixels off is no image position (and 1e308 overflows every distance).
         for (const auto& [v, c] : {std::pair<double, std::size_t>{x, 1 + 2 * k}, {y, 2 + 2 * k}})
           if (std::abs(v) > kMaxCornerPx)
-            throw std::runtime_error(where + " " + h[c] + ": " + f[c] + " lies beyond " + formatNumber(kMaxCornerPx) +
-                                     " px");
+            throw std::runtime_error(where + " " + h[c] + ": " + f[c] + " lies beyond " +
+                                     std::to_string(static_cast<long long>(kMaxCornerPx)) + " px");
         r.corners[k] = Eigen::Vector2d(x, y);
       }
     }

@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -96,6 +97,7 @@ const std::map<std::string, Builder>& builders() {
   static const std::map<std::string, Builder> b = {
       {"seq", makeSequence},
       {"notseq", [](const fs::path& p) { fs::create_directories(p); }},
+      {"notseq.mp4", [](const fs::path& p) { fs::create_directories(p); }},
       {"empty_seq", [](const fs::path& p) { fs::create_directories(p / "frames"); }},
       {"corrupt_seq", [](const fs::path& p) { writeFile(p / "frames" / "0000.png", "\x89PNG but not really an image\n"); }},
       {"truncated_seq", [](const fs::path& p) { writeFile(p / "frames" / "0000.png", png.substr(0, png.size() / 3)); }},
@@ -201,6 +203,24 @@ const std::map<std::string, Builder>& builders() {
       {"fifo.png", fifo},
       {"fifo.mp4", fifo},
       {"fifo.out", fifo},
+      // Values that must be refused, naming the field.
+      {"sc_huge_camera.json", text(R"({"camera": {"width": 20000, "height": 20000}})")},
+      {"sc_lambda_huge.json", text(R"({"lambda": 1e308})")},
+      {"sc_target_huge.json", text(R"({"target": {"width_m": 1e300}})")},
+      {"sc_duplicate.json", text(R"({"camera": {"fx": 500, "fx": 600}})")},
+      {"sc_far.json", text(R"({"desired_cMo": {"translation_m": [0, 0, 1e300]}})")},
+      {"cam_focal_huge.json", text(R"({"fx":1e308,"fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480})")},
+      {"cam_focal_denormal.json", text(R"({"fx":5e-324,"fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480})")},
+      {"cam_centre_far.json", text(R"({"fx":500,"fy":500,"cx":50000,"cy":239.5,"width":640,"height":480})")},
+      {"cam_duplicate.json", text(R"({"fx":500,"fy":500,"cx":319.5,"cy":239.5,"width":640,"height":480,"fx":400})")},
+      {"gt_huge_corner.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,213,124,479,127,490,395,1e308,406\n")},
+      // A PNG whose header claims 60000 x 60000 (the rest is missing).
+      {"giant_seq",
+       [](const fs::path& p) {
+         std::string head = png.substr(0, 33);  // signature and IHDR
+         for (int i = 0; i < 2; ++i) head[16 + 4 * i] = 0, head[17 + 4 * i] = 0, head[18 + 4 * i] = '\xEA', head[19 + 4 * i] = '\x60';
+         writeFile(p / "frames" / "0000.png", head);
+       }},
       {"foreign_dir", [](const fs::path& p) { writeFile(p / "notes.txt", "mine\n"); }},
       {"servo_used", [](const fs::path& p) { writeFile(p / "jplus-points" / "notes.txt", "mine\n"); }},
       {"gt_duplicate.csv", text("frame,x0,y0,x1,y1,x2,y2,x3,y3\n0,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n")},
@@ -534,8 +554,8 @@ const std::vector<BadInput>& table() {
       {"track_overlay_into_the_pattern_folder", T, track({"--init", kInit, "--overlay", "@/pv"}, "@/pv/%04d.png"),
        "holds the input image pattern frame", "@/out.csv", false, false, false, {"@/pv/0001.png"}},
       {"track_output_through_a_link_in_a_linked_folder", T,
-       track({"--gt", "@/links/real/gt.csv", "--output", "@/links/ld/out.csv"}),
-       "is the ground truth (--gt)", "@/out.csv", false, false, false,
+       {"--input", "@/seq", "--gt", "@/links/real/gt.csv", "--output", "@/links/ld/out.csv", "--quiet"},
+       "is the ground truth (--gt)", "", false, false, false,
        {"@/links/real/gt.csv", "@/links/gt.csv", "@/links/ld", "@/links/real/sub/out.csv"}},
       {"track_output_a_hard_link_of_the_ground_truth", T,
        {"--input", "@/seq", "--gt", "@/hard/gt.csv", "--output", "@/hard/out.csv", "--quiet"},
@@ -567,7 +587,7 @@ const std::vector<BadInput>& table() {
        "is the --input sequence's groundtruth.csv", "@/seq/groundtruth.csv", false, false, false,
        {"@/seq/groundtruth.csv"}},
       {"bench_csv_onto_a_frame", B, {"--convergence", "--input", "@/seq", "--csv", "@/seq/frames/0002.png"},
-       "lies in the --input sequence's frames folder", "@/seq/frames/0002.png", false, false, false,
+       "is the --input sequence's 0002.png", "@/seq/frames/0002.png", false, false, false,
        {"@/seq/frames/0002.png"}},
       {"learn_servo_json_onto_its_scenario", L, {"--scenario", "@/s.json", "--json", "@/s.json"},
        "is the scenario file", "@/s.json", false, false, false, {"@/s.json"}},
@@ -590,6 +610,44 @@ const std::vector<BadInput>& table() {
       {"dataset_texture_a_fifo", D, dataset({"--texture", "@/fifo.png"}), "texture (--texture) @/fifo.png: is a FIFO", "@/ds"},
       {"heldout_texture_a_fifo", H, dataset({"--texture", "@/fifo.png"}), "texture (--texture) @/fifo.png: is a FIFO", "@/ds"},
       {"learn_servo_scenario_a_fifo", L, {"--scenario", "@/fifo.json"}, "scenario file @/fifo.json: is a FIFO", ""},
+      // Values refused up front, naming the field or option.
+      {"track_init_empty", T, track({"--init", ""}), "--init \"\": empty value", "@/out.csv"},
+      {"track_ranges_empty", T, track({"--ranges", ""}), "--ranges \"\": empty value", "@/out.csv"},
+      {"track_ranges_trailing_comma", T, track({"--ranges", "0.2,"}), "--ranges \"0.2,\": an empty number", "@/out.csv"},
+      {"track_ranges_900_levels", T, track({"--ranges", [] {
+                                                std::string r;
+                                                for (int i = 0; i < 900; ++i) r += (i ? "," : "") + std::string("0.1");
+                                                return r;
+                                              }()}),
+       "at most 16 cascade levels, got 900", "@/out.csv"},
+      {"track_camera_focal_huge", T, pose({}, "@/cam_focal_huge.json"), "fx = 1e+308 px is out of range", "@/out.csv"},
+      {"track_camera_focal_denormal", T, pose({}, "@/cam_focal_denormal.json"), "fx = 4.94066e-324 px is out of range",
+       "@/out.csv"},
+      {"track_camera_principal_point_far", T, pose({}, "@/cam_centre_far.json"), "cx = 50000 px lies far outside the image",
+       "@/out.csv"},
+      {"track_camera_duplicate_field", T, pose({}, "@/cam_duplicate.json"), "duplicate field 'fx'", "@/out.csv"},
+      {"track_gt_corner_huge", T, track({"--gt", "@/gt_huge_corner.csv"}), "x3: 1e308 lies beyond 1000000 px", "@/out.csv"},
+      {"track_output_name_too_long", T, {"--input", "@/seq", "--output", "@/" + std::string(240, 'n') + ".csv", "--quiet"},
+       "bytes long; at most 232 fit here", ""},
+      {"track_overlay_video_name_on_a_folder", T, track({"--overlay", "@/notseq.mp4"}),
+       "is a directory, but its extension names a video file", "@/out.csv"},
+      {"track_frame_header_claims_60000_squared", T, track({"--init", kInit}, "@/giant_seq"),
+       "claims 60000x60000 pixels, above the limit of 64 Mpx", "@/out.csv"},
+      {"servo_camera_above_16_mpx", S, servo("@/sc_huge_camera.json"), "20000x20000 is 400 Mpx; a servo view may have at most 16 Mpx",
+       "@/servo"},
+      {"servo_lambda_huge", S, servo("@/sc_lambda_huge.json"), "lambda must be at most 10", "@/servo"},
+      {"servo_target_huge", S, servo("@/sc_target_huge.json"), "target.width_m and target.height_m must lie in", "@/servo"},
+      {"servo_target_far", S, servo("@/sc_far.json"), "desired_cMo.translation_m must lie within 10000 m", "@/servo"},
+      {"servo_duplicate_field", S, servo("@/sc_duplicate.json"), "duplicate field 'camera.fx'", "@/servo"},
+      {"servo_method_trailing_comma", S, {"--scenario", "paper-rot50", "--out", "@/servo", "--method", "jplus-points,"},
+       "empty method name", "@/servo"},
+      {"servo_study_levels_empty", S, servo("paper-rot50", {"--study", "--levels", ""}), "study levels: none given", "@/servo"},
+      {"bench_methods_empty", B, {"--convergence", "--methods", "", "--csv", "@/conv.csv"}, "--methods \"\": an empty method",
+       "@/conv.csv"},
+      {"bench_ranges_above_one", B, {"--convergence", "--ranges", "2,3", "--csv", "@/conv.csv"},
+       "cascade ranges must lie in (0, 1)", "@/conv.csv"},
+      {"learn_servo_json_directory_missing", L, {"--json", "@/nodir/x.json"}, "directory '", "@/nodir"},
+      {"learn_servo_threads_negative", L, {"--threads", "-4"}, "--threads", ""},
       // `ulimit -f`: the write fails with "File too large" (SIGXFSZ is
       // ignored), the temporary file goes, a generator's new folder too.
       limited({"track_save_model_too_large_for_ulimit", T, track({"--points", "144", "--save-model", "@/big.bin"}),
@@ -908,13 +966,71 @@ TEST(AppOutputs, AFullStandardOutputIsAnError) {
     const testing::AppResult r = testing::runApp(run.app, run.args, d, 60, full);
     ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;
     EXPECT_EQ(r.exit_code, 1) << r.err;
-    EXPECT_NE(r.err.find(std::string(run.app) + ": error: cannot write the standard output: No space left on device"),
-              std::string::npos)
+    EXPECT_NE(r.err.find(std::string(run.app) + ": error: cannot write the standard output: "), std::string::npos)
         << r.err;
   }
   struct stat st {};
   ASSERT_EQ(::lstat((d + "/full").c_str(), &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+// Every executable answers --version with its name and version.
+TEST(AppGoodInput, EveryExecutableSaysItsVersion) {
+  const testing::TempDir tmp("apps_version");
+  for (const char* app : {T, S, D, H, P, "invjac-make-textures", B, L, "../bench/invjac-profile", "../bench/invjac-soak",
+                          "../compare/invjac-compare-visp", "../compare/invjac-compare-montage"}) {
+    if (!fs::exists(testing::appPath(app))) continue;  // bench and compare tools are not built everywhere
+    SCOPED_TRACE(app);
+    const testing::AppResult r = testing::runApp(app, {"--version"}, tmp.str(), 60);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.rfind(fs::path(app).filename().string() + " ", 0), 0u) << r.out;
+  }
+}
+
+// Valid files that must be read: what spreadsheet programs write (a UTF-8
+// byte-order mark, CRLF), and a ground truth that matches no tracked frame
+// (no error to report: not 0 px). A held-out sequence regenerated shorter
+// keeps none of the longer one's frames.
+TEST(AppGoodInput, ByteOrderMarksAGroundTruthMatchingNothingAndAShorterRerun) {
+  const testing::TempDir tmp("apps_good_files");
+  const std::string d = tmp.str();
+  makeInputs(d, {"@/seq"});
+  writeFile(d + "/bom.csv", "\xEF\xBB\xBF" + bytesOf(d + "/seq/groundtruth.csv"));
+  writeFile(d + "/init.txt", "\xEF\xBB\xBF" + kInit + "\r\n");
+  writeFile(d + "/late.csv", "frame,x0,y0,x1,y1,x2,y2,x3,y3\n50,213,124,479,127,490,395,214,406\n");
+  const std::vector<std::string> base = {"--input", d + "/seq", "--quiet", "--threads", "1", "--points", "144"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  testing::AppResult r = testing::runApp(T, with({"--output", d + "/a.csv", "--gt", d + "/bom.csv"}), d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("corner error: mean"), std::string::npos) << r.out;
+  r = testing::runApp(T, with({"--output", d + "/b.csv", "--init-file", d + "/init.txt", "--gt", d + "/late.csv", "--json"}),
+                      d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("no frame to compare"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_TRUE(j.at("corner_error_mean_px").is_null());
+  EXPECT_EQ(j.at("gt_frames").get<int>(), 0);
+
+  const std::vector<std::string> heldout = {"--out", d + "/h", "--texture", "text", "--quiet", "--threads", "1",
+                                            "--supersampling", "1"};
+  auto frames = [&](const char* n) {
+    std::vector<std::string> a = heldout;
+    a.insert(a.end(), {"--frames", n});
+    return a;
+  };
+  ASSERT_EQ(testing::runApp(H, frames("4"), d, 60).exit_code, 0);
+  ASSERT_TRUE(fs::exists(d + "/h/frames/0003.png"));
+  r = testing::runApp(H, frames("2"), d, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d + "/h/frames/0001.png"));
+  EXPECT_FALSE(fs::exists(d + "/h/frames/0002.png"));
+  EXPECT_FALSE(fs::exists(d + "/h/frames/0003.png"));
+  const std::string gt = bytesOf(d + "/h/groundtruth.csv");
+  EXPECT_EQ(std::count(gt.begin(), gt.end(), '\n'), 3);  // header and 2 rows
 }
 
 // What must still work once outputs are checked as the kernel

@@ -68,8 +68,9 @@ void writeTextAtomic(const std::string& path, const std::string& content, bool s
 // std::cout) and checks that everything printed reached it, so that
 // `--json > file` on a full disk is an error, not a lost result. Returns
 // `status` when it did; otherwise prints "<app>: error: cannot write the
-// standard output: <errno text>" on stderr and returns 1 (or `status` when
-// that already says failure).
+// standard output: <errno text, or 'a write failed' when an earlier flush
+// lost it>; what it printed is incomplete" on stderr and returns 1 (or
+// `status` when that already says failure).
 int finishStandardOutput(const char* app, int status);
 
 // A folder a run is about to fill: remembers whether it exists now, so that

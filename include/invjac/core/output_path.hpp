@@ -37,7 +37,9 @@ void checkOutputDirectory(const std::string& option, const std::string& path);
 //   frame of an input image pattern;
 // - a folder the run fills holds an input or an input folder;
 // - two outputs are one file, or one lies in a folder another fills;
-// - two outputs are the standard output.
+// - two outputs are the standard output;
+// - a path given is not valid UTF-8 (JSON summaries name paths; this one
+//   is thrown by the call that adds the path).
 // Write-through outputs (devices, FIFOs: writesThrough()) may be shared.
 class OutputPlan {
  public:
@@ -61,7 +63,9 @@ class OutputPlan {
     std::optional<FileId> id;
     bool device_ok = false;
   };
-  static Entry entry(const std::string& label, const std::string& path);
+  // `named`: a path the command line gave (checked to be UTF-8), not one
+  // found in a folder.
+  static Entry entry(const std::string& label, const std::string& path, bool named = true);
   std::vector<Entry> inputs_, folders_, patterns_, outputs_, output_folders_;
 };
 

@@ -26,4 +26,7 @@ void checkServoOutputs(const std::string& dir, const std::vector<std::string>& s
 // method folder that is a symbolic link stays a link (its content goes).
 void clearServoOutputFolder(const std::string& dir);
 
+// One method folder: removed, or emptied when it is a symbolic link.
+void clearServoMethodFolder(const std::string& method_dir);
+
 }  // namespace invjac
