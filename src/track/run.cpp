@@ -22,9 +22,24 @@ std::size_t nextCheckpoint(std::size_t rows, int every) {
 TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corners& init,
                          const std::vector<TrackRow>* gt, const TrackRunOptions& options,
                          std::vector<TrackRow>* rows_out) {
+  // Ground truth in increasing frame order (what readCornerTrack reads) is
+  // searched in place: a map of millions of rows would double its memory.
   std::map<int, const TrackRow*> gt_by_frame;
-  if (gt)
+  const auto by_frame = [](const TrackRow& a, const TrackRow& b) { return a.frame < b.frame; };
+  const bool gt_sorted = gt && std::is_sorted(gt->begin(), gt->end(), by_frame);
+  if (gt && !gt_sorted)
     for (const TrackRow& r : *gt) gt_by_frame[r.frame] = &r;
+  const auto gtRow = [&](int f) -> const TrackRow* {
+    if (!gt) return nullptr;
+    if (!gt_sorted) {
+      const auto g = gt_by_frame.find(f);
+      return g == gt_by_frame.end() ? nullptr : g->second;
+    }
+    TrackRow key;
+    key.frame = f;
+    const auto it = std::lower_bound(gt->begin(), gt->end(), key, by_frame);
+    return it != gt->end() && it->frame == f ? &*it : nullptr;
+  };
 
   TrackSummary s;
   s.method = tracker.method();
@@ -79,8 +94,7 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
         row.reprojection_px = p->reprojection_px;
       }
     }
-    const auto g = gt_by_frame.find(row.frame);
-    const TrackRow* grow = g == gt_by_frame.end() ? nullptr : g->second;
+    const TrackRow* grow = gtRow(row.frame);
     if (grow) {
       s.errors.push_back(cornerError(row.corners, grow->corners));
       // A non-finite error (no estimate) on an ok row is a failure too; a

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -61,6 +62,11 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
   // never its text or a table of strings besides.
   std::vector<TrackRow> rows;
   bool checked = false, has_status = false, has_pose = false;
+  // Reserved once from the first rows' length and the file's size: growing
+  // by doubling would hold 1.5 times the rows at its peak.
+  std::error_code ec;
+  const auto file_bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+  double row_bytes = 0;
   const auto checkHeader = [&](const std::vector<std::string>& header) {
     has_status = header.size() >= 10 && header[9] == "status";
     has_pose = has_status && header.size() == 10 + kPoseColumns.size() &&
@@ -73,6 +79,10 @@ std::vector<TrackRow> readCornerTrack(const std::string& path) {
   const auto header = forEachCsvRow(path, [&](const std::vector<std::string>& h, const std::vector<std::string>& f,
                                               std::size_t row) {
     if (!checked) checkHeader(h);
+    if (row <= 1000) {
+      for (const std::string& field : f) row_bytes += static_cast<double>(field.size()) + 1;
+      if (row == 1000 && !ec) rows.reserve(static_cast<std::size_t>(1.05 * file_bytes / (row_bytes / 1000)));
+    }
     const std::string where = path + " row " + std::to_string(row);
     TrackRow r;
     const long long frame = parseInteger(f[0], where + " frame");
