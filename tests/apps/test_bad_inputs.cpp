@@ -974,19 +974,6 @@ TEST(AppOutputs, AFullStandardOutputIsAnError) {
   EXPECT_TRUE(S_ISCHR(st.st_mode));
 }
 
-// Every executable answers --version with its name and version.
-TEST(AppGoodInput, EveryExecutableSaysItsVersion) {
-  const testing::TempDir tmp("apps_version");
-  for (const char* app : {T, S, D, H, P, "invjac-make-textures", B, L, "../bench/invjac-profile", "../bench/invjac-soak",
-                          "../compare/invjac-compare-visp", "../compare/invjac-compare-montage"}) {
-    if (!fs::exists(testing::appPath(app))) continue;  // bench and compare tools are not built everywhere
-    SCOPED_TRACE(app);
-    const testing::AppResult r = testing::runApp(app, {"--version"}, tmp.str(), 60);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(r.out.rfind(fs::path(app).filename().string() + " ", 0), 0u) << r.out;
-  }
-}
-
 // Valid files that must be read: what spreadsheet programs write (a UTF-8
 // byte-order mark, CRLF), and a ground truth that matches no tracked frame
 // (no error to report: not 0 px). A held-out sequence regenerated shorter

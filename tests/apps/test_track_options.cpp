@@ -49,6 +49,15 @@ testing::AppResult track(const testing::TempDir& tmp, std::vector<std::string> a
 
 TEST(AppOptions, EveryAppHasVersionAndHelpWithDefaults) {
   const testing::TempDir tmp("app_version");
+  // Every executable says its version; the timing and comparison tools are not built everywhere.
+  for (const std::string app : {"invjac-make-heldout", "invjac-make-textures", "../bench/invjac-bench",
+                                "../bench/invjac-learn-servo", "../bench/invjac-profile", "../bench/invjac-soak",
+                                "../compare/invjac-compare-visp", "../compare/invjac-compare-montage"}) {
+    if (!fs::exists(testing::appPath(app))) continue;
+    const auto v = testing::runApp(app, {"--version"}, tmp.str(), 30);
+    EXPECT_EQ(v.exit_code, 0) << app << v.err;
+    EXPECT_EQ(v.out.rfind(fs::path(app).filename().string() + " ", 0), 0u) << v.out;
+  }
   for (const std::string app : {"invjac-track", "invjac-servo", "invjac-paper", "invjac-make-dataset"}) {
     const auto v = testing::runApp(app, {"--version"}, tmp.str(), 30);
     EXPECT_EQ(v.exit_code, 0) << app << v.err;
@@ -96,7 +105,7 @@ TEST(AppOptions, CornersAcceptCommasSemicolonsAndBlanksAndFiles) {
   EXPECT_NE(r.err.find("got 3"), std::string::npos) << r.err;
   r = track(tmp, {"--init-file", tmp / "none.txt"}, "bad.csv");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--init-file " + (tmp / "none.txt") + ": file not found"), std::string::npos) << r.err;
   r = track(tmp, {"--init", join(c, ","), "--init-file", tmp / "line.txt"}, "bad.csv");
   EXPECT_EQ(r.exit_code, 108) << r.err;  // CLI11: options that exclude each other
   EXPECT_FALSE(fs::exists(tmp / "bad.csv"));
