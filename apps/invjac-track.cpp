@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <utility>
 #include <nlohmann/json.hpp>
@@ -538,6 +539,10 @@ int main(int argc, char** argv) {
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
     return interruptExitCode();
+  } catch (const std::bad_alloc&) {
+    // A memory limit (ulimit -v) below what the learning needs (points x samples values).
+    std::fprintf(stderr, "invjac-track: error: out of memory; lower --points or --samples, or raise the memory limit\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "invjac-track: error: %s\n", e.what());
     return 1;

@@ -155,10 +155,16 @@ bool liesIn(const std::string& resolved, const std::string& folder_resolved, con
 
 }  // namespace
 
-OutputPlan::Entry OutputPlan::entry(const std::string& label, const std::string& path, bool named) {
-  if (named && !validUtf8(path)) refuse(label, path, "the path is not valid UTF-8 (the run's JSON files could not name it)");
+OutputPlan::Entry OutputPlan::entry(const std::string& label, const std::string& path) {
+  if (!validUtf8(path)) refuse(label, path, "the path is not valid UTF-8 (the run's JSON files could not name it)");
   Entry e{label, path, resolvedPath(path), fileId(path)};
   return e;
+}
+
+void OutputPlan::addFound(const std::string& label, const std::string& folder_resolved, const std::string& folder,
+                          const std::string& name) {
+  const std::string path = (fs::path(folder) / name).string();
+  inputs_.push_back({label, path, (folder_resolved == "/" ? "" : folder_resolved) + "/" + name, fileId(path)});
 }
 
 void OutputPlan::input(const std::string& what, const std::string& path, bool device_ok) {
@@ -175,9 +181,13 @@ void OutputPlan::inputTree(const std::string& what, const std::string& dir) {
   std::error_code ec;
   if (dir.empty() || !fs::is_directory(dir, ec)) return;
   // Links to folders are not entered (no loops); links to files are inputs.
+  const std::string root = resolvedPath(dir);
   for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-    if (!it->is_directory(ec)) inputs_.push_back(entry(what + " " + it->path().filename().string(), it->path().string(), false));
+    if (!it->is_directory(ec)) {
+      const std::string name = it->path().filename().string(), rel = it->path().lexically_relative(dir).string();
+      addFound(what + " " + name, root, dir, rel);
+    }
 }
 
 void OutputPlan::inputPattern(const std::string& what, const std::string& pattern) {
@@ -190,7 +200,7 @@ void OutputPlan::inputPattern(const std::string& what, const std::string& patter
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec))
     if (matchesImagePattern(name, e.path().filename().string()))
-      inputs_.push_back(entry(what + " frame", e.path().string(), false));
+      addFound(what + " frame", patterns_.back().resolved, dir, e.path().filename().string());
 }
 
 void OutputPlan::output(const std::string& option, const std::string& path) {

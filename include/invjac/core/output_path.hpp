@@ -63,9 +63,12 @@ class OutputPlan {
     std::optional<FileId> id;
     bool device_ok = false;
   };
-  // `named`: a path the command line gave (checked to be UTF-8), not one
-  // found in a folder.
-  static Entry entry(const std::string& label, const std::string& path, bool named = true);
+  // A path the command line gave (checked to be UTF-8).
+  static Entry entry(const std::string& label, const std::string& path);
+  // A file found in a folder already resolved (thousands of frames: one
+  // stat each, not one per path component).
+  void addFound(const std::string& label, const std::string& folder_resolved, const std::string& folder,
+                const std::string& name);
   std::vector<Entry> inputs_, folders_, patterns_, outputs_, output_folders_;
 };
 
