@@ -8,7 +8,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "core/statistics.hpp"
+#include "sampling.hpp"
+
+#include "invjac/core/statistics.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"
 

@@ -6,6 +6,8 @@
 #include <opencv2/video/tracking.hpp>
 #include <stdexcept>
 
+#include "sampling.hpp"
+
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/track/features.hpp"
 #include "invjac/track/learning.hpp"
@@ -91,8 +93,7 @@ TrackStep TemplateBaseline::track(const cv::Mat& frame) {
     }
     step.loss = lossTest(options_.loss, corners(H), m, &step.reason);
   }
-  step.ok = step.loss == LossReason::None;
-  if (step.ok) H_ = H;
+  if (step.ok()) H_ = H;
   step.corners = corners(H_);
   return step;
 }
@@ -104,7 +105,7 @@ void LucasKanadeTracker::prepare() {
   if (inside_.area() < width_ * height_)
     throw std::invalid_argument(
         "lk-ceres: the template crosses the image border and this baseline needs all of it inside the first frame "
-        "(use --method invjac or ecc)");
+        "(use the hyperplane tracker or ecc)");
   PhotometricOptions o;
   o.pyramid_levels = options_.pyramid_levels;
   o.max_iterations = options_.max_iterations;

@@ -43,10 +43,10 @@ def test_bad_frames(tracker, scene, frame, message):
 def test_frame_of_another_size(scene):
     frames, corners = scene
     t = invjac.Tracker(frames[0], corners, points=200)
-    # The learned positions are the first frame's pixels: another size is a mistake, not a lost frame.
-    with pytest.raises(ValueError, match="10x10, but the tracker was initialized on 640x480 frames"):
+    # Refused as invjac-track refuses it, not reported lost; the tracker is untouched.
+    with pytest.raises(ValueError, match="the frame is 10x10, the first frame is 640x480"):
         t.track(np.zeros((10, 10), np.uint8))
-    assert t.track(frames[1]).ok  # and the tracker goes on
+    assert t.track(frames[1]).ok
 
 
 def test_non_contiguous_views_work(scene):
