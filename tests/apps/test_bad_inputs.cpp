@@ -203,6 +203,10 @@ const std::map<std::string, Builder>& builders() {
       {"fifo.png", fifo},
       {"fifo.mp4", fifo},
       {"fifo.out", fifo},
+      {"devlink.mp4", [](const fs::path& p) {
+         ASSERT_EQ(::mknod((p.string() + ".node").c_str(), S_IFCHR | 0666, makedev(1, 7)), 0) << "mknod";
+         fs::create_symlink(p.filename().string() + ".node", p);
+       }},
       // Values that must be refused, naming the field.
       {"sc_huge_camera.json", text(R"({"camera": {"width": 20000, "height": 20000}})")},
       {"sc_lambda_huge.json", text(R"({"lambda": 1e308})")},
@@ -604,6 +608,12 @@ const std::vector<BadInput>& table() {
       {"track_input_a_fifo", T, track({"--init", kInit}, "@/fifo.mp4"), "input video @/fifo.mp4: is a FIFO", "@/out.csv"},
       {"track_camera_a_fifo", T, pose({}, "@/fifo.json"), "camera file (--camera) @/fifo.json: is a FIFO", "@/out.csv"},
       {"track_overlay_a_fifo", T, track({"--overlay", "@/fifo.mp4"}), "a video is written to a regular file", "@/out.csv"},
+      {"track_model_a_folder", T, track({"--model", "@/notseq"}), "model (--model) @/notseq: is a directory, not a regular file",
+       "@/out.csv"},
+      {"track_overlay_through_a_link_to_a_device", T, track({"--overlay", "@/devlink.mp4"}),
+       "is a character device; a video is written to a regular file", "@/out.csv", false, false, false, {"@/devlink.mp4"}},
+      {"dataset_out_not_utf8", D, {"--out", "@/ds\xff", "--quiet", "--frames", "3"}, "the path is not valid UTF-8",
+       "@/ds\xff"},
       {"track_output_a_fifo_nobody_reads", T,
        {"--input", "@/seq", "--output", "@/fifo.out", "--quiet", "--threads", "1", "--points", "144"},
        "no process opened the FIFO for reading", "@/fifo.out"},
