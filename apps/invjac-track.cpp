@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <utility>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "cli_checks.hpp"
 #include "track_gui.hpp"
 
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/core/field_names.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/output_path.hpp"
@@ -63,6 +65,8 @@ const FieldNames kFlags = {
 };
 
 std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
+  if (text.empty() || text.front() == ',' || text.back() == ',')
+    throw std::invalid_argument(what + " \"" + text + "\": an empty number");
   std::vector<double> v;
   std::stringstream ss(text);
   std::string item;
@@ -238,33 +242,21 @@ void completeRequest(Args& a, const CLI::App& app) {
 void checkArgs(const Args& a, const CLI::App& app) {
   if (a.select) gui::requireDisplay("--select");
   if (a.show) gui::requireDisplay("--show");
-  checkOutputFile("--output", a.output);
-  if (app.count("--overlay")) OverlayWriter::checkTarget("--overlay", a.overlay);
-  if (app.count("--save-model")) checkOutputFile("--save-model", a.save_model);
   OutputPlan plan;
-  const std::string folder = FrameSource::isSequenceFolder(a.input) ? a.input : "";
-  if (!folder.empty()) {
-    plan.inputFolder("input sequence's frames folder", (fs::path(folder) / "frames").string());
-    for (const char* f : {"groundtruth.csv", "camera.json", "target.json", "texture.png", "poses.csv", "meta.json"})
-      plan.input(std::string("input sequence's ") + f, (fs::path(folder) / f).string());
-  } else if (a.input.find('%') != std::string::npos) {
-    // Overlay frames are NNNN.png: never in the folder of the input images.
-    if (!a.overlay.empty() && !OverlayWriter::isVideoPath(a.overlay) &&
-        resolvedPath(a.overlay) == resolvedPath(fs::path(a.input).parent_path().empty() ? "." : fs::path(a.input).parent_path().string()))
-      throw std::invalid_argument("--overlay " + a.overlay + ": is the folder of the input images " + a.input +
-                                  "; an output never replaces an input");
-  } else {
-    plan.input("input video", a.input);
-  }
+  FrameSource::addInputs(plan, "input", a.input);
   const TrackRequest& r = a.request;
   plan.input("ground truth (--gt)", r.ground_truth_path);
   plan.input("corner file (--init-file)", r.corner_file);
   plan.input("camera file (--camera)", r.camera_path);
   plan.input("model (--model)", r.model_path);
   plan.output("--output", a.output);
-  plan.output("--overlay", a.overlay);
+  if (OverlayWriter::isVideoPath(a.overlay)) plan.output("--overlay", a.overlay);
+  else plan.outputFolder("--overlay", a.overlay);
   plan.output("--save-model", a.save_model);
   plan.check();
+  checkOutputFile("--output", a.output);
+  if (app.count("--overlay")) OverlayWriter::checkTarget("--overlay", a.overlay);
+  if (app.count("--save-model")) checkOutputFile("--save-model", a.save_model);
 }
 
 // The first frame, for --select (a second reader: the tracking loop reads the source from its start).
@@ -297,7 +289,9 @@ void printSummary(std::FILE* out, const TrackSummary& s, const std::string& outp
   if (s.unreadable_frames > 0) std::fprintf(out, ", %d unreadable", s.unreadable_frames);
   std::fprintf(out, "\nlearning %.1f ms; tracking %.4f ms/frame mean, %.4f median\n", s.learn_ms, s.ms_per_frame_mean,
               s.ms_per_frame_median);
-  if (s.has_gt)
+  if (s.has_gt && s.gt_frames == 0)
+    std::fprintf(out, "corner error: no frame to compare (no ground-truth row matches a tracked frame)\n");
+  else if (s.has_gt)
     std::fprintf(out,
                  "corner error: mean %.3f px, median %.3f px, max %.3f px; %.1f %% of %d frames under 5 px; %d "
                  "reported ok while over 5 px off\n",
@@ -411,6 +405,9 @@ int run(int argc, char** argv) {
   addMethodOptions(app, a);
   CLI11_PARSE(app, argc, argv);
   if (a.quiet) Progress::setEnabled(false);
+  // Given but empty: a mistake, not "use the default".
+  for (const char* o : {"--init", "--init-file", "--gt", "--camera", "--target-size", "--model", "--ranges"})
+    if (app.count(o) && app[o]->as<std::string>().empty()) throw std::invalid_argument(std::string(o) + " \"\": empty value");
   completeRequest(a, app);
   checkArgs(a, app);
 
@@ -436,10 +433,14 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   installInterruptHandler();
   try {
-    return run(argc, argv);
+    return finishStandardOutput("invjac-track", run(argc, argv));
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "invjac-track: %s before the first frame was tracked; nothing written\n", e.what());
     return interruptExitCode();
+  } catch (const std::bad_alloc&) {
+    // A memory limit (ulimit -v) below what the learning needs (points x samples values).
+    std::fprintf(stderr, "invjac-track: error: out of memory; lower --points or --samples, or raise the memory limit\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "invjac-track: error: %s\n", renameFields(e.what(), kFlags).c_str());
     return 1;

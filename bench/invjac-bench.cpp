@@ -344,28 +344,52 @@ int run(int argc, char** argv) {
       ->check(invjac::cli::positiveFinite());
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.set_version_flag("--version", std::string("invjac-bench ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
+  invjac::ignoreFileSizeSignal();
   const bool bench = !pots.empty() || !mtfs.empty();
   if (bench && (conv || !inputs.empty() || !reals.empty()))
     throw std::invalid_argument("--pot/--mtf make a run of their own: without --convergence, --input or --real");
-  if (conv) invjac::checkOutputFile("--csv", csv);  // before hours of trials
   if (bench && app.count("--methods") == 0) {
     methods_text.clear();
     for (const std::string& m : availableMethods()) methods_text += (methods_text.empty() ? "" : ",") + m;
   }
+  // The benchmarks' annotations are read (cheap) so that every input and
+  // output is checked before hours of trials.
+  std::vector<BenchmarkSequence> sequences;
+  for (const std::string& p : pots) sequences.push_back(readPotSequence(p));
+  for (const std::string& m : mtfs) sequences.push_back(readMtfSequence(m));
+  OutputPlan plan;
+  for (const std::string& dir : inputs) FrameSource::addInputs(plan, "--input", dir);
+  for (const std::string& r : reals) FrameSource::addInputs(plan, "--real", r);
+  for (const BenchmarkSequence& seq : sequences) {
+    plan.inputFolder(seq.name + "'s frames folder", seq.frames_folder);
+    for (const std::string& f : seq.annotation_files) plan.input(seq.name + "'s annotation", f);
+  }
+  if (conv || app.count("--csv")) {
+    invjac::checkOutputFile("--csv", csv);
+    plan.output("--csv", csv);
+  }
+  if (bench) {
+    invjac::checkOutputFile("--plot", plot, {".png"});
+    plan.output("--plot", plot);
+  }
+  plan.check();
   std::vector<std::string> methods;
   std::stringstream ss(methods_text);
   const std::vector<std::string> available = availableMethods();
   for (std::string m; std::getline(ss, m, ',');) {
     if (std::find(available.begin(), available.end(), m) == available.end())
-      throw std::invalid_argument("unknown method " + m + " (this build has " + known + ")");
+      throw std::invalid_argument("--methods: unknown method '" + m + "' (this build has " + known + ")");
     methods.push_back(m);
   }
+  if (methods.empty() || methods_text.back() == ',') throw std::invalid_argument("--methods \"" + methods_text + "\": an empty method");
   LearnConfig learn;
   learn.seed = learn_seed;
   learn.progress = !quiet;
   if (!ranges.empty()) learn.ranges = ranges;
+  learn.validate();  // --ranges 2,3: refused now, not after the speed runs
   std::vector<SpeedInput> speed_inputs;
   if (!conv && !bench) {
     if (inputs.empty() && reals.empty()) inputs.push_back("datasets/slow");
@@ -384,26 +408,11 @@ int run(int argc, char** argv) {
       speed_inputs.push_back(in);
     }
   }
-  std::vector<BenchmarkSequence> sequences;
-  if (bench) {
-    // The annotations are read (cheap) so that the plot is checked against
-    // every input before any tracking.
-    for (const std::string& p : pots) sequences.push_back(readPotSequence(p));
-    for (const std::string& m : mtfs) sequences.push_back(readMtfSequence(m));
-    OutputPlan outputs;
-    for (const BenchmarkSequence& seq : sequences) {
-      outputs.inputFolder(seq.name + "'s frames folder", seq.frames_folder);
-      for (const std::string& f : seq.annotation_files) outputs.input(seq.name + "'s annotation", f);
-    }
-    invjac::checkOutputFile("--plot", plot, {".png"});
-    outputs.output("--plot", plot);
-    outputs.check();
-  }
   const std::string result = bench  ? benchmark(sequences, methods, learn, max_frames, plot, quiet).dump(2)
                              : conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet).dump(2)
                                     : speed(speed_inputs, methods, learn, max_frames, quiet).dump(2);
   if (json) std::printf("%s\n", result.c_str());
-  return 0;
+  return finishStandardOutput("invjac-bench", 0);
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 #include "invjac/track/corner_file.hpp"
 
 #include <cctype>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "invjac/core/atomic_file.hpp"
 #include "invjac/track/homography.hpp"
 #include "invjac/track/sequence_defaults.hpp"
 #include "invjac/track/track_file.hpp"
@@ -25,8 +25,14 @@ std::string joined(const std::vector<std::string>& fields) {
 Corners parseCorners(const std::string& text) { return parseQuad(joined(textFields(text))); }
 
 Corners readCornerFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(what + " " + path + ": cannot open the file");
+  std::string content;
+  try {
+    content = readText(path);  // never blocks (a FIFO is refused)
+  } catch (const std::exception& e) {
+    throw std::runtime_error(what + " " + path + ": " + e.what());
+  }
+  if (content.rfind("\xEF\xBB\xBF", 0) == 0) content.erase(0, 3);  // the byte-order mark spreadsheet programs write
+  std::istringstream in(content);
   std::string line;
   while (std::getline(in, line) && textFields(line).empty()) {
   }
