@@ -14,6 +14,7 @@
 #include "invjac/core/angles.hpp"
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
+#include "invjac/core/output_path.hpp"
 #include "invjac/core/progress.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/io/plot.hpp"
@@ -26,6 +27,7 @@
 #include "invjac/servo/result_io.hpp"
 #include "invjac/servo/study.hpp"
 #include "invjac/servo/study_io.hpp"
+#include "invjac/servo/study_merge.hpp"
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/symmetry.hpp"
 
@@ -98,13 +100,13 @@ json rollSymmetry(const Scenario& sc, const std::vector<std::string>& methods) {
 }
 
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
-                const std::string& cache, bool video, bool json_out) {
+                const std::string& cache, int threads, bool video, bool json_out) {
   clearServoOutputFolder(out);  // the summary must match the method folders
   createDirectories(out, "output directory");
-  const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
+  const ServoContext ctx = sc.context(cache, threads, Progress::enabled());
   json summary = {{"scenario", sc.name}, {"methods", json::object()}, {"roll_symmetry_deg", rollSymmetry(sc, methods)}};
-  std::printf("%-16s %9s %6s %12s %12s %7s %10s %10s %11s\n", "method", "converged", "iters", "final_t_m",
-              "final_r_deg", "left", "learn_ms", "ms/iter", "control_us");
+  std::printf("%-16s %9s %-14s %6s %11s %11s %17s %10s %10s %11s\n", "method", "converged", "stop_reason", "iters",
+              "final_t_mm", "final_r_deg", "points_left_image", "learn_ms", "ms/iter", "control_us");
   std::size_t done = 0;
   for (const std::string& m : methods) {
     if (interrupted()) break;
@@ -119,8 +121,7 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
     } catch (const Interrupted&) {
       break;
     }
-    ServoOptions so;
-    so.max_iterations = sc.max_iterations;
+    ServoOptions so = sc.servoOptions();
     so.keep_views = video;
     const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     const std::string dir = out + "/" + m;
@@ -129,9 +130,10 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
     writeFigures(dir, r, sc);
     if (video) writeViews(dir, r);
     summary["methods"][m] = toJson(r);
-    std::printf("%-16s %9s %6d %12.4g %12.4g %7s %10.1f %10.4f %11.2f\n", m.c_str(), r.converged() ? "yes" : "no",
-                r.iterations, r.final_translation_error_m, r.final_rotation_error_deg,
-                r.points_left_image ? "yes" : "no", r.learn_ms, r.ms_per_iteration, 1000.0 * r.control_ms);
+    std::printf("%-16s %9s %-14s %6d %11.4g %11.4g %17s %10.1f %10.4f %11.2f\n", m.c_str(),
+                r.converged() ? "yes" : "no", toString(r.stop_reason).c_str(), r.iterations,
+                1000.0 * r.final_translation_error_m, r.final_rotation_error_deg, r.points_left_image ? "yes" : "no",
+                r.learn_ms, r.ms_per_iteration, 1000.0 * r.control_ms);
     std::fflush(stdout);
   }
   // Interrupted: the summary lists the methods run so far (the last one with
@@ -147,11 +149,11 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
 }
 
 // One success-rate plot per level kind, rate against rotation.
-void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::string& out) {
+void saveSuccessPlots(const std::string& name, const StudyResult& res, const std::string& out) {
   for (const auto kind : {StudyLevel::Kind::Tilt, StudyLevel::Kind::Roll}) {
     LinePlot p;
     const bool tilt = kind == StudyLevel::Kind::Tilt;
-    p.title = sc.name + (tilt ? ": random-axis rotations (with translation)" : ": rotations about the optical axis");
+    p.title = name + (tilt ? ": random-axis rotations (with translation)" : ": rotations about the optical axis");
     p.x_label = "initial rotation (deg)";
     p.y_label = "success rate (%)";
     p.y_min = 0, p.y_max = 100;
@@ -166,29 +168,10 @@ void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::str
   }
 }
 
-int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
-                    const std::string& cache, int trials, const std::string& levels, bool relative, int max_iterations,
-                    bool json_out) {
-  StudyOptions so;
-  if (relative) so.levels = defaultRelativeStudyLevels();
-  if (!levels.empty()) so.levels = parseStudyLevels(levels);  // before creating anything
-  createDirectories(out, "output directory");
-  const json symmetry = rollSymmetry(sc, methods);
-  const ServoContext ctx = sc.context(cache, 0, Progress::enabled());
-  std::vector<std::unique_ptr<ServoLaw>> owned;
-  std::vector<const ServoLaw*> laws;
-  for (std::size_t k = 0; k < methods.size(); ++k) {
-    if (Progress::enabled())
-      std::fprintf(stderr, "invjac-servo: preparing method %zu/%zu: %s\n", k + 1, methods.size(), methods[k].c_str());
-    owned.push_back(makeLaw(methods[k], ctx)), laws.push_back(owned.back().get());
-  }
-  so.trials = trials;
-  so.servo.max_iterations = max_iterations;
-  so.servo.max_translation_error_m = 3.0;
-  so.progress = Progress::enabled();
-  const StudyResult res = runStudy(sc, laws, so);
-
-  json j = studyToJson(res, sc.name, trials);
+// The rates table on stdout and the study's files in `out`.
+int writeStudy(const StudyResult& res, const std::string& name, const json& symmetry, const std::string& out,
+               bool json_out) {
+  json j = studyToJson(res, name, res.trials_per_level);
   j["roll_symmetry_deg"] = symmetry;
   std::printf("%-22s", "level");
   for (const auto& m : res.methods) std::printf(" %16s", m.c_str());
@@ -198,14 +181,68 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
     for (std::size_t m = 0; m < res.methods.size(); ++m) std::printf(" %15.0f%%", 100.0 * res.cells[l][m].rate());
     std::printf("\n");
   }
-  std::printf("study: %zu levels x %d trials x %zu methods in %.1f s (Z* = %.3g m)\n", res.levels.size(), trials,
-              res.methods.size(), res.seconds, res.depth_m);
+  std::printf("study%s: %zu levels x %d trials x %zu methods (%zu runs) in %.1f s (Z* = %.3g m, converged: < %.3g mm "
+              "and < %.3g deg)\n",
+              res.shard.whole() ? "" : (" shard " + std::to_string(res.shard.index + 1) + "/" + std::to_string(res.shard.count)).c_str(),
+              res.levels.size(), res.trials_per_level, res.methods.size(), res.trials.size(), res.seconds, res.depth_m,
+              1000.0 * res.servo.converged_translation_m, res.servo.converged_rotation_deg);
+  createDirectories(out, "output directory");
   writeStudyTrialsCsv(out + "/study.csv", res);
   writeStudyRatesCsv(out + "/study_rates.csv", res);
-  saveSuccessPlots(sc, res, out);
+  saveSuccessPlots(name, res, out);
   writeTextAtomic(out + "/study.json", j.dump(2) + "\n");
   if (json_out) std::cout << j.dump(2) << std::endl;
   return 0;
+}
+
+struct StudyCommand {
+  int trials = 100;
+  std::string levels;
+  bool metres = false;  // the default levels in metres instead of shares of Z*
+  int max_iterations = 1000;
+  int threads = 0;
+  StudyShard shard;
+};
+
+int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
+                    const std::string& cache, const StudyCommand& cmd, bool json_out) {
+  StudyOptions so;
+  so.levels = cmd.metres ? defaultStudyLevels() : defaultRelativeStudyLevels();
+  if (!cmd.levels.empty()) so.levels = parseStudyLevels(cmd.levels);  // before creating anything
+  createDirectories(out, "output directory");
+  const json symmetry = rollSymmetry(sc, methods);
+  const ServoContext ctx = sc.context(cache, cmd.threads, Progress::enabled());
+  std::vector<std::unique_ptr<ServoLaw>> owned;
+  std::vector<const ServoLaw*> laws;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    if (Progress::enabled())
+      std::fprintf(stderr, "invjac-servo: preparing method %zu/%zu: %s\n", k + 1, methods.size(), methods[k].c_str());
+    owned.push_back(makeLaw(methods[k], ctx)), laws.push_back(owned.back().get());
+  }
+  so.trials = cmd.trials;
+  so.servo = sc.servoOptions();
+  so.servo.max_iterations = cmd.max_iterations;
+  so.shard = cmd.shard;
+  so.threads = cmd.threads;
+  so.progress = Progress::enabled();
+  return writeStudy(runStudy(sc, laws, so), sc.name, symmetry, out, json_out);
+}
+
+// --merge-study DIR...: the shards' study folders as one study in `out`.
+int runMergeCommand(const std::vector<std::string>& dirs, const std::string& out, bool json_out) {
+  std::vector<StudyResult> shards;
+  std::string name;
+  json symmetry;
+  for (const std::string& d : dirs) {
+    if (resolvedPath(d) == resolvedPath(out))
+      throw std::invalid_argument("--out " + out + " is one of the shards to merge; give another folder");
+    std::string n;
+    json sym;
+    shards.push_back(readStudyFolder(d, &n, &sym));
+    if (shards.size() == 1) name = n, symmetry = sym;
+    else if (n != name) throw std::invalid_argument("--merge-study: " + d + " is a study of '" + n + "', not '" + name + "'");
+  }
+  return writeStudy(mergeStudyShards(shards), name, symmetry, out, json_out);
 }
 
 }  // namespace
@@ -214,9 +251,11 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
-  std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
+  std::string scenario = "paper-rot50", methods = "all", out, cache, shard;
+  std::vector<std::string> merge;
   bool json_out = false, video = false, study = false, no_cache = false, quiet = false, relative = false;
-  int trials = 100, study_iterations = 1000;
+  StudyCommand cmd;
+  double converge_mm = 0, converge_deg = 0;
   app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("invjac-servo ") + INVJAC_VERSION);
   app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json")
@@ -232,22 +271,53 @@ int main(int argc, char** argv) {
       ->type_name("DIR");
   app.add_flag("--no-cache", no_cache, "always learn, never read or write the cache");
   app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
-  app.add_option("--trials", trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
-  app.add_option("--levels", levels,
+  app.add_option("--trials", cmd.trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
+  app.add_option("--levels", cmd.levels,
                  "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ (times the desired depth)[,...], "
-                 "DEG in [0, 180], METRES >= 0 (default: 10 levels)")
+                 "DEG in [0, 180], METRES >= 0 (default: 10 levels, translations in shares of the desired depth)")
       ->type_name("LEVELS");
-  app.add_flag("--translation-rel", relative,
-               "study: default levels with translations relative to the desired depth (equal to the default at 3 m)");
-  app.add_option("--study-iterations", study_iterations, "study: iterations per trial")
+  auto* rel = app.add_flag("--translation-rel", relative,
+                           "study: the default levels' translations in shares of the desired depth (the default)");
+  app.add_flag("--translation-m", cmd.metres,
+               "study: the default levels' translations in metres (the paper's, made for a target at 3 m)")
+      ->excludes(rel);
+  app.add_option("--study-iterations", cmd.max_iterations, "study: iterations per trial")
       ->check(CLI::Range(1, 100000))
       ->type_name("N");
+  app.add_option("--threads", cmd.threads, "study and learning: worker threads (0: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024))
+      ->type_name("N");
+  app.add_option("--shard", shard,
+                 "study: run part K of N (trials whose number is K-1 modulo N), for a job array; "
+                 "merge the N folders with --merge-study")
+      ->type_name("K/N");
+  app.add_option("--merge-study", merge, "merge the study folders of the N shards of one study into --out")
+      ->type_name("DIR...")
+      ->expected(1, -1);
+  app.add_option("--converge-mm", converge_mm,
+                 "converged below this translation error in mm (default: the scenario's, 1 mm)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("MM");
+  app.add_option("--converge-deg", converge_deg,
+                 "converged below this rotation error in degrees (default: the scenario's, 0.1°)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("DEG");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   try {
     checkServoOutputFolder(out);  // before learning anything
-    const Scenario sc = loadScenario(scenario);
+    if (!merge.empty()) {
+      if (study) throw std::invalid_argument("--merge-study merges finished studies; it does not run one (drop --study)");
+      return runMergeCommand(merge, out, json_out);
+    }
+    if (!shard.empty()) {
+      if (!study) throw std::invalid_argument("--shard is an option of --study");
+      cmd.shard = parseStudyShard(shard);
+    }
+    Scenario sc = loadScenario(scenario);
+    if (converge_mm > 0) sc.converged_translation_m = 1e-3 * converge_mm;
+    if (converge_deg > 0) sc.converged_rotation_deg = converge_deg;
     const std::vector<std::string> list = parseMethodList(methods);
     if (no_cache) {
       cache.clear();
@@ -256,8 +326,8 @@ int main(int argc, char** argv) {
       if (cache.empty())
         std::cerr << "invjac-servo: warning: neither XDG_CACHE_HOME nor HOME is set; no cache, every J⊕ is learned\n";
     }
-    if (study) return runStudyCommand(sc, list, out, cache, trials, levels, relative, study_iterations, json_out);
-    return runScenario(sc, list, out, cache, video, json_out);
+    if (study) return runStudyCommand(sc, list, out, cache, cmd, json_out);
+    return runScenario(sc, list, out, cache, cmd.threads, video, json_out);
   } catch (const Interrupted& e) {
     std::cerr << "invjac-servo: " << e.what() << "\n";
     return interruptExitCode();

@@ -41,8 +41,13 @@ void Progress::print(std::size_t done, bool final) {
     std::fprintf(stderr, "\r%s: %zu %.1fs%s", label_.c_str(), done, secs, final ? "\n" : "");
   } else {
     const double pct = 100.0 * static_cast<double>(done) / static_cast<double>(total_);
-    std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s", label_.c_str(), pct, done, total_, secs,
-                 final ? "\n" : "");
+    // A time estimate from the rate so far, once some work is done.
+    char left[48] = "";
+    if (!final && done > 0 && done < total_)
+      std::snprintf(left, sizeof left, ", about %.0fs left   ",
+                    secs * static_cast<double>(total_ - done) / static_cast<double>(done));
+    std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s%s", label_.c_str(), pct, done, total_, secs, left,
+                 final ? "             \n" : "");
   }
   std::fflush(stderr);
 }

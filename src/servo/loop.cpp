@@ -1,6 +1,7 @@
 #include "invjac/servo/loop.hpp"
 
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <optional>
 
@@ -8,6 +9,8 @@
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/scene/view.hpp"
+#include "invjac/servo/image_coverage.hpp"
+#include "invjac/servo/interaction.hpp"
 
 namespace invjac {
 
@@ -17,11 +20,37 @@ std::string toString(StopReason reason) {
     case StopReason::MaxIterations: return "max_iterations";
     case StopReason::BehindCamera: return "behind_camera";
     case StopReason::Diverged: return "diverged";
+    case StopReason::TargetLost: return "target_lost";
     case StopReason::Stalled: return "stalled";
     case StopReason::Interrupted: return "interrupted";
   }
   return "unknown";
 }
+
+namespace {
+
+// What the loop remembers of an iteration to tell a lost target: the
+// features and the feature error of the last lost_iterations iterations.
+struct FeatureHistory {
+  std::deque<std::pair<Eigen::VectorXd, double>> window;
+  // The features changed by less than `change` times the feature error over
+  // the whole window and that error did not fall.
+  bool frozen(int length, double change) const {
+    if (static_cast<int>(window.size()) <= length || window.back().first.size() == 0) return false;
+    const auto& [x0, e0] = window.front();
+    const auto& [x1, e1] = window.back();
+    if (x0.size() != x1.size() || !(e1 > 0)) return false;
+    const double rms_change = (x1 - x0).norm() / std::sqrt(static_cast<double>(x1.size()));
+    return rms_change < change * e1 && e1 >= e0;
+  }
+  void push(Eigen::VectorXd x, double error, int length) {
+    window.emplace_back(std::move(x), error);
+    while (static_cast<int>(window.size()) > length + 1) window.pop_front();
+  }
+};
+
+}  // namespace
+
 ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTarget& target, const Pose& desired_cMo,
                      const Pose& initial_cMo, const ServoOptions& options) {
   ServoResult r;
@@ -33,8 +62,13 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
   std::unique_ptr<ViewRenderer> full_renderer;
   if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target, servoRenderOptions());
   const double rot_tol = options.converged_rotation_deg * kDegree;
+  const double depth = planeDepth(desired_cMo, 0, 0);
+  const double goal_coverage = imageCoverage(camera, projectCorners(camera, target, desired_cMo));
+  const double diverged_at = std::min(options.max_translation_error_m,
+                                      poseError(desired_cMo, initial_cMo).translation_m + options.divergence_depths * depth);
   Pose cMo = initial_cMo;
-  int still = 0;
+  int still = 0, out_of_view = 0;
+  FeatureHistory history;
   for (int it = 0;; ++it) {
     ServoStep step;
     step.iteration = it;
@@ -55,11 +89,15 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
     r.final_translation_error_m = err.translation_m;
     r.final_rotation_error_deg = err.rotation_rad / kDegree;
     const bool done = err.translation_m < options.converged_translation_m && err.rotation_rad < rot_tol;
+    if (!behind) out_of_view = imageCoverage(camera, obs.corners_px) < options.lost_coverage * goal_coverage ? out_of_view + 1 : 0;
     std::optional<StopReason> stop;
     if (behind) stop = StopReason::BehindCamera;
-    else if (!std::isfinite(err.translation_m) || err.translation_m > options.max_translation_error_m)
+    else if (!std::isfinite(err.translation_m) || err.translation_m > diverged_at)
       stop = StopReason::Diverged;
     else if (done && options.stop_when_converged) stop = StopReason::Converged;
+    else if (out_of_view >= options.lost_iterations ||
+             (still == 0 && history.frozen(options.lost_iterations, options.freeze_change)))
+      stop = StopReason::TargetLost;
     else if (still >= options.stall_iterations) stop = StopReason::Stalled;
     else if (it >= options.max_iterations) stop = done ? StopReason::Converged : StopReason::MaxIterations;
     else if (interrupted()) stop = StopReason::Interrupted;
@@ -86,6 +124,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
       break;
     }
     still = xi.norm() < options.stall_twist ? still + 1 : 0;
+    history.push(x, step.feature_error, options.lost_iterations);
     cMo = applyTwist(cMo, xi);
     r.iterations = it + 1;
   }

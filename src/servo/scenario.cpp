@@ -70,6 +70,8 @@ void Scenario::validate() const {
   checkPositive(lambda, "lambda");
   if (max_iterations < 1 || max_iterations > 1000000)
     throw std::invalid_argument("scenario: max_iterations must be in [1, 1000000]");
+  checkPositive(converged_translation_m, "convergence.translation_mm");
+  checkPositive(converged_rotation_deg, "convergence.rotation_deg");
   validateLearning(points, intensity);
   checkPose(desired_cMo, "desired_cMo");
   checkPose(initial_displacement, "initial_displacement");
@@ -95,6 +97,14 @@ ServoContext Scenario::context(const std::string& cache_dir, int threads, bool p
   c.threads = threads;
   c.progress = progress;
   return c;
+}
+
+ServoOptions Scenario::servoOptions() const {
+  ServoOptions o;
+  o.max_iterations = max_iterations;
+  o.converged_translation_m = converged_translation_m;
+  o.converged_rotation_deg = converged_rotation_deg;
+  return o;
 }
 
 const std::vector<std::string>& paperScenarioNames() {

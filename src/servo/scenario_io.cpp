@@ -97,7 +97,8 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
   const json j = io::parseJson(text, "scenario '" + name + "'");
   Scenario s;
   s.name = name;
-  checkKeys(j, "", {"camera", "target", "desired_cMo", "initial_displacement", "lambda", "max_iterations", "learning"});
+  checkKeys(j, "", {"camera", "target", "desired_cMo", "initial_displacement", "lambda", "max_iterations", "convergence",
+                   "learning"});
   if (j.contains("camera")) {
     // Same fields as camera.json (docs/design.md, "Sequence folders"), all optional here.
     const json& c = j["camera"];
@@ -138,6 +139,12 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
     s.initial_displacement = pose(j["initial_displacement"], "initial_displacement", Pose());
   if (j.contains("lambda")) s.lambda = number(j["lambda"], "lambda");
   if (j.contains("max_iterations")) s.max_iterations = integer(j["max_iterations"], "max_iterations");
+  if (j.contains("convergence")) {
+    const json& c = j["convergence"];
+    checkKeys(c, "convergence", {"translation_mm", "rotation_deg"});
+    if (c.contains("translation_mm")) s.converged_translation_m = 1e-3 * number(c["translation_mm"], "convergence.translation_mm");
+    if (c.contains("rotation_deg")) s.converged_rotation_deg = number(c["rotation_deg"], "convergence.rotation_deg");
+  }
   if (j.contains("learning")) readLearning(j["learning"], s);
   s.validate();
   return s;

@@ -11,6 +11,7 @@
 #include "invjac/core/progress.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/core/stopwatch.hpp"
+#include "invjac/io/csv.hpp"
 #include "invjac/servo/displacement.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/interaction.hpp"
@@ -26,13 +27,39 @@ Eigen::Vector3d randomUnit(Rng& rng) {
 }
 }  // namespace
 
+namespace {
+// "0.2m" or "0.0667Z" (or both, "0.1m+0.0333Z").
+std::string lengthLabel(double metres, double rel) {
+  std::ostringstream s;
+  s.precision(3);
+  if (metres != 0 || rel == 0) s << metres << "m";
+  if (metres != 0 && rel != 0) s << "+";
+  if (rel != 0) s << rel << "Z";
+  return s.str();
+}
+// "0.2" or "0.0667Z", read back exactly by parseStudyLevels.
+std::string lengthSpec(double metres, double rel, const StudyLevel& l) {
+  if (metres != 0 && rel != 0)
+    throw std::invalid_argument("study level " + l.label() + ": metres and a share of Z* cannot be written as one level");
+  return rel != 0 ? formatNumber(rel) + "Z" : formatNumber(metres);
+}
+}  // namespace
+
+std::string toString(StudyLevel::Kind kind) {
+  switch (kind) {
+    case StudyLevel::Kind::Tilt: return "tilt";
+    case StudyLevel::Kind::Roll: return "roll";
+    case StudyLevel::Kind::Axial: return "axial";
+    case StudyLevel::Kind::LookAt: return "lookat";
+  }
+  return "unknown";
+}
+
 std::string StudyLevel::label() const {
   std::ostringstream s;
   s.precision(3);
-  s << (kind == Kind::Tilt ? "tilt " : "roll ") << rotation_deg << "deg ";
-  if (translation_m != 0 || translation_rel == 0) s << translation_m << "m";
-  if (translation_m != 0 && translation_rel != 0) s << "+";
-  if (translation_rel != 0) s << translation_rel << "Z";
+  if (kind == Kind::LookAt) return "lookat " + lengthLabel(translation_m, translation_rel) + " " + lengthLabel(axial_m, axial_rel);
+  s << toString(kind) << " " << rotation_deg << "deg " << lengthLabel(translation_m, translation_rel);
   return s.str();
 }
 
@@ -48,53 +75,11 @@ std::string toString(TrialOutcome o) {
   return "unknown";
 }
 
-double imageCoverage(const PinholeCamera& camera, const Corners& corners) {
-  // Sutherland-Hodgman: clip the quadrilateral against the image's four edges.
-  std::vector<Eigen::Vector2d> poly(corners.begin(), corners.end());
-  const double lo_x = -0.5, lo_y = -0.5, hi_x = camera.width - 0.5, hi_y = camera.height - 0.5;
-  for (int edge = 0; edge < 4 && !poly.empty(); ++edge) {
-    auto inside = [&](const Eigen::Vector2d& p) {
-      switch (edge) {
-        case 0: return p.x() >= lo_x;
-        case 1: return p.x() <= hi_x;
-        case 2: return p.y() >= lo_y;
-        default: return p.y() <= hi_y;
-      }
-    };
-    auto cut = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-      const double t = edge == 0   ? (lo_x - a.x()) / (b.x() - a.x())
-                       : edge == 1 ? (hi_x - a.x()) / (b.x() - a.x())
-                       : edge == 2 ? (lo_y - a.y()) / (b.y() - a.y())
-                                   : (hi_y - a.y()) / (b.y() - a.y());
-      return Eigen::Vector2d(a + t * (b - a));
-    };
-    std::vector<Eigen::Vector2d> out;
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      const Eigen::Vector2d& a = poly[i];
-      const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
-      if (inside(b)) {
-        if (!inside(a)) out.push_back(cut(a, b));
-        out.push_back(b);
-      } else if (inside(a)) {
-        out.push_back(cut(a, b));
-      }
-    }
-    poly = std::move(out);
-  }
-  double area = 0;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
-    area += a.x() * b.y() - a.y() * b.x();
-  }
-  const double share = 0.5 * std::abs(area) / (static_cast<double>(camera.width) * camera.height);
-  return std::isfinite(share) ? std::min(share, 1.0) : 0.0;
-}
-
 TrialOutcome classifyTrial(const ServoResult& r, const PinholeCamera& camera, double goal_coverage, double depth,
                            double t0, double r0_deg) {
   if (r.converged()) return TrialOutcome::Converged;
   if (r.stop_reason == StopReason::BehindCamera) return TrialOutcome::BehindCamera;
+  if (r.stop_reason == StopReason::TargetLost) return TrialOutcome::TargetLost;
   if (!r.steps.empty() && imageCoverage(camera, r.steps.back().corners_px) < 0.25 * goal_coverage)
     return TrialOutcome::TargetLost;
   if (r.stop_reason == StopReason::Diverged) return TrialOutcome::Diverged;
@@ -117,32 +102,51 @@ std::vector<StudyLevel> defaultRelativeStudyLevels() {
   return levels;
 }
 
+namespace {
+// A length of a level: metres, or a share of Z* with a trailing Z.
+void parseLength(std::string text, double* metres, double* rel) {
+  const bool relative = !text.empty() && (text.back() == 'Z' || text.back() == 'z');
+  if (relative) text.pop_back();
+  std::size_t n = 0;
+  const double v = std::stod(text, &n);
+  if (n != text.size()) throw std::invalid_argument("trailing characters");
+  (relative ? *rel : *metres) = v;
+}
+}  // namespace
+
 std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
   std::vector<StudyLevel> out;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
     std::stringstream is(item);
-    std::string kind, rot, trans;
-    if (!std::getline(is, kind, ':') || !std::getline(is, rot, ':') || !std::getline(is, trans) ||
-        (kind != "tilt" && kind != "roll"))
-      throw std::invalid_argument("study level '" + item + "': expected tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ");
+    std::string kind, first, second;
+    const char* usage = "expected tilt|roll|axial:DEG:METRES, the same with FRACTIONZ (times the desired depth), or "
+                        "lookat:XY:Z (half-sides, METRES or FRACTIONZ)";
+    if (!std::getline(is, kind, ':') || !std::getline(is, first, ':') || !std::getline(is, second) ||
+        (kind != "tilt" && kind != "roll" && kind != "axial" && kind != "lookat"))
+      throw std::invalid_argument("study level '" + item + "': " + usage);
     StudyLevel l;
-    l.kind = kind == "tilt" ? StudyLevel::Kind::Tilt : StudyLevel::Kind::Roll;
+    l.kind = kind == "tilt" ? StudyLevel::Kind::Tilt
+             : kind == "roll" ? StudyLevel::Kind::Roll
+             : kind == "axial" ? StudyLevel::Kind::Axial
+                               : StudyLevel::Kind::LookAt;
     try {
-      std::size_t n1 = 0, n2 = 0;
-      // A trailing Z: the translation is that fraction of the desired depth.
-      const bool relative = !trans.empty() && (trans.back() == 'Z' || trans.back() == 'z');
-      if (relative) trans.pop_back();
-      l.rotation_deg = std::stod(rot, &n1);
-      const double t = std::stod(trans, &n2);
-      if (n1 != rot.size() || n2 != trans.size()) throw std::invalid_argument("trailing characters");
-      (relative ? l.translation_rel : l.translation_m) = t;
+      if (l.kind == StudyLevel::Kind::LookAt) {
+        parseLength(first, &l.translation_m, &l.translation_rel);
+        parseLength(second, &l.axial_m, &l.axial_rel);
+      } else {
+        std::size_t n = 0;
+        l.rotation_deg = std::stod(first, &n);
+        if (n != first.size()) throw std::invalid_argument("trailing characters");
+        parseLength(second, &l.translation_m, &l.translation_rel);
+      }
     } catch (const std::exception&) {
       throw std::invalid_argument("study level '" + item + "': angle and translation must be numbers");
     }
-    if (!(l.rotation_deg >= 0 && l.rotation_deg <= 180) || !(l.translation_m >= 0) || !std::isfinite(l.translation_m) ||
-        !(l.translation_rel >= 0) || !std::isfinite(l.translation_rel))
+    const auto length_ok = [](double v) { return v >= 0 && std::isfinite(v); };
+    if (!(l.rotation_deg >= 0 && l.rotation_deg <= 180) || !length_ok(l.translation_m) ||
+        !length_ok(l.translation_rel) || !length_ok(l.axial_m) || !length_ok(l.axial_rel))
       throw std::invalid_argument("study level '" + item + "': angle must be in [0, 180], translation >= 0");
     out.push_back(l);
   }
@@ -150,37 +154,120 @@ std::vector<StudyLevel> parseStudyLevels(const std::string& text) {
   return out;
 }
 
+std::string formatStudyLevels(const std::vector<StudyLevel>& levels) {
+  std::string out;
+  for (const StudyLevel& l : levels) {
+    out += (out.empty() ? "" : ",") + toString(l.kind) + ":";
+    if (l.kind == StudyLevel::Kind::LookAt)
+      out += lengthSpec(l.translation_m, l.translation_rel, l) + ":" + lengthSpec(l.axial_m, l.axial_rel, l);
+    else
+      out += formatNumber(l.rotation_deg) + ":" + lengthSpec(l.translation_m, l.translation_rel, l);
+  }
+  return out;
+}
+
+StudyShard parseStudyShard(const std::string& text) {
+  const auto slash = text.find('/');
+  StudyShard s;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    const long long k = parseInteger(text.substr(0, slash), "K"), n = parseInteger(text.substr(slash + 1), "N");
+    if (n < 1 || n > 1000000 || k < 1 || k > n) throw std::invalid_argument("range");
+    s.index = static_cast<int>(k - 1);
+    s.count = static_cast<int>(n);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--shard '" + text + "': expected K/N with 1 <= K <= N (e.g. 3/8)");
+  }
+  return s;
+}
+
 Pose studyDisplacement(const StudyLevel& level, double depth, std::uint64_t seed, int level_index, int trial) {
   Rng rng = Rng::stream(Rng::deriveSeed(seed, static_cast<std::uint64_t>(level_index)), static_cast<std::uint64_t>(trial));
+  if (level.kind == StudyLevel::Kind::LookAt) {
+    const double xy = level.translation(depth), z = level.axial(depth);
+    const Eigen::Vector3d centre(rng.uniform(-xy, xy), rng.uniform(-xy, xy), rng.uniform(-z, z));
+    const Eigen::Vector3d axis = (Eigen::Vector3d(0, 0, depth) - centre).normalized();
+    // The smallest rotation taking the optical axis (z) onto `axis`.
+    const Eigen::Vector3d w = Eigen::Vector3d::UnitZ().cross(axis);
+    const double angle = std::atan2(w.norm(), axis.z());
+    const Eigen::Matrix3d R = w.norm() > 1e-15 ? rotationExp(angle * w.normalized()) : Eigen::Matrix3d::Identity();
+    return Pose(R, centre);
+  }
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double angle = level.rotation_deg * kDegree;
-  if (level.kind == StudyLevel::Kind::Tilt) axis = randomUnit(rng);
+  if (level.kind != StudyLevel::Kind::Roll) axis = randomUnit(rng);
   else if (rng.uniform() < 0.5) angle = -angle;
+  const Eigen::Matrix3d R = rotationExp(angle * axis);
+  if (level.kind == StudyLevel::Kind::Axial) {
+    // Along the rotated camera's optical axis R z, towards or away from the target.
+    const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
+    return orbitDisplacement(R, sign * level.translation(depth) * R.col(2), depth);
+  }
   const Eigen::Vector3d t = level.translation(depth) * randomUnit(rng);
-  return orbitDisplacement(rotationExp(angle * axis), t, depth);
+  return orbitDisplacement(R, t, depth);
+}
+
+void tallyStudy(StudyResult& result) {
+  const std::size_t L = result.levels.size(), M = result.methods.size();
+  result.cells.assign(L, std::vector<StudyCell>(M));
+  std::vector<std::vector<std::vector<double>>> t_err(L, std::vector<std::vector<double>>(M)), r_err = t_err;
+  for (const StudyTrial& tr : result.trials) {
+    const auto l = static_cast<std::size_t>(tr.level), m = static_cast<std::size_t>(tr.method);
+    StudyCell& c = result.cells[l][m];
+    ++c.trials;
+    if (tr.outcome != TrialOutcome::Converged) continue;
+    ++c.successes;
+    c.mean_iterations += tr.iterations;
+    t_err[l][m].push_back(tr.final_translation_error_m);
+    r_err[l][m].push_back(tr.final_rotation_error_deg);
+  }
+  // The lower median of an even count, so that it is one of the trials.
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>((v.size() - 1) / 2), v.end());
+    return v[(v.size() - 1) / 2];
+  };
+  for (std::size_t l = 0; l < L; ++l)
+    for (std::size_t m = 0; m < M; ++m) {
+      StudyCell& c = result.cells[l][m];
+      if (c.successes == 0) continue;
+      c.mean_iterations /= c.successes;
+      c.median_translation_error_m = median(t_err[l][m]);
+      c.median_rotation_error_deg = median(r_err[l][m]);
+      c.max_translation_error_m = *std::max_element(t_err[l][m].begin(), t_err[l][m].end());
+      c.max_rotation_error_deg = *std::max_element(r_err[l][m].begin(), r_err[l][m].end());
+    }
 }
 
 StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*>& laws, const StudyOptions& options) {
   if (options.trials < 1) throw std::invalid_argument("study: trials must be at least 1");
   if (laws.empty()) throw std::invalid_argument("study: no methods");
+  if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count)
+    throw std::invalid_argument("study: bad shard");
   const Stopwatch watch;
   StudyResult result;
   result.levels = options.levels;
   for (const ServoLaw* l : laws) result.methods.push_back(l->name());
+  result.trials_per_level = options.trials;
+  result.seed = options.seed;
+  result.servo = options.servo;
+  result.shard = options.shard;
   const std::size_t L = options.levels.size(), M = laws.size(), T = static_cast<std::size_t>(options.trials);
-  // trials[(level * T + trial) * M + method]
-  result.trials.assign(L * T * M, StudyTrial{});
+  // The jobs (level * T + trial) this shard runs; trials[k * M + method] for its k-th job.
+  std::vector<std::size_t> jobs;
+  for (std::size_t job = 0; job < L * T; ++job)
+    if (options.shard.holds(job)) jobs.push_back(job);
+  result.trials.assign(jobs.size() * M, StudyTrial{});
   const double depth = planeDepth(scenario.desired_cMo, 0, 0);
   result.depth_m = depth;
   const double goal_coverage =
       imageCoverage(scenario.camera, projectCorners(scenario.camera, *scenario.target, scenario.desired_cMo));
-  Progress progress("convergence study", L * T, options.progress);
+  Progress progress("convergence study, trials", jobs.size(), options.progress);
   try {
     parallelFor(
-        L * T,
-        [&](std::size_t job) {
+        jobs.size(),
+        [&](std::size_t k) {
           if (interrupted()) return;  // the study is abandoned below
-          const std::size_t l = job / T, t = job % T;
+          const std::size_t job = jobs[k], l = job / T, t = job % T;
           const Pose cdMc =
               studyDisplacement(options.levels[l], depth, options.seed, static_cast<int>(l), static_cast<int>(t));
           const Pose initial = cdMc.inverse() * scenario.desired_cMo;
@@ -189,7 +276,7 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
             std::unique_ptr<ServoLaw> law = laws[m]->clone();
             const ServoResult r =
                 runServo(*law, scenario.camera, *scenario.target, scenario.desired_cMo, initial, options.servo);
-            StudyTrial& tr = result.trials[job * M + m];
+            StudyTrial& tr = result.trials[k * M + m];
             tr.level = static_cast<int>(l), tr.trial = static_cast<int>(t), tr.method = static_cast<int>(m);
             tr.initial_translation_m = e0.translation_m;
             tr.initial_rotation_deg = e0.rotation_rad / kDegree;
@@ -209,18 +296,7 @@ StudyResult runStudy(const Scenario& scenario, const std::vector<const ServoLaw*
   progress.finish();
   // Rates over a partial set of trials would be biased: no result at all.
   if (interrupted()) throw Interrupted("convergence study interrupted; nothing written");
-  result.cells.assign(L, std::vector<StudyCell>(M));
-  for (std::size_t l = 0; l < L; ++l)
-    for (std::size_t m = 0; m < M; ++m) {
-      StudyCell& c = result.cells[l][m];
-      double iters = 0;
-      for (std::size_t t = 0; t < T; ++t) {
-        const StudyTrial& tr = result.trials[(l * T + t) * M + m];
-        ++c.trials;
-        if (tr.outcome == TrialOutcome::Converged) ++c.successes, iters += tr.iterations;
-      }
-      c.mean_iterations = c.successes > 0 ? iters / c.successes : 0.0;
-    }
+  tallyStudy(result);
   result.seconds = watch.seconds();
   return result;
 }

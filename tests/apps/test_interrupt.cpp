@@ -70,9 +70,10 @@ TEST(Interrupt, ServoWritesTheMethodsRunSoFar) {
   const std::string d = tmp.str();
   const std::string out = d + "/servo";
   // Points J⊕ and IBVS take well under a second; photometric servoing runs
-  // its 1000 iterations for seconds: the signal lands during it.
+  // for seconds (about 190 rendered iterations from paper-complex): the
+  // signal lands during it.
   testing::ChildProcess p("invjac-servo",
-                          {"--scenario", "paper-rot50", "--method", "jplus-points,ibvs-current,photometric", "--out",
+                          {"--scenario", "paper-complex", "--method", "jplus-points,ibvs-current,photometric", "--out",
                            out, "--no-cache", "--quiet"},
                           d);
   ASSERT_TRUE(p.waitUntil([&] { return p.stdoutSoFar().find("\nibvs-current") != std::string::npos; }, 60))

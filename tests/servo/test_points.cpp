@@ -11,11 +11,13 @@
 namespace invjac {
 namespace {
 
-ServoResult run(const std::string& scenario, const std::string& method) {
+// `divergence_depths`: how far (in desired depths) beyond its start the
+// camera may go before the run stops as diverged.
+ServoResult run(const std::string& scenario, const std::string& method, double divergence_depths = 2.0) {
   const Scenario sc = paperScenario(scenario);
   auto law = makeLaw(method, sc.context());
-  ServoOptions o;
-  o.max_iterations = sc.max_iterations;
+  ServoOptions o = sc.servoOptions();
+  o.divergence_depths = divergence_depths;
   return runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), o);
 }
 
@@ -38,8 +40,8 @@ TEST(JPlusPoints, ConvergesInEveryPaperScenario) {
     const ServoResult r = run(name, "jplus-points");
     EXPECT_TRUE(r.converged()) << name << ": " << toString(r.stop_reason) << ", final " << r.final_translation_error_m << " m, "
                              << r.final_rotation_error_deg << " deg";
-    EXPECT_LT(r.final_translation_error_m, 0.01) << name;
-    EXPECT_LT(r.final_rotation_error_deg, 1.0) << name;
+    EXPECT_LT(r.final_translation_error_m, 0.001) << name;
+    EXPECT_LT(r.final_rotation_error_deg, 0.1) << name;
   }
 }
 
@@ -61,9 +63,17 @@ TEST(Ibvs, ClassicLawsFailAt180Degrees) {
   }
 }
 
-TEST(Ibvs, DesiredMatrixFailsAt160WhileCurrentDepthsSucceed) {
+// J_i⁺ with the true depths comes back from 160°, but only after the classic
+// camera retreat: 22 m away from a target at 3 m, beyond the loop's bound
+// of two desired depths, so by default the run stops as diverged.
+TEST(Ibvs, DesiredMatrixFailsAt160AndCurrentDepthsRetreatFar) {
   EXPECT_FALSE(run("paper-rot160", "ibvs-desired").converged());
-  EXPECT_TRUE(run("paper-rot160", "ibvs-current").converged());
+  const ServoResult bounded = run("paper-rot160", "ibvs-current");
+  EXPECT_EQ(bounded.stop_reason, StopReason::Diverged);
+  EXPECT_GT(bounded.final_translation_error_m, 6.0);
+  const ServoResult unbounded = run("paper-rot160", "ibvs-current", 100.0);
+  EXPECT_TRUE(unbounded.converged()) << toString(unbounded.stop_reason);
+  EXPECT_GT(maxTranslation(unbounded), 20.0);
 }
 
 TEST(Ibvs, ConvergeFromTheComplexScenario) {

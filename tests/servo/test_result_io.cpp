@@ -25,6 +25,7 @@ TEST(ServoResultIo, StopReasonsKeepTheirNames) {
   EXPECT_EQ(toString(StopReason::MaxIterations), "max_iterations");
   EXPECT_EQ(toString(StopReason::BehindCamera), "behind_camera");
   EXPECT_EQ(toString(StopReason::Diverged), "diverged");
+  EXPECT_EQ(toString(StopReason::TargetLost), "target_lost");
   EXPECT_EQ(toString(StopReason::Stalled), "stalled");
   EXPECT_EQ(toString(StopReason::Interrupted), "interrupted");
 }

@@ -7,6 +7,7 @@
 #include "invjac/servo/interaction.hpp"
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/study.hpp"
+#include "invjac/servo/study_merge.hpp"
 
 namespace invjac {
 namespace {
@@ -100,8 +101,8 @@ TEST(Study, SameResultWhateverTheThreadCount) {
     EXPECT_EQ(static_cast<int>(k), (a.level * 6 + a.trial) * 2 + a.method);
     EXPECT_EQ(a.outcome == TrialOutcome::Converged, a.stop_reason == StopReason::Converged);
     if (a.outcome == TrialOutcome::Converged) {
-      EXPECT_LT(a.final_translation_error_m, 0.01);
-      EXPECT_LT(a.final_rotation_error_deg, 1.0);
+      EXPECT_LT(a.final_translation_error_m, 0.001);
+      EXPECT_LT(a.final_rotation_error_deg, 0.1);
     }
     // Initial errors: the level's rotation, and at least the translation drawn.
     EXPECT_NEAR(a.initial_rotation_deg, a.level == 0 ? 20.0 : 170.0, 1e-6);
@@ -112,6 +113,64 @@ TEST(Study, SameResultWhateverTheThreadCount) {
       EXPECT_NE(t.outcome, TrialOutcome::StallNearGoal);
     }
   }
+}
+
+TEST(Study, LevelsWrittenAsTextReadBackTheSame) {
+  std::vector<StudyLevel> levels = defaultRelativeStudyLevels();
+  const std::vector<StudyLevel> metres = defaultStudyLevels();
+  levels.insert(levels.end(), metres.begin(), metres.end());
+  const std::vector<StudyLevel> back = parseStudyLevels(formatStudyLevels(levels));
+  ASSERT_EQ(back.size(), levels.size());
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    EXPECT_EQ(back[k].kind, levels[k].kind);
+    EXPECT_EQ(back[k].rotation_deg, levels[k].rotation_deg);
+    EXPECT_EQ(back[k].translation_m, levels[k].translation_m);
+    EXPECT_EQ(back[k].translation_rel, levels[k].translation_rel);
+  }
+  EXPECT_EQ(formatStudyLevels(parseStudyLevels("tilt:30:0.2,roll:180:0.05Z")), "tilt:30:0.2,roll:180:0.05Z");
+}
+
+TEST(Study, ShardsSplitTheTrialsAndMergeBackToTheWholeStudy) {
+  EXPECT_EQ(parseStudyShard("3/8").index, 2);
+  EXPECT_EQ(parseStudyShard("3/8").count, 8);
+  for (const char* bad : {"0/3", "4/3", "3", "1/0", "a/b", "1/2/3", "-1/3", ""})
+    EXPECT_THROW(parseStudyShard(bad), std::invalid_argument) << bad;
+
+  const Scenario sc = paperScenario("paper-rot50");
+  auto mean = makeLaw("ibvs-mean", sc.context());
+  auto desired = makeLaw("ibvs-desired", sc.context());
+  StudyOptions o;
+  o.trials = 4;
+  o.levels = parseStudyLevels("tilt:20:0.03Z,roll:170:0.03Z");
+  o.progress = false;
+  o.servo.max_iterations = 150;
+  const StudyResult whole = runStudy(sc, {mean.get(), desired.get()}, o);
+  std::vector<StudyResult> shards;
+  for (int k : {2, 0, 1}) {
+    o.shard = {k, 3};
+    shards.push_back(runStudy(sc, {mean.get(), desired.get()}, o));
+    EXPECT_LT(shards.back().trials.size(), whole.trials.size());
+  }
+  const StudyResult merged = mergeStudyShards(shards);
+  ASSERT_EQ(merged.trials.size(), whole.trials.size());
+  for (std::size_t k = 0; k < whole.trials.size(); ++k) {
+    EXPECT_EQ(merged.trials[k].level, whole.trials[k].level);
+    EXPECT_EQ(merged.trials[k].trial, whole.trials[k].trial);
+    EXPECT_EQ(merged.trials[k].method, whole.trials[k].method);
+    EXPECT_EQ(merged.trials[k].final_translation_error_m, whole.trials[k].final_translation_error_m);
+    EXPECT_EQ(merged.trials[k].outcome, whole.trials[k].outcome);
+  }
+  for (std::size_t l = 0; l < 2; ++l)
+    for (std::size_t m = 0; m < 2; ++m) {
+      EXPECT_EQ(merged.cells[l][m].successes, whole.cells[l][m].successes);
+      EXPECT_EQ(merged.cells[l][m].median_translation_error_m, whole.cells[l][m].median_translation_error_m);
+    }
+  // Not the parts of one study: a missing shard, one given twice, another study.
+  EXPECT_THROW(mergeStudyShards({shards[0], shards[1]}), std::invalid_argument);
+  EXPECT_THROW(mergeStudyShards({shards[0], shards[0], shards[1]}), std::invalid_argument);
+  StudyResult other = shards[2];
+  other.seed = 8;
+  EXPECT_THROW(mergeStudyShards({shards[0], shards[1], other}), std::invalid_argument);
 }
 
 TEST(Study, RelativeLevelsScaleWithTheDesiredDepth) {

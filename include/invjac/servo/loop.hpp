@@ -14,15 +14,28 @@ namespace invjac {
 
 struct ServoOptions {
   int max_iterations = 1000;
-  double converged_translation_m = 0.01;  // converged: both errors below these
-  double converged_rotation_deg = 1.0;
+  // Converged: both pose errors below these (true errors, from the
+  // simulation's poses): 1 mm and 0.1°.
+  double converged_translation_m = 0.001;
+  double converged_rotation_deg = 0.1;
   bool stop_when_converged = true;
-  // The run is abandoned (not converged) when a corner comes this close to
-  // the camera plane or the camera drifts this far from the goal.
+  // Behind the camera: a corner came this close to the camera plane.
   double min_depth_m = 0.05;
+  // Diverged: the translation error beyond max_translation_error_m, or more
+  // than divergence_depths desired depths Z* beyond the initial error (the
+  // camera moves away from the goal).
   double max_translation_error_m = 100.0;
+  double divergence_depths = 2.0;
+  // Target lost: for lost_iterations iterations in a row the target covered
+  // under lost_coverage of the image share it covers at the goal (it left
+  // the view), or over the last lost_iterations iterations the features
+  // changed by less than freeze_change times the feature error while that
+  // error did not fall (the camera moves, what it sees does not).
+  double lost_coverage = 0.25;
+  int lost_iterations = 20;
+  double freeze_change = 1e-3;
   // Stalled (given up, not converged): the twist stayed below stall_twist
-  // (norm of (v, w)) for stall_iterations iterations, e.g. with the target out of view.
+  // (norm of (v, w)) for stall_iterations iterations.
   int stall_iterations = 50;
   double stall_twist = 1e-7;
   bool keep_views = false;  // keep each iteration's full-resolution view (for --video)
@@ -43,12 +56,13 @@ enum class StopReason {
   Converged,      // within the convergence tolerances
   MaxIterations,  // the iteration budget ran out short of the goal
   BehindCamera,   // a corner of the target came closer than min_depth_m
-  Diverged,       // non-finite twist, or the error beyond max_translation_error_m
+  Diverged,       // non-finite twist, or the camera beyond the divergence bound
+  TargetLost,     // the target left the view, or the features froze while the error stayed
   Stalled,        // the twist stayed below stall_twist for stall_iterations
   Interrupted,    // SIGINT/SIGTERM (core/interrupt.hpp)
 };
 // The names JSON and CSV outputs use: "converged", "max_iterations",
-// "behind_camera", "diverged", "stalled", "interrupted".
+// "behind_camera", "diverged", "target_lost", "stalled", "interrupted".
 std::string toString(StopReason reason);
 
 struct ServoResult {

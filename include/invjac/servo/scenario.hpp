@@ -9,6 +9,7 @@
 #include "invjac/geometry/pose.hpp"
 #include "invjac/scene/target.hpp"
 #include "invjac/servo/law.hpp"
+#include "invjac/servo/loop.hpp"
 
 namespace invjac {
 
@@ -24,6 +25,9 @@ struct Scenario {
   Pose initial_displacement;
   double lambda = 0.2;
   int max_iterations = 1000;
+  // Converged: translation and rotation errors below these.
+  double converged_translation_m = 0.001;
+  double converged_rotation_deg = 0.1;
   // How the learned laws are trained; unset fields follow the scene
   // (defaultPointsLearning, intensityOptionsFor).
   PointsLearningSettings points;
@@ -36,6 +40,8 @@ struct Scenario {
   // desired or initial pose, a learning setting out of range, ...).
   void validate() const;
   ServoContext context(const std::string& cache_dir = "", int threads = 0, bool progress = false) const;
+  // The loop's options for this scenario: its iteration limit and convergence tolerances.
+  ServoOptions servoOptions() const;
 };
 
 // paper-rot50, paper-rot160, paper-rot180 (rotations about the optical axis)
