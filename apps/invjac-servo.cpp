@@ -100,7 +100,7 @@ json rollSymmetry(const Scenario& sc, const std::vector<std::string>& methods) {
 }
 
 int runScenario(const Scenario& sc, const std::vector<std::string>& methods, const std::string& out,
-                const std::string& cache, int threads, bool video, bool json_out) {
+                const std::string& cache, int threads, ServoViews views, bool video, bool json_out) {
   clearServoOutputFolder(out);  // the summary must match the method folders
   createDirectories(out, "output directory");
   const ServoContext ctx = sc.context(cache, threads, Progress::enabled());
@@ -122,6 +122,7 @@ int runScenario(const Scenario& sc, const std::vector<std::string>& methods, con
       break;
     }
     ServoOptions so = sc.servoOptions();
+    so.views = views;
     so.keep_views = video;
     const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     const std::string dir = out + "/" + m;
@@ -196,6 +197,7 @@ int writeStudy(const StudyResult& res, const std::string& name, const json& symm
 }
 
 struct StudyCommand {
+  ServoViews views = ServoViews::Render;
   int trials = 100;
   std::string levels;
   bool metres = false;  // the default levels in metres instead of shares of Z*
@@ -222,6 +224,7 @@ int runStudyCommand(const Scenario& sc, const std::vector<std::string>& methods,
   so.trials = cmd.trials;
   so.servo = sc.servoOptions();
   so.servo.max_iterations = cmd.max_iterations;
+  so.servo.views = cmd.views;
   so.shard = cmd.shard;
   so.threads = cmd.threads;
   so.progress = Progress::enabled();
@@ -251,7 +254,7 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
-  std::string scenario = "paper-rot50", methods = "all", out, cache, shard;
+  std::string scenario = "paper-rot50", methods = "all", out, cache, shard, views = "render";
   std::vector<std::string> merge;
   bool json_out = false, video = false, study = false, no_cache = false, quiet = false, relative = false;
   StudyCommand cmd;
@@ -302,11 +305,17 @@ int main(int argc, char** argv) {
                  "converged below this rotation error in degrees (default: the scenario's, 0.1°)")
       ->check(CLI::PositiveNumber)
       ->type_name("DEG");
+  app.add_option("--views", views,
+                 "where the intensity laws' views come from: render (the renderer they learn from) or raycast (the "
+                 "independent ray caster)")
+      ->check(CLI::IsMember({"render", "raycast"}))
+      ->type_name("SOURCE");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   try {
     checkServoOutputFolder(out);  // before learning anything
+    cmd.views = parseServoViews(views);
     if (!merge.empty()) {
       if (study) throw std::invalid_argument("--merge-study merges finished studies; it does not run one (drop --study)");
       return runMergeCommand(merge, out, json_out);
@@ -327,7 +336,7 @@ int main(int argc, char** argv) {
         std::cerr << "invjac-servo: warning: neither XDG_CACHE_HOME nor HOME is set; no cache, every J⊕ is learned\n";
     }
     if (study) return runStudyCommand(sc, list, out, cache, cmd, json_out);
-    return runScenario(sc, list, out, cache, cmd.threads, video, json_out);
+    return runScenario(sc, list, out, cache, cmd.threads, cmd.views, video, json_out);
   } catch (const Interrupted& e) {
     std::cerr << "invjac-servo: " << e.what() << "\n";
     return interruptExitCode();

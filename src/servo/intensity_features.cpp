@@ -176,6 +176,45 @@ Eigen::VectorXd IntensityFeatures::sample(const cv::Mat& smoothed, double roll) 
   return fromSamples(values);
 }
 
+Eigen::VectorXd IntensityFeatures::sampleTurned(const cv::Mat& smoothed, const Eigen::Matrix3d& turn,
+                                                std::vector<bool>* inside) const {
+  std::vector<Eigen::Vector2d> turned(normalized_.size());
+  std::vector<bool> ahead(normalized_.size());
+  for (std::size_t k = 0; k < normalized_.size(); ++k) {
+    const Eigen::Vector3d ray = turn * Eigen::Vector3d(normalized_[k].x(), normalized_[k].y(), 1.0);
+    ahead[k] = ray.z() > 1e-6;
+    turned[k] = ahead[k] ? camera_.normalizedToPixel(ray.head<2>() / ray.z()) : Eigen::Vector2d(-1e9, -1e9);
+  }
+  Eigen::VectorXf values;
+  sampleBilinear(smoothed, turned, values, 0.0f, inside);
+  for (std::size_t k = 0; k < ahead.size(); ++k) (*inside)[k] = (*inside)[k] && ahead[k];
+  // Normalisation (when asked for) over the samples read.
+  Eigen::VectorXd x = values.cast<double>();
+  if (layout_.normalize) {
+    double mean = 0, sq = 0;
+    int n = 0;
+    for (Eigen::Index k = 0; k < x.size(); ++k)
+      if ((*inside)[static_cast<std::size_t>(k)]) mean += x(k), ++n;
+    mean /= std::max(n, 1);
+    for (Eigen::Index k = 0; k < x.size(); ++k)
+      if ((*inside)[static_cast<std::size_t>(k)]) sq += (x(k) - mean) * (x(k) - mean);
+    x = (x.array() - mean) * (64.0 / std::max(std::sqrt(sq / std::max(n, 1)), 1e-6));
+  }
+  return x;
+}
+
+double IntensityFeatures::turnMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star,
+                                    const Eigen::Matrix3d& turn) const {
+  std::vector<bool> inside;
+  const Eigen::VectorXd x = sampleTurned(smoothed, turn, &inside);
+  double e = 0;
+  int n = 0;
+  for (Eigen::Index k = 0; k < x.size(); ++k)
+    if (inside[static_cast<std::size_t>(k)]) e += (x(k) - x_star(k)) * (x(k) - x_star(k)), ++n;
+  if (2 * n < static_cast<int>(x.size())) return std::numeric_limits<double>::infinity();
+  return e / n;
+}
+
 Eigen::VectorXd IntensityFeatures::fromSamples(const Eigen::VectorXf& values) const {
   Eigen::VectorXd x = values.cast<double>();
   if (layout_.normalize) {

@@ -148,6 +148,17 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
   // tilts): there the unrolled grid stays the incumbent.
   track_roll_ = roll_hypotheses_ > 1 && context.target &&
                 !detectRollSymmetry(camera_, *context.target, context.desired_cMo).symmetric();
+  // Pans that move the image by the given shares of the visible target's
+  // half-size, in 8 directions.
+  if (roll_hypotheses_ > 1 && context.target) {
+    const double extent = sceneScale(context.camera, *context.target, context.desired_cMo).visible_extent;
+    for (double share : options.pan_shifts)
+      for (int k = 0; k < 8; ++k) {
+        const double az = kPi * k / 4;
+        pans_.push_back(rotationExp(std::atan(share * extent) * Eigen::Vector3d(-std::sin(az), std::cos(az), 0.0)));
+      }
+  }
+  complete_.assign(stages_.size(), true);
 }
 
 Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
@@ -156,6 +167,7 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   std::vector<cv::Mat> smoothed(stages_.size());
   for (std::size_t k = 0; k < stages_.size(); ++k) smoothed[k] = stages_[k].features->smooth(obs.view);
   roll_ = 0;
+  panned_ = false;
   if (roll_hypotheses_ > 1 && stages_[0].features->rollSafe()) {
     // When the grid sees only texture (the target fills the view), each
     // hypothesis is scored on the grid shifted by up to one blur sigma, so
@@ -186,6 +198,15 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     double best = roll_preference_ * e[static_cast<std::size_t>(incumbent)];
     for (int h = 0; h < roll_hypotheses_; ++h)
       if (h != incumbent && e[static_cast<std::size_t>(h)] < best) best = e[static_cast<std::size_t>(h)], pick = h;
+    // The camera also turned about its centre (the target off the image
+    // centre by up to its own size): the grid read through each pan, with
+    // each roll, is an exact warp of the view. No shifts: pans are shifts.
+    for (const Eigen::Matrix3d& p : pans_)
+      for (int h = 0; h < roll_hypotheses_; ++h) {
+        const Eigen::Matrix3d turn = p * rotationExp(Eigen::Vector3d(0, 0, step * h));
+        const double ep = f0.turnMatch(smoothed[0], stages_[0].x_star, turn);
+        if (ep < best) best = ep, pick = h, pan_ = p, panned_ = true;
+      }
     roll_ = step * pick;
   }
   Eigen::Index total = 0;
@@ -193,14 +214,34 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   Eigen::VectorXd x(total);
   Eigen::Index at = 0;
   for (std::size_t k = 0; k < stages_.size(); ++k) {
-    // A grid that would leave the image when rolled is read unrolled; control()
-    // does not use it while a roll hypothesis is in charge.
-    const bool rolled = roll_ != 0 && stages_[k].features->rollSafe();
-    const Eigen::VectorXd xk = stages_[k].features->sample(smoothed[k], rolled ? roll_ : 0.0);
+    Eigen::VectorXd xk;
+    if (panned_) {
+      // Samples the turned grid cannot read count as at the goal; control()
+      // uses a stage beyond the first only when it read all of them.
+      std::vector<bool> inside;
+      xk = stages_[k].features->sampleTurned(smoothed[k], turn(), &inside);
+      complete_[k] = std::find(inside.begin(), inside.end(), false) == inside.end();
+      for (Eigen::Index i = 0; i < xk.size(); ++i)
+        if (!inside[static_cast<std::size_t>(i)]) xk(i) = stages_[k].x_star(i);
+    } else {
+      // A grid that would leave the image when rolled is read unrolled; control()
+      // does not use it while a roll hypothesis is in charge.
+      const bool rolled = roll_ != 0 && stages_[k].features->rollSafe();
+      xk = stages_[k].features->sample(smoothed[k], rolled ? roll_ : 0.0);
+    }
     x.segment(at, xk.size()) = xk;
     at += xk.size();
   }
   return x;
+}
+
+void IntensityCascadeLaw::setGoalView(const cv::Mat& view) {
+  for (Stage& s : stages_) s.x_star = s.features->extract(view);
+}
+
+Eigen::Matrix3d IntensityCascadeLaw::turn() const {
+  const Eigen::Matrix3d roll = rotationExp(Eigen::Vector3d(0, 0, roll_));
+  return panned_ ? Eigen::Matrix3d(pan_ * roll) : roll;
 }
 
 Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observation&) {
@@ -209,6 +250,7 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const Stage& s = stages_[k];
     if (k > 0 && roll_ != 0 && !s.features->rollSafe()) break;  // its features are not the rolled camera's
+    if (k > 0 && panned_ && !complete_[k]) break;
     const Eigen::Index m = s.x_star.size();
     const Eigen::VectorXd e = x.segment(at, m) - s.x_star;
     at += m;
@@ -221,11 +263,12 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
     const Stage& next = stages_[k + 1];
     if (!(rot < margin_ * next.max_rotation_rad && trans < margin_ * next.max_translation_m)) break;
   }
-  // Features were sampled as the camera rolled by roll_ would see them, so
-  // the estimate is of that virtual camera: cdMc = exp(d) * Rz(roll)^-1.
-  const Vector6d log_cdMc =
-      roll_ == 0 ? Vector6d(d)
-                 : (Pose::exp(d) * Pose(rotationExp(Eigen::Vector3d(0, 0, -roll_)), Eigen::Vector3d::Zero())).log();
+  // Features were sampled as the camera turned by turn() (rolled by roll_,
+  // panned) would see them, so the estimate is of that virtual camera:
+  // cdMc = exp(d) * turn()^-1.
+  const Vector6d log_cdMc = roll_ == 0 && !panned_
+                                ? Vector6d(d)
+                                : (Pose::exp(d) * Pose(turn().transpose(), Eigen::Vector3d::Zero())).log();
   const Vector6d twist = -lambda_ * log_cdMc;
   // Once a rolled hypothesis is in charge, the camera rolls by the twist's
   // ωz and the roll estimate -log(cdMc)_z moves by it. Under the unrolled

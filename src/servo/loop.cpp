@@ -4,10 +4,14 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "invjac/core/angles.hpp"
 #include "invjac/core/interrupt.hpp"
 #include "invjac/core/stopwatch.hpp"
+#include "invjac/scene/raycast.hpp"
 #include "invjac/scene/view.hpp"
 #include "invjac/servo/image_coverage.hpp"
 #include "invjac/servo/interaction.hpp"
@@ -27,24 +31,70 @@ std::string toString(StopReason reason) {
   return "unknown";
 }
 
+std::string toString(ServoViews views) { return views == ServoViews::Raycast ? "raycast" : "render"; }
+
+ServoViews parseServoViews(const std::string& name) {
+  if (name == "render") return ServoViews::Render;
+  if (name == "raycast") return ServoViews::Raycast;
+  throw std::invalid_argument("unknown view source '" + name + "' (known: render, raycast)");
+}
+
 namespace {
 
-// What the loop remembers of an iteration to tell a lost target: the
-// features and the feature error of the last lost_iterations iterations.
-struct FeatureHistory {
-  std::deque<std::pair<Eigen::VectorXd, double>> window;
-  // The features changed by less than `change` times the feature error over
-  // the whole window and that error did not fall.
-  bool frozen(int length, double change) const {
-    if (static_cast<int>(window.size()) <= length || window.back().first.size() == 0) return false;
-    const auto& [x0, e0] = window.front();
-    const auto& [x1, e1] = window.back();
-    if (x0.size() != x1.size() || !(e1 > 0)) return false;
-    const double rms_change = (x1 - x0).norm() / std::sqrt(static_cast<double>(x1.size()));
-    return rms_change < change * e1 && e1 >= e0;
+// The view of the target at cMo as the law's camera sees it, from the
+// chosen renderer.
+class ViewSource {
+ public:
+  ViewSource(const PinholeCamera& camera, const PlanarTarget& target, const ServoOptions& o)
+      : camera_(camera), views_(o.views) {
+    if (views_ == ServoViews::Render) {
+      renderer_ = std::make_unique<ViewRenderer>(camera, target, servoRenderOptions());
+      return;
+    }
+    RaycastPlane plane;
+    target.texture().convertTo(plane.texture, CV_32F);
+    plane.width_m = target.widthMetres(), plane.height_m = target.heightMetres();
+    plane.shaded = false;  // the texture as is: the renderers differ, not the lighting
+    planes_ = {plane};
+    ray_options_.supersampling = o.raycast_supersampling;
+    ray_options_.background = servoRenderOptions().background;
   }
-  void push(Eigen::VectorXd x, double error, int length) {
-    window.emplace_back(std::move(x), error);
+  cv::Mat operator()(const Pose& cMo) const {
+    if (renderer_) return renderer_->renderFloat(cMo);
+    return raycastView(camera_, planes_, [&cMo](double) { return PlanePoses{cMo}; }, RaycastLight{}, ray_options_);
+  }
+
+ private:
+  PinholeCamera camera_;
+  ServoViews views_;
+  std::unique_ptr<ViewRenderer> renderer_;
+  std::vector<RaycastPlane> planes_;
+  RaycastOptions ray_options_;
+};
+
+// What the loop remembers of the last lost_iterations iterations to tell a
+// lost target: the features, the feature error and how far the camera moved.
+struct FeatureHistory {
+  struct Entry {
+    Eigen::VectorXd x;
+    double error, motion;
+  };
+  std::deque<Entry> window;
+  // The features changed by less than `change` times the feature error over
+  // the whole window, that error did not fall, and the camera moved at
+  // least `motion` (in desired depths and radians; at a spurious
+  // equilibrium the twist dies out and the run ends stalled instead).
+  bool frozen(int length, double change, double motion) const {
+    if (static_cast<int>(window.size()) <= length || window.back().x.size() == 0) return false;
+    const Entry &a = window.front(), &b = window.back();
+    if (a.x.size() != b.x.size() || !(b.error > 0)) return false;
+    double moved = 0;
+    for (std::size_t k = 1; k < window.size(); ++k) moved += window[k - 1].motion;
+    const double rms_change = (b.x - a.x).norm() / std::sqrt(static_cast<double>(b.x.size()));
+    return rms_change < change * b.error && b.error >= a.error && moved >= motion;
+  }
+  void push(Eigen::VectorXd x, double error, double motion, int length) {
+    window.push_back({std::move(x), error, motion});
     while (static_cast<int>(window.size()) > length + 1) window.pop_front();
   }
 };
@@ -57,8 +107,11 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
   r.method = law.name();
   r.learn_ms = law.learnMilliseconds();
   law.reset();
-  std::unique_ptr<ViewRenderer> renderer;
-  if (const PinholeCamera* vc = law.viewCamera()) renderer = std::make_unique<ViewRenderer>(*vc, target, servoRenderOptions());
+  std::unique_ptr<ViewSource> renderer;
+  if (const PinholeCamera* vc = law.viewCamera()) renderer = std::make_unique<ViewSource>(*vc, target, options);
+  // Another renderer than the one the law learned from: its goal view is
+  // that renderer's too.
+  if (renderer && options.views != ServoViews::Render) law.setGoalView((*renderer)(desired_cMo));
   std::unique_ptr<ViewRenderer> full_renderer;
   if (options.keep_views) full_renderer = std::make_unique<ViewRenderer>(camera, target, servoRenderOptions());
   const double rot_tol = options.converged_rotation_deg * kDegree;
@@ -96,7 +149,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
       stop = StopReason::Diverged;
     else if (done && options.stop_when_converged) stop = StopReason::Converged;
     else if (out_of_view >= options.lost_iterations ||
-             (still == 0 && history.frozen(options.lost_iterations, options.freeze_change)))
+             history.frozen(options.lost_iterations, options.freeze_change, options.freeze_motion))
       stop = StopReason::TargetLost;
     else if (still >= options.stall_iterations) stop = StopReason::Stalled;
     else if (it >= options.max_iterations) stop = done ? StopReason::Converged : StopReason::MaxIterations;
@@ -107,7 +160,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
       break;
     }
     Stopwatch watch;
-    if (renderer) obs.view = renderer->renderFloat(cMo);
+    if (renderer) obs.view = (*renderer)(cMo);
     step.render_ms = watch.ms();
     watch.restart();
     const Eigen::VectorXd x = law.features(obs);
@@ -124,7 +177,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
       break;
     }
     still = xi.norm() < options.stall_twist ? still + 1 : 0;
-    history.push(x, step.feature_error, options.lost_iterations);
+    history.push(x, step.feature_error, xi.head<3>().norm() / depth + xi.tail<3>().norm(), options.lost_iterations);
     cMo = applyTwist(cMo, xi);
     r.iterations = it + 1;
   }

@@ -81,6 +81,7 @@ nlohmann::json studyToJson(const StudyResult& r, const std::string& scenario, in
                       {"max_iterations", r.servo.max_iterations},
                       {"converged_translation_m", r.servo.converged_translation_m},
                       {"converged_rotation_deg", r.servo.converged_rotation_deg},
+                      {"views", toString(r.servo.views)},
                       {"levels_spec", formatStudyLevels(r.levels)},
                       {"levels", nlohmann::json::array()}};
   if (!r.shard.whole()) j["shard"] = std::to_string(r.shard.index + 1) + "/" + std::to_string(r.shard.count);
@@ -141,6 +142,7 @@ StudyResult readStudyFolder(const std::string& dir, std::string* scenario, nlohm
     r.servo.max_iterations = j.at("max_iterations").get<int>();
     r.servo.converged_translation_m = j.at("converged_translation_m").get<double>();
     r.servo.converged_rotation_deg = j.at("converged_rotation_deg").get<double>();
+    r.servo.views = parseServoViews(j.at("views").get<std::string>());
     r.depth_m = j.at("depth_m").get<double>();
     r.seconds = j.at("seconds").get<double>();
     if (j.contains("shard")) r.shard = parseStudyShard(j.at("shard").get<std::string>());

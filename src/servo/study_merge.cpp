@@ -23,6 +23,7 @@ void checkSameStudy(const StudyResult& a, const StudyResult& b) {
   if (a.servo.converged_translation_m != b.servo.converged_translation_m ||
       a.servo.converged_rotation_deg != b.servo.converged_rotation_deg)
     differ("convergence tolerances");
+  if (a.servo.views != b.servo.views) differ("view sources");
   if (a.depth_m != b.depth_m) differ("desired depths");
   if (a.shard.count != b.shard.count) differ("shard counts");
 }

@@ -69,6 +69,15 @@ class IntensityFeatures {
   // do). The shifts let a roll be recognised under a translation of the
   // order of the blur.
   double rollMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, double roll, double shift_px) const;
+  // Features of the camera turned by `turn` about its centre (cMv = turn: a
+  // roll, pan or tilt, an exact warp of the view whatever the scene): the
+  // grid read where the rays turn * (q, 1) meet the image. Samples whose
+  // ray leaves the image (or turns backwards) are not read: inside[k] is
+  // false and the value is the caller's to choose.
+  Eigen::VectorXd sampleTurned(const cv::Mat& smoothed, const Eigen::Matrix3d& turn, std::vector<bool>* inside) const;
+  // How well the turned grid matches x_star: the mean squared difference
+  // over the samples it reads in the image (infinity when under half do).
+  double turnMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, const Eigen::Matrix3d& turn) const;
   // Features from gray levels read at points() by other means (e.g. the
   // point sampler used for learning): applies the layout's normalisation.
   Eigen::VectorXd fromSamples(const Eigen::VectorXf& values) const;

@@ -48,6 +48,10 @@ struct IntensityLawOptions {
   // rolls themselves.
   double roll_preference = 0.3;
   double switch_margin = 0.5;               // next stage when |d| < margin * its range
+  // With the roll search: the camera turned about its centre by pans that
+  // shift the image by these shares of the visible target's half-size (8
+  // directions each, with every roll), for targets off the image centre.
+  std::vector<double> pan_shifts = {0.5, 1.0, 1.5};
   double mu = 1e-4;                         // photometric: Levenberg-Marquardt damping
   DisplacementDistribution::Shape shape = DisplacementDistribution::Shape::Ball;
   DisplacementDistribution::Centre centre = DisplacementDistribution::Centre::Target;
@@ -92,11 +96,15 @@ class IntensityCascadeLaw : public ServoLaw {
   double featureError() const override { return error_; }
   std::unique_ptr<ServoLaw> clone() const override { return std::make_unique<IntensityCascadeLaw>(*this); }
   double learnMilliseconds() const override { return learn_ms_; }
-  void reset() override { roll_ = 0, predicted_roll_ = 0; }
+  void reset() override { roll_ = 0, predicted_roll_ = 0, panned_ = false; }
+  void setGoalView(const cv::Mat& view) override;
 
   const std::vector<Stage>& stages() const { return stages_; }
   int lastStage() const { return last_stage_; }   // stage used by the last control()
   double lastRoll() const { return roll_; }       // roll hypothesis of the last features()
+  bool lastPanned() const { return panned_; }     // whether a pan hypothesis was in charge
+  // The turn (cMv) of the virtual camera the last features() were read for.
+  Eigen::Matrix3d turn() const;
 
  private:
   std::string name_;
@@ -107,6 +115,10 @@ class IntensityCascadeLaw : public ServoLaw {
   std::vector<Stage> stages_;
   double learn_ms_;
   double roll_ = 0, error_ = 0;
+  std::vector<Eigen::Matrix3d> pans_;  // pan hypotheses (rolls apart)
+  Eigen::Matrix3d pan_ = Eigen::Matrix3d::Identity();
+  bool panned_ = false;
+  std::vector<bool> complete_;  // per stage: the turned grid read every sample
   // The roll the camera is expected to have at the next features(): the
   // last estimate moved by the commanded twist. The roll search keeps the
   // hypothesis nearest to it unless another matches far better.

@@ -59,6 +59,10 @@ class ServoLaw {
   // |x - x*| of the features last passed to control().
   virtual double featureError() const = 0;
   virtual void reset() {}
+  // The goal as the loop's own camera sees it (a view at viewCamera() from
+  // the desired pose): laws on images take their desired features from it,
+  // as a real camera takes the reference image at the goal.
+  virtual void setGoalView(const cv::Mat& /*view*/) {}
   virtual std::unique_ptr<ServoLaw> clone() const = 0;
   // Wall time spent learning (0 when loaded from the cache or not learned).
   virtual double learnMilliseconds() const { return 0; }

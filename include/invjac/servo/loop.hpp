@@ -12,6 +12,15 @@
 
 namespace invjac {
 
+// Where the loop's views come from: ViewRenderer, the renderer the
+// intensity laws learn from, or the independent ray caster
+// (scene/raycast.hpp: supersampled rays, bicubic texture reads, no
+// mip-maps), to run the laws on views they were not learned from.
+enum class ServoViews { Render, Raycast };
+// "render", "raycast"; parseServoViews throws std::invalid_argument otherwise.
+std::string toString(ServoViews views);
+ServoViews parseServoViews(const std::string& name);
+
 struct ServoOptions {
   int max_iterations = 1000;
   // Converged: both pose errors below these (true errors, from the
@@ -30,14 +39,18 @@ struct ServoOptions {
   // under lost_coverage of the image share it covers at the goal (it left
   // the view), or over the last lost_iterations iterations the features
   // changed by less than freeze_change times the feature error while that
-  // error did not fall (the camera moves, what it sees does not).
+  // error did not fall and the camera moved at least freeze_motion (in
+  // desired depths Z* plus radians): the camera moves, what it sees does not.
   double lost_coverage = 0.25;
   int lost_iterations = 20;
   double freeze_change = 1e-3;
+  double freeze_motion = 0.01;
   // Stalled (given up, not converged): the twist stayed below stall_twist
   // (norm of (v, w)) for stall_iterations iterations.
   int stall_iterations = 50;
   double stall_twist = 1e-7;
+  ServoViews views = ServoViews::Render;
+  int raycast_supersampling = 4;  // rays per pixel side with ServoViews::Raycast
   bool keep_views = false;  // keep each iteration's full-resolution view (for --video)
 };
 

@@ -18,7 +18,7 @@ void writeStudyTrialsCsv(const std::string& path, const StudyResult& result);
 void writeStudyRatesCsv(const std::string& path, const StudyResult& result);
 
 // {"scenario", "trials", "seconds", "depth_m", "methods", "seed",
-// "max_iterations", "converged_translation_m", "converged_rotation_deg",
+// "max_iterations", "converged_translation_m", "converged_rotation_deg", "views",
 // "levels_spec" (formatStudyLevels), "shard" ("K/N", shards only), "levels":
 // [{"label", "kind", "rotation_deg", "translation_m", "translation_rel",
 // "success_rate": {M: rate}, "mean_iterations": {M: n}, "final_error": {M:
