@@ -75,7 +75,7 @@ struct Args {
   std::string sigmas = "2,5,10,15,20,25,30,35,40", cache, study_levels, convergence_dataset = "slow";
   std::string study_scenario = "paper-rot50", study_methods;
   bool study_relative = false;
-  int frames = 0, trials = 100, study_trials = 20, study_iterations = 300;
+  int frames = 0, trials = 100, study_trials = 20, study_iterations = 300, study_threads = 0;
   bool json_out = false, quiet = false, no_cache = false, no_real = false;
 };
 
@@ -102,6 +102,7 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_flag("--study-translation-rel", a.study_relative,
                "study: default levels with translations relative to the desired depth");
   app.add_option("--study-methods", a.study_methods, "study: comma-separated methods (default: all compared)");
+  app.add_option("--study-threads", a.study_threads, "study: worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--cache", a.cache, "directory of learned J⊕ (default: invjac's cache directory)");
   app.add_flag("--no-cache", a.no_cache, "always learn");
   app.add_flag("--json", a.json_out, "print the summary as JSON, last on stdout");
@@ -164,6 +165,7 @@ ServoCompareOptions servoOptions(const Args& a, const std::set<std::string>& tod
   so.study = todo.count("study") > 0;
   so.study_trials = a.study_trials;
   so.study_iterations = a.study_iterations;
+  so.study_threads = a.study_threads;
   so.study_levels = a.study_levels;
   so.study_scenario = a.study_scenario;
   so.study_relative = a.study_relative;

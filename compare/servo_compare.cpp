@@ -78,8 +78,9 @@ json runStudyComparison(const ServoCompareOptions& o, const std::vector<std::str
   so.trials = o.study_trials;
   if (o.study_relative) so.levels = defaultRelativeStudyLevels();
   if (!o.study_levels.empty()) so.levels = parseStudyLevels(o.study_levels);
+  so.servo = sc.servoOptions();  // its convergence tolerances and stops, as invjac-servo --study
   so.servo.max_iterations = o.study_iterations;
-  so.servo.max_translation_error_m = 3.0;  // as invjac-servo --study
+  so.threads = o.study_threads;
   so.progress = Progress::enabled();
   const StudyResult res = runStudy(sc, laws, so);
 
@@ -140,8 +141,7 @@ json runServoComparison(const ServoCompareOptions& o) {
   for (const std::string& name : o.scenarios) {
     const Scenario sc = name == "visp-klimt" ? vispKlimtScenario(o.klimt_texture) : paperScenario(name);
     const ServoContext ctx = sc.context(o.cache_dir, 0, Progress::enabled());
-    ServoOptions so;
-    so.max_iterations = sc.max_iterations;
+    const ServoOptions so = sc.servoOptions();
     std::vector<ServoResult> results;
     std::vector<Cell> cells;
     const auto goal = projectCorners(sc.camera, *sc.target, sc.desired_cMo);

@@ -29,6 +29,7 @@ struct ServoCompareOptions {
   std::vector<std::string> study_methods;  // empty: every compared method
   int study_trials = 20;
   int study_iterations = 300;
+  int study_threads = 0;               // 0: all cores
   std::string out_dir;
 };
 

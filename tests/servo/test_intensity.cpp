@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "invjac/scene/view.hpp"
+#include "invjac/core/angles.hpp"
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/scenario.hpp"
@@ -62,6 +63,55 @@ TEST(Photometric, ConvergesFromASmallDisplacement) {
   const Pose cdMc = Pose::exp((Vector6d() << 0.03, -0.02, 0.05, 0.04, -0.03, 0.05).finished());
   const ServoResult r = run(*law, sc, cdMc.inverse() * sc.desired_cMo);
   EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " " << r.final_translation_error_m << " m";
+}
+
+// The second renderer's views (supersampled rays, bicubic texture reads),
+// the goal view taken with it too: the law built on ViewRenderer's views
+// still reaches the goal to the millimetre.
+TEST(Photometric, ConvergesOnRayCastViews) {
+  const Scenario sc = paperScenario("paper-rot50");
+  IntensityLawOptions o = options();
+  o.roll_hypotheses = 0;
+  auto law = makePhotometricLaw(sc.context(), o);
+  const Pose cdMc = Pose::exp((Vector6d() << 0.03, -0.02, 0.05, 0.04, -0.03, 0.05).finished());
+  ServoOptions so = sc.servoOptions();
+  so.max_iterations = 300;
+  so.views = ServoViews::Raycast;
+  so.raycast_supersampling = 2;
+  const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, cdMc.inverse() * sc.desired_cMo, so);
+  EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " " << r.final_translation_error_m << " m";
+  EXPECT_LT(r.final_translation_error_m, 0.001);
+}
+
+// A camera turned about its centre (a pan and a roll) sees the goal view
+// warped: the grid read through the same turn gives the goal's features
+// back, and matches far better than the unturned grid.
+TEST(IntensityFeatures, AGridTurnedWithTheCameraReadsTheGoalFeatures) {
+  const Scenario sc = paperScenario("paper-rot50");
+  const PinholeCamera cam = downscaledCamera(sc.camera, 2);
+  IntensityLayout layout;
+  layout.grid = 16;
+  layout.blur_sigma_px = 8;
+  layout.roll_disc = true;
+  const IntensityFeatures f(cam, *sc.target, sc.desired_cMo, layout);
+  const ViewRenderer renderer(cam, *sc.target, servoRenderOptions());
+  const Eigen::VectorXd x_star = f.extract(renderer.renderFloat(sc.desired_cMo));
+  const Eigen::Matrix3d turn = rotationExp(Eigen::Vector3d(0.08, -0.05, 0)) * rotationExp(Eigen::Vector3d(0, 0, 0.5));
+  // cMv = turn, v the desired camera.
+  const Pose cMo = Pose(turn, Eigen::Vector3d::Zero()) * sc.desired_cMo;
+  const cv::Mat smoothed = f.smooth(renderer.renderFloat(cMo));
+  std::vector<bool> inside;
+  const Eigen::VectorXd x = f.sampleTurned(smoothed, turn, &inside);
+  double e = 0, change = 0;
+  int n = 0;
+  for (Eigen::Index k = 0; k < x.size(); ++k)
+    if (inside[static_cast<std::size_t>(k)]) e += (x(k) - x_star(k)) * (x(k) - x_star(k)), ++n;
+  ASSERT_GT(n, x.size() / 2);
+  const Eigen::VectorXd unturned = f.sample(smoothed);
+  change = (unturned - x_star).squaredNorm() / static_cast<double>(x.size());
+  // Measured 2e-4: the renderer's filtering differs a little between the views.
+  EXPECT_LT(e / n, 0.002 * change);
+  EXPECT_LT(f.turnMatch(smoothed, x_star, turn), 0.002 * f.turnMatch(smoothed, x_star, Eigen::Matrix3d::Identity()));
 }
 
 TEST(Photometric, FailsAtTheLargeRolls) {
