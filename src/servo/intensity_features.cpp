@@ -203,16 +203,31 @@ Eigen::VectorXd IntensityFeatures::sampleTurned(const cv::Mat& smoothed, const E
   return x;
 }
 
-double IntensityFeatures::turnMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star,
-                                    const Eigen::Matrix3d& turn) const {
-  std::vector<bool> inside;
-  const Eigen::VectorXd x = sampleTurned(smoothed, turn, &inside);
+double IntensityFeatures::turnMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, const Eigen::Matrix3d& turn,
+                                    int stride) const {
+  if (layout_.normalize) {  // the mean and deviation need every sample
+    std::vector<bool> inside;
+    const Eigen::VectorXd x = sampleTurned(smoothed, turn, &inside);
+    double e = 0;
+    int n = 0;
+    for (Eigen::Index k = 0; k < x.size(); ++k)
+      if (inside[static_cast<std::size_t>(k)]) e += (x(k) - x_star(k)) * (x(k) - x_star(k)), ++n;
+    return 2 * n < static_cast<int>(x.size()) ? std::numeric_limits<double>::infinity() : e / n;
+  }
+  // Called for hundreds of hypotheses an iteration: no allocation.
   double e = 0;
-  int n = 0;
-  for (Eigen::Index k = 0; k < x.size(); ++k)
-    if (inside[static_cast<std::size_t>(k)]) e += (x(k) - x_star(k)) * (x(k) - x_star(k)), ++n;
-  if (2 * n < static_cast<int>(x.size())) return std::numeric_limits<double>::infinity();
-  return e / n;
+  int n = 0, total = 0;
+  for (std::size_t k = 0; k < normalized_.size(); k += static_cast<std::size_t>(std::max(stride, 1))) {
+    ++total;
+    const Eigen::Vector3d ray = turn * Eigen::Vector3d(normalized_[k].x(), normalized_[k].y(), 1.0);
+    if (!(ray.z() > 1e-6)) continue;
+    const Eigen::Vector2d p = camera_.normalizedToPixel(ray.head<2>() / ray.z());
+    float v = 0;
+    if (!sampleBilinear(smoothed, p.x(), p.y(), &v)) continue;
+    const double d = static_cast<double>(v) - x_star(static_cast<Eigen::Index>(k));
+    e += d * d, ++n;
+  }
+  return 2 * n < total ? std::numeric_limits<double>::infinity() : e / n;
 }
 
 Eigen::VectorXd IntensityFeatures::fromSamples(const Eigen::VectorXf& values) const {

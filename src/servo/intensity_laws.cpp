@@ -201,10 +201,13 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     // The camera also turned about its centre (the target off the image
     // centre by up to its own size): the grid read through each pan, with
     // each roll, is an exact warp of the view. No shifts: pans are shifts.
+    // Scored on about 64 samples of the grid (a pan that wins is then read
+    // whole), so the 576 hypotheses cost about what the rolls do.
+    const int stride = std::max(1, f0.size() / 64);
     for (const Eigen::Matrix3d& p : pans_)
       for (int h = 0; h < roll_hypotheses_; ++h) {
         const Eigen::Matrix3d turn = p * rotationExp(Eigen::Vector3d(0, 0, step * h));
-        const double ep = f0.turnMatch(smoothed[0], stages_[0].x_star, turn);
+        const double ep = f0.turnMatch(smoothed[0], stages_[0].x_star, turn, stride);
         if (ep < best) best = ep, pick = h, pan_ = p, panned_ = true;
       }
     roll_ = step * pick;

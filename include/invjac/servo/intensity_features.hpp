@@ -76,8 +76,10 @@ class IntensityFeatures {
   // false and the value is the caller's to choose.
   Eigen::VectorXd sampleTurned(const cv::Mat& smoothed, const Eigen::Matrix3d& turn, std::vector<bool>* inside) const;
   // How well the turned grid matches x_star: the mean squared difference
-  // over the samples it reads in the image (infinity when under half do).
-  double turnMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, const Eigen::Matrix3d& turn) const;
+  // over the samples it reads in the image (infinity when under half do),
+  // on every `stride`-th sample.
+  double turnMatch(const cv::Mat& smoothed, const Eigen::VectorXd& x_star, const Eigen::Matrix3d& turn,
+                   int stride = 1) const;
   // Features from gray levels read at points() by other means (e.g. the
   // point sampler used for learning): applies the layout's normalisation.
   Eigen::VectorXd fromSamples(const Eigen::VectorXf& values) const;
