@@ -55,13 +55,22 @@ TEST(JPlusIntensity, ConvergesInEveryPaperScenarioAndStaysAtTheGoal) {
   EXPECT_EQ(static_cast<const IntensityCascadeLaw&>(*law).lastStage(), 2);
 }
 
-TEST(Photometric, ConvergesFromASmallDisplacement) {
-  const Scenario sc = paperScenario("paper-rot50");
+std::unique_ptr<IntensityCascadeLaw> photometricLaw(const Scenario& sc) {
   IntensityLawOptions o = options();
   o.roll_hypotheses = 0;
-  auto law = makePhotometricLaw(sc.context(), o);
+  return makePhotometricLaw(sc.context(), o);
+}
+
+// A few centimetres and degrees from the goal.
+Pose smallStart(const Scenario& sc) {
   const Pose cdMc = Pose::exp((Vector6d() << 0.03, -0.02, 0.05, 0.04, -0.03, 0.05).finished());
-  const ServoResult r = run(*law, sc, cdMc.inverse() * sc.desired_cMo);
+  return cdMc.inverse() * sc.desired_cMo;
+}
+
+TEST(Photometric, ConvergesFromASmallDisplacement) {
+  const Scenario sc = paperScenario("paper-rot50");
+  auto law = photometricLaw(sc);
+  const ServoResult r = run(*law, sc, smallStart(sc));
   EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " " << r.final_translation_error_m << " m";
 }
 
@@ -70,15 +79,12 @@ TEST(Photometric, ConvergesFromASmallDisplacement) {
 // still reaches the goal to the millimetre.
 TEST(Photometric, ConvergesOnRayCastViews) {
   const Scenario sc = paperScenario("paper-rot50");
-  IntensityLawOptions o = options();
-  o.roll_hypotheses = 0;
-  auto law = makePhotometricLaw(sc.context(), o);
-  const Pose cdMc = Pose::exp((Vector6d() << 0.03, -0.02, 0.05, 0.04, -0.03, 0.05).finished());
+  auto law = photometricLaw(sc);
   ServoOptions so = sc.servoOptions();
   so.max_iterations = 300;
   so.views = ServoViews::Raycast;
   so.raycast_supersampling = 2;
-  const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, cdMc.inverse() * sc.desired_cMo, so);
+  const ServoResult r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, smallStart(sc), so);
   EXPECT_TRUE(r.converged()) << toString(r.stop_reason) << " " << r.final_translation_error_m << " m";
   EXPECT_LT(r.final_translation_error_m, 0.001);
 }
@@ -115,11 +121,9 @@ TEST(IntensityFeatures, AGridTurnedWithTheCameraReadsTheGoalFeatures) {
 }
 
 TEST(Photometric, FailsAtTheLargeRolls) {
-  IntensityLawOptions o = options();
-  o.roll_hypotheses = 0;
   for (const char* name : {"paper-rot160", "paper-rot180"}) {
     const Scenario sc = paperScenario(name);
-    auto law = makePhotometricLaw(sc.context(), o);
+    auto law = photometricLaw(sc);
     EXPECT_FALSE(run(*law, sc, sc.initialCMo()).converged()) << name;
   }
 }

@@ -68,15 +68,21 @@ TEST(Study, ParsesLevelsAndRejectsBadOnes) {
     EXPECT_THROW(parseStudyLevels(bad), std::invalid_argument) << bad;
 }
 
+// A small study of the point laws (no rendering: milliseconds).
+StudyOptions quickStudy(const char* levels, int trials, int iterations) {
+  StudyOptions o;
+  o.trials = trials;
+  o.levels = parseStudyLevels(levels);
+  o.progress = false;
+  o.servo.max_iterations = iterations;
+  return o;
+}
+
 TEST(Study, SameResultWhateverTheThreadCount) {
   const Scenario sc = paperScenario("paper-rot50");
   auto current = makeLaw("ibvs-current", sc.context());
   auto desired = makeLaw("ibvs-desired", sc.context());
-  StudyOptions o;
-  o.trials = 6;
-  o.levels = parseStudyLevels("tilt:20:0.1,roll:170:0.1");
-  o.progress = false;
-  o.servo.max_iterations = 200;
+  StudyOptions o = quickStudy("tilt:20:0.1,roll:170:0.1", 6, 200);
   o.threads = 1;
   const StudyResult one = runStudy(sc, {current.get(), desired.get()}, o);
   o.threads = 2;
@@ -139,11 +145,7 @@ TEST(Study, ShardsSplitTheTrialsAndMergeBackToTheWholeStudy) {
   const Scenario sc = paperScenario("paper-rot50");
   auto mean = makeLaw("ibvs-mean", sc.context());
   auto desired = makeLaw("ibvs-desired", sc.context());
-  StudyOptions o;
-  o.trials = 4;
-  o.levels = parseStudyLevels("tilt:20:0.03Z,roll:170:0.03Z");
-  o.progress = false;
-  o.servo.max_iterations = 150;
+  StudyOptions o = quickStudy("tilt:20:0.03Z,roll:170:0.03Z", 4, 150);
   const StudyResult whole = runStudy(sc, {mean.get(), desired.get()}, o);
   std::vector<StudyResult> shards;
   for (int k : {2, 0, 1}) {
