@@ -81,8 +81,8 @@ py::dict run(const Scenario& sc, const std::string& method, std::optional<int> m
     py::gil_scoped_release release;  // learning and the loop are the library's alone
     const ServoContext ctx = sc.context(cache_dir, threads, progress);
     const std::unique_ptr<ServoLaw> law = makeLaw(method, ctx);
-    ServoOptions so;
-    so.max_iterations = max_iterations ? *max_iterations : sc.max_iterations;
+    ServoOptions so = sc.servoOptions();  // its convergence tolerances, as invjac-servo
+    if (max_iterations) so.max_iterations = *max_iterations;
     so.keep_views = keep_views;
     r = runServo(*law, sc.camera, *sc.target, sc.desired_cMo, sc.initialCMo(), so);
     views = std::move(r.views);
