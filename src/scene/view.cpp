@@ -62,12 +62,33 @@ struct ViewMap {
     if (!(c > 0)) return backgroundAt(x, y);  // the ray misses the plane in front of the camera
     const double inv = 1.0 / c;
     const double u = a * inv, v = b * inv;
-    if (!(u >= -0.5 && u <= tex_w - 0.5 && v >= -0.5 && v <= tex_h - 0.5)) return backgroundAt(x, y);
-    const std::vector<cv::Mat>& lv = *levels;
-    if (!antialias || lv.size() == 1) return bilinearClamped(lv[0], u, v);
     // Texture footprint of one image pixel: the columns of d(u, v)/d(x, y).
     const double dudx = (g[0] - u * g[6]) * inv, dvdx = (g[3] - v * g[6]) * inv;
     const double dudy = (g[1] - u * g[7]) * inv, dvdy = (g[4] - v * g[7]) * inv;
+    if (continuous) {
+      // The pixel's share of the target, for a pixel one pixel wide: the
+      // target's edges move across it continuously instead of flipping
+      // whole rows of pixels from texture to background (a tilted goal's
+      // horizontal edges crossing a row of pixel centres changed the view
+      // by 2.7 gray levels RMS between two poses 0.1 mm apart).
+      const double pu = std::sqrt(dudx * dudx + dudy * dudy), pv = std::sqrt(dvdx * dvdx + dvdy * dvdy);
+      const auto cover = [](double d) { return std::clamp(0.5 + d, 0.0, 1.0); };
+      const double share = cover((u + 0.5) / pu) * cover((tex_w - 0.5 - u) / pu) * cover((v + 0.5) / pv) *
+                           cover((tex_h - 0.5 - v) / pv);
+      if (!(share > 0)) return backgroundAt(x, y);
+      const float inside = filtered(u, v, dudx, dvdx, dudy, dvdy);
+      if (share >= 1) return inside;
+      const float bg = backgroundAt(x, y);
+      return bg + static_cast<float>(share) * (inside - bg);
+    }
+    if (!(u >= -0.5 && u <= tex_w - 0.5 && v >= -0.5 && v <= tex_h - 0.5)) return backgroundAt(x, y);
+    return filtered(u, v, dudx, dvdx, dudy, dvdy);
+  }
+
+  // The texture at (u, v) filtered over the pixel footprint (dudx, dvdx), (dudy, dvdy).
+  float filtered(double u, double v, double dudx, double dvdx, double dudy, double dvdy) const {
+    const std::vector<cv::Mat>& lv = *levels;
+    if (!antialias || lv.size() == 1) return bilinearClamped(lv[0], u, v);
     const double lx2 = dudx * dudx + dvdx * dvdx, ly2 = dudy * dudy + dvdy * dvdy;
     const double major2 = std::max(lx2, ly2);
     const double minor2 = std::max(std::min(lx2, ly2), 1e-300);

@@ -340,7 +340,7 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
-    const std::string key = "jplus-intensity-v3;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
+    const std::string key = "jplus-intensity-v4;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
                             describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
                             spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
                             ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(context.seed) +

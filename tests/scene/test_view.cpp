@@ -121,14 +121,43 @@ TEST(ViewRenderer, ContinuousFilterIsContinuousAtAFrontoParallelView) {
   const ViewRenderer legacy(cam, target), smooth(cam, target, continuous);
   // The tap count jumps from 1 to 2 at an infinitesimal tilt...
   EXPECT_GT(maxDiff(legacy.renderFloat(front), legacy.renderFloat(tilted)), 1.0);
-  // ...unless the filter blends it; and at the isotropic view both agree.
+  // ...unless the filter blends it; and at the isotropic view both agree
+  // inside the target (the continuous view also antialiases its edges: the
+  // next test).
   EXPECT_LT(maxDiff(smooth.renderFloat(front), smooth.renderFloat(tilted)), 1e-3);
-  EXPECT_LT(maxDiff(smooth.renderFloat(front), legacy.renderFloat(front)), 1e-3);
+  const cv::Rect inside(238, 158, 163, 163);  // the target spans 236.2 to 402.8 px
+  EXPECT_LT(maxDiff(smooth.renderFloat(front)(inside), legacy.renderFloat(front)(inside)), 1e-3);
   // Oblique views stay close to the legacy filter (same footprints, blended tap counts).
   const Pose oblique = Pose::fromThetaU({0, 0, 3}, {0.6, 0.2, 0.1});
   cv::Mat diff;
   cv::absdiff(smooth.renderFloat(oblique), legacy.renderFloat(oblique), diff);
   EXPECT_LT(cv::mean(diff)[0], 2.0);
+}
+
+// The target's edges cross the pixel centres continuously: a pixel takes
+// its share of the target, so moving the target by a hundredth of a pixel
+// changes the view by at most a hundredth of the texture-to-background step
+// (the legacy view flips whole pixels, here a column of 167).
+TEST(ViewRenderer, ContinuousFilterMovesTheTargetEdgesContinuously) {
+  const PinholeCamera cam;
+  const PlanarTarget target = PlanarTarget::builtin();
+  RenderOptions continuous;
+  continuous.continuous_filter = true;
+  const ViewRenderer legacy(cam, target), smooth(cam, target, continuous);
+  double smooth_step = 0, legacy_step = 0;
+  // The left edge from 236.17 px to 235.87 px, across the pixel centre 236.
+  cv::Mat smooth_prev, legacy_prev;
+  for (int k = 0; k <= 30; ++k) {
+    const Pose cMo = Pose::fromThetaU({-0.01 * k * 3.0 / 500.0, 0, 3}, {0, 0, 0});
+    const cv::Mat s = smooth.renderFloat(cMo), l = legacy.renderFloat(cMo);
+    if (k > 0) {
+      smooth_step = std::max(smooth_step, cv::norm(s, smooth_prev, cv::NORM_INF));
+      legacy_step = std::max(legacy_step, cv::norm(l, legacy_prev, cv::NORM_INF));
+    }
+    smooth_prev = s, legacy_prev = l;
+  }
+  EXPECT_GT(legacy_step, 20.0);
+  EXPECT_LT(smooth_step, 3.0);
 }
 
 TEST(ViewRenderer, PointsOutsideImageGetOutsideValue) {
