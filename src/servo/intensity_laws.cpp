@@ -149,16 +149,45 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
   track_roll_ = roll_hypotheses_ > 1 && context.target &&
                 !detectRollSymmetry(camera_, *context.target, context.desired_cMo).symmetric();
   // Pans that move the image by the given shares of the visible target's
-  // half-size, in 8 directions.
-  if (roll_hypotheses_ > 1 && context.target) {
+  // half-size, in 8 directions, each with every roll; but not those under
+  // which the goal view looks like itself (a texture shifted by its
+  // period): read through them, a start near the goal would match a twin
+  // of it.
+  // None on a texture that repeats under a roll (the dot grid): a pan with
+  // a roll near a twin's settled on that twin (dots-narrow: 4-6 of 20 30°
+  // and 45° tilts ended 90° off, without the pans none).
+  if (track_roll_ && !stages_.empty() && stages_[0].features->rollSafe()) {
     const double extent = sceneScale(context.camera, *context.target, context.desired_cMo).visible_extent;
+    const IntensityFeatures& f0 = *stages_[0].features;
+    const cv::Mat goal =
+        f0.smooth(ViewRenderer(camera_, *context.target, servoRenderOptions()).renderFloat(context.desired_cMo));
+    const int stride = std::max(1, f0.size() / 64);
+    std::vector<std::pair<Turn, double>> all;
     for (double share : options.pan_shifts)
       for (int k = 0; k < 8; ++k) {
         const double az = kPi * k / 4;
-        pans_.push_back(rotationExp(std::atan(share * extent) * Eigen::Vector3d(-std::sin(az), std::cos(az), 0.0)));
+        const Eigen::Matrix3d pan =
+            rotationExp(std::atan(share * extent) * Eigen::Vector3d(-std::sin(az), std::cos(az), 0.0));
+        for (int h = 0; h < roll_hypotheses_; ++h) {
+          const Turn t{pan, h};
+          all.emplace_back(t, f0.turnMatch(goal, stages_[0].x_star, turnOf(t), stride));
+        }
       }
+    // A turn that reads under half of the grid in the image does so in
+    // every view (it depends on the geometry only): it can never win.
+    std::vector<double> scores;
+    for (const auto& [t, e] : all)
+      if (std::isfinite(e)) scores.push_back(e);
+    std::nth_element(scores.begin(), scores.begin() + static_cast<std::ptrdiff_t>(scores.size() / 2), scores.end());
+    const double median = scores.empty() ? 0.0 : scores[scores.size() / 2];
+    for (const auto& [t, e] : all)
+      if (std::isfinite(e) && e >= kTwinShare * median) turns_.push_back(t);
   }
   complete_.assign(stages_.size(), true);
+}
+
+Eigen::Matrix3d IntensityCascadeLaw::turnOf(const Turn& t) const {
+  return t.pan * rotationExp(Eigen::Vector3d(0, 0, 2.0 * kPi * t.roll / roll_hypotheses_));
 }
 
 Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
@@ -204,12 +233,10 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     // Scored on about 64 samples of the grid (a pan that wins is then read
     // whole), so the 576 hypotheses cost about what the rolls do.
     const int stride = std::max(1, f0.size() / 64);
-    for (const Eigen::Matrix3d& p : pans_)
-      for (int h = 0; h < roll_hypotheses_; ++h) {
-        const Eigen::Matrix3d turn = p * rotationExp(Eigen::Vector3d(0, 0, step * h));
-        const double ep = f0.turnMatch(smoothed[0], stages_[0].x_star, turn, stride);
-        if (ep < best) best = ep, pick = h, pan_ = p, panned_ = true;
-      }
+    for (const Turn& t : turns_) {
+      const double ep = f0.turnMatch(smoothed[0], stages_[0].x_star, turnOf(t), stride);
+      if (ep < best) best = ep, pick = t.roll, pan_ = t.pan, panned_ = true;
+    }
     roll_ = step * pick;
   }
   Eigen::Index total = 0;

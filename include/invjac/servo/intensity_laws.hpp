@@ -103,6 +103,7 @@ class IntensityCascadeLaw : public ServoLaw {
   int lastStage() const { return last_stage_; }   // stage used by the last control()
   double lastRoll() const { return roll_; }       // roll hypothesis of the last features()
   bool lastPanned() const { return panned_; }     // whether a pan hypothesis was in charge
+  std::size_t panHypotheses() const { return turns_.size(); }  // pan x roll turns searched
   // The turn (cMv) of the virtual camera the last features() were read for.
   Eigen::Matrix3d turn() const;
 
@@ -115,7 +116,17 @@ class IntensityCascadeLaw : public ServoLaw {
   std::vector<Stage> stages_;
   double learn_ms_;
   double roll_ = 0, error_ = 0;
-  std::vector<Eigen::Matrix3d> pans_;  // pan hypotheses (rolls apart)
+  // A pan hypothesis: the camera turned by `pan` about its centre after a
+  // roll of `roll` hypothesis steps.
+  struct Turn {
+    Eigen::Matrix3d pan;
+    int roll;
+  };
+  // The goal view read through a turn matching better than this share of
+  // the median turn's residual is a twin of the goal: that turn is left out.
+  static constexpr double kTwinShare = 0.2;
+  Eigen::Matrix3d turnOf(const Turn& t) const;
+  std::vector<Turn> turns_;
   Eigen::Matrix3d pan_ = Eigen::Matrix3d::Identity();
   bool panned_ = false;
   std::vector<bool> complete_;  // per stage: the turned grid read every sample
