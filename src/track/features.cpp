@@ -5,7 +5,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "core/statistics.hpp"
+#include "sampling.hpp"
+
+#include "invjac/core/statistics.hpp"
 
 namespace invjac {
 

@@ -19,7 +19,7 @@ enum class LossReason {
   FewInliers,       // too few samples agree with the template
   LowCorrelation,   // the agreeing samples correlate too weakly with it
   ImplausibleMotion,  // the quadrilateral changed shape or size more than a frame allows (hyperplane tracker)
-  HeldOutMismatch,  // the held-out samples (no predictor used them) do not match (hyperplane tracker)
+  VerificationMismatch,  // the verification samples (no predictor used them) do not match (hyperplane tracker)
   AmbiguousMatch,   // recovery found several places that pass the checks, far apart (hyperplane tracker)
   Unconfirmed,      // recovery found the target; the next frame must confirm it (hyperplane tracker)
 };
@@ -27,11 +27,12 @@ std::string toString(LossReason reason);  // "tracked", "alignment failed", "non
 
 struct TrackStep {
   Corners corners;            // the estimate (when lost: the last good one, or an unconfirmed recovery)
-  bool ok = true;          // false: the target is considered lost in this frame
   double correlation = 0;  // NCC of the samples with the template
   int iterations = 0;      // predictor / optimiser iterations spent
   LossReason loss = LossReason::None;
   std::string reason;      // toString(loss) with the details, for people ("" when ok)
+  // false: the target is considered lost in this frame.
+  bool ok() const { return loss == LossReason::None; }
 };
 
 class FrameTracker {
@@ -55,6 +56,8 @@ struct LossOptions {
   double min_inliers = 0.6;
   double min_inside = 0.7;       // share of the template's samples inside the frame
   double min_area_px = 25;       // smaller (or folded) quadrilaterals: lost
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
 };
 
 // How well an estimate matches the template on a frame: robust NCC of the
@@ -66,7 +69,7 @@ struct TemplateMatch {
   // standard deviation: the texture, on a mostly flat template) that agree.
   // A robust correlation drops the disagreeing samples, and on a template
   // whose texture is a few blobs those are the only ones that tell a wrong
-  // warp (hyperplane tracker's held-out samples; 1 when not measured).
+  // warp (hyperplane tracker's verification samples; 1 when not measured).
   double salient_inliers = 1;
 };
 
