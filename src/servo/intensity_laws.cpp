@@ -148,6 +148,46 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
   // tilts): there the unrolled grid stays the incumbent.
   track_roll_ = roll_hypotheses_ > 1 && context.target &&
                 !detectRollSymmetry(camera_, *context.target, context.desired_cMo).symmetric();
+  // Pans that move the image by the given shares of the visible target's
+  // half-size, in 8 directions, each with every roll; but not those under
+  // which the goal view looks like itself (a texture shifted by its
+  // period): read through them, a start near the goal would match a twin
+  // of it.
+  // None on a texture that repeats under a roll (the dot grid): a pan with
+  // a roll near a twin's settled on that twin (dots-narrow: 4-6 of 20 30°
+  // and 45° tilts ended 90° off, without the pans none).
+  if (track_roll_ && !stages_.empty() && stages_[0].features->rollSafe()) {
+    const double extent = sceneScale(context.camera, *context.target, context.desired_cMo).visible_extent;
+    const IntensityFeatures& f0 = *stages_[0].features;
+    const cv::Mat goal =
+        f0.smooth(ViewRenderer(camera_, *context.target, servoRenderOptions()).renderFloat(context.desired_cMo));
+    const int stride = std::max(1, f0.size() / 64);
+    std::vector<std::pair<Turn, double>> all;
+    for (double share : options.pan_shifts)
+      for (int k = 0; k < 8; ++k) {
+        const double az = kPi * k / 4;
+        const Eigen::Matrix3d pan =
+            rotationExp(std::atan(share * extent) * Eigen::Vector3d(-std::sin(az), std::cos(az), 0.0));
+        for (int h = 0; h < roll_hypotheses_; ++h) {
+          const Turn t{pan, h};
+          all.emplace_back(t, f0.turnMatch(goal, stages_[0].x_star, turnOf(t), stride));
+        }
+      }
+    // A turn that reads under half of the grid in the image does so in
+    // every view (it depends on the geometry only): it can never win.
+    std::vector<double> scores;
+    for (const auto& [t, e] : all)
+      if (std::isfinite(e)) scores.push_back(e);
+    std::nth_element(scores.begin(), scores.begin() + static_cast<std::ptrdiff_t>(scores.size() / 2), scores.end());
+    const double median = scores.empty() ? 0.0 : scores[scores.size() / 2];
+    for (const auto& [t, e] : all)
+      if (std::isfinite(e) && e >= kTwinShare * median) turns_.push_back(t);
+  }
+  complete_.assign(stages_.size(), true);
+}
+
+Eigen::Matrix3d IntensityCascadeLaw::turnOf(const Turn& t) const {
+  return t.pan * rotationExp(Eigen::Vector3d(0, 0, 2.0 * kPi * t.roll / roll_hypotheses_));
 }
 
 Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
@@ -156,6 +196,7 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   std::vector<cv::Mat> smoothed(stages_.size());
   for (std::size_t k = 0; k < stages_.size(); ++k) smoothed[k] = stages_[k].features->smooth(obs.view);
   roll_ = 0;
+  panned_ = false;
   if (roll_hypotheses_ > 1 && stages_[0].features->rollSafe()) {
     // When the grid sees only texture (the target fills the view), each
     // hypothesis is scored on the grid shifted by up to one blur sigma, so
@@ -186,6 +227,16 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     double best = roll_preference_ * e[static_cast<std::size_t>(incumbent)];
     for (int h = 0; h < roll_hypotheses_; ++h)
       if (h != incumbent && e[static_cast<std::size_t>(h)] < best) best = e[static_cast<std::size_t>(h)], pick = h;
+    // The camera also turned about its centre (the target off the image
+    // centre by up to its own size): the grid read through each pan, with
+    // each roll, is an exact warp of the view. No shifts: pans are shifts.
+    // Scored on about 64 samples of the grid (a pan that wins is then read
+    // whole), so the 576 hypotheses cost about what the rolls do.
+    const int stride = std::max(1, f0.size() / 64);
+    for (const Turn& t : turns_) {
+      const double ep = f0.turnMatch(smoothed[0], stages_[0].x_star, turnOf(t), stride);
+      if (ep < best) best = ep, pick = t.roll, pan_ = t.pan, panned_ = true;
+    }
     roll_ = step * pick;
   }
   Eigen::Index total = 0;
@@ -193,14 +244,34 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
   Eigen::VectorXd x(total);
   Eigen::Index at = 0;
   for (std::size_t k = 0; k < stages_.size(); ++k) {
-    // A grid that would leave the image when rolled is read unrolled; control()
-    // does not use it while a roll hypothesis is in charge.
-    const bool rolled = roll_ != 0 && stages_[k].features->rollSafe();
-    const Eigen::VectorXd xk = stages_[k].features->sample(smoothed[k], rolled ? roll_ : 0.0);
+    Eigen::VectorXd xk;
+    if (panned_) {
+      // Samples the turned grid cannot read count as at the goal; control()
+      // uses a stage beyond the first only when it read all of them.
+      std::vector<bool> inside;
+      xk = stages_[k].features->sampleTurned(smoothed[k], turn(), &inside);
+      complete_[k] = std::find(inside.begin(), inside.end(), false) == inside.end();
+      for (Eigen::Index i = 0; i < xk.size(); ++i)
+        if (!inside[static_cast<std::size_t>(i)]) xk(i) = stages_[k].x_star(i);
+    } else {
+      // A grid that would leave the image when rolled is read unrolled; control()
+      // does not use it while a roll hypothesis is in charge.
+      const bool rolled = roll_ != 0 && stages_[k].features->rollSafe();
+      xk = stages_[k].features->sample(smoothed[k], rolled ? roll_ : 0.0);
+    }
     x.segment(at, xk.size()) = xk;
     at += xk.size();
   }
   return x;
+}
+
+void IntensityCascadeLaw::setGoalView(const cv::Mat& view) {
+  for (Stage& s : stages_) s.x_star = s.features->extract(view);
+}
+
+Eigen::Matrix3d IntensityCascadeLaw::turn() const {
+  const Eigen::Matrix3d roll = rotationExp(Eigen::Vector3d(0, 0, roll_));
+  return panned_ ? Eigen::Matrix3d(pan_ * roll) : roll;
 }
 
 Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observation&) {
@@ -209,6 +280,7 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const Stage& s = stages_[k];
     if (k > 0 && roll_ != 0 && !s.features->rollSafe()) break;  // its features are not the rolled camera's
+    if (k > 0 && panned_ && !complete_[k]) break;
     const Eigen::Index m = s.x_star.size();
     const Eigen::VectorXd e = x.segment(at, m) - s.x_star;
     at += m;
@@ -221,11 +293,12 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
     const Stage& next = stages_[k + 1];
     if (!(rot < margin_ * next.max_rotation_rad && trans < margin_ * next.max_translation_m)) break;
   }
-  // Features were sampled as the camera rolled by roll_ would see them, so
-  // the estimate is of that virtual camera: cdMc = exp(d) * Rz(roll)^-1.
-  const Vector6d log_cdMc =
-      roll_ == 0 ? Vector6d(d)
-                 : (Pose::exp(d) * Pose(rotationExp(Eigen::Vector3d(0, 0, -roll_)), Eigen::Vector3d::Zero())).log();
+  // Features were sampled as the camera turned by turn() (rolled by roll_,
+  // panned) would see them, so the estimate is of that virtual camera:
+  // cdMc = exp(d) * turn()^-1.
+  const Vector6d log_cdMc = roll_ == 0 && !panned_
+                                ? Vector6d(d)
+                                : (Pose::exp(d) * Pose(turn().transpose(), Eigen::Vector3d::Zero())).log();
   const Vector6d twist = -lambda_ * log_cdMc;
   // Once a rolled hypothesis is in charge, the camera rolls by the twist's
   // ωz and the roll estimate -log(cdMc)_z moves by it. Under the unrolled
@@ -294,7 +367,7 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
-    const std::string key = "jplus-intensity-v3;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
+    const std::string key = "jplus-intensity-v4;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
                             describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
                             spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
                             ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(context.seed) +
