@@ -31,6 +31,7 @@
 #include "invjac/track/run.hpp"
 #include "invjac/track/summary_io.hpp"
 #include "invjac/track/track_setup.hpp"
+#include "invjac/track/undistorting_tracker.hpp"
 
 namespace fs = std::filesystem;
 using namespace invjac;
@@ -44,6 +45,7 @@ const FieldNames kFlags = {
     {"TrackRequest::ground_truth_path", "--gt"},
     {"TrackRequest::camera_path", "--camera"},
     {"TrackRequest::camera", "--camera"},
+    {"TrackRequest::camera_name", "--camera-name"},
     {"TrackRequest::target_size", "--target-size"},
     {"TrackRequest::model_path", "--model"},
     {"TrackRequest::method", "--method"},
@@ -132,9 +134,15 @@ void addInputOptions(CLI::App& app, Args& a) {
   app.add_option("--gt", r.ground_truth_path, "ground-truth CSV (default for a sequence folder: its groundtruth.csv)")
       ->type_name("FILE");
   app.add_option("--camera", r.camera_path,
-                 "camera.json (pose warp; default for a sequence folder: its camera.json). With a corner track, "
-                 "given with or without --target-size: the track file also gets the pose per frame")
+                 "camera calibration, read by content: invjac camera.json, OpenCV FileStorage YAML/XML/JSON, ROS "
+                 "camera_info YAML or ViSP XML; a lens with distortion is undistorted (pose warp; default for a "
+                 "sequence folder: its camera.json). With a corner track, given with or without --target-size: the "
+                 "track file also gets the pose per frame")
       ->type_name("FILE");
+  app.add_option("--camera-name", r.camera_name,
+                 "the camera's name in a --camera file of several cameras (ViSP); default: the only one of the "
+                 "frames' size")
+      ->type_name("NAME");
   app.add_option("--target-size", a.target_size,
                  "W_M,H_M target size in metres, both > 0 (pose warp; default: the sequence's target.json)")
       ->type_name("W_M,H_M");
@@ -319,7 +327,7 @@ struct Outcome {
 // The tracking loop with the overlay, the live window and --save-model.
 Outcome track(const Args& a, FrameSource& source, const TrackSetup& setup) {
   const std::unique_ptr<FrameTracker> inner = setup.makeTracker();
-  const auto* hyper = dynamic_cast<const HyperplaneTracker*>(inner.get());
+  const HyperplaneTracker* hyper = hyperplaneOf(*inner);
   TimedTracker tracker(*inner);
   std::unique_ptr<gui::LiveView> live;
   if (a.show) live = std::make_unique<gui::LiveView>();
@@ -331,17 +339,26 @@ Outcome track(const Args& a, FrameSource& source, const TrackSetup& setup) {
   ropts.output = a.output;
   ropts.progress = !a.quiet;
   ropts.pose = setup.cornerPose() ? &*setup.cornerPose() : nullptr;
+  // With a camera, the overlay draws the pose (the pose warp's own: its track file has corners only).
+  std::optional<OverlayGeometry> geometry;
+  if (setup.camera() && setup.targetSize())
+    geometry = OverlayGeometry{*setup.camera(), (*setup.targetSize())[0], (*setup.targetSize())[1]};
   bool saved = false;
-  ropts.on_frame = [&](const cv::Mat& frame, const TrackRow& row, const TrackRow* g) {
+  ropts.on_frame = [&](const cv::Mat& frame, const TrackRow& track_row, const TrackRow* g) {
     if (!saved && hyper && !a.save_model.empty()) {  // right after learning, before any tracking
       saveTrackerModel(a.save_model, hyper->model());
       saved = true;
     }
+    TrackRow row = track_row;
+    if (hyper && hyper->model().config.warp == WarpType::Pose) row.cMo = hyper->state().cMo;
     // The input's frame rate (30 when it has none: image sequences).
-    if (!a.overlay.empty() && !overlay_writer)
+    if (!a.overlay.empty() && !overlay_writer) {
       overlay_writer = std::make_unique<OverlayWriter>(a.overlay, source.fps() > 0 ? source.fps() : 30.0);
+      if (geometry) overlay_writer->setGeometry(*geometry);
+    }
     if (overlay_writer) overlay_writer->write(frame, row, g);
-    if (live && !o.stopped_by_user && !live->update(frame, row, g, row.frame == 0 ? 0.0 : tracker.last_ms)) {
+    if (live && !o.stopped_by_user &&
+        !live->update(frame, row, g, row.frame == 0 ? 0.0 : tracker.last_ms, geometry ? &*geometry : nullptr)) {
       // q/Esc: the loop stops as on Ctrl-C and writes the frames so far.
       o.stopped_by_user = true;
       requestInterrupt(SIGINT);

@@ -137,8 +137,9 @@ class LiveView {
   LiveView(const LiveView&) = delete;
   LiveView& operator=(const LiveView&) = delete;
 
-  bool update(const cv::Mat& frame, const TrackRow& row, const TrackRow* gt, double ms) {
-    cv::Mat img = OverlayWriter::draw(frame, row, gt);
+  bool update(const cv::Mat& frame, const TrackRow& row, const TrackRow* gt, double ms,
+              const OverlayGeometry* geometry = nullptr) {
+    cv::Mat img = OverlayWriter::draw(frame, row, gt, geometry);
     char text[96];
     std::snprintf(text, sizeof text, "%.2f ms/frame   q/Esc: stop (outputs are written)", ms);
     putLine(img, text, img.rows - 10, cv::Scalar(255, 255, 255));

@@ -12,6 +12,7 @@ from typing import Optional
 import numpy as np
 
 from ._invjac import (  # noqa: F401  (re-exported)
+    CalibratedCamera,
     Camera,
     FrameSource,
     PlanarTarget,
@@ -20,6 +21,7 @@ from ._invjac import (  # noqa: F401  (re-exported)
     Tracker,
     TrackResult,
     __version__,
+    load_camera,
     load_scenario,
     paper_scenarios,
     pose,
@@ -32,8 +34,8 @@ from ._invjac import (  # noqa: F401  (re-exported)
 from . import _invjac
 
 __all__ = [
-    "Camera", "FrameSource", "LearnResult", "PlanarTarget", "Renderer", "Scenario", "ServoResult", "Tracker",
-    "TrackResult", "learn_inverse_jacobian", "load_scenario", "paper_scenarios", "pose", "project_corners",
+    "CalibratedCamera", "Camera", "FrameSource", "LearnResult", "PlanarTarget", "Renderer", "Scenario", "ServoResult", "Tracker",
+    "TrackResult", "learn_inverse_jacobian", "load_camera", "load_scenario", "paper_scenarios", "pose", "project_corners",
     "read_track", "render", "run_servo", "servo_methods", "thetau",
 ]
 

@@ -51,13 +51,15 @@ void bindCamera(py::module_& m) {
       .def_static(
           "load",
           [](const std::string& path) {
-            try {
-              return loadCameraJson(path);
-            } catch (const std::runtime_error& e) {
-              raiseReadError(path, e.what());
-            }
+            const CalibratedCamera c = loadCamera(path, "", 0, 0, true);
+            if (c.distorted())
+              throw py::value_error(path + ": the camera has lens distortion (" + c.lens.describe() +
+                                    "), which Camera leaves out; load_camera() keeps it");
+            return c.pinhole;
           },
-          py::arg("path"), "Reads a camera.json file.")
+          py::arg("path"),
+          "Reads a pinhole camera from a calibration file (camera.json or any format load_camera() reads); a "
+          "camera with lens distortion is a ValueError (load_camera() keeps it).")
       .def_readonly("fx", &PinholeCamera::fx)
       .def_readonly("fy", &PinholeCamera::fy)
       .def_readonly("cx", &PinholeCamera::cx)

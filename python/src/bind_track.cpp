@@ -10,8 +10,8 @@
 #include "convert.hpp"
 #include "invjac/core/field_names.hpp"
 #include "invjac/core/interrupt.hpp"
-#include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/frame_source.hpp"
+#include "invjac/io/gray_scale.hpp"
 #include "invjac/track/model_io.hpp"
 #include "invjac/track/track_file.hpp"
 #include "invjac/track/track_setup.hpp"
@@ -51,6 +51,15 @@ auto withKeywords(F&& f) {
   }
 }
 
+std::string dtypeName(int depth) {
+  switch (depth) {
+    case CV_16U: return "uint16";
+    case CV_32F: return "float32";
+    case CV_64F: return "float64";
+    default: return "uint8";
+  }
+}
+
 struct TrackResult {
   py::array_t<double> corners;
   bool ok = true;
@@ -61,20 +70,20 @@ struct TrackResult {
   std::string status() const { return ok ? "ok" : "lost"; }
 };
 
-PinholeCamera cameraFrom(const py::object& camera) {
+// The keywords every Tracker takes: what to track with, camera and target
+// size. A camera file is read on the first frame (its size chooses the camera).
+void setGeometry(TrackRequest& r, const py::object& camera, const std::string& camera_name,
+                 const py::object& target_size) {
   if (py::isinstance<py::str>(camera)) {
-    try {
-      return loadCameraJson(camera.cast<std::string>());
-    } catch (const std::runtime_error& e) {
-      raiseReadError(camera.cast<std::string>(), e.what());
-    }
+    r.camera_path = camera.cast<std::string>();
+    r.camera_name = camera_name;
+  } else if (py::isinstance<CalibratedCamera>(camera)) {
+    r.camera = camera.cast<CalibratedCamera>();
+  } else if (!camera.is_none()) {
+    r.camera = CalibratedCamera(camera.cast<PinholeCamera>());
   }
-  return camera.cast<PinholeCamera>();
-}
-
-// The keywords every Tracker takes: what to track with, camera and target size.
-void setGeometry(TrackRequest& r, const py::object& camera, const py::object& target_size) {
-  if (!camera.is_none()) r.camera = cameraFrom(camera);
+  if (!camera_name.empty() && r.camera_path.empty())
+    throw py::value_error("camera_name chooses a camera of a camera file: give camera= its path");
   if (!target_size.is_none()) {
     const Eigen::VectorXd v = toVector(target_size, "target_size");
     if (v.size() != 2) throw py::value_error("target_size: expected (width_m, height_m)");
@@ -100,8 +109,21 @@ class Tracker {
 
   void initialize(const py::object& frame, const py::object& corners) {
     py::object keep;
-    const cv::Mat gray = grayImage(frame, keep, "frame");
+    const cv::Mat image = frameImage(frame, keep, "frame");
     const Corners c = toCorners(corners, "corners");
+    // Later frames are scaled to 8 bits as this one is, as invjac-track does.
+    GrayScale scale;
+    try {
+      scale = GrayScale::forFirstFrame(image);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string("frame: ") + e.what());
+    }
+    const cv::Mat gray = scale.apply(image);
+    if (!request_.camera_path.empty()) {  // the first frame's size chooses the camera
+      request_.camera = loadCamera(request_.camera_path, request_.camera_name, gray.cols, gray.rows, true);
+      request_.camera_path.clear();
+      request_.camera_name.clear();
+    }
     InterruptibleCall call;
     try {
       py::gil_scoped_release release;  // learning runs on the library's threads
@@ -114,6 +136,8 @@ class Tracker {
           session_ = std::make_unique<TrackSession>(TrackSetup(std::move(r), "", gray.size()));
         }
         session_->initialize(gray, c);
+        scale_ = scale;
+        depth_ = image.depth();
         return 0;
       });
     } catch (const Interrupted&) {
@@ -124,12 +148,16 @@ class Tracker {
 
   TrackResult track(const py::object& frame) {
     py::object keep;
-    const cv::Mat gray = grayImage(frame, keep, "frame");
+    const cv::Mat image = frameImage(frame, keep, "frame");
     TrackSession::Step step;
     {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
       if (!initialized()) throw std::logic_error("tracker: initialize(frame, corners) before track()");
+      if (image.depth() != depth_)
+        throw py::value_error("frame: its dtype is " + dtypeName(image.depth()) + ", the first frame's " +
+                              dtypeName(depth_) + " (frames are scaled to 8 bits alike)");
+      const cv::Mat gray = scale_.apply(image);
       step = withKeywords([&] { return session_->track(gray); });
     }
     TrackResult r;
@@ -162,6 +190,8 @@ class Tracker {
  private:
   TrackRequest request_;
   std::unique_ptr<TrackSession> session_;
+  GrayScale scale_;  // of the first frame
+  int depth_ = CV_8U;
   std::mutex mutex_;
 };
 
@@ -169,8 +199,8 @@ std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::objec
                                         const std::string& warp, bool refine, const std::string& layout, bool normalize,
                                         const std::optional<std::vector<double>>& ranges, int samples,
                                         std::uint64_t seed, int threads, int iterations, double min_correlation,
-                                        bool constant_velocity, const py::object& camera, const py::object& target_size,
-                                        bool progress) {
+                                        bool constant_velocity, const py::object& camera,
+                                        const std::string& camera_name, const py::object& target_size, bool progress) {
   TrackRequest r;
   LearnConfig& learn = r.learn;
   learn.warp = warpTypeFromString(warp);
@@ -183,7 +213,7 @@ std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::objec
   learn.threads = threads;
   learn.progress = progress;
   setTracking(r, refine, iterations, min_correlation, constant_velocity);
-  setGeometry(r, camera, target_size);
+  setGeometry(r, camera, camera_name, target_size);
   auto t = std::make_unique<Tracker>(std::move(r));
   t->initialize(frame, corners);
   return t;
@@ -191,7 +221,8 @@ std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::objec
 
 std::unique_ptr<Tracker> loadedTracker(const std::string& path, const py::object& frame, const py::object& corners,
                                        bool refine, int iterations, double min_correlation, bool constant_velocity,
-                                       const py::object& camera, const py::object& target_size) {
+                                       const py::object& camera, const std::string& camera_name,
+                                       const py::object& target_size) {
   TrackRequest r;
   try {
     py::gil_scoped_release release;
@@ -204,9 +235,9 @@ std::unique_ptr<Tracker> loadedTracker(const std::string& path, const py::object
   // target size unless others are given (they must then be the same).
   r.learn = r.model->config;
   setTracking(r, refine, iterations, min_correlation, constant_velocity);
-  setGeometry(r, camera, target_size);
+  setGeometry(r, camera, camera_name, target_size);
   if (r.learn.warp == WarpType::Pose) {
-    if (!r.camera) r.camera = r.learn.camera;
+    if (!r.camera && r.camera_path.empty()) r.camera = CalibratedCamera(r.learn.camera);
     if (!r.target_size) r.target_size = std::array<double, 2>{r.learn.target_width_m, r.learn.target_height_m};
   }
   auto t = std::make_unique<Tracker>(std::move(r));
@@ -297,7 +328,7 @@ void bindTrack(py::module_& m) {
            py::arg("threads") = learn.threads, py::arg("iterations") = track.cascade.iterations,
            py::arg("min_correlation") = track.loss.min_correlation,
            py::arg("constant_velocity") = track.constant_velocity, py::arg("camera") = py::none(),
-           py::arg("target_size") = py::none(), py::arg("progress") = learn.progress,
+           py::arg("camera_name") = "", py::arg("target_size") = py::none(), py::arg("progress") = learn.progress,
            "Learns on `frame` (uint8 gray or BGR) inside `corners` (4 x 2, TL, TR, BR, BL). warp is 'homography' "
            "or 'pose' (needs camera= (Camera or camera.json path) and target_size=(w_m, h_m)); with a camera and "
            "target size every TrackResult carries the pose.")
@@ -306,7 +337,7 @@ void bindTrack(py::module_& m) {
                   py::arg("iterations") = track.cascade.iterations,
                   py::arg("min_correlation") = track.loss.min_correlation,
                   py::arg("constant_velocity") = track.constant_velocity, py::arg("camera") = py::none(),
-                  py::arg("target_size") = py::none(),
+                  py::arg("camera_name") = "", py::arg("target_size") = py::none(),
                   "Loads a model file; with frame and corners it is placed at once, otherwise call initialize().")
       .def("initialize", &Tracker::initialize, py::arg("frame"), py::arg("corners"),
            "Places the tracker on a frame (a learned tracker learns again there; a loaded one only places its model).")

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "invjac/core/interrupt.hpp"
+#include "invjac/io/gray_scale.hpp"
 
 namespace invjac::python {
 
@@ -41,13 +42,22 @@ py::array_t<double, py::array::c_style> doubles(const py::handle& obj, const std
 
 }  // namespace
 
-cv::Mat grayImage(const py::handle& obj, py::object& keep, const std::string& what) {
+namespace {
+
+// A Mat header on a NumPy image of one of `depths` (an OpenCV depth per NumPy dtype).
+cv::Mat imageHeader(const py::handle& obj, py::object& keep, const std::string& what, bool any_depth) {
   if (!py::isinstance<py::array>(obj))
-    throw py::value_error(what + ": expected a NumPy uint8 image array, got " +
+    throw py::value_error(what + ": expected a NumPy image array, got " +
                           std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
-  const py::array a = py::reinterpret_borrow<py::array>(obj);
-  if (!a.dtype().is(py::dtype::of<std::uint8_t>()))
-    throw py::value_error(what + ": expected dtype uint8, got " + std::string(py::str(a.dtype())));
+  py::array a = py::reinterpret_borrow<py::array>(obj);
+  int depth = -1;
+  if (a.dtype().is(py::dtype::of<std::uint8_t>())) depth = CV_8U;
+  else if (any_depth && a.dtype().is(py::dtype::of<std::uint16_t>())) depth = CV_16U;
+  else if (any_depth && a.dtype().is(py::dtype::of<float>())) depth = CV_32F;
+  else if (any_depth && a.dtype().is(py::dtype::of<double>())) depth = CV_64F;
+  if (depth < 0)
+    throw py::value_error(what + ": expected dtype " + (any_depth ? "uint8, uint16, float32 or float64" : "uint8") +
+                          ", got " + std::string(py::str(a.dtype())));
   const py::ssize_t nd = a.ndim();
   const py::ssize_t channels = nd == 3 ? a.shape(2) : 1;
   if (!(nd == 2 || (nd == 3 && (channels == 1 || channels == 3 || channels == 4))))
@@ -55,17 +65,23 @@ cv::Mat grayImage(const py::handle& obj, py::object& keep, const std::string& wh
   if (a.shape(0) < 1 || a.shape(1) < 1) throw py::value_error(what + ": empty image, shape " + shapeText(a));
   if (a.shape(0) > 1000000 || a.shape(1) > 1000000) throw py::value_error(what + ": image too large");
   // Strided views (a[:, ::2], a.T) are copied into a contiguous array.
-  auto c = py::array_t<std::uint8_t, py::array::c_style>::ensure(a);
-  if (!c) throw py::value_error(what + ": cannot make the image contiguous");
-  const int rows = static_cast<int>(c.shape(0)), cols = static_cast<int>(c.shape(1));
+  a = py::array::ensure(a, py::array::c_style);
+  if (!a) throw py::value_error(what + ": cannot make the image contiguous");
+  keep = a;
   // A Mat header on NumPy's memory: no copy for gray images (the call's cost
   // stays the tracker's own).
-  cv::Mat m(rows, cols, CV_8UC(static_cast<int>(channels)), const_cast<std::uint8_t*>(c.data()));
-  keep = c;
-  if (channels == 1) return m;
-  cv::Mat gray;
-  cv::cvtColor(m, gray, channels == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
-  return gray;
+  return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), CV_MAKETYPE(depth, static_cast<int>(channels)),
+                 const_cast<void*>(a.data()));
+}
+
+}  // namespace
+
+cv::Mat grayImage(const py::handle& obj, py::object& keep, const std::string& what) {
+  return grayChannel(imageHeader(obj, keep, what, false));
+}
+
+cv::Mat frameImage(const py::handle& obj, py::object& keep, const std::string& what) {
+  return grayChannel(imageHeader(obj, keep, what, true));
 }
 
 py::array_t<std::uint8_t> toArray(const cv::Mat& gray) {
@@ -97,6 +113,25 @@ py::array_t<double> toArray(const Corners& corners) {
   for (py::ssize_t i = 0; i < 4; ++i) {
     m(i, 0) = corners[static_cast<std::size_t>(i)].x();
     m(i, 1) = corners[static_cast<std::size_t>(i)].y();
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> toPoints(const py::handle& obj, const std::string& what) {
+  const auto d = doubles(obj, what);
+  if (!((d.ndim() == 2 && d.shape(1) == 2) || (d.ndim() == 1 && d.shape(0) == 2)))
+    throw py::value_error(what + ": expected N x 2 points, got shape " + shapeText(d));
+  std::vector<Eigen::Vector2d> points(static_cast<std::size_t>(d.size() / 2));
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = Eigen::Vector2d(d.data()[2 * i], d.data()[2 * i + 1]);
+  return points;
+}
+
+py::array_t<double> toArray(const std::vector<Eigen::Vector2d>& points) {
+  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+  auto m = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    m(static_cast<py::ssize_t>(i), 0) = points[i].x();
+    m(static_cast<py::ssize_t>(i), 1) = points[i].y();
   }
   return out;
 }

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/corners.hpp"
@@ -22,6 +23,10 @@ namespace py = pybind11;
 // `keep` lives. Colour arrays are converted like FrameSource does (BGR).
 // Throws py::value_error naming `what`.
 cv::Mat grayImage(const py::handle& array, py::object& keep, const std::string& what);
+// A frame as the command line reads frames: gray or BGR(A), uint8, uint16,
+// float32 or float64, one channel of the same depth (FrameSource's
+// GrayScale then makes it 8-bit). Throws py::value_error naming `what`.
+cv::Mat frameImage(const py::handle& array, py::object& keep, const std::string& what);
 // A CV_8UC1 Mat as a new H x W uint8 array (copied).
 py::array_t<std::uint8_t> toArray(const cv::Mat& gray);
 
@@ -32,6 +37,10 @@ py::array_t<double> toArray(const Corners& corners);
 // A 4 x 4 rigid transform (rotation orthonormal with det +1, last row 0 0 0 1).
 Pose toPose(const py::handle& array, const std::string& what);
 py::array_t<double> toArray(const Pose& pose);
+
+// Image points: an N x 2 array (or one point of 2 numbers); NaN allowed.
+std::vector<Eigen::Vector2d> toPoints(const py::handle& array, const std::string& what);
+py::array_t<double> toArray(const std::vector<Eigen::Vector2d>& points);  // N x 2
 
 // A 1-D float64 vector of finite numbers.
 Eigen::VectorXd toVector(const py::handle& array, const std::string& what);

@@ -1,4 +1,5 @@
 #include "invjac/io/frame_source.hpp"
+#include "invjac/io/gray_scale.hpp"
 
 #include <cmath>
 
@@ -90,46 +91,20 @@ std::string typeName(const cv::Mat& m) {
 }  // namespace
 
 void FrameSource::fixScale(const cv::Mat& first) {
-  // Integer frames use their type's full range (a 16-bit camera's 0..65535
-  // becomes 0..255, not saturated at 255); float frames their range, taken
-  // from the first frame so every frame is scaled alike: [0, 1] when they
-  // lie in it (the usual convention), else the first frame's min..max.
-  const int d = first.depth();
-  if (d == CV_8U) return;
-  double lo = 0, hi = 255;
-  if (d == CV_16U) hi = 65535;
-  else if (d == CV_8S) lo = -128, hi = 127;
-  else if (d == CV_16S) lo = -32768, hi = 32767;
-  else {
-    cv::Mat flat = first.reshape(1);
-    if (d == CV_32S) flat.convertTo(flat, CV_64F);
-    cv::minMaxLoc(flat, &lo, &hi);
-    if (!std::isfinite(lo) || !std::isfinite(hi))
-      throw std::runtime_error("frame source: the first frame of " + description_ + " holds NaN or infinite values");
-    if (d != CV_32S && lo >= 0 && hi <= 1) lo = 0, hi = 1;
-    if (!(hi > lo)) hi = lo + 1;  // a constant frame: anything maps it to a constant
+  try {
+    scale_ = GrayScale::forFirstFrame(first);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("frame source: " + std::string(e.what()) + " (" + description_ + ")");
   }
-  scale_ = 255.0 / (hi - lo);
-  offset_ = -lo * scale_;
 }
 
 void FrameSource::toGray(const cv::Mat& frame, cv::Mat& gray) const {
-  cv::Mat g;
-  if (frame.channels() == 3)
-    cv::cvtColor(frame, g, cv::COLOR_BGR2GRAY);
-  else if (frame.channels() == 4)
-    cv::cvtColor(frame, g, cv::COLOR_BGRA2GRAY);
-  else if (frame.channels() == 1)
-    g = frame.clone();
-  else
+  try {
+    gray = scale_.apply(grayChannel(frame)).clone();
+  } catch (const std::invalid_argument& e) {
     throw std::runtime_error("frame source: frame " + std::to_string(number_) + " of " + description_ + " has " +
-                             std::to_string(frame.channels()) + " channels (1, 3 or 4 expected)");
-  if (g.depth() == CV_8U) {
-    gray = g;
-    return;
+                             e.what());
   }
-  if (g.depth() == CV_32S || g.depth() == CV_8S || g.depth() == CV_16S) g.convertTo(g, CV_64F);
-  g.convertTo(gray, CV_8U, scale_, offset_);  // saturates what lies outside the first frame's range
 }
 
 double FrameSource::fps() const {

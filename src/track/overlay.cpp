@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <vector>
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/output_path.hpp"
@@ -23,14 +25,51 @@ std::string lowerExtension(const std::string& path) {
   return e;
 }
 
-void drawQuad(cv::Mat& img, const Corners& q, const cv::Scalar& colour, int thickness) {
-  // Fixed-point coordinates (4 fractional bits) keep sub-pixel positions visible.
-  constexpr int shift = 4;
-  auto pt = [](const Eigen::Vector2d& p) {
-    return cv::Point(static_cast<int>(std::lround(p.x() * (1 << shift))), static_cast<int>(std::lround(p.y() * (1 << shift))));
-  };
-  for (std::size_t i = 0; i < 4; ++i)
-    cv::line(img, pt(q[i]), pt(q[(i + 1) % 4]), colour, i == 0 ? thickness + 1 : thickness, cv::LINE_AA, shift);
+// Fixed-point coordinates (4 fractional bits) keep sub-pixel positions visible.
+constexpr int kShift = 4;
+cv::Point fixedPoint(const Eigen::Vector2d& p) {
+  return cv::Point(static_cast<int>(std::lround(p.x() * (1 << kShift))),
+                   static_cast<int>(std::lround(p.y() * (1 << kShift))));
+}
+
+bool drawable(const Eigen::Vector2d& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() < 1e5; }
+
+// Through a lens with distortion, each edge is the image of a straight line
+// of the ideal image: a polyline of points mapped through the lens.
+void drawQuad(cv::Mat& img, const Corners& q, const cv::Scalar& colour, int thickness,
+              const CalibratedCamera* lens = nullptr) {
+  const bool bend = lens && lens->distorted();
+  const Corners ideal = bend ? lens->undistort(q) : q;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const int t = i == 0 ? thickness + 1 : thickness;
+    const Eigen::Vector2d a = ideal[i], b = ideal[(i + 1) % 4];
+    if (!bend || !a.allFinite() || !b.allFinite()) {
+      if (drawable(q[i]) && drawable(q[(i + 1) % 4]))
+        cv::line(img, fixedPoint(q[i]), fixedPoint(q[(i + 1) % 4]), colour, t, cv::LINE_AA, kShift);
+      continue;
+    }
+    std::vector<cv::Point> line;
+    for (int k = 0; k <= 16; ++k) {
+      const Eigen::Vector2d p = lens->distort(a + (b - a) * (k / 16.0));
+      if (drawable(p)) line.push_back(fixedPoint(p));
+    }
+    cv::polylines(img, line, false, colour, t, cv::LINE_AA, kShift);
+  }
+}
+
+// The pose's axes from the target's centre, half its smaller side long.
+void drawAxes(cv::Mat& img, const OverlayGeometry& g, const Pose& cMo) {
+  const double l = 0.5 * std::min(g.width_m, g.height_m);
+  const Eigen::Vector3d o = cMo * Eigen::Vector3d::Zero();
+  if (!(o.z() > 0)) return;
+  const Eigen::Vector2d po = g.camera.project(o);
+  const cv::Scalar colours[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 255, 0), cv::Scalar(255, 0, 0)};
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector3d e = cMo * (Eigen::Vector3d::Unit(a) * l);
+    if (!(e.z() > 0)) continue;
+    const Eigen::Vector2d pe = g.camera.project(e);
+    if (drawable(po) && drawable(pe)) cv::line(img, fixedPoint(po), fixedPoint(pe), colours[a], 2, cv::LINE_AA, kShift);
+  }
 }
 
 bool isFrameName(const fs::path& name) {
@@ -92,12 +131,15 @@ void OverlayWriter::finish() {
   file_.reset();
 }
 
-cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt) {
+cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt,
+                            const OverlayGeometry* geometry) {
   cv::Mat bgr;
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
-  if (gt) drawQuad(bgr, gt->corners, cv::Scalar(255, 80, 0), 1);
+  const CalibratedCamera* lens = geometry ? &geometry->camera : nullptr;
+  if (gt) drawQuad(bgr, gt->corners, cv::Scalar(255, 80, 0), 1, lens);
   const cv::Scalar ok_colour(0, 220, 0), lost_colour(0, 0, 255), gt_colour(255, 80, 0);
-  drawQuad(bgr, row.corners, row.ok ? ok_colour : lost_colour, 1);
+  drawQuad(bgr, row.corners, row.ok ? ok_colour : lost_colour, 1, lens);
+  if (geometry && row.cMo) drawAxes(bgr, *geometry, *row.cMo);
   // Legend, top left on a dark box: the frame and its status, then what the
   // colours mean (ok green, lost red, ground truth blue).
   const int lines = gt ? 3 : 2;
@@ -113,7 +155,7 @@ cv::Mat OverlayWriter::draw(const cv::Mat& gray, const TrackRow& row, const Trac
 }
 
 void OverlayWriter::write(const cv::Mat& gray, const TrackRow& row, const TrackRow* gt) {
-  const cv::Mat img = draw(gray, row, gt);
+  const cv::Mat img = draw(gray, row, gt, geometry_ ? &*geometry_ : nullptr);
   if (video_) {
     if (!writer_.isOpened()) {
       const std::string e = lowerExtension(target_);

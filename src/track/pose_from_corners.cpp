@@ -48,14 +48,18 @@ double poseDistance(const Pose& a, const Pose& b) {
 
 
 CornerPoseEstimator::CornerPoseEstimator(const PinholeCamera& camera, double width_m, double height_m)
-    : camera_(camera), width_m_(width_m), height_m_(height_m) {
-  camera_.validate();
+    : CornerPoseEstimator(CalibratedCamera(camera), width_m, height_m) {}
+
+CornerPoseEstimator::CornerPoseEstimator(const CalibratedCamera& camera, double width_m, double height_m)
+    : camera_(camera.pinhole), calibrated_(camera), width_m_(width_m), height_m_(height_m) {
+  calibrated_.validate();
   if (!(std::isfinite(width_m) && width_m > 0 && std::isfinite(height_m) && height_m > 0))
     throw std::invalid_argument("pose from corners: the target size must be positive");
 }
 
-std::optional<CornerPose> CornerPoseEstimator::estimate(const Corners& corners, const Pose* previous) const {
+std::optional<CornerPose> CornerPoseEstimator::estimate(const Corners& observed, const Pose* previous) const {
   namespace d = corner_pose_detail;
+  const Corners corners = calibrated_.undistort(observed);
   for (const auto& p : corners)
     if (!p.allFinite()) return std::nullopt;
   const double hw = 0.5 * width_m_, hh = 0.5 * height_m_;

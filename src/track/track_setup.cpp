@@ -5,9 +5,10 @@
 #include <utility>
 
 #include "invjac/core/stopwatch.hpp"
-#include "invjac/geometry/camera_io.hpp"
+#include "invjac/geometry/calibration_io.hpp"
 #include "invjac/track/corner_file.hpp"
 #include "invjac/track/sequence_defaults.hpp"
+#include "invjac/track/undistorting_tracker.hpp"
 
 namespace invjac {
 
@@ -53,6 +54,8 @@ void TrackRequest::validate() const {
     if (learn.warp != WarpType::Homography)
       throw std::invalid_argument("LearnConfig::warp pose needs TrackRequest::method invjac");
   }
+  if (!camera_name.empty() && camera_path.empty())
+    throw std::invalid_argument("TrackRequest::camera_name chooses a camera of TrackRequest::camera_path, which is not given");
   if (corners && !corner_file.empty())
     throw std::invalid_argument("TrackRequest::corners and TrackRequest::corner_file exclude each other");
   if (target_size && !((*target_size)[0] > 0 && (*target_size)[1] > 0 && std::isfinite((*target_size)[0]) &&
@@ -114,9 +117,13 @@ void TrackSetup::resolveGeometry(const std::string& folder, const cv::Size& fram
   } else {
     camera_name = request_.camera_path.empty() ? sequenceCameraPath(folder) : request_.camera_path;
     if (camera_name.empty()) throw std::invalid_argument(what + " needs a camera (TrackRequest::camera_path)");
-    camera_ = loadCameraJson(camera_name);
+    CameraQuery query;
+    query.name = request_.camera_name;
+    query.width = frame_size.width;
+    query.height = frame_size.height;
+    camera_ = loadCalibration(camera_name, query);
   }
-  checkCameraSize(*camera_, frame_size, camera_name);
+  checkCameraSize(camera_->pinhole, frame_size, camera_name);
   std::array<double, 2> wh{};
   if (request_.target_size) {
     wh = *request_.target_size;
@@ -125,8 +132,9 @@ void TrackSetup::resolveGeometry(const std::string& folder, const cv::Size& fram
   } else {
     throw std::invalid_argument(what + " needs the target size (TrackRequest::target_size)");
   }
+  target_size_ = wh;
   if (pose_warp) {
-    request_.learn.camera = *camera_;
+    request_.learn.camera = camera_->pinhole;
     request_.learn.target_width_m = wh[0];
     request_.learn.target_height_m = wh[1];
   } else {
@@ -146,6 +154,12 @@ void TrackSetup::resolveModel() {
 }
 
 std::unique_ptr<FrameTracker> TrackSetup::makeTracker() const {
+  std::unique_ptr<FrameTracker> tracker = makePinholeTracker();
+  if (camera_ && camera_->distorted()) return std::make_unique<UndistortingTracker>(std::move(tracker), *camera_);
+  return tracker;
+}
+
+std::unique_ptr<FrameTracker> TrackSetup::makePinholeTracker() const {
   switch (request_.method) {
     case TrackMethod::Hyperplane:
       if (request_.model) return std::make_unique<HyperplaneTracker>(*request_.model, request_.track);
@@ -163,7 +177,7 @@ std::unique_ptr<FrameTracker> TrackSetup::makeTracker() const {
 
 TrackSession::TrackSession(const TrackSetup& setup)
     : tracker_(setup.makeTracker()), camera_(setup.camera()), corner_pose_(setup.cornerPose()) {
-  hyperplane_ = dynamic_cast<const HyperplaneTracker*>(tracker_.get());
+  hyperplane_ = hyperplaneOf(*tracker_);
 }
 
 std::optional<Pose> TrackSession::poseOf(const Corners& corners) {
@@ -176,7 +190,7 @@ std::optional<Pose> TrackSession::poseOf(const Corners& corners) {
 }
 
 std::optional<Pose> TrackSession::initialize(const cv::Mat& frame, const Corners& corners) {
-  if (camera_) checkCameraSize(*camera_, frame.size(), "camera");
+  if (camera_) checkCameraSize(camera_->pinhole, frame.size(), "camera");
   initialized_ = false;
   tracker_->initialize(frame, corners);
   size_ = frame.size();

@@ -150,5 +150,45 @@ TEST(AppOptions, OverlayKeepsTheFrameRateAndDrawsALegend) {
   EXPECT_GT(green, 20);
 }
 
+// The sequence's camera.json in each calibration format: the same poses.
+TEST(AppOptions, CameraFilesOfEveryFormatGiveTheSamePoses) {
+  const testing::TempDir tmp("app_camera_formats");
+  writeText(tmp / "opencv.yml",
+            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
+            "   cols: 3\n   dt: d\n   data: [ 500., 0., 319.5, 0., 500., 239.5, 0., 0., 1. ]\n"
+            "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n");
+  writeText(tmp / "ros.yaml",
+            "image_width: 640\nimage_height: 480\ncamera_name: cam\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+            "  data: [500, 0, 319.5, 0, 500, 239.5, 0, 0, 1]\ndistortion_model: plumb_bob\n"
+            "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [0, 0, 0, 0, 0]\n");
+  writeText(tmp / "visp.xml",
+            "<?xml version=\"1.0\"?>\n<root>\n  <camera>\n    <name>small</name>\n    <image_width>320</image_width>\n"
+            "    <image_height>240</image_height>\n    <model>\n      <type>perspectiveProjWithoutDistortion</type>\n"
+            "      <px>250</px>\n      <py>250</py>\n      <u0>159.5</u0>\n      <v0>119.5</v0>\n    </model>\n"
+            "  </camera>\n  <camera>\n    <name>slow</name>\n    <image_width>640</image_width>\n"
+            "    <image_height>480</image_height>\n    <model>\n      <type>perspectiveProjWithoutDistortion</type>\n"
+            "      <px>500</px>\n      <py>500</py>\n      <u0>319.5</u0>\n      <v0>239.5</v0>\n    </model>\n"
+            "  </camera>\n</root>\n");
+  const auto c = join(firstCorners(), ",");
+  ASSERT_EQ(track(tmp, {"--init", c, "--camera", kSlow + "/camera.json"}, "json.csv").exit_code, 0);
+  const std::string expected = testing::slurp(tmp / "json.csv");
+  ASSERT_NE(expected.find("reprojection_px"), std::string::npos);
+  for (const std::string file : {"opencv.yml", "ros.yaml", "visp.xml"}) {
+    const auto r = track(tmp, {"--init", c, "--camera", tmp / file}, file + ".csv");
+    ASSERT_EQ(r.exit_code, 0) << file << r.err;
+    EXPECT_EQ(testing::slurp(tmp / (file + ".csv")), expected) << file;
+  }
+  auto r = track(tmp, {"--init", c, "--camera", tmp / "visp.xml", "--camera-name", "small"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no camera 'small' of about 640x480 px"), std::string::npos) << r.err;
+  writeText(tmp / "camera.txt", "fx 500\n");
+  r = track(tmp, {"--init", c, "--camera", tmp / "camera.txt"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("ROS camera_info YAML"), std::string::npos) << r.err;
+  r = track(tmp, {"--init", c, "--camera-name", "slow"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--camera-name chooses a camera of --camera"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace invjac

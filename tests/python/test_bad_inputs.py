@@ -25,8 +25,8 @@ def tracker(scene):
 
 @pytest.mark.parametrize("frame, message", [
     (np.zeros(640, np.uint8), "H x W"),
-    (np.zeros((480, 640), np.float32), "uint8"),
-    (np.zeros((480, 640), np.uint16), "uint8"),
+    (np.zeros((480, 640), np.int8), "uint8, uint16, float32 or float64"),
+    (np.zeros((480, 640), np.complex64), "uint8, uint16, float32 or float64"),
     (np.zeros((480, 640, 2), np.uint8), "H x W"),
     (np.zeros((2, 480, 640, 3), np.uint8), "H x W"),
     (np.zeros((0, 640), np.uint8), "empty"),
@@ -38,6 +38,12 @@ def test_bad_frames(tracker, scene, frame, message):
         tracker.track(frame)
     with pytest.raises(ValueError, match=message):
         invjac.Tracker(frame, scene[1], points=200)
+
+
+def test_frame_of_another_dtype(tracker):
+    # Scaled to 8 bits as the first frame was: another dtype would be scaled otherwise.
+    with pytest.raises(ValueError, match="its dtype is float32, the first frame's uint8"):
+        tracker.track(np.zeros((480, 640), np.float32))
 
 
 def test_frame_of_another_size(scene):

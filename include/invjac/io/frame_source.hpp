@@ -7,6 +7,8 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
+#include "invjac/io/gray_scale.hpp"
+
 namespace invjac {
 
 class FrameSource {
@@ -65,7 +67,7 @@ class FrameSource {
   int first_number_ = 0;
   int type_ = 0;           // OpenCV type of the first frame; later frames must match
   std::string first_type_name_;
-  double scale_ = 1, offset_ = 0;  // to 8 bits, fixed by the first frame
+  GrayScale scale_;     // to 8 bits, fixed by the first frame
   cv::Mat first_;       // read ahead at opening to fail early
   bool first_pending_ = false;
   int index_ = -1;

@@ -7,12 +7,15 @@
 // reprojection error is kept, or, when both fit about as well (the target
 // nearly fronto-parallel, where the two mirror tilts look alike), the one
 // nearest to the previous frame's pose. Levenberg-Marquardt on the
-// reprojection error (cv::solvePnPRefineLM) then refines it.
+// reprojection error (cv::solvePnPRefineLM) then refines it. Through a lens
+// with distortion, the corners are undistorted first (lens.hpp): the
+// reprojection error is then in ideal (undistorted) pixels.
 #include <optional>
 #include <vector>
 
 #include "invjac/geometry/camera.hpp"
 #include "invjac/geometry/corners.hpp"
+#include "invjac/geometry/lens.hpp"
 #include "invjac/geometry/pose.hpp"
 
 namespace invjac {
@@ -26,16 +29,20 @@ class CornerPoseEstimator {
  public:
   // Throws std::invalid_argument for a bad camera or non-positive sizes.
   CornerPoseEstimator(const PinholeCamera& camera, double width_m, double height_m);
+  CornerPoseEstimator(const CalibratedCamera& camera, double width_m, double height_m);
 
   // The target's pose for corners in corner order (TL, TR, BR, BL, pixels);
-  // nullopt when the corners are not finite or no pose puts the target in
-  // front of the camera. `previous` breaks the two-fold ambiguity.
+  // nullopt when the corners are not finite (or cannot be undistorted) or no
+  // pose puts the target in front of the camera. `previous` breaks the
+  // two-fold ambiguity.
   std::optional<CornerPose> estimate(const Corners& corners, const Pose* previous = nullptr) const;
 
   const PinholeCamera& camera() const { return camera_; }
+  const LensDistortion& lens() const { return calibrated_.lens; }
 
  private:
   PinholeCamera camera_;
+  CalibratedCamera calibrated_;  // camera_ and its lens
   double width_m_, height_m_;
 };
 

@@ -10,9 +10,13 @@
 //  - ground truth: TrackRequest::ground_truth_path, else the folder's
 //    groundtruth.csv (a broken default one is only a warning when the
 //    corners are given);
-//  - camera: TrackRequest::camera, else TrackRequest::camera_path, else the
-//    folder's camera.json; it must have the frames' size (intrinsics are in
-//    pixels of one image size);
+//  - camera: TrackRequest::camera, else TrackRequest::camera_path (any
+//    format of calibration_io.hpp; TrackRequest::camera_name chooses in a
+//    file of several cameras), else the folder's camera.json; it must have
+//    the frames' size (intrinsics are in pixels of one image size);
+//  - a camera with lens distortion: the tracker sees the frames undistorted
+//    (UndistortingTracker) and the corners stay in the frames as read; the
+//    pose from corners undistorts them first;
 //  - target size: TrackRequest::target_size, else the folder's target.json;
 //  - the pose warp takes the camera and the target size; a corner track
 //    (homography or a baseline) gets the pose of its corners per frame
@@ -28,6 +32,7 @@
 #include <opencv2/core.hpp>
 
 #include "invjac/geometry/camera.hpp"
+#include "invjac/geometry/lens.hpp"
 #include "invjac/track/baselines.hpp"
 #include "invjac/track/frame_tracker.hpp"
 #include "invjac/track/model_io.hpp"
@@ -61,8 +66,9 @@ struct TrackRequest {
   std::optional<Corners> corners;
   std::string corner_file;
   std::string ground_truth_path;
-  std::optional<PinholeCamera> camera;
+  std::optional<CalibratedCamera> camera;
   std::string camera_path;
+  std::string camera_name;  // CameraQuery::name, for a file of several cameras
   std::optional<std::array<double, 2>> target_size;  // width, height in metres
 
   // Throws std::invalid_argument naming the first bad field. The learning
@@ -90,14 +96,17 @@ class TrackSetup {
   // The pose of a corner track's corners (nullopt: none asked for).
   const std::optional<CornerPoseEstimator>& cornerPose() const { return corner_pose_; }
   // The camera resolved (the pose warp's or the corner pose's).
-  const std::optional<PinholeCamera>& camera() const { return camera_; }
+  const std::optional<CalibratedCamera>& camera() const { return camera_; }
+  // The target size resolved with it (width, height in metres).
+  const std::optional<std::array<double, 2>>& targetSize() const { return target_size_; }
   const TrackRequest& request() const { return request_; }
   // What the set-up did not use and why (e.g. a broken default ground truth).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   // The tracker, to be initialised on the first frame at initialCorners():
   // a HyperplaneTracker that learns there or places the loaded model, or a
-  // baseline.
+  // baseline; behind an UndistortingTracker when the camera has distortion
+  // (hyperplaneOf() finds the hyperplane tracker in it).
   std::unique_ptr<FrameTracker> makeTracker() const;
 
  private:
@@ -105,11 +114,13 @@ class TrackSetup {
   void resolveCorners(int first_frame);
   void resolveGeometry(const std::string& folder, const cv::Size& frame_size);
   void resolveModel();
+  std::unique_ptr<FrameTracker> makePinholeTracker() const;
 
   TrackRequest request_;
   Corners corners_{};
   std::optional<std::vector<TrackRow>> ground_truth_;
-  std::optional<PinholeCamera> camera_;
+  std::optional<CalibratedCamera> camera_;
+  std::optional<std::array<double, 2>> target_size_;
   std::optional<CornerPoseEstimator> corner_pose_;
   std::vector<std::string> warnings_;
 };
@@ -146,7 +157,7 @@ class TrackSession {
 
   std::unique_ptr<FrameTracker> tracker_;
   const HyperplaneTracker* hyperplane_ = nullptr;
-  std::optional<PinholeCamera> camera_;
+  std::optional<CalibratedCamera> camera_;
   std::optional<CornerPoseEstimator> corner_pose_;
   std::optional<Pose> previous_pose_;
   cv::Size size_;
