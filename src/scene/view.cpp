@@ -38,7 +38,7 @@ using scene_detail::bilinearClamped;
 // area average over each pixel (what a camera integrates; measured against
 // supersampled ray casting in tests/scene/test_fidelity.cpp).
 const double kLodBias = -0.5;
-const int kMaxTaps = 8;
+const int kMaxAnisotropicTaps = 8;
 
 // Everything one view needs per point, computed once per pose.
 struct ViewMap {
@@ -74,16 +74,16 @@ struct ViewMap {
     const double au = lx2 >= ly2 ? dudx : dudy, av = lx2 >= ly2 ? dvdx : dvdy;
     if (!continuous) {
       if (major2 <= 1.0) return bilinearClamped(lv[0], u, v);  // magnified: no filtering needed
-      // Anisotropic: up to kMaxTaps trilinear taps along the footprint's major
+      // Anisotropic: up to kMaxAnisotropicTaps trilinear taps along the footprint's major
       // axis, each filtering a square of the minor axis' size.
-      const int taps = std::min(kMaxTaps, static_cast<int>(std::ceil(std::sqrt(major2 / minor2) - 1e-9)));
+      const int taps = std::min(kMaxAnisotropicTaps, static_cast<int>(std::ceil(std::sqrt(major2 / minor2) - 1e-9)));
       return alongMajorAxis(taps, major2, u, v, au, av);
     }
     // Continuous in the pose: the tap count follows the anisotropy r through
     // a blend of floor(r) and floor(r) + 1 taps, and magnified footprints go
     // through the same filter (its levels clamp to the texture itself).
     const double r = std::sqrt(major2 / minor2);
-    if (r >= kMaxTaps) return alongMajorAxis(kMaxTaps, major2, u, v, au, av);
+    if (r >= kMaxAnisotropicTaps) return alongMajorAxis(kMaxAnisotropicTaps, major2, u, v, au, av);
     const int n = std::max(1, static_cast<int>(r));
     const auto w = static_cast<float>(r - n);
     const float lo = alongMajorAxis(n, major2, u, v, au, av);
