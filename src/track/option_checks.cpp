@@ -75,6 +75,8 @@ void RedetectOptions::validate() const {
   atLeast("RedetectOptions::coarse_side", coarse_side, 4);
   atLeast("RedetectOptions::peaks", peaks, 1);
   inRange("RedetectOptions::min_score", min_score, -1.0, 1.0);
+  positive("RedetectOptions::window_sides", window_sides);
+  atLeast("RedetectOptions::max_positions", max_positions, 16);
 }
 
 void MotionBounds::validate() const {
@@ -105,6 +107,8 @@ void BaselineOptions::validate() const {
 }
 
 void TrackOptions::validate() const {
+  atLeast("TrackOptions::recovery_passes", recovery_passes, 1);
+  inRange("TrackOptions::recovery_margin", recovery_margin, 0.0, 2.0);
   cascade.validate();
   inRange("TrackOptions::robust_below", robust_below, 0.0, 1.0);
   inRange("TrackOptions::robust_refine_range", robust_refine_range, 0.0, 1.0);
@@ -121,6 +125,9 @@ void TrackOptions::validate() const {
   inRange("TrackOptions::min_salient_agreement", min_salient_agreement, 0.0, 1.0);
   atLeast("TrackOptions::correlation_drop", correlation_drop, 0.0);
   inRange("TrackOptions::correlation_slack", correlation_slack, 0.0, 2.0);
+  atLeast("TrackOptions::doubt_drop", doubt_drop, 0.0);
+  inRange("TrackOptions::doubt_slack", doubt_slack, 0.0, 2.0);
+  inRange("TrackOptions::doubt_salient_slack", doubt_salient_slack, 0.0, 1.0);
   refinement.validate();
 }
 

@@ -45,13 +45,65 @@ Redetector::Redetector(const cv::Mat& first_frame, const Corners& corners, const
 }
 
 std::vector<Redetector::Place> Redetector::search(const cv::Mat& frame) const {
-  std::vector<Place> places;
   if (frame.empty() || frame.type() != CV_8UC1) throw std::invalid_argument("redetection: expected a gray frame");
-  // The frame at the template's coarse scale (both shrunk the same way).
-  const cv::Size coarse(static_cast<int>(std::lround(frame.cols * scale_)), static_cast<int>(std::lround(frame.rows * scale_)));
+  return searchIn(frame, cv::Rect(0, 0, frame.cols, frame.rows));
+}
+
+std::vector<Redetector::Place> Redetector::search(const cv::Mat& frame, const Eigen::Vector2d& centre,
+                                                  int attempt) const {
+  if (frame.empty() || frame.type() != CV_8UC1) throw std::invalid_argument("redetection: expected a gray frame");
+  return searchIn(frame, window(frame.size(), centre, attempt));
+}
+
+cv::Rect Redetector::window(const cv::Size& size, const Eigen::Vector2d& centre, int attempt) const {
+  const cv::Rect whole(0, 0, size.width, size.height);
+  if (!centre.allFinite()) return whole;
+  const double side = std::max(box_.width, box_.height);
+  // The largest half side whose window stays within max_positions coarse
+  // positions (the template's own extent added: a window holds whole
+  // template positions).
+  const double cap = 0.5 * (std::sqrt(static_cast<double>(options_.max_positions)) / scale_ + side);
+  const int growing = std::max(0, attempt);
+  double half = options_.window_sides * side * (growing + 1);
+  Eigen::Vector2d c = centre;
+  if (half > cap) {
+    half = cap;
+    // Capped: the frame in windows of that size, nearest to where the
+    // target was last seen first, one per attempt from the first capped one.
+    const int first_capped = static_cast<int>(std::ceil(cap / (options_.window_sides * side))) - 1;
+    // Windows overlap by a template side: every position is in one.
+    const double step = std::max(1.0, 2 * half - side);
+    std::vector<double> xs, ys;
+    for (double x = half;; x += step) {
+      xs.push_back(x);
+      if (x + half >= size.width) break;
+    }
+    for (double y = half;; y += step) {
+      ys.push_back(y);
+      if (y + half >= size.height) break;
+    }
+    std::vector<Eigen::Vector2d> centres;
+    for (double y : ys)
+      for (double x : xs) centres.emplace_back(x, y);
+    std::stable_sort(centres.begin(), centres.end(), [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a - centre).squaredNorm() < (b - centre).squaredNorm();
+    });
+    if (!centres.empty() && attempt > first_capped)
+      c = centres[static_cast<std::size_t>(attempt - first_capped - 1) % centres.size()];
+  }
+  const cv::Rect w(static_cast<int>(std::floor(c.x() - half)), static_cast<int>(std::floor(c.y() - half)),
+                   static_cast<int>(std::ceil(2 * half)) + 1, static_cast<int>(std::ceil(2 * half)) + 1);
+  return w & whole;
+}
+
+std::vector<Redetector::Place> Redetector::searchIn(const cv::Mat& frame, const cv::Rect& region) const {
+  std::vector<Place> places;
+  // The region at the template's coarse scale (both shrunk the same way).
+  const cv::Size coarse(static_cast<int>(std::lround(region.width * scale_)),
+                        static_cast<int>(std::lround(region.height * scale_)));
   if (coarse.width < template_.cols || coarse.height < template_.rows) return places;
   cv::Mat small8, small, score;
-  cv::resize(frame, small8, coarse, 0, 0, cv::INTER_AREA);  // 8-bit: several times faster than in float
+  cv::resize(frame(region), small8, coarse, 0, 0, cv::INTER_AREA);  // 8-bit: several times faster than in float
   small8.convertTo(small, CV_32F);
   cv::matchTemplate(small, template_, score, cv::TM_CCOEFF_NORMED, mask_);
   // Flat windows divide by zero (OpenCV then gives 0, 1 or NaN): no
@@ -66,15 +118,16 @@ std::vector<Redetector::Place> Redetector::search(const cv::Mat& frame) const {
   score.setTo(-1.0, flat);
   cv::threshold(score, score, 1.0, 1.0, cv::THRESH_TRUNC);
   const int rx = std::max(1, template_.cols / 2), ry = std::max(1, template_.rows / 2);
+  const double sx = static_cast<double>(region.width) / coarse.width, sy = static_cast<double>(region.height) / coarse.height;
   for (int k = 0; k < options_.peaks; ++k) {
     double best = 0;
     cv::Point at;
     cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
     if (!(best >= options_.min_score)) break;
     // The template's box on the first frame starts at box_.tl(); here at
-    // `at` coarse px, i.e. at / scale_ image px (pixel centres: a coarse
-    // pixel i covers image px [i / s, (i + 1) / s)).
-    const Eigen::Vector2d shift(at.x / scale_ - box_.x, at.y / scale_ - box_.y);
+    // `at` coarse px of the region, i.e. at region.tl() + at * (region / coarse)
+    // image px (pixel centres: a coarse pixel i covers image px [i s, (i + 1) s)).
+    const Eigen::Vector2d shift(region.x + at.x * sx - box_.x, region.y + at.y * sy - box_.y);
     Place p;
     p.score = best;
     for (std::size_t i = 0; i < 4; ++i) p.corners[i] = corners_[i] + shift;

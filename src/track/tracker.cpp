@@ -78,8 +78,11 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   }
   last_good_ = state_;
   have_previous_ = false;
+  recent_ncc_.clear();
+  recent_salient_.clear();
   occluded_ = false;
   frames_since_good_ = 0;
+  recovery_turn_ = 0;
   unconfirmed_ = false;
   // The refinement compares every template pixel: it needs them all.
   if (options_.refine && insideShare(corners, frame.cols, frame.rows) < 1.0)
@@ -190,7 +193,10 @@ void HyperplaneTracker::finalAlign(const cv::Mat& frame, Candidate& c, bool robu
     if (!(move <= options_.align_max_move * side)) continue;
     // The alignment fits its own points: the verification samples judge it.
     const double bar = c.verification.ncc - (c.state.H == start.state.H ? options_.align_tolerance : 0.0);
-    if (aligned.verification.ncc >= bar) c = aligned;
+    if (aligned.verification.ncc >= bar) {
+      c = aligned;
+      c.converged = r.converged;
+    }
   }
 }
 
@@ -199,18 +205,34 @@ void HyperplaneTracker::refine(const cv::Mat& frame, Candidate& c) const {
   c = examine(frame, warp_->fromHomography(refiner_->align(frame, c.state.H), c.state));
 }
 
-double HyperplaneTracker::correlationFloor() const {
-  // How well the template usually matches on this footage: on sharp
-  // synthetic frames 0.9995, on mire-2 0.99. A frame far below the usual
-  // (a warp off by 20 px at NCC 0.80 on very-fast) is not tracked even when
-  // it clears the absolute floor.
-  if (recent_ncc_.empty() || options_.correlation_drop <= 0) return options_.loss.min_correlation;
-  std::vector<double> v(recent_ncc_.begin(), recent_ncc_.end());
-  const double typical = median(v);
-  // Interpolation alone moves a sharp template's NCC by 0.002 between
-  // frames: the floor never rises above 1 - correlation_slack.
-  const double floor = std::min(1.0 - options_.correlation_slack, 1.0 - options_.correlation_drop * (1.0 - typical));
-  return std::max(options_.loss.min_correlation, floor);
+namespace {
+
+// The least agreement (NCC, or a share that agrees) a frame may show when
+// the last good frames showed `recent`: the disagreement 1 - a may grow to
+// `drop` times the usual one or by `slack`, whichever allows more.
+double relativeFloor(const std::deque<double>& recent, double drop, double slack) {
+  if (recent.empty() || drop <= 0) return -1;
+  std::vector<double> v(recent.begin(), recent.end());
+  const double usual = 1.0 - median(v);
+  return 1.0 - std::max(drop * usual, usual + slack);
+}
+
+void remember(std::deque<double>& recent, double value) {
+  recent.push_back(value);
+  if (recent.size() > 15) recent.pop_front();
+}
+
+}  // namespace
+
+double HyperplaneTracker::correlationFloor(bool doubt) const {
+  const double loose = relativeFloor(recent_ncc_, options_.correlation_drop, options_.correlation_slack);
+  const double strict = doubt ? relativeFloor(recent_ncc_, options_.doubt_drop, options_.doubt_slack) : -1;
+  return std::max({options_.loss.min_correlation, loose, strict});
+}
+
+double HyperplaneTracker::salientFloor(bool doubt) const {
+  const double strict = doubt ? relativeFloor(recent_salient_, options_.doubt_drop, options_.doubt_salient_slack) : -1;
+  return std::max(options_.min_salient_agreement, strict);
 }
 
 LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) const {
@@ -219,8 +241,8 @@ LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) c
   const LossReason reason = lossTest(options_.loss, corners, c.match, message);
   if (reason != LossReason::None) return reason;
   // Evidence the predictor did not produce: samples it never saw...
-  if (c.verification.ncc < correlationFloor() || c.verification.inliers < options_.loss.min_inliers ||
-      c.verification.salient_inliers < options_.min_salient_agreement) {
+  if (c.verification.ncc < correlationFloor(!c.converged) || c.verification.inliers < options_.loss.min_inliers ||
+      c.verification.salient_inliers < salientFloor(!c.converged)) {
     if (message) {
       std::ostringstream os;
       os.precision(3);
@@ -242,40 +264,65 @@ LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) c
 
 HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& step,
                                                              double* ambiguity) const {
-  // The last good estimate, then coarse shifts of it across the image by
-  // 1.5 times the coarsest range. The shifted corners give the start, so it
-  // works for any warp.
+  // Starts, most promising first: the last good estimate (and its
+  // extrapolation by the last motion); the places where
+  // the re-detection finds the template (the learned quadrilateral moved
+  // there); then starts of a pool in turn, lost frame after lost frame:
+  // coarse shifts of the last good estimate by 1.5 times the coarsest range
+  // (a target that moved fast) and the last good quadrilateral moved to the
+  // places found.
+  // A lost frame costs at most recovery_passes passes (and the settling of
+  // those that pass), whatever the frame; the search goes on in the next.
   const double r = model().levels.front().range;
   const Corners q = warp_->imageCorners(last_good_);
   const double side_x = 0.5 * ((q[1] - q[0]).norm() + (q[2] - q[3]).norm());
   const double side_y = 0.5 * ((q[3] - q[0]).norm() + (q[2] - q[1]).norm());
-  std::vector<WarpState> starts = {last_good_};
-  auto addCorners = [&](const Corners& corners) {
+  const Eigen::Vector2d centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+  std::vector<WarpState> starts = {last_good_}, pool;
+  // Right after a good frame, where the last motion would carry the target:
+  // under fast hand-held motion the pass from the last estimate may stop in
+  // another minimum.
+  if (have_previous_) {
     try {
-      starts.push_back(warp_->fromCorners(corners));
+      starts.push_back(warp_->extrapolate(state_, previous_));
+    } catch (const std::invalid_argument&) {
+      // no state fits the extrapolation
+    }
+  }
+  auto add = [&](std::vector<WarpState>& to, const Corners& corners) {
+    try {
+      to.push_back(warp_->fromCorners(corners));
     } catch (const std::invalid_argument&) {
       // no state fits these corners (the pose warp): skip them
     }
   };
-  auto addStart = [&](const Eigen::Vector2d& shift) {
-    Corners shifted = q;
-    for (Eigen::Vector2d& corner : shifted) corner += shift;
-    addCorners(shifted);
+  auto shifted = [&](const Eigen::Vector2d& shift) {
+    Corners moved = q;
+    for (Eigen::Vector2d& corner : moved) corner += shift;
+    return moved;
   };
   for (int k = 0; k < options_.recovery_shifts; ++k) {
     const double a = 2 * kPi * k / std::max(1, options_.recovery_shifts);
-    addStart(Eigen::Vector2d(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a)));
+    add(pool, shifted(Eigen::Vector2d(1.5 * r * side_x * std::cos(a), 1.5 * r * side_y * std::sin(a))));
   }
   if (redetector_) {
-    // The target may come back anywhere: where the whole frame looks like
-    // the template as it was learned, with the learned quadrilateral and
-    // with the last good one moved there.
-    const Eigen::Vector2d centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-    for (const Redetector::Place& p : redetector_->search(frame)) {
-      addCorners(p.corners);
-      addStart(0.25 * (p.corners[0] + p.corners[1] + p.corners[2] + p.corners[3]) - centre);
+    // The target may come back anywhere: where the frame, within a window
+    // growing with the lost frames, looks like the template as it was learned.
+    const std::vector<Redetector::Place> places = redetector_->search(frame, centre, frames_since_good_);
+    // Every place gets a start at once (two copies of the target must be
+    // seen in the same frame to be found ambiguous); the last good
+    // quadrilateral moved there waits in the pool.
+    for (const Redetector::Place& p : places) {
+      add(starts, p.corners);
+      add(pool, shifted(0.25 * (p.corners[0] + p.corners[1] + p.corners[2] + p.corners[3]) - centre));
     }
   }
+  for (std::size_t k = 0; !pool.empty() && static_cast<int>(starts.size()) < options_.recovery_passes; ++k) {
+    starts.push_back(pool[(recovery_turn_ + k) % pool.size()]);
+    if (k + 1 >= pool.size()) break;
+  }
+  if (static_cast<int>(starts.size()) > options_.recovery_passes)
+    starts.resize(static_cast<std::size_t>(options_.recovery_passes));
   // Every start that passes the verification is kept: when two of them
   // are far apart, two places match the template as well as the evidence
   // can tell, and picking one by its correlation is a guess (on mire-2, a
@@ -284,7 +331,12 @@ HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& fram
   std::vector<Candidate> verified;
   for (const WarpState& start : starts) {
     Candidate cand = pass(frame, start, options_.robust_below > 0, 0, step);
-    finalAlign(frame, cand, occluded_, &step.iterations);
+    // A pass that ends matching this poorly started nowhere near the target:
+    // no alignment would bring it to the verification.
+    if (!(cand.match.ncc >= options_.loss.min_correlation - options_.recovery_margin)) continue;
+    // Least squares only: the verified candidate's settling passes align
+    // robustly too when the frame has outliers.
+    finalAlign(frame, cand, false, &step.iterations);
     refine(frame, cand);
     if (verify(cand, nullptr) != LossReason::None) continue;
     // Starts that end where a verified one settled add nothing.
@@ -329,8 +381,8 @@ bool HyperplaneTracker::settles(const cv::Mat& frame, Candidate& c, TrackStep& s
 void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
   frames_since_good_ = 0;
   unconfirmed_ = false;
-  recent_ncc_.push_back(c.verification.ncc);
-  if (recent_ncc_.size() > 15) recent_ncc_.pop_front();
+  remember(recent_ncc_, c.verification.ncc);
+  remember(recent_salient_, c.verification.salient_inliers);
   previous_ = state_;
   have_previous_ = true;
   state_ = c.state;
@@ -342,6 +394,7 @@ void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
 
 void HyperplaneTracker::reject(LossReason reason, std::string message, TrackStep& step) {
   ++frames_since_good_;
+  ++recovery_turn_;
   unconfirmed_ = false;
   state_ = last_good_;
   have_previous_ = false;

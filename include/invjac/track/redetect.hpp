@@ -25,6 +25,14 @@ struct RedetectOptions {
   int coarse_side = 16;
   int peaks = 4;          // places handed to the verified cascade, best first
   double min_score = 0.3;  // coarse NCC below this is not a place worth trying
+  // The search window: centred on where the target was last seen, its half
+  // side this many template sides on the first lost frame and growing by as
+  // much with every further one, until it covers the frame; but never more
+  // than max_positions coarse positions per frame (the cost of a lost frame
+  // is bounded): a window so capped then visits the rest of the frame,
+  // nearest first, one window per frame.
+  double window_sides = 3;
+  int max_positions = 12000;
 
   void validate() const;  // throws std::invalid_argument naming the bad field
 };
@@ -44,6 +52,11 @@ class Redetector {
   // size or any other), best first; empty when the frame is smaller than the
   // template or nothing scores min_score.
   std::vector<Place> search(const cv::Mat& frame) const;
+  // The same within the search window of the `attempt`-th lost frame
+  // (0: the first) around `centre` (image px, where the target was last seen).
+  std::vector<Place> search(const cv::Mat& frame, const Eigen::Vector2d& centre, int attempt) const;
+  // That window (image px, clipped to a frame of `size`).
+  cv::Rect window(const cv::Size& size, const Eigen::Vector2d& centre, int attempt) const;
 
  private:
   RedetectOptions options_;
@@ -51,6 +64,8 @@ class Redetector {
   cv::Rect box_;         // the template's bounding box on the first frame (clipped to it)
   double scale_ = 1;     // coarse px per image px
   cv::Mat template_, mask_;  // coarse, CV_32F
+  // The best places within `region` of the frame (image px).
+  std::vector<Place> searchIn(const cv::Mat& frame, const cv::Rect& region) const;
 };
 
 }  // namespace invjac

@@ -55,6 +55,13 @@ struct TrackOptions {
   AlignmentOptions alignment;
   bool refine = false;            // Ceres photometric refinement after the cascade (homography only)
   int recovery_shifts = 8;        // coarse re-tries around the last good estimate
+  // Recovery passes a lost frame may cost (the settling of verified
+  // candidates comes on top): the last good estimate, the places the
+  // re-detection finds, then other starts in turn.
+  int recovery_passes = 4;
+  // A recovery pass whose robust NCC ends this far below the loss floor is
+  // not aligned and verified (it started nowhere near the target).
+  double recovery_margin = 0.25;
   // When a frame fails, also search the whole frame for the template as it
   // was learned (redetect.hpp) and start the verified cascade at the best
   // places found there: the target may come back anywhere.
@@ -74,11 +81,27 @@ struct TrackOptions {
   // the template (TemplateMatch::salient_inliers; mire-2: 0.80 or more on
   // the frames tracked right, 0.65 on a wrong warp with NCC 0.996).
   double min_salient_agreement = 0.75;
-  // The verification NCC must also stay within this many times the usual
-  // mismatch (1 - the median NCC of the last 15 good frames) of 1.
-  // 0: only loss.min_correlation.
+  // The verification NCC must also stay near what is usual on this
+  // footage: the mismatch 1 - NCC at most correlation_drop times the usual
+  // one (the median over the last 15 good frames) or the usual one plus
+  // correlation_slack, whichever is larger. 0: only loss.min_correlation.
   double correlation_drop = 10;
-  double correlation_slack = 0.05;  // ...but it may always drop to 1 - this
+  double correlation_slack = 0.05;
+  // An estimate the final alignment did not converge on (it stopped with
+  // steps of a pixel that no longer lower its cost, or at its iteration
+  // cap) is in doubt, and must match nearly as well as usual: its mismatch
+  // at most doubt_drop times the usual one or the usual plus doubt_slack,
+  // and likewise the share of its salient verification samples that
+  // disagree, with doubt_salient_slack. Sharp synthetic frames match at
+  // 0.9995 and hand-held video at 0.96-0.99, where only a relative floor
+  // tells a warp sheared across the target (POT V25_2: 0.936-0.965 against
+  // a usual 0.985-0.993, salient 0.90-0.94 against 0.99) from the footage's
+  // blur and reflections; no such warp converged, and the frames where the
+  // alignment converges keep the loose floors above (motion blur setting in,
+  // an occluder coming in: blur-occlusion drops to 0.975 and 0.91).
+  double doubt_drop = 3;
+  double doubt_slack = 0.015;
+  double doubt_salient_slack = 0.05;
   // The refinement is robust: it runs on frames with occluders too.
   PhotometricOptions refinement = [] {
     PhotometricOptions o;
@@ -132,6 +155,7 @@ class HyperplaneTracker : public FrameTracker {
     WarpState state;
     TemplateMatch match;         // on the predictor's samples
     TemplateMatch verification;  // on the verification samples
+    bool converged = true;       // the final alignment converged on it (or did not run)
   };
   Candidate examine(const cv::Mat& frame, const WarpState& s) const;
   // One cascade pass from `start`, its iterations counted in step.
@@ -173,9 +197,14 @@ class HyperplaneTracker : public FrameTracker {
   WarpState state_, previous_, last_good_;
   bool have_previous_ = false;
   int frames_since_good_ = 0;
+  std::size_t recovery_turn_ = 0;  // which start of the recovery pool comes next
   bool unconfirmed_ = false;  // state_ is a recovery after lost frames, not yet confirmed
-  std::deque<double> recent_ncc_;  // verification NCC of the last good frames
-  double correlationFloor() const;
+  // Verification NCC and salient agreement of the last good frames.
+  std::deque<double> recent_ncc_, recent_salient_;
+  // The least verification NCC and salient agreement a frame may show
+  // (doubt: the alignment did not converge on it).
+  double correlationFloor(bool doubt) const;
+  double salientFloor(bool doubt) const;
   bool occluded_ = false;
   std::unique_ptr<InverseCompositionalAligner> aligner_;
   // Verification samples: between the predictor's grid points, with their gray
