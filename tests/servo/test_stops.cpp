@@ -6,6 +6,7 @@
 #include "invjac/core/angles.hpp"
 #include "invjac/servo/image_coverage.hpp"
 #include "invjac/servo/loop.hpp"
+#include "invjac/servo/registry.hpp"
 #include "invjac/servo/scenario.hpp"
 #include "invjac/servo/scenario_io.hpp"
 
