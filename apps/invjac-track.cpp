@@ -60,6 +60,7 @@ const FieldNames kFlags = {
     {"TrackOptions::constant_velocity", "--constant-velocity"},
     {"CascadeOptions::iterations", "--iterations"},
     {"LossOptions::min_correlation", "--min-correlation"},
+    {"TrackOptions::min_template_constraint", "--min-template-constraint"},
 };
 
 std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
@@ -193,6 +194,11 @@ void addMethodOptions(CLI::App& app, Args& a) {
       ->type_name("N");
   app.add_option("--min-correlation", t.loss.min_correlation, "NCC in [-1, 1] below which a frame is lost")
       ->type_name("NCC");
+  app.add_option("--min-template-constraint", t.min_template_constraint,
+                 "refuse a template whose texture fixes its corners less than this (gray-level change in standard "
+                 "deviations per px of corner motion, in [0, 10]; 0: no check)")
+      ->type_name("C")
+      ->capture_default_str();
   app.add_flag("--constant-velocity", t.constant_velocity, "start each frame from a constant-velocity prediction");
   app.add_option("--seed", l.seed, "learning seed, an integer in [0, 2^64-1]")
       ->check(invjac::cli::nonNegativeInteger())

@@ -1,6 +1,7 @@
 #include "invjac/track/alignment.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -100,6 +101,34 @@ InverseCompositionalAligner::InverseCompositionalAligner(const cv::Mat& frame, c
     set.precompute();
     octaves_.push_back(std::move(octave));
   }
+}
+
+double InverseCompositionalAligner::weakestConstraint() const {
+  const PointSet& set = octaves_.back().set;
+  const double m = static_cast<double>(set.points.size());
+  const Eigen::VectorXd t = set.values.cast<double>();
+  const double t2 = t.squaredNorm(), variance = t2 / m - (set.t_sum / m) * (set.t_sum / m);
+  if (!(variance > 0)) return 0;
+  // The steepest-descent Gram matrix with gain and bias eliminated (their
+  // Schur complement): what a motion costs when the photometry adapts.
+  Eigen::Matrix<double, 8, 2> cross;
+  cross << set.sd_t, set.sd_sum;
+  Eigen::Matrix2d photometric;
+  photometric << t2, set.t_sum, set.t_sum, m;
+  const Eigen::Matrix<double, 8, 8> S = set.sd_gram - cross * photometric.inverse() * cross.transpose();
+  // Corner motion (reference px) per unit of the parameters.
+  Eigen::Matrix<double, 8, 8> C;
+  const double corners[4][2] = {{0, 0}, {width_, 0}, {width_, height_}, {0, height_}};
+  for (int c = 0; c < 4; ++c) {
+    const double ux = (corners[c][0] - 0.5 * width_) / s_, uy = (corners[c][1] - 0.5 * height_) / s_;
+    C.row(2 * c) = s_ * steepestDescent(1, 0, ux, uy).cast<double>();
+    C.row(2 * c + 1) = s_ * steepestDescent(0, 1, ux, uy).cast<double>();
+  }
+  // min over v of v'Sv / v'C'Cv; a 1 px RMS corner motion has |Cv|^2 = 4.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>> solver(S, C.transpose() * C,
+                                                                                       Eigen::EigenvaluesOnly);
+  const double lambda = std::max(0.0, solver.eigenvalues()(0));
+  return std::sqrt(4 * lambda / (m * variance));
 }
 
 void InverseCompositionalAligner::PointSet::precompute() {

@@ -109,6 +109,7 @@ void BaselineOptions::validate() const {
 void TrackOptions::validate() const {
   atLeast("TrackOptions::recovery_passes", recovery_passes, 1);
   inRange("TrackOptions::recovery_margin", recovery_margin, 0.0, 2.0);
+  inRange("TrackOptions::min_template_constraint", min_template_constraint, 0.0, 10.0);
   cascade.validate();
   inRange("TrackOptions::robust_below", robust_below, 0.0, 1.0);
   inRange("TrackOptions::robust_refine_range", robust_refine_range, 0.0, 1.0);

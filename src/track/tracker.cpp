@@ -12,6 +12,7 @@
 #include "invjac/core/angles.hpp"
 #include "invjac/core/stopwatch.hpp"
 #include "invjac/track/plausibility.hpp"
+#include "invjac/track/homography.hpp"
 #include "invjac/track/learning.hpp"
 
 namespace invjac {
@@ -55,11 +56,33 @@ const Cascade& HyperplaneTracker::cascade() const {
   return *cascade_;
 }
 
+void HyperplaneTracker::checkTemplateConstraint(const cv::Mat& frame, const Corners& corners) {
+  const Eigen::Vector2i size = model_ ? Eigen::Vector2i(model_->config.template_width, model_->config.template_height)
+                                      : templateSizeFor(corners, learn_.max_template_side);
+  const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(size.x(), size.y()), corners);
+  std::unique_ptr<InverseCompositionalAligner> probe;
+  try {
+    probe = std::make_unique<InverseCompositionalAligner>(frame, H, size.x(), size.y(), options_.alignment);
+  } catch (const std::invalid_argument&) {
+    template_constraint_ = 0;  // textureless or mostly outside: learning says which
+    return;
+  }
+  template_constraint_ = probe->weakestConstraint();
+  if (template_constraint_ >= options_.min_template_constraint) return;
+  std::ostringstream os;
+  os << std::setprecision(2) << "tracker: the template's texture does not fix its corners (weakest constraint "
+     << template_constraint_ << " against a minimum of " << options_.min_template_constraint
+     << ", TrackOptions::min_template_constraint): some motion of its corners leaves it unchanged (a lone blob, "
+        "stripes), so no tracked corner could be vouched for; take a larger region with texture in every direction";
+  throw std::invalid_argument(os.str());
+}
+
 void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners) {
   const Stopwatch watch;
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray first frame");
   checkInitialCorners(corners, frame.cols, frame.rows);
   const bool loaded = model_ != nullptr;  // from a file: learned on some other frame
+  checkTemplateConstraint(frame, corners);  // before learning
   if (!model_) model_ = std::make_unique<TrackerModel>(learnTrackerModel(frame, corners, learn_));
   warp_ = model_->makeWarp();
   cascade_ = std::make_unique<Cascade>(*model_, *warp_, options_.cascade, options_.align);

@@ -21,6 +21,17 @@ inline Corners offsetQuad(const Corners& q, const Eigen::Matrix<double, 8, 1>& d
   return out;
 }
 
+// One blurred disc on a flat face at the centre of exampleQuad(): a
+// template that does not see itself turned about its centre.
+inline cv::Mat discFrame() {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : exampleQuad()) c += p / 4;
+  cv::Mat f(480, 640, CV_8UC1, cv::Scalar(40));
+  cv::circle(f, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y())), 40, cv::Scalar(220), cv::FILLED);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), 3.0);
+  return f;
+}
+
 // A generated sequence in `dir` whose target leaves the image and comes back
 // (the LeaveView motion, seed 2): what the loss and recovery tests track.
 struct LeaveViewSequence {

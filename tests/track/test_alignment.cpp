@@ -16,6 +16,7 @@
 namespace invjac {
 namespace {
 
+using testing::discFrame;
 using testing::offsetQuad;
 
 struct AlignmentFixture {
@@ -146,6 +147,34 @@ TEST(Alignment, RefusesATexturelessOrTinyTemplate) {
   const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(200, 200), exampleQuad());
   EXPECT_THROW(InverseCompositionalAligner(flat, H, 200, 200), std::invalid_argument);
   EXPECT_THROW(InverseCompositionalAligner(texturedFrame(exampleQuad()), H, 4, 200), std::invalid_argument);
+}
+
+// Stripes across x only: texture that does not see a slide along y.
+cv::Mat stripeFrame() {
+  cv::Mat f(480, 640, CV_8UC1);
+  for (int y = 0; y < f.rows; ++y)
+    for (int x = 0; x < f.cols; ++x) f.at<uchar>(y, x) = cv::saturate_cast<uchar>(128 + 80 * std::sin(x / 6.0));
+  return f;
+}
+
+// The weakest constraint: rich texture fixes every corner motion; a lone
+// disc does not see itself turned about its centre, stripes do not see a
+// slide along themselves.
+TEST(Alignment, TheWeakestConstraintSeesWhatTheTextureCannotFix) {
+  const Eigen::Vector2i size = templateSizeFor(exampleQuad(), 400);
+  const Eigen::Matrix3d H = homographyFromQuads(rectangleQuad(size.x(), size.y()), exampleQuad());
+  const double textured = makeFixture().aligner.weakestConstraint();
+  const double disc = InverseCompositionalAligner(discFrame(), H, size.x(), size.y()).weakestConstraint();
+  const double stripes = InverseCompositionalAligner(stripeFrame(), H, size.x(), size.y()).weakestConstraint();
+  EXPECT_GT(textured, 0.05);
+  EXPECT_LT(disc, 0.01);
+  EXPECT_LT(stripes, 0.01);
+  // The same texture at twice the contrast or with an offset: the same
+  // value (it is measured in the template's own standard deviations).
+  cv::Mat brighter;
+  makeFixture().frame0.convertTo(brighter, CV_8U, 0.5, 60.0);
+  EXPECT_NEAR(InverseCompositionalAligner(brighter, H, size.x(), size.y()).weakestConstraint(), textured,
+              0.05 * textured);
 }
 
 }  // namespace

@@ -164,5 +164,32 @@ TEST(Verification, NoSilentLockOntoASelfSimilarPart) {
   EXPECT_GE(ok_frames, 5);
 }
 
+// A template whose texture does not fix its corners (one disc: turning it
+// about its centre changes nothing) is refused before any learning, with
+// the field to lower; at 0 the check is off (here the learner's own rank
+// test then refuses the disc: a real one, mire-2's, passes it).
+TEST(Verification, ATemplateThatCannotFixItsCornersIsRefused) {
+  HyperplaneTracker refusing(quick());
+  try {
+    refusing.initialize(testing::discFrame(), exampleQuad());
+    FAIL() << "a lone disc was accepted as a template";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not fix its corners"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("TrackOptions::min_template_constraint"), std::string::npos) << e.what();
+  }
+  TrackOptions o;
+  o.min_template_constraint = 0;
+  HyperplaneTracker unchecked(quick(), o);
+  try {
+    unchecked.initialize(testing::discFrame(), exampleQuad());
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()).find("does not fix its corners"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(unchecked.templateConstraint(), 0.01);
+  HyperplaneTracker textured(quick());
+  textured.initialize(texturedFrame(exampleQuad()), exampleQuad());
+  EXPECT_GT(textured.templateConstraint(), 0.05);
+}
+
 }  // namespace
 }  // namespace invjac

@@ -97,6 +97,14 @@ class InverseCompositionalAligner {
   // The full-resolution points (reference coordinates).
   const std::vector<Eigen::Vector2d>& points() const { return octaves_.back().set.points; }
 
+  // How well the template's texture fixes its corners: the RMS change of
+  // its gray levels, in units of their standard deviation, when the corners
+  // move by 1 px RMS along the motion the texture constrains least (gain
+  // and bias free). Near 0 some motion leaves the template unchanged (a
+  // disc turned about its centre, a stripe slid along itself): no aligner
+  // can find its corners along that motion.
+  double weakestConstraint() const;
+
  private:
   using Matrix10d = Eigen::Matrix<double, 10, 10>;
   using Vector10d = Eigen::Matrix<double, 10, 1>;

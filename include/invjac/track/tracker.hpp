@@ -102,6 +102,16 @@ struct TrackOptions {
   double doubt_drop = 3;
   double doubt_slack = 0.015;
   double doubt_salient_slack = 0.05;
+  // A template whose texture does not fix its corners is refused at
+  // initialize(): its weakest constraint (the RMS change of its gray levels,
+  // in standard deviations, per px of RMS corner motion along the motion
+  // it sees least; InverseCompositionalAligner::weakestConstraint) must
+  // reach this. Below it every frame's corners are a guess that no check
+  // can catch: on mire-2 a region holding one disc scores 0.006, and ECC,
+  // LK and this tracker all follow it 10 px off on average while matching
+  // it perfectly. The templates of the bundled, held-out and real sequences
+  // score 0.045-0.19. 0: no check.
+  double min_template_constraint = 0.02;
   // The refinement is robust: it runs on frames with occluders too.
   PhotometricOptions refinement = [] {
     PhotometricOptions o;
@@ -132,6 +142,9 @@ class HyperplaneTracker : public FrameTracker {
   const TrackerModel& model() const;
   const WarpModel& warp() const;  // throws std::logic_error before initialize()
   const WarpState& state() const { return state_; }
+  // The template's weakest constraint (see min_template_constraint), set
+  // by initialize().
+  double templateConstraint() const { return template_constraint_; }
 
   // One plain cascade pass from `start` on `frame` and the final alignment
   // (least squares, when on), without the robust pass, refinement or loss
@@ -172,6 +185,8 @@ class HyperplaneTracker : public FrameTracker {
   void finalAlign(const cv::Mat& frame, Candidate& c, bool robust, int* iterations = nullptr) const;
   void refine(const cv::Mat& frame, Candidate& c) const;
   LossReason verify(const Candidate& c, std::string* message) const;
+  // Sets template_constraint_; throws when under min_template_constraint.
+  void checkTemplateConstraint(const cv::Mat& frame, const Corners& corners);
   // Searches from the last good estimate, shifts of it and the places the
   // re-detection finds; Found when candidates pass the verification and agree.
   // Ambiguous: verified candidates disagree by more than ambiguity_px
@@ -197,6 +212,7 @@ class HyperplaneTracker : public FrameTracker {
   WarpState state_, previous_, last_good_;
   bool have_previous_ = false;
   int frames_since_good_ = 0;
+  double template_constraint_ = 0;
   std::size_t recovery_turn_ = 0;  // which start of the recovery pool comes next
   bool unconfirmed_ = false;  // state_ is a recovery after lost frames, not yet confirmed
   // Verification NCC and salient agreement of the last good frames.
