@@ -81,7 +81,7 @@ class InverseCompositionalAligner {
                               const AlignmentOptions& options = {});
 
   struct Result {
-    Eigen::Matrix3d H;       // reference -> image
+    Eigen::Matrix3d H = Eigen::Matrix3d::Identity();  // reference -> image
     int iterations = 0;
     bool converged = false;  // the last full-resolution update moved the corners by less than min_update_px
     double inside = 0;       // share of the points inside the frame at the end
