@@ -81,7 +81,7 @@ class InverseCompositionalAligner {
                               const AlignmentOptions& options = {});
 
   struct Result {
-    Eigen::Matrix3d H;       // reference -> image
+    Eigen::Matrix3d H = Eigen::Matrix3d::Identity();  // reference -> image
     int iterations = 0;
     bool converged = false;  // the last full-resolution update moved the corners by less than min_update_px
     double inside = 0;       // share of the points inside the frame at the end
@@ -96,6 +96,14 @@ class InverseCompositionalAligner {
 
   // The full-resolution points (reference coordinates).
   const std::vector<Eigen::Vector2d>& points() const { return octaves_.back().set.points; }
+
+  // How well the template's texture fixes its corners: the RMS change of
+  // its gray levels, in units of their standard deviation, when the corners
+  // move by 1 px RMS along the motion the texture constrains least (gain
+  // and bias free). Near 0 some motion leaves the template unchanged (a
+  // disc turned about its centre, a stripe slid along itself): no aligner
+  // can find its corners along that motion.
+  double weakestConstraint() const;
 
  private:
   using Matrix10d = Eigen::Matrix<double, 10, 10>;
