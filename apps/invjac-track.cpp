@@ -51,14 +51,14 @@ const FieldNames kFlags = {
     {"TrackRequest::target_size", "--target-size"},
     {"TrackRequest::model_path", "--model"},
     {"TrackRequest::method", "--method"},
-    {"LearnConfig::warp", "--warp"},
-    {"LearnConfig::layout", "--layout"},
-    {"LearnConfig::points", "--points"},
-    {"LearnConfig::normalize", "--no-normalize"},
-    {"LearnConfig::ranges", "--ranges"},
-    {"LearnConfig::samples_per_level", "--samples"},
-    {"LearnConfig::seed", "--seed"},
-    {"LearnConfig::threads", "--threads"},
+    {"TrackerLearnOptions::warp", "--warp"},
+    {"TrackerLearnOptions::layout", "--layout"},
+    {"TrackerLearnOptions::points", "--points"},
+    {"TrackerLearnOptions::normalize", "--no-normalize"},
+    {"TrackerLearnOptions::ranges", "--ranges"},
+    {"TrackerLearnOptions::samples_per_level", "--samples"},
+    {"TrackerLearnOptions::seed", "--seed"},
+    {"TrackerLearnOptions::threads", "--threads"},
     {"TrackOptions::refine", "--refine"},
     {"TrackOptions::align", "--no-align"},
     {"TrackOptions::constant_velocity", "--constant-velocity"},
@@ -177,7 +177,7 @@ void addOutputOptions(CLI::App& app, Args& a) {
 }
 
 void addMethodOptions(CLI::App& app, Args& a) {
-  LearnConfig& l = a.request.learn;
+  TrackerLearnOptions& l = a.request.learn;
   TrackOptions& t = a.request.track;
   app.add_option("--warp", a.warp, "homography (8 corner displacements) or pose (6-DOF; needs --camera and --target-size)")
       ->check(CLI::IsMember({"homography", "pose"}))

@@ -25,7 +25,7 @@ const Corners& movedQuad() {
 
 void BM_LearnDefault(benchmark::State& state) {
   const cv::Mat f = texturedFrame(exampleQuad());
-  LearnConfig c;
+  TrackerLearnOptions c;
   c.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(learnTrackerModel(f, exampleQuad(), c));
   state.SetLabel(std::to_string(c.points) + " points, " + std::to_string(c.ranges.size()) + " levels x " +
@@ -35,7 +35,7 @@ BENCHMARK(BM_LearnDefault)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Itera
 
 void BM_TrackFrameInvjac(benchmark::State& state) {
   const cv::Mat f0 = texturedFrame(exampleQuad()), f1 = texturedFrame(movedQuad());
-  LearnConfig c;
+  TrackerLearnOptions c;
   c.points = static_cast<int>(state.range(0));
   HyperplaneTracker t(c);
   t.initialize(f0, exampleQuad());
@@ -56,7 +56,7 @@ void BM_LostFrameInvjac(benchmark::State& state) {
   cv::flip(texturedFrame(away), blank, 0);
   TrackOptions o;
   o.redetect = state.range(0) != 0;
-  HyperplaneTracker t(LearnConfig{}, o);
+  HyperplaneTracker t(TrackerLearnOptions{}, o);
   t.initialize(f0, exampleQuad());
   for (auto _ : state) benchmark::DoNotOptimize(t.track(blank));
   state.SetLabel(o.redetect ? "with re-detection" : "shifts only");

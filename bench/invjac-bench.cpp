@@ -59,7 +59,7 @@ std::vector<std::string> availableMethods() {
   return m;
 }
 
-std::unique_ptr<FrameTracker> makeTracker(const std::string& method, const LearnConfig& learn) {
+std::unique_ptr<FrameTracker> makeTracker(const std::string& method, const TrackerLearnOptions& learn) {
   if (method == "invjac") return std::make_unique<HyperplaneTracker>(learn);
   if (method == "ecc") return std::make_unique<EccTracker>();
   if (method == "lk-ceres") return std::make_unique<LucasKanadeTracker>();
@@ -91,7 +91,7 @@ void printRow(const std::string& seq, const std::string& method, const TrackSumm
 // against the reference, silent failures (ok while > 5 px off), lost frames,
 // learning and per-frame time; the time ratios against invjac in this run.
 nlohmann::ordered_json speed(std::vector<SpeedInput> inputs, const std::vector<std::string>& methods,
-                             const LearnConfig& learn, int max_frames, bool quiet) {
+                             const TrackerLearnOptions& learn, int max_frames, bool quiet) {
   // Ordered: sequences and methods stay in the order they ran.
   nlohmann::ordered_json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::ordered_json::object()}};
   for (SpeedInput& in : inputs) {
@@ -156,7 +156,7 @@ SpeedInput folderInput(const std::string& dir) {
 }
 
 nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::uint64_t seed, const std::string& csv,
-                           const std::vector<std::string>& methods, const LearnConfig& learn, bool quiet) {
+                           const std::vector<std::string>& methods, const TrackerLearnOptions& learn, bool quiet) {
   const Corners q0 = exampleQuad();
   const cv::Mat frame = texturedFrame(q0);
   ConvergenceOptions options;
@@ -225,7 +225,7 @@ nlohmann::ordered_json scoreJson(const BenchmarkScore& b) {
 // annotation, scored against it; the table on stdout, the precision plot
 // over the scored frames of all sequences pooled.
 nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences,
-                                 const std::vector<std::string>& methods, const LearnConfig& learn, int max_frames,
+                                 const std::vector<std::string>& methods, const TrackerLearnOptions& learn, int max_frames,
                                  const std::string& plot_path, bool quiet) {
   nlohmann::ordered_json out = {{"silent_failure_px", kSilentFailurePx}, {"sequences", nlohmann::ordered_json::object()}};
   std::map<std::string, std::vector<double>> pooled;
@@ -311,7 +311,7 @@ int run(int argc, char** argv) {
   std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres", plot = "precision.png";
   std::vector<std::string> reals, real_inits, real_names, pots, mtfs;
   int max_frames = 0, trials = 100;
-  std::uint64_t seed = 1, learn_seed = LearnConfig{}.seed;
+  std::uint64_t seed = 1, learn_seed = TrackerLearnOptions{}.seed;
   std::vector<double> sigmas = {2, 5, 10, 15, 20, 25, 30, 35, 40};
   app.add_flag("--convergence", conv, "convergence-frequency experiment instead of the speed comparison");
   app.add_option("--input", inputs, "sequence folder(s) for the speed comparison (repeat or comma-separate; "
@@ -385,7 +385,7 @@ int run(int argc, char** argv) {
     methods.push_back(m);
   }
   if (methods.empty() || methods_text.back() == ',') throw std::invalid_argument("--methods \"" + methods_text + "\": an empty method");
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.seed = learn_seed;
   learn.progress = !quiet;
   if (!ranges.empty()) learn.ranges = ranges;

@@ -105,7 +105,7 @@ int run(int argc, char** argv) {
   CLI::App app{"Learning and per-frame time of invjac's tracker on one sequence, frames decoded beforehand."};
   std::string input, init;
   int repeat = 5, learn_repeat = 3, max_frames = 0;
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   bool no_align = false;
   app.add_option("--input", input, "sequence folder or image pattern")->required();
   app.add_option("--init", init, "first corners x0,y0,...,x3,y3 (default: the folder's ground truth)");

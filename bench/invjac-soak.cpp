@@ -117,7 +117,7 @@ std::vector<Window> soakTracking(int frames, int window, int loop_frames, bool q
     return loop[static_cast<std::size_t>(i < loop_frames ? i : period - i)];
   };
   const ViewRenderer renderer(camera, target);
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.progress = !quiet;
   HyperplaneTracker tracker(learn);
   tracker.initialize(renderer.render(poseAt(0)), projectCorners(camera, target, poseAt(0)));

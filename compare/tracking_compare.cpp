@@ -45,7 +45,7 @@ namespace {
 
 // invjac with its defaults (what invjac-track runs without options).
 std::unique_ptr<FrameTracker> makeTracker(const std::string& method) {
-  if (method == "invjac") return std::make_unique<HyperplaneTracker>(LearnConfig{}, TrackOptions{});
+  if (method == "invjac") return std::make_unique<HyperplaneTracker>(TrackerLearnOptions{}, TrackOptions{});
   for (VispTrackerKind k : allVispTrackerKinds())
     if (toString(k) == method) return std::make_unique<VispTemplateTracker>(k);
   if (method == "ecc") return std::make_unique<EccTracker>();

@@ -27,14 +27,14 @@ const FieldNames kKeywords = {
     {"TrackRequest::camera", "camera"},
     {"TrackRequest::target_size", "target_size"},
     {"TrackRequest::model_path", "path"},
-    {"LearnConfig::warp", "warp"},
-    {"LearnConfig::layout", "layout"},
-    {"LearnConfig::points", "points"},
-    {"LearnConfig::normalize", "normalize"},
-    {"LearnConfig::ranges", "ranges"},
-    {"LearnConfig::samples_per_level", "samples"},
-    {"LearnConfig::seed", "seed"},
-    {"LearnConfig::threads", "threads"},
+    {"TrackerLearnOptions::warp", "warp"},
+    {"TrackerLearnOptions::layout", "layout"},
+    {"TrackerLearnOptions::points", "points"},
+    {"TrackerLearnOptions::normalize", "normalize"},
+    {"TrackerLearnOptions::ranges", "ranges"},
+    {"TrackerLearnOptions::samples_per_level", "samples"},
+    {"TrackerLearnOptions::seed", "seed"},
+    {"TrackerLearnOptions::threads", "threads"},
     {"TrackOptions::refine", "refine"},
     {"TrackOptions::constant_velocity", "constant_velocity"},
     {"CascadeOptions::iterations", "iterations"},
@@ -202,7 +202,7 @@ std::unique_ptr<Tracker> learnedTracker(const py::object& frame, const py::objec
                                         bool constant_velocity, const py::object& camera,
                                         const std::string& camera_name, const py::object& target_size, bool progress) {
   TrackRequest r;
-  LearnConfig& learn = r.learn;
+  TrackerLearnOptions& learn = r.learn;
   learn.warp = warpTypeFromString(warp);
   learn.layout = sampleLayoutFromString(layout);
   learn.points = points;
@@ -301,7 +301,7 @@ py::tuple readTrack(const std::string& path) {
 
 void bindTrack(py::module_& m) {
   // The keywords' defaults are the library's.
-  const LearnConfig learn;
+  const TrackerLearnOptions learn;
   const TrackOptions track;
   py::class_<TrackResult>(m, "TrackResult", "The outcome of Tracker.track() on one frame.")
       .def_readonly("corners", &TrackResult::corners, "4 x 2 corners TL, TR, BR, BL (the last good ones when lost)")

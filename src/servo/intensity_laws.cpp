@@ -91,7 +91,7 @@ IntensityLawOptions defaultIntensityOptions() {
 IntensityLawOptions intensityOptionsFor(const ServoContext& context) {
   if (!context.target) throw std::invalid_argument("intensity law: no target");
   IntensityLawOptions o = defaultIntensityOptions();
-  const IntensityLearningSettings& set = context.intensity;
+  const IntensityLearningOptions& set = context.intensity;
   if (set.downscale) o.downscale = *set.downscale;
   if (set.roll_hypotheses) o.roll_hypotheses = *set.roll_hypotheses;
   // The paper's ranges and smoothing, scaled to the scene: translations by
@@ -110,7 +110,7 @@ IntensityLawOptions intensityOptionsFor(const ServoContext& context) {
     for (std::size_t k = 0; k < set.stages.size(); ++k) {
       IntensityStageSpec st = o.stages[std::min(k, o.stages.size() - 1)];
       st.layout.roll_disc = k == 0;
-      const IntensityStageSettings& g = set.stages[k];
+      const IntensityStageOptions& g = set.stages[k];
       if (g.samples) st.samples = *g.samples;
       if (g.grid) st.layout.grid = *g.grid;
       if (g.blur_px) st.layout.blur_sigma_px = *g.blur_px;

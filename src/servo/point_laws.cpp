@@ -36,7 +36,7 @@ Eigen::VectorXd observedCorners(const PinholeCamera& camera, const Observation& 
 
 DisplacementDistribution defaultPointsDistribution(const ServoContext& context) {
   if (!context.target) throw std::invalid_argument("jplus-points: no target");
-  const PointsLearningSettings& set = context.points;
+  const PointsLearningOptions& set = context.points;
   const SceneScale scale = sceneScale(context.camera, *context.target, context.desired_cMo);
   DisplacementDistribution d;
   d.shape = DisplacementDistribution::Shape::Ball;

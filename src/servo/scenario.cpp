@@ -45,7 +45,7 @@ void checkNonNegative(const std::optional<double>& v, const std::string& what) {
 
 // Upper bounds catch absurd values that would run for hours or exhaust
 // memory (each learning sample renders a view and stores its features).
-void validateLearning(const PointsLearningSettings& p, const IntensityLearningSettings& in) {
+void validateLearning(const PointsLearningOptions& p, const IntensityLearningOptions& in) {
   checkRange(p.samples, 7, 100000, "learning.samples");
   checkNonNegative(p.max_rotation_deg, "learning.max_rotation_deg");
   checkRange(p.max_rotation_deg, 0.0, 360.0, "learning.max_rotation_deg");
@@ -56,7 +56,7 @@ void validateLearning(const PointsLearningSettings& p, const IntensityLearningSe
   checkRange(in.roll_hypotheses, 0, 360, "learning.intensity.roll_hypotheses");
   if (in.stages.size() > 8) throw std::invalid_argument("scenario: learning.intensity.stages: at most 8 stages");
   for (std::size_t k = 0; k < in.stages.size(); ++k) {
-    const IntensityStageSettings& st = in.stages[k];
+    const IntensityStageOptions& st = in.stages[k];
     const std::string at = "learning.intensity.stages[" + std::to_string(k) + "].";
     checkRange(st.samples, 7, 100000, at + "samples");
     checkRange(st.grid, 2, 64, at + "grid");

@@ -49,9 +49,9 @@ void optionalField(const json& j, const char* key, const std::string& where, std
   else out = number(j[key], what);
 }
 
-IntensityStageSettings stageSettings(const json& j, const std::string& where) {
+IntensityStageOptions stageOptions(const json& j, const std::string& where) {
   checkKeys(j, where, {"samples", "grid", "blur_px", "max_rotation_deg", "max_translation_m", "max_roll_deg", "ridge"});
-  IntensityStageSettings st;
+  IntensityStageOptions st;
   optionalField(j, "samples", where, st.samples);
   optionalField(j, "grid", where, st.grid);
   optionalField(j, "blur_px", where, st.blur_px);
@@ -87,7 +87,7 @@ void readLearning(const json& l, Scenario& s) {
     if (!st.is_array()) throw std::runtime_error("scenario: 'learning.intensity.stages' must be an array of objects");
     if (st.empty()) throw std::invalid_argument("scenario: 'learning.intensity.stages' must not be empty");
     for (std::size_t k = 0; k < st.size(); ++k)
-      s.intensity.stages.push_back(stageSettings(st[k], "learning.intensity.stages[" + std::to_string(k) + "]"));
+      s.intensity.stages.push_back(stageOptions(st[k], "learning.intensity.stages[" + std::to_string(k) + "]"));
   }
 }
 

@@ -86,7 +86,7 @@ std::vector<Eigen::Vector2d> convexHullOf(const std::vector<Eigen::Vector2d>& po
 // the first frame is unknown, and a sample there would be learned from the
 // fill value.
 void placeTemplate(const cv::Mat& frame, const WarpState& ref, TrackerModel& model) {
-  const LearnConfig& cfg = model.config;
+  const TrackerLearnOptions& cfg = model.config;
   std::vector<Eigen::Vector2d> points =
       cfg.layout == SampleLayout::Gradient
           ? gradientPoints(rectifyTemplate(frame, ref.H, cfg.template_width, cfg.template_height), cfg.points)
@@ -121,7 +121,7 @@ void checkObservable(const LearnResult& r, WarpType type, std::size_t level, Eig
     if (samples < points)
       os << "tracker: " << samples << " learning samples for " << points
          << " sample points leave dX with numerical rank " << r.diagnostics.rank << " < " << n
-         << " parameters at cascade level " << level + 1 << "; raise LearnConfig::samples_per_level (default 3 x points)";
+         << " parameters at cascade level " << level + 1 << "; raise TrackerLearnOptions::samples_per_level (default 3 x points)";
     else
       os << "tracker: the template has too little texture: dX has numerical rank " << r.diagnostics.rank << " < "
          << n << " parameters at cascade level " << level + 1;
@@ -173,7 +173,7 @@ VectorFunction templateFeatures(const cv::Mat& frame, const WarpModel& warp, con
 }
 
 // The learner's options shared by every level.
-LearnOptions levelLearnOptions(const LearnConfig& cfg, std::size_t points) {
+LearnOptions levelLearnOptions(const TrackerLearnOptions& cfg, std::size_t points) {
   LearnOptions options;
   options.samples = cfg.samples_per_level > 0 ? cfg.samples_per_level : 3 * static_cast<int>(points);
   options.relative_ridge = cfg.relative_ridge;
@@ -190,7 +190,7 @@ LearnOptions levelLearnOptions(const LearnConfig& cfg, std::size_t points) {
 
 }  // namespace
 
-TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const LearnConfig& config_in) {
+TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const TrackerLearnOptions& config_in) {
   const Stopwatch watch;
   config_in.validate();
   if (frame.empty() || frame.channels() != 1) throw std::invalid_argument("tracker: expected a gray first frame");
@@ -203,7 +203,7 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, con
     model.config.template_width = size.x();
     model.config.template_height = size.y();
   }
-  const LearnConfig& cfg = model.config;
+  const TrackerLearnOptions& cfg = model.config;
   const auto warp = model.makeWarp();
   const WarpState ref = warp->fromCorners(corners);
   model.reference_pose = ref.cMo;

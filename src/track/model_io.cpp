@@ -36,7 +36,7 @@ void putFloats(std::string& out, const float* data, std::size_t n) {
 }
 
 nlohmann::json configJson(const TrackerModel& m) {
-  const LearnConfig& c = m.config;
+  const TrackerLearnOptions& c = m.config;
   nlohmann::json j;
   j["warp"] = toString(c.warp);
   j["layout"] = toString(c.layout);
@@ -124,7 +124,7 @@ long long integerField(const nlohmann::json& j, const char* key, long long lo, l
 }
 
 void readConfig(const nlohmann::json& j, TrackerModel& model, PayloadShape& shape) {
-  LearnConfig& c = model.config;
+  TrackerLearnOptions& c = model.config;
   c.warp = warpTypeFromString(j.at("warp").get<std::string>());
   c.layout = sampleLayoutFromString(j.at("layout").get<std::string>());
   shape.points = static_cast<std::size_t>(integerField(j, "points", 0, std::int64_t{1} << 16));
@@ -164,7 +164,7 @@ PayloadShape readHeaderModel(const ModelHeader& h, TrackerModel& model, const st
       shape.precisions += shape.has_precision.back() ? 1 : 0;
       model.levels.push_back(lv);
     }
-    const LearnConfig& c = model.config;
+    const TrackerLearnOptions& c = model.config;
     if (shape.parameters != (c.warp == WarpType::Pose ? 6u : 8u))
       throw std::runtime_error("parameter count does not match the warp");
     if (model.levels.size() != c.ranges.size()) throw std::runtime_error("levels do not match ranges");
@@ -288,8 +288,8 @@ TrackerModel loadTrackerModel(const std::string& path) {
   return model;
 }
 
-ModelFit checkModelFits(const TrackerModel& model, const LearnConfig& req, const ExplicitLearnOptions& given) {
-  const LearnConfig& c = model.config;
+ModelFit checkModelFits(const TrackerModel& model, const TrackerLearnOptions& req, const ExplicitLearnOptions& given) {
+  const TrackerLearnOptions& c = model.config;
   std::ostringstream os;
   if (given.layout && c.layout != req.layout)
     return {ModelMismatch::Layout, "the model was learned with the " + toString(c.layout) + " sample layout, not " + toString(req.layout)};
@@ -306,11 +306,11 @@ ModelFit checkModelFits(const TrackerModel& model, const LearnConfig& req, const
   }
   if (given.normalize && c.normalize != req.normalize)
     return {ModelMismatch::Normalize, std::string("the model was learned ") + (c.normalize ? "with" : "without") +
-                                          " normalised intensities (LearnConfig::normalize)"};
+                                          " normalised intensities (TrackerLearnOptions::normalize)"};
   if (given.ranges && c.ranges != req.ranges) {
     os << "the model was learned with cascade ranges ";
     for (std::size_t i = 0; i < c.ranges.size(); ++i) os << (i ? "," : "") << c.ranges[i];
-    return {ModelMismatch::Ranges, os.str() + ", not the ones asked for (LearnConfig::ranges)"};
+    return {ModelMismatch::Ranges, os.str() + ", not the ones asked for (TrackerLearnOptions::ranges)"};
   }
   if (given.samples && c.samples_per_level != req.samples_per_level) {
     os << "the model was learned with " << c.samples_per_level << " samples per level, not " << req.samples_per_level;

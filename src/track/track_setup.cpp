@@ -52,7 +52,7 @@ void TrackRequest::validate() const {
       throw std::invalid_argument(
           "TrackRequest::model_path and TrackOptions::refine apply to TrackRequest::method invjac only");
     if (learn.warp != WarpType::Homography)
-      throw std::invalid_argument("LearnConfig::warp pose needs TrackRequest::method invjac");
+      throw std::invalid_argument("TrackerLearnOptions::warp pose needs TrackRequest::method invjac");
   }
   if (!camera_name.empty() && camera_path.empty())
     throw std::invalid_argument("TrackRequest::camera_name chooses a camera of TrackRequest::camera_path, which is not given");

@@ -26,7 +26,7 @@ void checkOptions(const TrackOptions& options, WarpType warp) {
 
 }  // namespace
 
-HyperplaneTracker::HyperplaneTracker(const LearnConfig& learn, const TrackOptions& options)
+HyperplaneTracker::HyperplaneTracker(const TrackerLearnOptions& learn, const TrackOptions& options)
     : learn_(learn), options_(options) {
   learn_.validate();
   checkOptions(options_, learn_.warp);
@@ -119,7 +119,7 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   // Verification samples: between the cells of a 20 x 20 grid (the predictor's
   // default layout), those on the first frame only (a template across the
   // border has no gray levels outside it).
-  const LearnConfig& cfg = model_->config;
+  const TrackerLearnOptions& cfg = model_->config;
   const int cells = cfg.layout == SampleLayout::Grid
                         ? static_cast<int>(gridPoints(warp_->width(), warp_->height(), cfg.points).size())
                         : cfg.points;

@@ -15,7 +15,7 @@ int trackRenderedTarget() {
   const invjac::ViewRenderer renderer(camera, target);
   const invjac::Pose at(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 2.5));
   const invjac::Pose moved(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.02, 0, 2.5));
-  invjac::LearnConfig config;
+  invjac::TrackerLearnOptions config;
   config.samples_per_level = 600;
   config.threads = 1;
   invjac::HyperplaneTracker tracker(config);

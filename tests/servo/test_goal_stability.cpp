@@ -49,7 +49,7 @@ Scenario scene(const PinholeCamera& camera, std::shared_ptr<const PlanarTarget> 
   s.target = std::move(target);
   s.desired_cMo = Pose::fromThetaU(Eigen::Vector3d(0, 0, depth), tilt_deg * kDegree);
   // A tenth of the default samples per stage.
-  s.intensity.stages = {IntensityStageSettings{}, IntensityStageSettings{}, IntensityStageSettings{}};
+  s.intensity.stages = {IntensityStageOptions{}, IntensityStageOptions{}, IntensityStageOptions{}};
   s.intensity.stages[0].samples = 250;
   s.intensity.stages[1].samples = 200;
   s.intensity.stages[2].samples = 150;

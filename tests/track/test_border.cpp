@@ -79,7 +79,7 @@ TEST(BorderTemplate, CroppedSlowSequenceTracksAgainstGroundTruth) {
   const CroppedSequence seq = croppedSlow(width, testing::sanitized() ? 12 : 60);
   ASSERT_GE(seq.frames.size(), 12u);
   ASSERT_GT(seq.truth.front()[2].x(), width + 35);
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
   const BorderRun r = trackCropped(t, seq);
@@ -112,7 +112,7 @@ TEST(BorderTemplate, EccTracksItAndLucasKanadeSaysWhyNot) {
   // --refine needs every template pixel as well.
   TrackOptions refine;
   refine.refine = true;
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   HyperplaneTracker t(learn, refine);
   const std::string r2 = errorOf<std::invalid_argument>([&] { t.initialize(seq.frames.front(), seq.truth.front()); });
@@ -126,7 +126,7 @@ TEST(BorderTemplate, TouchingTheBorderLearnsNoSampleOutside) {
   const Corners q = {Eigen::Vector2d(0, 140), Eigen::Vector2d(200, 140), Eigen::Vector2d(200, 340),
                      Eigen::Vector2d(0, 340)};
   const cv::Mat f0 = texturedFrame(q);
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
   t.initialize(f0, q);

@@ -11,8 +11,8 @@ namespace {
 
 using testing::offsetQuad;
 
-LearnConfig quietConfig() {
-  LearnConfig c;
+TrackerLearnOptions quietConfig() {
+  TrackerLearnOptions c;
   c.progress = false;
   c.threads = 2;
   return c;
@@ -48,7 +48,7 @@ TEST(Cascade, OnePassRecoversKnownDisplacement) {
 // leaves 37-40 % of a 5 px error, whatever the learning seed.
 TEST(Cascade, UpdateMovesTowardsTheTruth) {
   const Corners q0 = exampleQuad();
-  LearnConfig c = quietConfig();
+  TrackerLearnOptions c = quietConfig();
   c.ranges = {0.05};
   TrackOptions o;
   o.cascade.iterations = 1;
@@ -118,7 +118,7 @@ namespace {
 TEST(Cascade, LearningDoesNotDependOnTheThreadCount) {
   const Corners q0 = exampleQuad();
   const cv::Mat f = texturedFrame(q0);
-  LearnConfig c;
+  TrackerLearnOptions c;
   c.points = 100;
   c.samples_per_level = 300;
   c.threads = 1;

@@ -44,7 +44,7 @@ void meetsRecordedThresholds(const fs::path& dir) {
   if (testing::sanitized() && !under_sanitizers) GTEST_SKIP() << "not under the sanitizers";
   for (const auto& run : expected.at("runs")) {
     ASSERT_EQ(run.at("method").get<std::string>(), "invjac");
-    LearnConfig learn;
+    TrackerLearnOptions learn;
     learn.threads = 2;
     TrackOptions opts;
     opts.refine = run.contains("refine") && run.at("refine").get<bool>();

@@ -51,8 +51,8 @@ class Faults : public ::testing::Test {
 
 std::vector<TrackRow> slowTruth() { return readCornerTrack((testing::datasetDir("slow") / "groundtruth.csv").string()); }
 
-LearnConfig quick() {
-  LearnConfig c;
+TrackerLearnOptions quick() {
+  TrackerLearnOptions c;
   c.threads = 2;
   return c;
 }

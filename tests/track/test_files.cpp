@@ -97,7 +97,7 @@ TEST(FrameSourceTest, ReadsPatternsAndSequenceFoldersAndExplainsFailures) {
 class ModelFiles : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    LearnConfig c;
+    TrackerLearnOptions c;
     c.points = 100;
     c.samples_per_level = 300;
     c.threads = 2;
@@ -178,7 +178,7 @@ TEST_F(ModelFiles, TruncatedCorruptAndMismatchingModelsFailClearly) {
   writeTextAtomic(dir + "/v9.bin", v9);
   EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/v9.bin"); }).find("version"), std::string::npos);
   EXPECT_NE(errorOf([&] { loadTrackerModel(dir + "/none.bin"); }).find("cannot open"), std::string::npos);
-  LearnConfig pose;
+  TrackerLearnOptions pose;
   pose.warp = WarpType::Pose;
   EXPECT_EQ(checkModelFits(*model_, pose).mismatch, ModelMismatch::Warp);
   EXPECT_NE(checkModelFits(*model_, pose).message.find("homography"), std::string::npos);

@@ -22,7 +22,7 @@ using testing::offsetQuad;
 class MissingSamples : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    LearnConfig c;
+    TrackerLearnOptions c;
     c.progress = false;
     c.threads = 2;
     // The cascade alone, down to its finest levels (the tracker's final

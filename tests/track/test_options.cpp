@@ -27,7 +27,7 @@ std::string refusal(const Options& o) {
 TEST(OptionsValidate, TheDefaultsAreValid) {
   EXPECT_EQ(refusal(TrackOptions{}), "");
   EXPECT_EQ(refusal(BaselineOptions{}), "");
-  EXPECT_EQ(refusal(LearnConfig{}), "");
+  EXPECT_EQ(refusal(TrackerLearnOptions{}), "");
 }
 
 TEST(OptionsValidate, ABadFieldIsNamedWithItsValue) {
@@ -55,15 +55,15 @@ TEST(OptionsValidate, ABadFieldIsNamedWithItsValue) {
   BaselineOptions b;
   b.epsilon = std::numeric_limits<double>::infinity();
   EXPECT_EQ(refusal(b), "BaselineOptions::epsilon must be positive and finite, got inf");
-  LearnConfig l;
+  TrackerLearnOptions l;
   l.threads = -2;
-  EXPECT_EQ(refusal(l), "LearnConfig::threads must be in [0, 1024] (0: all cores), got -2");
+  EXPECT_EQ(refusal(l), "TrackerLearnOptions::threads must be in [0, 1024] (0: all cores), got -2");
 }
 
 TEST(OptionsValidate, TheTrackersRefuseOptionsThatDoNotValidate) {
   TrackOptions t;
   t.loss.min_inliers = 2;
-  EXPECT_THROW(HyperplaneTracker(LearnConfig{}, t), std::invalid_argument);
+  EXPECT_THROW(HyperplaneTracker(TrackerLearnOptions{}, t), std::invalid_argument);
   BaselineOptions b;
   b.max_iterations = 0;
   EXPECT_THROW(EccTracker{b}, std::invalid_argument);
@@ -72,27 +72,27 @@ TEST(OptionsValidate, TheTrackersRefuseOptionsThatDoNotValidate) {
 // Requests that cannot fit or cannot work are refused before allocating,
 // with the number that matters: a model file's template size, the learning
 // samples per level.
-TEST(LearnConfigLimits, AGigapixelTemplateIsRefusedWithTheMemoryNeeded) {
-  LearnConfig c;
+TEST(TrackerLearnOptionsLimits, AGigapixelTemplateIsRefusedWithTheMemoryNeeded) {
+  TrackerLearnOptions c;
   c.template_width = 100000;
   c.template_height = 100000;
   EXPECT_EQ(refusal(c),
-            "LearnConfig::template_width, template_height: a 100000x100000 template would need 40 GB per image "
+            "TrackerLearnOptions::template_width, template_height: a 100000x100000 template would need 40 GB per image "
             "(limit 16 Mpx)");
   c.template_width = c.template_height = 4000;  // 16 Mpx: accepted
   EXPECT_EQ(refusal(c), "");
 }
 
-TEST(LearnConfigLimits, TooFewSamplesNameTheMinimum) {
-  LearnConfig c;
+TEST(TrackerLearnOptionsLimits, TooFewSamplesNameTheMinimum) {
+  TrackerLearnOptions c;
   c.samples_per_level = 15;
   EXPECT_EQ(refusal(c),
-            "LearnConfig::samples_per_level: 15 learning samples per level cannot determine the 8 parameters of the "
+            "TrackerLearnOptions::samples_per_level: 15 learning samples per level cannot determine the 8 parameters of the "
             "homography warp; at least 16 are needed");
   c.samples_per_level = 16;
   EXPECT_EQ(refusal(c), "");
   c.points = 8;
-  EXPECT_EQ(refusal(c), "LearnConfig::points must be at least 9, got 8");
+  EXPECT_EQ(refusal(c), "TrackerLearnOptions::points must be at least 9, got 8");
 }
 
 TEST(FieldNames, AFrontShowsItsOwnNames) {

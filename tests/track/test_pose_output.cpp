@@ -75,7 +75,7 @@ TEST(PoseFromCorners, TrackedPosesFollowTheGroundTruthThroughTheTrackFile) {
   const SequenceReader seq(dir);
   const CornerPoseEstimator est(seq.camera(), seq.target().widthMetres(), seq.target().heightMetres());
   const testing::TempDir tmp("pose_track");
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   HyperplaneTracker tracker(learn);
   FrameSource source(dir);

@@ -238,7 +238,7 @@ TEST(RealFootage, PotV25_2AsPreciseAsEcc) {
   const nlohmann::json& check = manifest().at("precision_check");
   const nlohmann::json entry = {{"name", "pot-doc"}, {"pot", check.at("pot")}};
   const RealSequence seq = loadEntry(entry);
-  const SweepRun invjac = track(seq, static_cast<int>(LearnConfig{}.seed));
+  const SweepRun invjac = track(seq, static_cast<int>(TrackerLearnOptions{}.seed));
   std::vector<TrackRow> ecc = readCornerTrack((kSource / check.at("ecc_track").get<std::string>()).string());
   ASSERT_LT(cornerError(ecc.front().corners, seq.init), 1e-9) << "ECC's track starts elsewhere";
   const BenchmarkScore e = scoreTrack(ecc, seq.reference);

@@ -83,7 +83,7 @@ JumpRun runJump(const TrackerModel& model, const TrackOptions& o, const Eigen::V
 
 TEST(Redetection, TrackerComesBackAfterAJumpAcrossTheFrame) {
   const Corners q = jumpQuad();
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   const TrackerModel model = learnTrackerModel(texturedFrame(q), q, learn);
   for (const Eigen::Vector2d& jump : {Eigen::Vector2d(-190, -120), Eigen::Vector2d(220, 140)}) {
@@ -111,7 +111,7 @@ TEST(Redetection, TrackerComesBackAfterAJumpAcrossTheFrame) {
 // places on it, and the verification refuses them all.
 TEST(Redetection, NeverAcceptsAPlaceThatOnlyLooksAlike) {
   const Corners q = jumpQuad();
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
   t.initialize(texturedFrame(q), q);
@@ -130,7 +130,7 @@ TEST(Redetection, NeverAcceptsAPlaceThatOnlyLooksAlike) {
 // once one copy is gone the tracker takes the other.
 TEST(Redetection, TwoCopiesAreAmbiguousNotGuessed) {
   const Corners q = jumpQuad();
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   learn.threads = 2;
   HyperplaneTracker t(learn);
   t.initialize(texturedFrame(q), q);

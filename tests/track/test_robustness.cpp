@@ -27,8 +27,8 @@ namespace {
 using testing::contains;
 using testing::errorOf;
 
-LearnConfig small() {
-  LearnConfig c;
+TrackerLearnOptions small() {
+  TrackerLearnOptions c;
   c.threads = 2;
   return c;
 }
@@ -45,10 +45,10 @@ TEST(BadInput, CornersOutsideTheImageOrCollinear) {
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(frame, line); }).find("collinear"), std::string::npos);
   EXPECT_NE(errorOf<std::invalid_argument>([&] { t.initialize(cv::Mat(), exampleQuad()); }).find("gray"),
             std::string::npos);
-  LearnConfig bad = small();
+  TrackerLearnOptions bad = small();
   bad.ranges = {0.3, 1.5};
   EXPECT_THROW(HyperplaneTracker b(bad), std::invalid_argument);
-  LearnConfig pose = small();
+  TrackerLearnOptions pose = small();
   pose.warp = WarpType::Pose;
   EXPECT_NE(errorOf<std::invalid_argument>([&] { HyperplaneTracker p(pose); }).find("target size"), std::string::npos);
 }
@@ -62,7 +62,7 @@ TEST(BadInput, TexturelessTemplateIsRefused) {
   // tell most corner motions apart (rank-deficient) — learning refuses it.
   cv::Mat edge(480, 640, CV_8UC1, cv::Scalar(60));
   edge.colRange(320, 640).setTo(200);
-  LearnConfig raw = small();
+  TrackerLearnOptions raw = small();
   raw.normalize = false;
   HyperplaneTracker e(raw);
   const std::string msg = errorOf<std::runtime_error>([&] { e.initialize(edge, exampleQuad()); });
@@ -172,7 +172,7 @@ TEST(PoseWarpTracking, OnePassRecoversAPoseOffsetOnARenderedView) {
   const ViewRenderer renderer(cam, target);
   const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(0.05, -0.03, 2.2), Eigen::Vector3d(0.15, -0.1, 0.05));
   const Corners q0 = projectCorners(cam, target, c0);
-  LearnConfig c = small();
+  TrackerLearnOptions c = small();
   c.warp = WarpType::Pose;
   c.camera = cam;
   c.target_width_m = 1.0;
@@ -202,7 +202,7 @@ TEST(PoseWarpTracking, AlignsAtATiltFarFromTheLearnedOne) {
   const ViewRenderer renderer(cam, target);
   const Pose c0 = Pose::fromThetaU(Eigen::Vector3d(0, 0, 2.4), Eigen::Vector3d(0, 0, 0));
   const Pose c1 = Pose::fromThetaU(Eigen::Vector3d(0.05, 0, 2.4), Eigen::Vector3d(0, 40 * kDegree, 0.1));
-  LearnConfig c = small();
+  TrackerLearnOptions c = small();
   c.warp = WarpType::Pose;
   c.camera = cam;
   c.target_width_m = 1.0;
@@ -236,7 +236,7 @@ TEST(PoseWarpTracking, RecoversAJumpThroughShiftedStarts) {
                                    Eigen::Vector3d(0.1, -0.05, 0.02));
   const Corners truth = projectCorners(cam, target, c1);
   const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(128));
-  LearnConfig c = small();
+  TrackerLearnOptions c = small();
   c.warp = WarpType::Pose;
   c.camera = cam;
   c.target_width_m = 1.0;

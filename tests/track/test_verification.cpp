@@ -98,8 +98,8 @@ TEST(Plausibility, SalientAgreementSeesWhatTheRobustCorrelationDrops) {
   EXPECT_DOUBLE_EQ(salientAgreement(ref, ref), 1.0);
 }
 
-LearnConfig quick() {
-  LearnConfig c;
+TrackerLearnOptions quick() {
+  TrackerLearnOptions c;
   c.threads = 2;
   c.points = 144;
   return c;

@@ -1,6 +1,6 @@
 #pragma once
 // Library messages name the option they are about as a field,
-// `Struct::field` (`TrackOptions::refine`, `LearnConfig::points`); each front
+// `Struct::field` (`TrackOptions::refine`, `TrackerLearnOptions::points`); each front
 // shows its own name for it instead: a command-line flag (`--refine`), a
 // Python keyword (`refine`).
 #include <string>

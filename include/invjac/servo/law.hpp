@@ -19,7 +19,7 @@
 #include "invjac/geometry/pose.hpp"
 #include "invjac/scene/target.hpp"
 #include "invjac/scene/view.hpp"
-#include "invjac/servo/learning_settings.hpp"
+#include "invjac/servo/learning_options.hpp"
 
 namespace invjac {
 
@@ -31,8 +31,8 @@ struct ServoContext {
   double lambda = 0.2;
   // Learning of J⊕ laws (the scenario's "learning" block): unset fields
   // take the defaults derived from the scene.
-  PointsLearningSettings points;
-  IntensityLearningSettings intensity;
+  PointsLearningOptions points;
+  IntensityLearningOptions intensity;
   std::uint64_t seed = 1;
   std::string cache_dir;  // empty: no on-disk cache
   int threads = 0;        // 0: all cores

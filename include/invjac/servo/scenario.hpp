@@ -34,8 +34,8 @@ struct Scenario {
   double converged_rotation_deg = 0.1;
   // How the learned laws are trained; unset fields follow the scene
   // (defaultPointsLearning, intensityOptionsFor).
-  PointsLearningSettings points;
-  IntensityLearningSettings intensity;
+  PointsLearningOptions points;
+  IntensityLearningOptions intensity;
   std::uint64_t seed = 1;
 
   Pose initialCMo() const { return initial_displacement.inverse() * desired_cMo; }

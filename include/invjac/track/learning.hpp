@@ -21,7 +21,7 @@ Eigen::Vector2i templateSizeFor(const Corners& corners, int max_side);
 // mostly outside `frame`) or configuration, std::runtime_error when the template
 // has too little texture to learn from (constant gray level, or dX of rank
 // below the number of parameters).
-TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const LearnConfig& config);
+TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, const TrackerLearnOptions& config);
 
 // Throws std::invalid_argument saying why these corners cannot start a
 // track in an image of this size (degenerate, not convex, less than half of

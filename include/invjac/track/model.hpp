@@ -18,7 +18,7 @@ namespace invjac {
 // four cascade levels from 25 % down to 3 % of the template size (the
 // tracker's final alignment gives the precision), 3 m samples per level,
 // solved through the Gram matrix with a small ridge.
-struct LearnConfig {
+struct TrackerLearnOptions {
   WarpType warp = WarpType::Homography;
   SampleLayout layout = SampleLayout::Grid;
   int points = 400;
@@ -57,7 +57,7 @@ struct CascadeLevel {
 };
 
 struct TrackerModel {
-  LearnConfig config;          // what it was learned with (template size filled in)
+  TrackerLearnOptions config;          // what it was learned with (template size filled in)
   std::vector<Eigen::Vector2d> points;  // sample points, reference coordinates
   Eigen::VectorXf reference;   // features of the template at the points (normalised if config.normalize)
   Eigen::VectorXf reference_raw;  // raw gray levels at the points

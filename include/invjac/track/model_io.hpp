@@ -44,6 +44,6 @@ struct ModelFit {
 // Whether `model` can be used with what the caller asked for: the same
 // warp, for the pose warp the same camera and target size, and every option
 // marked in `given` equal to the model's.
-ModelFit checkModelFits(const TrackerModel& model, const LearnConfig& requested, const ExplicitLearnOptions& given = {});
+ModelFit checkModelFits(const TrackerModel& model, const TrackerLearnOptions& requested, const ExplicitLearnOptions& given = {});
 
 }  // namespace invjac

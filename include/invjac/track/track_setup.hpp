@@ -22,7 +22,7 @@
 //    (homography or a baseline) gets the pose of its corners per frame
 //    (CornerPoseEstimator) when a camera or a target size is given.
 // Library messages name the request's fields (`TrackRequest::corner_file`,
-// `LearnConfig::warp`): each front shows its own names (field_names.hpp).
+// `TrackerLearnOptions::warp`): each front shows its own names (field_names.hpp).
 #include <array>
 #include <memory>
 #include <optional>
@@ -53,7 +53,7 @@ struct TrackRequest {
   // How the hyperplane tracker learns (camera and target size of the pose
   // warp: from the fields below) and which of these fields the caller set
   // (those must agree with a loaded model).
-  LearnConfig learn;
+  TrackerLearnOptions learn;
   ExplicitLearnOptions given;
   // A model instead of learning: the one given, else the file model_path
   // ("": learn).

@@ -130,7 +130,7 @@ class HyperplaneTracker : public FrameTracker {
  public:
   // Both throw std::invalid_argument for options that do not validate().
   // Learns its model in initialize().
-  HyperplaneTracker(const LearnConfig& learn, const TrackOptions& options = {});
+  HyperplaneTracker(const TrackerLearnOptions& learn, const TrackOptions& options = {});
   // Uses a given (e.g. loaded) model; initialize() only places it.
   HyperplaneTracker(TrackerModel model, const TrackOptions& options = {});
 
@@ -202,7 +202,7 @@ class HyperplaneTracker : public FrameTracker {
 
   const Cascade& cascade() const;
 
-  LearnConfig learn_;
+  TrackerLearnOptions learn_;
   TrackOptions options_;
   // On the heap, as the warp: the cascade refers to both, and a moved
   // tracker keeps them where they are.

@@ -10,7 +10,7 @@ namespace invjac {
 
 // One stage of the jplus-intensity cascade (also the smoothing, grid and
 // switching ranges of photometric servoing, which shares the cascade).
-struct IntensityStageSettings {
+struct IntensityStageOptions {
   std::optional<int> samples;              // learning perturbations N
   std::optional<int> grid;                 // grid x grid samples
   std::optional<double> blur_px;           // Gaussian sigma, working-view pixels
@@ -20,16 +20,16 @@ struct IntensityStageSettings {
   std::optional<double> ridge;             // Tikhonov term relative to the mean squared feature difference
 };
 
-struct IntensityLearningSettings {
+struct IntensityLearningOptions {
   std::optional<int> downscale;        // working view = scenario camera / downscale
   std::optional<int> roll_hypotheses;  // grid rotations tried by the roll search (<= 1: none)
   // Empty: the default cascade. Otherwise one entry per stage, coarse to
   // fine; an entry's unset fields take the default of the stage at that
   // index (the finest default stage beyond the default count).
-  std::vector<IntensityStageSettings> stages;
+  std::vector<IntensityStageOptions> stages;
 };
 
-struct PointsLearningSettings {
+struct PointsLearningOptions {
   std::optional<int> samples;
   std::optional<double> max_rotation_deg;
   std::optional<double> max_translation_m;
