@@ -254,6 +254,35 @@ int runMergeCommand(const std::vector<std::string>& dirs, const std::string& out
   return writeStudy(mergeStudyShards(shards), name, symmetry, out, json_out);
 }
 
+// The study's options (--study and what only a study reads).
+void addStudyOptions(CLI::App& app, bool& study, StudyCommand& cmd, bool& relative, std::string& shard,
+                     std::vector<std::string>& merge) {
+  app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
+  app.add_option("--trials", cmd.trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
+  app.add_option("--levels", cmd.levels,
+                 "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ (times the desired depth)[,...], "
+                 "DEG in [0, 180], METRES >= 0 (default: 10 levels, translations in shares of the desired depth)")
+      ->type_name("LEVELS");
+  auto* rel = app.add_flag("--translation-rel", relative,
+                           "study: the default levels' translations in shares of the desired depth (the default)");
+  app.add_flag("--translation-m", cmd.metres,
+               "study: the default levels' translations in metres (the paper's, made for a target at 3 m)")
+      ->excludes(rel);
+  app.add_option("--study-iterations", cmd.max_iterations, "study: iterations per trial")
+      ->check(CLI::Range(1, 100000))
+      ->type_name("N");
+  app.add_option("--threads", cmd.threads, "study and learning: worker threads (0: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024))
+      ->type_name("N");
+  app.add_option("--shard", shard,
+                 "study: run part K of N (trials whose number is K-1 modulo N), for a job array; "
+                 "merge the N folders with --merge-study")
+      ->type_name("K/N");
+  app.add_option("--merge-study", merge, "merge the study folders of the N shards of one study into --out")
+      ->type_name("DIR...")
+      ->expected(1, -1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -279,30 +308,7 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache, "directory of learned J⊕ (default $XDG_CACHE_HOME/invjac or ~/.cache/invjac)")
       ->type_name("DIR");
   app.add_flag("--no-cache", no_cache, "always learn, never read or write the cache");
-  app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
-  app.add_option("--trials", cmd.trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
-  app.add_option("--levels", cmd.levels,
-                 "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ (times the desired depth)[,...], "
-                 "DEG in [0, 180], METRES >= 0 (default: 10 levels, translations in shares of the desired depth)")
-      ->type_name("LEVELS");
-  auto* rel = app.add_flag("--translation-rel", relative,
-                           "study: the default levels' translations in shares of the desired depth (the default)");
-  app.add_flag("--translation-m", cmd.metres,
-               "study: the default levels' translations in metres (the paper's, made for a target at 3 m)")
-      ->excludes(rel);
-  app.add_option("--study-iterations", cmd.max_iterations, "study: iterations per trial")
-      ->check(CLI::Range(1, 100000))
-      ->type_name("N");
-  app.add_option("--threads", cmd.threads, "study and learning: worker threads (0: all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024))
-      ->type_name("N");
-  app.add_option("--shard", shard,
-                 "study: run part K of N (trials whose number is K-1 modulo N), for a job array; "
-                 "merge the N folders with --merge-study")
-      ->type_name("K/N");
-  app.add_option("--merge-study", merge, "merge the study folders of the N shards of one study into --out")
-      ->type_name("DIR...")
-      ->expected(1, -1);
+  addStudyOptions(app, study, cmd, relative, shard, merge);
   app.add_option("--converge-mm", converge_mm,
                  "converged below this translation error in mm (default: the scenario's, 1 mm)")
       ->check(CLI::PositiveNumber)

@@ -303,6 +303,66 @@ nlohmann::ordered_json benchmark(const std::vector<BenchmarkSequence>& sequences
   return out;
 }
 
+// Every input and output, before any work: an output never replaces an
+// input. csv, plot: "" when not written.
+void checkOutputs(const std::vector<std::string>& folders, const std::vector<std::string>& reals,
+                  const std::vector<BenchmarkSequence>& sequences, const std::string& csv, const std::string& plot) {
+  OutputPlan plan;
+  for (const std::string& dir : folders) FrameSource::addInputs(plan, "--input", dir);
+  for (const std::string& r : reals) FrameSource::addInputs(plan, "--real", r);
+  for (const BenchmarkSequence& seq : sequences) {
+    plan.inputFolder(seq.name + "'s frames folder", seq.frames_folder);
+    for (const std::string& f : seq.annotation_files) plan.input(seq.name + "'s annotation", f);
+  }
+  if (!csv.empty()) {
+    invjac::checkOutputFile("--csv", csv);
+    plan.output("--csv", csv);
+  }
+  if (!plot.empty()) {
+    invjac::checkOutputFile("--plot", plot, {".png"});
+    plan.output("--plot", plot);
+  }
+  plan.check();
+}
+
+// --methods: each a method of this build, none empty.
+std::vector<std::string> parseMethods(const std::string& text) {
+  const std::vector<std::string> available = availableMethods();
+  std::string known;
+  for (const std::string& m : available) known += (known.empty() ? "" : ", ") + m;
+  std::vector<std::string> methods;
+  std::stringstream ss(text);
+  for (std::string m; std::getline(ss, m, ',');) {
+    if (std::find(available.begin(), available.end(), m) == available.end())
+      throw std::invalid_argument("--methods: unknown method '" + m + "' (this build has " + known + ")");
+    methods.push_back(m);
+  }
+  if (methods.empty() || text.back() == ',') throw std::invalid_argument("--methods \"" + text + "\": an empty method");
+  return methods;
+}
+
+// The speed comparison's inputs: sequence folders (default datasets/slow)
+// and real footage with its first corners and names.
+std::vector<SpeedInput> speedInputs(std::vector<std::string> folders, const std::vector<std::string>& reals,
+                                    const std::vector<std::string>& inits, const std::vector<std::string>& names) {
+  if (folders.empty() && reals.empty()) folders.push_back("datasets/slow");
+  std::vector<SpeedInput> out;
+  for (const std::string& dir : folders) out.push_back(folderInput(dir));
+  if (inits.size() != reals.size()) throw std::invalid_argument("give one --real-init per --real");
+  if (!names.empty() && names.size() != reals.size()) throw std::invalid_argument("give one --real-name per --real, or none");
+  for (std::size_t i = 0; i < reals.size(); ++i) {
+    SpeedInput in;
+    in.spec = reals[i];
+    in.init = parseQuad(inits[i]);
+    in.real = true;
+    const std::string& r = reals[i];
+    const std::string parent = r.substr(0, r.find_last_of('/') == std::string::npos ? 0 : r.find_last_of('/'));
+    in.name = !names.empty() ? names[i] : parent.substr(parent.find_last_of('/') + 1);
+    out.push_back(in);
+  }
+  return out;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Tracker speed, convergence and benchmark scores against ECC and LK-Ceres (and ViSP's trackers when "
                "built with ViSP), measured in the same run."};
@@ -360,54 +420,15 @@ int run(int argc, char** argv) {
   std::vector<BenchmarkSequence> sequences;
   for (const std::string& p : pots) sequences.push_back(readPotSequence(p));
   for (const std::string& m : mtfs) sequences.push_back(readMtfSequence(m));
-  OutputPlan plan;
-  for (const std::string& dir : inputs) FrameSource::addInputs(plan, "--input", dir);
-  for (const std::string& r : reals) FrameSource::addInputs(plan, "--real", r);
-  for (const BenchmarkSequence& seq : sequences) {
-    plan.inputFolder(seq.name + "'s frames folder", seq.frames_folder);
-    for (const std::string& f : seq.annotation_files) plan.input(seq.name + "'s annotation", f);
-  }
-  if (conv || app.count("--csv")) {
-    invjac::checkOutputFile("--csv", csv);
-    plan.output("--csv", csv);
-  }
-  if (bench) {
-    invjac::checkOutputFile("--plot", plot, {".png"});
-    plan.output("--plot", plot);
-  }
-  plan.check();
-  std::vector<std::string> methods;
-  std::stringstream ss(methods_text);
-  const std::vector<std::string> available = availableMethods();
-  for (std::string m; std::getline(ss, m, ',');) {
-    if (std::find(available.begin(), available.end(), m) == available.end())
-      throw std::invalid_argument("--methods: unknown method '" + m + "' (this build has " + known + ")");
-    methods.push_back(m);
-  }
-  if (methods.empty() || methods_text.back() == ',') throw std::invalid_argument("--methods \"" + methods_text + "\": an empty method");
+  checkOutputs(inputs, reals, sequences, conv || app.count("--csv") ? csv : "", bench ? plot : "");
+  const std::vector<std::string> methods = parseMethods(methods_text);
   TrackerLearnOptions learn;
   learn.seed = learn_seed;
   learn.progress = !quiet;
   if (!ranges.empty()) learn.ranges = ranges;
   learn.validate();  // --ranges 2,3: refused now, not after the speed runs
   std::vector<SpeedInput> speed_inputs;
-  if (!conv && !bench) {
-    if (inputs.empty() && reals.empty()) inputs.push_back("datasets/slow");
-    for (const std::string& dir : inputs) speed_inputs.push_back(folderInput(dir));
-    if (real_inits.size() != reals.size()) throw std::invalid_argument("give one --real-init per --real");
-    if (!real_names.empty() && real_names.size() != reals.size())
-      throw std::invalid_argument("give one --real-name per --real, or none");
-    for (std::size_t i = 0; i < reals.size(); ++i) {
-      SpeedInput in;
-      in.spec = reals[i];
-      in.init = parseQuad(real_inits[i]);
-      in.real = true;
-      const std::string& r = reals[i];
-      const std::string parent = r.substr(0, r.find_last_of('/') == std::string::npos ? 0 : r.find_last_of('/'));
-      in.name = !real_names.empty() ? real_names[i] : parent.substr(parent.find_last_of('/') + 1);
-      speed_inputs.push_back(in);
-    }
-  }
+  if (!conv && !bench) speed_inputs = speedInputs(inputs, reals, real_inits, real_names);
   const std::string result = bench  ? benchmark(sequences, methods, learn, max_frames, plot, quiet).dump(2)
                              : conv ? convergence(sigmas, trials, seed, csv, methods, learn, quiet).dump(2)
                                     : speed(speed_inputs, methods, learn, max_frames, quiet).dump(2);

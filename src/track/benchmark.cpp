@@ -226,6 +226,37 @@ BenchmarkSequence readPotSequence(const std::string& folder) {
   return seq;
 }
 
+// The frames of an MTF annotation file: in the folder named like it beside
+// it, or in its own folder, directly or in frames/; named by the rows
+// (`named`: first_field, e.g. frame00001.jpg) or numbered.
+ImageSeries findMtfFrames(const std::string& file, bool named, const std::string& first_field,
+                          const NumberedName& first_name) {
+  const std::string what = "MTF annotation";
+  std::error_code ec;
+  const fs::path beside = fs::path(file).parent_path() / fs::path(file).stem();
+  const fs::path own = fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
+  std::vector<fs::path> candidates;
+  for (const fs::path& d : {beside, beside / "frames", own, own / "frames"})
+    if (fs::is_directory(d, ec)) candidates.push_back(d);
+  ImageSeries images;
+  for (const fs::path& d : candidates) {
+    if (named) {
+      if (fs::is_regular_file(d / first_field, ec)) {
+        images.pattern = patternFor(d, first_name, true);
+        break;
+      }
+    } else if (const ImageSeries s = findImageSeries(d, what + " " + file); !s.numbers.empty()) {
+      images = s;
+      break;
+    }
+  }
+  if (images.pattern.empty())
+    throw std::runtime_error(what + " " + file + ": no frames found (" +
+                             (named ? first_field : std::string("numbered images")) + " in " + beside.string() +
+                             "/ or " + own.string() + "/, directly or in frames/)");
+  return images;
+}
+
 BenchmarkSequence readMtfSequence(const std::string& file) {
   const std::string what = "MTF annotation";
   std::error_code ec;
@@ -250,27 +281,7 @@ BenchmarkSequence readMtfSequence(const std::string& file) {
   const NumberedName first_name = splitNumbered(first_field);
   if (named && !first_name.valid())
     throw std::runtime_error(rowName(file, 1) + ": the frame name " + first_field + " holds no frame number");
-  const fs::path beside = fs::path(file).parent_path() / fs::path(file).stem();
-  const fs::path own = fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
-  std::vector<fs::path> candidates;
-  for (const fs::path& d : {beside, beside / "frames", own, own / "frames"})
-    if (fs::is_directory(d, ec)) candidates.push_back(d);
-  ImageSeries images;
-  for (const fs::path& d : candidates) {
-    if (named) {
-      if (fs::is_regular_file(d / first_field, ec)) {
-        images.pattern = patternFor(d, first_name, true);
-        break;
-      }
-    } else if (const ImageSeries s = findImageSeries(d, what + " " + file); !s.numbers.empty()) {
-      images = s;
-      break;
-    }
-  }
-  if (images.pattern.empty())
-    throw std::runtime_error(what + " " + file + ": no frames found (" +
-                             (named ? first_field : std::string("numbered images")) + " in " + beside.string() +
-                             "/ or " + own.string() + "/, directly or in frames/)");
+  const ImageSeries images = findMtfFrames(file, named, first_field, first_name);
   seq.frames = images.pattern;
   seq.frames_folder = fs::path(images.pattern).parent_path().string();
 
