@@ -108,7 +108,7 @@ double InverseCompositionalAligner::weakestConstraint() const {
   const double m = static_cast<double>(set.points.size());
   const Eigen::VectorXd t = set.values.cast<double>();
   const double t2 = t.squaredNorm(), variance = t2 / m - (set.t_sum / m) * (set.t_sum / m);
-  if (!(variance > 0)) return 0;
+  if (!(variance > 1e-6)) return std::numeric_limits<double>::quiet_NaN();  // no texture at all
   // The steepest-descent Gram matrix with gain and bias eliminated (their
   // Schur complement): what a motion costs when the photometry adapts.
   Eigen::Matrix<double, 8, 2> cross;

@@ -68,7 +68,8 @@ void HyperplaneTracker::checkTemplateConstraint(const cv::Mat& frame, const Corn
     return;
   }
   template_constraint_ = probe->weakestConstraint();
-  if (template_constraint_ >= options_.min_template_constraint) return;
+  // (NaN: no texture at all, which learning refuses in its own words.)
+  if (!(template_constraint_ < options_.min_template_constraint)) return;
   std::ostringstream os;
   os << std::setprecision(2) << "tracker: the template's texture does not fix its corners (weakest constraint "
      << template_constraint_ << " against a minimum of " << options_.min_template_constraint
@@ -258,14 +259,15 @@ double HyperplaneTracker::salientFloor(bool doubt) const {
   return std::max(options_.min_salient_agreement, strict);
 }
 
-LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message) const {
+LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message, bool recovering) const {
   // A non-finite warp gives non-finite corners: the loss test names it.
   const Corners corners = warp_->imageCorners(c.state);
   const LossReason reason = lossTest(options_.loss, corners, c.match, message);
   if (reason != LossReason::None) return reason;
   // Evidence the predictor did not produce: samples it never saw...
-  if (c.verification.ncc < correlationFloor(!c.converged) || c.verification.inliers < options_.loss.min_inliers ||
-      c.verification.salient_inliers < salientFloor(!c.converged)) {
+  const bool doubt = recovering || !c.converged;
+  if (c.verification.ncc < correlationFloor(doubt) || c.verification.inliers < options_.loss.min_inliers ||
+      c.verification.salient_inliers < salientFloor(doubt)) {
     if (message) {
       std::ostringstream os;
       os.precision(3);
@@ -361,7 +363,7 @@ HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& fram
     // robustly too when the frame has outliers.
     finalAlign(frame, cand, false, &step.iterations);
     refine(frame, cand);
-    if (verify(cand, nullptr) != LossReason::None) continue;
+    if (verify(cand, nullptr, true) != LossReason::None) continue;
     // Starts that end where a verified one settled add nothing.
     const Corners at = warp_->imageCorners(cand.state);
     if (std::any_of(verified.begin(), verified.end(), [&](const Candidate& v) {
@@ -394,7 +396,7 @@ bool HyperplaneTracker::settles(const cv::Mat& frame, Candidate& c, TrackStep& s
     finalAlign(frame, again, occluded_, &step.iterations);
     refine(frame, again);
     const double moved = cornerError(warp_->imageCorners(again.state), warp_->imageCorners(c.state));
-    if (verify(again, nullptr) != LossReason::None) return false;
+    if (verify(again, nullptr, true) != LossReason::None) return false;
     c = std::move(again);
     if (moved < options_.settle_px) return true;
   }

@@ -58,13 +58,20 @@ TEST(BadInput, TexturelessTemplateIsRefused) {
   HyperplaneTracker t(small());
   EXPECT_NE(errorOf<std::runtime_error>([&] { t.initialize(flat, exampleQuad()); }).find("textureless"),
             std::string::npos);
-  // A single vertical edge: intensities change only along x, so dX cannot
-  // tell most corner motions apart (rank-deficient) — learning refuses it.
+  // A single vertical edge: intensities change only along x, so most corner
+  // motions leave the template unchanged. The template check refuses it
+  // before learning; without that check learning's own rank test does
+  // (dX cannot tell those motions apart).
   cv::Mat edge(480, 640, CV_8UC1, cv::Scalar(60));
   edge.colRange(320, 640).setTo(200);
   LearnConfig raw = small();
   raw.normalize = false;
-  HyperplaneTracker e(raw);
+  HyperplaneTracker checked(raw);
+  const std::string first = errorOf<std::invalid_argument>([&] { checked.initialize(edge, exampleQuad()); });
+  EXPECT_NE(first.find("does not fix its corners"), std::string::npos) << first;
+  TrackOptions unchecked;
+  unchecked.min_template_constraint = 0;
+  HyperplaneTracker e(raw, unchecked);
   const std::string msg = errorOf<std::runtime_error>([&] { e.initialize(edge, exampleQuad()); });
   EXPECT_NE(msg.find("not observable"), std::string::npos) << msg;
 }

@@ -102,7 +102,7 @@ class InverseCompositionalAligner {
   // move by 1 px RMS along the motion the texture constrains least (gain
   // and bias free). Near 0 some motion leaves the template unchanged (a
   // disc turned about its centre, a stripe slid along itself): no aligner
-  // can find its corners along that motion.
+  // can find its corners along that motion. NaN: no texture at all.
   double weakestConstraint() const;
 
  private:

@@ -184,7 +184,9 @@ class HyperplaneTracker : public FrameTracker {
   // Its iterations are added to *iterations.
   void finalAlign(const cv::Mat& frame, Candidate& c, bool robust, int* iterations = nullptr) const;
   void refine(const cv::Mat& frame, Candidate& c) const;
-  LossReason verify(const Candidate& c, std::string* message) const;
+  // recovering: a candidate of the recovery (the frame's own pass failed),
+  // in doubt like one whose alignment did not converge.
+  LossReason verify(const Candidate& c, std::string* message, bool recovering = false) const;
   // Sets template_constraint_; throws when under min_template_constraint.
   void checkTemplateConstraint(const cv::Mat& frame, const Corners& corners);
   // Searches from the last good estimate, shifts of it and the places the
