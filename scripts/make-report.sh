@@ -116,7 +116,10 @@ if [ $have_bench = 1 ]; then
   [ $have_mire = 1 ] && real_args+=(--real "$mire_dir/image.%04d.pgm" --real-init "$mire_init" --real-name mire-2)
   [ -f "$cube_dir/image.0000.pgm" ] && real_args+=(--real "$cube_dir/image.%04d.pgm" --real-init "$cube_init" --real-name cube)
   run "$bench" --input "${eval_inputs%,}" "${real_args[@]}" --quiet --json >"$work/bench-eval.txt"
-  json_tail <"$work/bench-eval.txt" >"$work/bench-eval.json"
+  json_tail <"$work/bench-eval.txt" >"$work/bench-eval.json"  # Real hand-held video scored as its benchmark scores (POT-210's V25_2
+  # excerpt, annotated by hand): every method of the build, the precision plot.
+  run "$bench" --pot datasets/real/pot-V25_2 --plot "$work/pot-precision.png" --json --quiet >"$work/bench-pot.txt"
+  json_tail <"$work/bench-pot.txt" >"$work/bench-pot.json"
 fi
 if [ $have_mire = 1 ]; then
   # Real footage: ECC (the most accurate tracker on the synthetic sets) is the
@@ -185,6 +188,7 @@ else
     [ -f "$work/study/$f.png" ] && put_img "$work/study/$f.png" "$img/study_${f#success_}.png"
   done
 fi
+[ -f "$work/pot-precision.png" ] && put_img "$work/pot-precision.png" "$img/pot_precision.png"
 mire_frames=""
 if [ $have_mire = 1 ]; then
   m=$work/mire-2
@@ -218,6 +222,24 @@ J='def num: if . == null then "–" else . end;
    def mean: if length == 0 then null else add / length end;'
 
 # Every method on every sequence (invjac-bench): bundled, held-out, real.
+# Real hand-held video, scored as POT-210 scores (invjac-bench --pot).
+pot_section() {
+  local e=$work/bench-pot.json
+  echo "## Real hand-held video: POT-210 V25_2, scored as the benchmark scores (invjac-bench --pot)"
+  echo
+  echo "The bundled excerpt of POT-210's V25_2 (\`datasets/real/pot-V25_2\`: 1280 x 720, in-plane rotation,"
+  echo "corners annotated by hand on every other frame), every method from frame 1's annotation. P@5 / P@15: share"
+  echo "of the scored frames within 5 / 15 px (RMS corner error e_AL; lost frames fail); mean e_AL over the frames"
+  echo "reported ok; silent: reported ok while more than $(jq .silent_failure_px "$e") px off; ms/frame: median, tracking alone."
+  echo
+  echo "| method | scored | P@5 | P@15 | mean e_AL (px) | lost | silent | ms/frame |"
+  echo "|---|---|---|---|---|---|---|---|"
+  jq -r "$J"'.sequences[] | .methods | to_entries[] | "| \(.key) | \(.value.scored) | \(.value.p5 | r(2)) | \(.value.p15 | r(2)) | \(.value.mean_px | r(2)) | \(.value.lost) | \(.value.silent) | \(.value.ms_per_frame_median | g) |"' "$e"
+  echo
+  echo "![POT V25_2 precision plot](img/pot_precision.png)"
+  echo
+}
+
 eval_section() {
   local e=$work/bench-eval.json
   echo "## Tracking: every method on every sequence, silent failures counted (invjac-bench)"
@@ -610,6 +632,7 @@ summary_section() {
     echo
   fi
   [ -f "$work/bench-eval.json" ] && eval_section
+  [ -f "$work/bench-pot.json" ] && pot_section
   [ $have_mire = 1 ] && mire_section
   if [ $have_visp = 0 ]; then
     echo "## Servoing: invjac-servo on the paper's scenarios"
