@@ -89,6 +89,18 @@ std::vector<Eigen::Vector2d> gradientPoints(const cv::Mat& template_image, int c
 
 namespace {
 
+// Bilinear lookup at (x, y), 0 <= x <= cols - 1, 0 <= y <= rows - 1.
+template <typename T>
+float bilinear(const unsigned char* data, std::size_t step, int x0max, int y0max, double x, double y) {
+  const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const T* r0 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0)) + x0;
+  const T* r1 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0 + 1)) + x0;
+  const float top = static_cast<float>(r0[0]) + ax * (static_cast<float>(r0[1]) - static_cast<float>(r0[0]));
+  const float bot = static_cast<float>(r1[0]) + ax * (static_cast<float>(r1[1]) - static_cast<float>(r1[0]));
+  return top + ay * (bot - top);
+}
+
 template <typename T>
 double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
                      Eigen::VectorXf& out, std::vector<char>& in) {
@@ -117,13 +129,7 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
     const bool ok = w > 0 && x >= 0 && y >= 0 && x <= xmax && y <= ymax;
     f[k] = ok;
     if (!ok) continue;
-    const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
-    const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-    const T* r0 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0)) + x0;
-    const T* r1 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0 + 1)) + x0;
-    const float top = static_cast<float>(r0[0]) + ax * (static_cast<float>(r0[1]) - static_cast<float>(r0[0]));
-    const float bot = static_cast<float>(r1[0]) + ax * (static_cast<float>(r1[1]) - static_cast<float>(r1[0]));
-    const float v = top + ay * (bot - top);
+    const float v = bilinear<T>(data, step, x0max, y0max, x, y);
     o[k] = v;
     sum += static_cast<double>(v);
     ++inside;
@@ -136,17 +142,6 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
 
-// Bilinear lookup at (x, y), 0 <= x <= cols - 1, 0 <= y <= rows - 1.
-template <typename T>
-float bilinear(const unsigned char* data, std::size_t step, int x0max, int y0max, double x, double y) {
-  const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
-  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-  const T* r0 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0)) + x0;
-  const T* r1 = reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(y0 + 1)) + x0;
-  const float top = static_cast<float>(r0[0]) + ax * (static_cast<float>(r0[1]) - static_cast<float>(r0[0]));
-  const float bot = static_cast<float>(r1[0]) + ax * (static_cast<float>(r1[1]) - static_cast<float>(r1[0]));
-  return top + ay * (bot - top);
-}
 
 template <typename T>
 double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
