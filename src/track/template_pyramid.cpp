@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 #include <opencv2/imgproc.hpp>
 
 #include "invjac/track/features.hpp"
@@ -11,6 +12,34 @@
 #include "sampling.hpp"
 
 namespace invjac {
+
+namespace {
+
+// The 2 x 2 box average of `in` (its size halved, rounded down), in its own
+// depth: what cv::resize with INTER_AREA gives for exactly one half, without
+// OpenCV's thread pool, whose dispatch costs more than halving a template's
+// neighbourhood (once per aligned frame).
+template <typename T>
+cv::Mat halveAs(const cv::Mat& in) {
+  cv::Mat out(in.rows / 2, in.cols / 2, in.type());
+  for (int y = 0; y < out.rows; ++y) {
+    const T* a = in.ptr<T>(2 * y);
+    const T* b = in.ptr<T>(2 * y + 1);
+    T* o = out.ptr<T>(y);
+    for (int x = 0; x < out.cols; ++x) {
+      if constexpr (std::is_same_v<T, uchar>) {
+        o[x] = static_cast<uchar>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) >> 2);
+      } else {
+        o[x] = 0.25f * (a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1]);
+      }
+    }
+  }
+  return out;
+}
+
+cv::Mat halve(const cv::Mat& in) { return in.depth() == CV_8U ? halveAs<uchar>(in) : halveAs<float>(in); }
+
+}  // namespace
 
 FramePyramid framePyramid(const cv::Mat& frame, const Eigen::Matrix3d& H, double width, double height, int halvings) {
   FramePyramid p;
@@ -38,8 +67,7 @@ FramePyramid framePyramid(const cv::Mat& frame, const Eigen::Matrix3d& H, double
   if (w < 8 * f || h < 8 * f) return p;
   cv::Mat level = frame(cv::Rect(x0, y0, w, h));
   for (int i = 1; i <= halvings; ++i) {
-    cv::Mat half;
-    cv::resize(level, half, cv::Size(level.cols / 2, level.rows / 2), 0, 0, cv::INTER_AREA);
+    const cv::Mat half = halve(level);
     // Pixel j of a level halved i times averages frame pixels from
     // x0 + j 2^i on: its centre is x0 + j 2^i + (2^i - 1) / 2.
     const double s = 1 << i;
