@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "invjac/geometry/calibration_io.hpp"
 #include "invjac/geometry/camera_io.hpp"
 #include "invjac/io/csv.hpp"
 #include "invjac/servo/scenario_io.hpp"
@@ -74,6 +75,18 @@ void cameraJson(const std::uint8_t* data, std::size_t size) {
   });
 }
 
+void calibration(const std::uint8_t* data, std::size_t size) {
+  expectCleanFailureOr([&] {
+    CameraQuery frames;
+    frames.width = 640;
+    frames.height = 480;
+    const CalibratedCamera cam = parseCalibration(text(data, size), "fuzz", frames);
+    cam.validate();  // an accepted camera must be valid...
+    const Eigen::Vector2d centre(cam.pinhole.cx, cam.pinhole.cy);
+    check(cam.distort(centre).allFinite(), "calibration: the principal point does not map to a finite pixel");
+  });
+}
+
 void targetJson(const std::uint8_t* data, std::size_t size) {
   expectCleanFailureOr([&] {
     const TargetSpec t = parseTargetJson(text(data, size));
@@ -133,7 +146,8 @@ void trackerModel(const std::uint8_t* data, std::size_t size) {
 
 const std::vector<Target>& targets() {
   static const std::vector<Target> all = {
-      {"camera_json", cameraJson}, {"target_json", targetJson},    {"scenario_json", scenarioJson},
+      {"camera_json", cameraJson}, {"calibration", calibration},   {"target_json", targetJson},
+      {"scenario_json", scenarioJson},
       {"csv", csv},                {"groundtruth_csv", groundTruthCsv}, {"poses_csv", posesCsv},
       {"track_file", trackFile},   {"tracker_model", trackerModel},
   };

@@ -17,6 +17,7 @@ namespace invjac::fuzz {
 using Harness = void (*)(const std::uint8_t* data, std::size_t size);
 
 void cameraJson(const std::uint8_t* data, std::size_t size);
+void calibration(const std::uint8_t* data, std::size_t size);  // any camera file format
 void targetJson(const std::uint8_t* data, std::size_t size);
 void scenarioJson(const std::uint8_t* data, std::size_t size);
 void csv(const std::uint8_t* data, std::size_t size);

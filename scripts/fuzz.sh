@@ -14,7 +14,7 @@ cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Rel
   -DINVJAC_WITH_VISP=OFF >/dev/null
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(camera_json target_json scenario_json csv groundtruth_csv poses_csv track_file tracker_model)
+  targets=(camera_json calibration target_json scenario_json csv groundtruth_csv poses_csv track_file tracker_model)
 fi
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <opencv2/core.hpp>
 
 #include "../common/errors.hpp"
@@ -21,6 +22,13 @@ using testing::TempDir;
 const std::string kData = std::string(INVJAC_SOURCE_DIR) + "/tests/geometry/data/";
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 CameraQuery frames(int w, int h, const std::string& name = "") {
   CameraQuery q;
@@ -215,7 +223,16 @@ TEST(CalibrationFiles, BadContentNamesTheField) {
   EXPECT_TRUE(contains(errorOf([&] { loadCalibration(dir / "c.yml"); }), "no image size"));
   EXPECT_EQ(loadCalibration(dir / "c.yml", frames(640, 480)).pinhole.width, 640);
   write(dir / "broken.yml", "%YAML:1.0\ncamera_matrix: [1, 2\n");
-  EXPECT_TRUE(contains(errorOf([&] { loadCalibration(dir / "broken.yml"); }), "malformed calibration file"));
+  EXPECT_TRUE(contains(errorOf([&] { loadCalibration(dir / "broken.yml"); }), "malformed YAML at line 2"));
+  // Truncated copies (cv::FileStorage itself crashes on this XML one).
+  for (const char* name : {"left_calibration.yml", "left_calibration.xml"}) {
+    const std::string whole = read(kData + name);
+    for (std::size_t cut : {whole.size() / 3, whole.find("type_id=") + 8, whole.size() - 30}) {
+      write(dir / "cut", whole.substr(0, cut));
+      const std::string e = errorOf([&] { loadCalibration(dir / "cut"); });
+      EXPECT_TRUE(contains(e, dir / "cut")) << name << " cut at " << cut << ": " << e;
+    }
+  }
 }
 
 }  // namespace
