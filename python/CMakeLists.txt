@@ -35,13 +35,18 @@ target_compile_options(_invjac PRIVATE ${INVJAC_WARNINGS} -Wno-null-dereference)
 target_compile_definitions(_invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")
 # Public headers only (include/invjac/): the bindings use the library as any user would.
 target_link_libraries(_invjac PRIVATE invjac::invjac)
-configure_file(invjac/__init__.py ${INVJAC_PYTHON_BUILD_DIR}/__init__.py COPYONLY)
+# The pure-Python part, the type stubs (.pyi, PEP 561's py.typed) beside it.
+set(INVJAC_PYTHON_FILES invjac/__init__.py invjac/__init__.pyi invjac/_invjac.pyi invjac/py.typed)
+foreach(f ${INVJAC_PYTHON_FILES})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${INVJAC_PYTHON_BUILD_DIR}/${name} COPYONLY)
+endforeach()
 
 set(INVJAC_PYTHON_INSTALL_DIR
     "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "Where cmake --install puts the invjac package, relative to the prefix")
 install(TARGETS _invjac LIBRARY DESTINATION ${INVJAC_PYTHON_INSTALL_DIR}/invjac)
-install(FILES invjac/__init__.py DESTINATION ${INVJAC_PYTHON_INSTALL_DIR}/invjac)
+install(FILES ${INVJAC_PYTHON_FILES} DESTINATION ${INVJAC_PYTHON_INSTALL_DIR}/invjac)
 
 # tests/python: one ctest entry per pytest file (they run in parallel with the
 # C++ suites), against the package in the build tree.
@@ -53,8 +58,11 @@ if(INVJAC_BUILD_TESTS)
     foreach(file ${INVJAC_PYTESTS})
       get_filename_component(name ${file} NAME_WE)
       add_test(NAME python.${name}
-               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${file}
                WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+      # A file whose every test skipped (a missing Debian package) is
+      # reported skipped, with pytest's reasons (-rs) in the output.
+      set_tests_properties(python.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "(^|\n)[0-9]+ skipped in ")
       set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;INVJAC_SOURCE_DIR=${PROJECT_SOURCE_DIR};INVJAC_BINARY_DIR=${PROJECT_BINARY_DIR}")
     endforeach()

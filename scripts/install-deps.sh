@@ -9,6 +9,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libbenchmark-dev
   # the Python package and its tests (for /usr/bin/python3)
   pybind11-dev python3-pybind11 python3-numpy python3-pytest
+  # pip install --no-build-isolation . into a venv, python3 -m build --no-isolation --wheel
+  python3-venv python3-pip python3-setuptools python3-wheel python3-build
   # --select / --show tests under a virtual display: synthetic input, screenshots
   xvfb xdotool python3-pil
 )

@@ -6,6 +6,7 @@ arrays in the order top-left, top-right, bottom-right, bottom-left, poses
 Bad arguments raise ValueError, files that cannot be read or written
 OSError, with the C++ library's messages.
 """
+import warnings
 from dataclasses import dataclass
 from typing import Optional
 
@@ -61,7 +62,19 @@ def learn_inverse_jacobian(f, theta0, half_ranges, samples, seed=1, heldout_samp
                            keep_samples=False, progress=False):
     """Learns J⊕ of f around theta0 from `samples` perturbations uniform in +-half_ranges.
 
-    f maps a float64 vector theta (n,) to a feature vector (m,). The library
+    f maps a float64 vector theta (n,) to a feature vector (m,); theta0 (n,)
+    is the reference and half_ranges (n,) the perturbations' half-widths, in
+    theta's units. seed: of the perturbations; heldout_samples: fresh
+    perturbations for heldout_residual (0: none); ridge: absolute Tikhonov
+    term; relative_ridge: relative to the mean diagonal of dX dX^T;
+    rank_tolerance: singular values of dX below it are dropped (-1: the
+    library's default, relative to the largest); solver: 'svd' or 'gram';
+    keep_samples: return dTheta and dX; progress: a progress line on stderr.
+    Returns a LearnResult. When the features do not change (dX has rank 0:
+    f ignores theta or the ranges are too small) J is zero and a
+    RuntimeWarning says so.
+
+    The library
     runs with the GIL released and takes it back for every call of f; with
     the default threads=1 f is called on this thread, one call at a time.
     threads > 1 (0: all cores) calls f from the library's worker threads,
@@ -75,7 +88,11 @@ def learn_inverse_jacobian(f, theta0, half_ranges, samples, seed=1, heldout_samp
                                         relative_ridge=relative_ridge, rank_tolerance=rank_tolerance,
                                         solver=solver, threads=threads, keep_samples=keep_samples,
                                         progress=progress)
-    return LearnResult(**d)
+    result = LearnResult(**d)
+    if result.rank == 0:
+        warnings.warn("learn_inverse_jacobian: the features do not change over the perturbations (dX has rank 0): "
+                      "f ignores theta or half_ranges are too small; J is zero", RuntimeWarning, stacklevel=2)
+    return result
 
 
 @dataclass(frozen=True)
@@ -97,14 +114,17 @@ class ServoResult:
 
     @property
     def converged(self) -> bool:
+        """True when the run met the convergence criterion (summary["converged"])."""
         return bool(self.summary["converged"])
 
     @property
     def stop_reason(self) -> str:
+        """Why the run stopped (summary["stop_reason"]: converged, max_iterations, diverged, ...)."""
         return self.summary["stop_reason"]
 
     @property
     def iterations(self) -> int:
+        """Iterations run (summary["iterations"])."""
         return int(self.summary["iterations"])
 
 
@@ -112,9 +132,14 @@ def run_servo(scenario, method, max_iterations=None, cache="default", threads=0,
               keep_views=False):
     """Servos the scenario (a Scenario, a paper scenario name or a scenario JSON path) with one control law.
 
-    method is one of servo_methods(). cache: "default" uses invjac-servo's
-    cache of learned matrices (~/.cache/invjac), None learns every time, any
-    other string is a cache directory.
+    method is one of servo_methods() (one law per call; invjac-servo's "all"
+    is `{m: run_servo(sc, m) for m in servo_methods()}`). max_iterations:
+    the iteration limit (None: the scenario's); cache: "default" uses
+    invjac-servo's cache of learned matrices (~/.cache/invjac), None learns
+    every time, any other string is a cache directory; threads: learning
+    threads (0: all cores); progress: learning progress on stderr;
+    keep_views: keep the 8-bit view of every iteration (ServoResult.views).
+    Returns a ServoResult; a run stopped by Ctrl-C raises KeyboardInterrupt.
     """
     if isinstance(scenario, str):
         scenario = load_scenario(scenario)

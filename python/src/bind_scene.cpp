@@ -47,7 +47,9 @@ void bindCamera(py::module_& m) {
                             "Pinhole camera without distortion; pixel centres at integers (a W x H image spans "
                             "[-0.5, W-0.5] x [-0.5, H-0.5]).")
       .def(py::init(&makeCamera), py::arg("fx") = 500.0, py::arg("fy") = 500.0, py::arg("cx") = 319.5,
-           py::arg("cy") = 239.5, py::arg("width") = 640, py::arg("height") = 480)
+           py::arg("cy") = 239.5, py::arg("width") = 640, py::arg("height") = 480,
+           "fx, fy: focal lengths (pixels, > 0); cx, cy: principal point (pixels); width, height: image size "
+           "(pixels). ValueError names a bad field.")
       .def_static(
           "load",
           [](const std::string& path) {
@@ -60,22 +62,24 @@ void bindCamera(py::module_& m) {
           py::arg("path"),
           "Reads a pinhole camera from a calibration file (camera.json or any format load_camera() reads); a "
           "camera with lens distortion is a ValueError (load_camera() keeps it).")
-      .def_readonly("fx", &PinholeCamera::fx)
-      .def_readonly("fy", &PinholeCamera::fy)
-      .def_readonly("cx", &PinholeCamera::cx)
-      .def_readonly("cy", &PinholeCamera::cy)
-      .def_readonly("width", &PinholeCamera::width)
-      .def_readonly("height", &PinholeCamera::height)
-      .def_property_readonly("K", [](const PinholeCamera& c) { return toArray(Eigen::MatrixXd(c.K())); })
+      .def_readonly("fx", &PinholeCamera::fx, "focal length along x (pixels)")
+      .def_readonly("fy", &PinholeCamera::fy, "focal length along y (pixels)")
+      .def_readonly("cx", &PinholeCamera::cx, "principal point x (pixels)")
+      .def_readonly("cy", &PinholeCamera::cy, "principal point y (pixels)")
+      .def_readonly("width", &PinholeCamera::width, "image width (pixels)")
+      .def_readonly("height", &PinholeCamera::height, "image height (pixels)")
+      .def_property_readonly("K", [](const PinholeCamera& c) { return toArray(Eigen::MatrixXd(c.K())); },
+                             "the 3 x 3 intrinsic matrix [fx 0 cx; 0 fy cy; 0 0 1]")
       .def("__repr__", [](const PinholeCamera& c) { return "Camera(" + cameraToJson(c) + ")"; });
 }
 
 void bindTarget(py::module_& m) {
   py::class_<PlanarTarget, std::shared_ptr<PlanarTarget>>(
       m, "PlanarTarget", "A planar textured target: a gray texture and its metric size (centred, Z = 0).")
-      .def(py::init(&makeTarget), py::arg("texture"), py::arg("width_m"), py::arg("height_m"))
+      .def(py::init(&makeTarget), py::arg("texture"), py::arg("width_m"), py::arg("height_m"),
+           "texture: a gray (or BGR) uint8 image; width_m, height_m: its size in metres (> 0).")
       .def_static("builtin", &PlanarTarget::builtin, py::arg("width_m") = 1.0, py::arg("height_m") = 1.0,
-                  "The project's own generated texture.")
+                  "The project's own generated texture, width_m x height_m metres.")
       .def_static(
           "from_image",
           [](const std::string& path, double w, double h) {
@@ -85,10 +89,13 @@ void bindTarget(py::module_& m) {
               raiseReadError(path, e.what());
             }
           },
-          py::arg("path"), py::arg("width_m"), py::arg("height_m"))
-      .def_property_readonly("texture", [](const PlanarTarget& t) { return toArray(t.texture()); })
-      .def_property_readonly("width_m", &PlanarTarget::widthMetres)
-      .def_property_readonly("height_m", &PlanarTarget::heightMetres)
+          py::arg("path"), py::arg("width_m"), py::arg("height_m"),
+          "A target textured with the image file at `path` (OSError when it cannot be read), width_m x height_m "
+          "metres.")
+      .def_property_readonly("texture", [](const PlanarTarget& t) { return toArray(t.texture()); },
+                             "the gray texture (H x W uint8)")
+      .def_property_readonly("width_m", &PlanarTarget::widthMetres, "width in metres")
+      .def_property_readonly("height_m", &PlanarTarget::heightMetres, "height in metres")
       .def_property_readonly("corners", [](const PlanarTarget& t) {
         Eigen::MatrixXd c(4, 3);
         const auto k = t.corners();
@@ -103,7 +110,8 @@ void bindViews(py::module_& m) {
       .def(py::init([](const PinholeCamera& c, const PlanarTarget& t, double background, bool antialias) {
              return std::make_unique<ViewRenderer>(c, t, renderOptions(background, antialias));
            }),
-           py::arg("camera"), py::arg("target"), py::arg("background") = 128.0, py::arg("antialias") = true)
+           py::arg("camera"), py::arg("target"), py::arg("background") = 128.0, py::arg("antialias") = true,
+           "background: the gray level (0 to 255) where the target is not seen; antialias: supersampled edges.")
       .def("render", &renderView, py::arg("cMo"), "The 8-bit gray view (H x W uint8) at target pose cMo (4 x 4).");
 
   m.def(

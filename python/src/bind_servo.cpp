@@ -32,6 +32,30 @@ Scenario load(const std::string& name_or_path) {
   }
 }
 
+// A scenario from the dict a scenario file would hold (docs/scenario.md).
+Scenario fromDict(const py::dict& spec, const std::string& base_dir, const std::string& name) {
+  std::string text;
+  try {
+    text = py::module_::import("json").attr("dumps")(spec, py::arg("allow_nan") = false).cast<std::string>();
+  } catch (py::error_already_set& e) {
+    throw py::value_error(std::string("scenario: the dict is not JSON data: ") + e.what());
+  }
+  try {
+    return scenarioFromJson(text, base_dir.empty() ? "." : base_dir, name);
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+// Sets one field of a scenario, which must stay valid (ValueError otherwise, the scenario unchanged).
+template <typename F>
+void edit(Scenario& s, F&& change) {
+  Scenario changed = s;
+  change(changed);
+  changed.validate();  // std::invalid_argument -> ValueError
+  s = std::move(changed);
+}
+
 // The run's per-iteration rows as arrays, and its summary as invjac-servo's summary.json has it.
 py::dict resultDict(const ServoResult& r, const std::vector<cv::Mat>& views) {
   const auto K = static_cast<py::ssize_t>(r.steps.size());
@@ -99,30 +123,78 @@ py::dict run(const Scenario& sc, const std::string& method, std::optional<int> m
 void bindServo(py::module_& m) {
   py::class_<Scenario>(m, "Scenario",
                        "A servo scenario: camera, target, desired pose, the camera's initial displacement, gain "
-                       "and learning set-up (docs/scenario.md).")
-      .def_readonly("name", &Scenario::name)
-      .def_readonly("camera", &Scenario::camera)
-      .def_property_readonly("target",
-                             [](const Scenario& s) { return std::const_pointer_cast<PlanarTarget>(s.target); })
-      .def_property_readonly("desired_cMo", [](const Scenario& s) { return toArray(s.desired_cMo); })
-      .def_property_readonly("initial_displacement", [](const Scenario& s) { return toArray(s.initial_displacement); },
-                             "cdMc: the initial camera in the desired camera's frame")
-      .def_property_readonly("initial_cMo", [](const Scenario& s) { return toArray(s.initialCMo()); })
-      .def_readonly("lambda_", &Scenario::lambda, "the gain (the scenario file's 'lambda')")
-      .def_readonly("max_iterations", &Scenario::max_iterations)
+                       "and learning set-up (docs/scenario.md). Scenario(dict) builds one from what a scenario "
+                       "file holds; load_scenario() reads a file or a paper scenario. The fields with a setter "
+                       "can be changed (a gain sweep without files); a change that makes the scenario invalid is a "
+                       "ValueError and leaves it unchanged.")
+      .def(py::init([](const std::optional<py::dict>& spec, const std::string& base_dir, const std::string& name) {
+             return fromDict(spec ? *spec : py::dict(), base_dir, name);
+           }),
+           py::arg("spec") = py::none(), py::arg("base_dir") = "", py::arg("name") = "custom",
+           "spec: a dict with the members of a scenario file (docs/scenario.md: camera, target, desired_cMo, "
+           "initial_displacement, lambda, max_iterations, learning), each optional (None or {}: the paper's "
+           "set-up with the camera at the goal); unknown fields and wrong types are a ValueError naming them. "
+           "base_dir: where a relative texture path is found (''/default: the current folder); name: the "
+           "scenario's name in summaries.")
+      .def_property(
+          "name", [](const Scenario& s) { return s.name; },
+          [](Scenario& s, const std::string& v) { s.name = v; }, "the name shown in summaries")
+      .def_property(
+          "camera", [](const Scenario& s) { return s.camera; },
+          [](Scenario& s, const PinholeCamera& c) { edit(s, [&](Scenario& x) { x.camera = c; }); },
+          "the simulated pinhole Camera")
+      .def_property(
+          "target", [](const Scenario& s) { return std::const_pointer_cast<PlanarTarget>(s.target); },
+          [](Scenario& s, const std::shared_ptr<PlanarTarget>& t) {
+            if (!t) throw py::value_error("target: a PlanarTarget, not None");
+            edit(s, [&](Scenario& x) {
+              x.target = t;
+              x.texture = "python";
+            });
+          },
+          "the PlanarTarget")
+      .def_property(
+          "desired_cMo", [](const Scenario& s) { return toArray(s.desired_cMo); },
+          [](Scenario& s, const py::object& M) {
+            const Pose p = toPose(M, "desired_cMo");
+            edit(s, [&](Scenario& x) { x.desired_cMo = p; });
+          },
+          "4 x 4 goal pose of the target in the camera frame (metres)")
+      .def_property(
+          "initial_displacement", [](const Scenario& s) { return toArray(s.initial_displacement); },
+          [](Scenario& s, const py::object& M) {
+            const Pose p = toPose(M, "initial_displacement");
+            edit(s, [&](Scenario& x) { x.initial_displacement = p; });
+          },
+          "4 x 4 cdMc: the initial camera in the desired camera's frame (metres)")
+      .def_property_readonly("initial_cMo", [](const Scenario& s) { return toArray(s.initialCMo()); },
+                             "4 x 4 initial pose of the target in the camera frame (from the two above)")
+      .def_property(
+          "lambda_", [](const Scenario& s) { return s.lambda; },
+          [](Scenario& s, double v) { edit(s, [&](Scenario& x) { x.lambda = v; }); },
+          "the gain, > 0 (the scenario file's 'lambda')")
+      .def_property(
+          "max_iterations", [](const Scenario& s) { return s.max_iterations; },
+          [](Scenario& s, int v) { edit(s, [&](Scenario& x) { x.max_iterations = v; }); },
+          "the iteration limit of a run")
       .def_property_readonly(
           "points_samples", [](const Scenario& s) { return s.points.samples; },
           "jplus-points learning draws set by the scenario's learning block (None: derived from the scene)")
-      .def_readonly("seed", &Scenario::seed)
+      .def_property(
+          "seed", [](const Scenario& s) { return s.seed; },
+          [](Scenario& s, std::uint64_t v) { edit(s, [&](Scenario& x) { x.seed = v; }); },
+          "seed of the learned laws' random perturbations (the learning block's 'seed')")
       .def("__repr__", [](const Scenario& s) { return "Scenario('" + s.name + "')"; });
 
   m.def("load_scenario", &load, py::arg("name_or_path"),
-        "A paper scenario (paper-rot50, paper-rot160, paper-rot180, paper-complex) or a scenario JSON file.");
-  m.def("paper_scenarios", &paperScenarioNames);
-  m.def("servo_methods", &methodNames, "The control laws run_servo accepts, in the order invjac-servo's 'all' runs them.");
+        "A paper scenario (paper-rot50, paper-rot160, paper-rot180, paper-complex) or a scenario JSON file "
+        "(OSError when it cannot be read, ValueError when its content is wrong).");
+  m.def("paper_scenarios", &paperScenarioNames, "The names of the paper's scenarios load_scenario() knows.");
+  m.def("servo_methods", &methodNames,
+        "The control laws run_servo accepts, in the order invjac-servo's 'all' runs them.");
   m.def("_run_servo", &run, py::arg("scenario"), py::arg("method"), py::arg("max_iterations") = py::none(),
         py::arg("cache") = "default", py::arg("threads") = 0, py::arg("progress") = false,
-        py::arg("keep_views") = false);
+        py::arg("keep_views") = false, "The compiled part of run_servo() (use that).");
 }
 
 }  // namespace invjac::python

@@ -144,6 +144,7 @@ class Tracker {
       call.raiseIfInterrupted();
       throw;
     }
+    warnOnFewerPoints();
   }
 
   TrackResult track(const py::object& frame) {
@@ -188,6 +189,23 @@ class Tracker {
   bool initialized() const { return session_ && session_->initialized(); }
 
  private:
+  // points=400 on a 3:2 template learns 390 (a 24 x 16 grid), fewer where
+  // the template leaves the frame: a learned tracker says so (UserWarning).
+  void warnOnFewerPoints() const {
+    if (request_.model) return;  // a loaded model has the points it was learned with
+    const TrackerModel& m = model();
+    if (static_cast<int>(m.points.size()) == request_.learn.points) return;
+    const std::string why = m.config.layout == SampleLayout::Grid
+                                ? "the grid of nx x ny points closest to it on a " +
+                                      std::to_string(m.config.template_width) + " x " +
+                                      std::to_string(m.config.template_height) +
+                                      " px template, less those outside the frame"
+                                : "those outside the frame are dropped";
+    const std::string msg = "points=" + std::to_string(request_.learn.points) + ": the tracker learned " +
+                            std::to_string(m.points.size()) + " sample points (" + why + "); Tracker.points says so";
+    if (PyErr_WarnEx(PyExc_UserWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
+  }
+
   TrackRequest request_;
   std::unique_ptr<TrackSession> session_;
   GrayScale scale_;  // of the first frame
@@ -248,9 +266,10 @@ std::unique_ptr<Tracker> loadedTracker(const std::string& path, const py::object
 // Frames of a video, image pattern, sequence folder or camera, as invjac-track reads them.
 class Frames {
  public:
-  explicit Frames(const std::string& spec) {
+  Frames(const std::string& spec, int start_frame) {
+    if (start_frame < -1) throw py::value_error("start_frame must be >= 0 (-1: the source's first frame)");
     try {
-      source_ = std::make_unique<FrameSource>(spec);
+      source_ = std::make_unique<FrameSource>(spec, start_frame);
     } catch (const std::runtime_error& e) {
       raiseOSError(e.what());
     }
@@ -267,6 +286,16 @@ class Frames {
     return toArray(gray);
   }
   int index() const { return source_->index(); }
+  int length() const {
+    const int n = source_->frameCount();
+    if (n < 0) throw py::type_error(source_->description() + " has no known length (a camera, or a video without a frame count)");
+    return n;
+  }
+  py::object fps() const {
+    const double f = source_->fps();
+    return f > 0 ? py::object(py::float_(f)) : py::object(py::none());
+  }
+  py::tuple size() const { return py::make_tuple(source_->size().width, source_->size().height); }
   const std::string& folder() const { return source_->sequenceFolder(); }
 
  private:
@@ -304,23 +333,29 @@ void bindTrack(py::module_& m) {
   const LearnConfig learn;
   const TrackOptions track;
   py::class_<TrackResult>(m, "TrackResult", "The outcome of Tracker.track() on one frame.")
-      .def_readonly("corners", &TrackResult::corners, "4 x 2 corners TL, TR, BR, BL (the last good ones when lost)")
+      .def_readonly("corners", &TrackResult::corners,
+                    "4 x 2 float64 corners TL, TR, BR, BL in the frame's pixels (the last good ones when lost)")
       .def_property_readonly("status", &TrackResult::status, "'ok' or 'lost'")
-      .def_readonly("ok", &TrackResult::ok)
-      .def_readonly("correlation", &TrackResult::correlation, "NCC of the samples with the template")
+      .def_readonly("ok", &TrackResult::ok, "True when the frame is tracked (status == 'ok')")
+      .def_readonly("correlation", &TrackResult::correlation,
+                    "normalised cross-correlation of the samples with the template, in [-1, 1]")
       .def_readonly("ms", &TrackResult::ms, "milliseconds spent in the C++ track() call")
       .def_readonly("iterations", &TrackResult::iterations, "predictor iterations spent")
       .def_readonly("reason", &TrackResult::reason, "why the frame is lost ('' when ok)")
       .def_readonly("pose", &TrackResult::pose,
-                    "4 x 4 cMo (target in camera frame) when the tracker has a camera and target size, else None")
+                    "4 x 4 cMo (target in camera frame, metres) when the tracker has a camera and target size, "
+                    "else None")
       .def("__repr__", [](const TrackResult& r) {
         return "TrackResult(status='" + r.status() + "', correlation=" + std::to_string(r.correlation) +
                ", ms=" + std::to_string(r.ms) + ")";
       });
 
   py::class_<Tracker>(m, "Tracker",
-                      "Hyperplane template tracker (learned J⊕ cascade). Tracker(frame, corners, ...) learns on "
-                      "the frame; Tracker.load(path) reads a model saved by save() or invjac-track --save-model.")
+                      "Hyperplane template tracker (learned J⊕ cascade), as invjac-track. Tracker(frame, corners, "
+                      "...) learns on the frame; Tracker.load(path) reads a model saved by save() or invjac-track "
+                      "--save-model. Frames are NumPy arrays: uint8, uint16 or float32/float64 gray or BGR, "
+                      "scaled to 8 bits as the first frame is (docs/design.md); every frame must have the first "
+                      "one's size and dtype (ValueError otherwise).")
       .def(py::init(&learnedTracker), py::arg("frame"), py::arg("corners"), py::arg("points") = learn.points,
            py::arg("warp") = toString(learn.warp), py::arg("refine") = track.refine,
            py::arg("layout") = toString(learn.layout), py::arg("normalize") = learn.normalize,
@@ -329,38 +364,68 @@ void bindTrack(py::module_& m) {
            py::arg("min_correlation") = track.loss.min_correlation,
            py::arg("constant_velocity") = track.constant_velocity, py::arg("camera") = py::none(),
            py::arg("camera_name") = "", py::arg("target_size") = py::none(), py::arg("progress") = learn.progress,
-           "Learns on `frame` (uint8 gray or BGR) inside `corners` (4 x 2, TL, TR, BR, BL). warp is 'homography' "
-           "or 'pose' (needs camera= (Camera or camera.json path) and target_size=(w_m, h_m)); with a camera and "
-           "target size every TrackResult carries the pose.")
+           "Learns on `frame` inside `corners` (4 x 2 pixels, TL, TR, BR, BL), as invjac-track's options do.\n\n"
+           "points: sample points on the template, at least 9 (the grid layout takes the nx x ny grid closest "
+           "to it, e.g. 390 for 400 on a 3:2 template, and drops points outside the frame: a UserWarning says "
+           "so, Tracker.points has the count); warp: 'homography' (8 DOF) or 'pose' (6 DOF, needs camera and "
+           "target_size); refine: Ceres photometric refinement after the cascade (homography only); layout: "
+           "'grid' or 'gradient'; normalize: zero-mean unit-norm features; ranges: the cascade's perturbation "
+           "half-ranges as fractions of the template size, coarse to fine (None: 0.25, 0.12, 0.06, 0.03); "
+           "samples: learning perturbations per level (0: 3 x points); seed: of the learning's random "
+           "perturbations; threads: learning threads (0: all cores); iterations: predictor iterations per "
+           "cascade level, in [1, 1000]; min_correlation: below it a frame is lost, in [-1, 1]; "
+           "constant_velocity: predict from the last motion; camera: a Camera, CalibratedCamera or a "
+           "calibration file path (read on the first frame, its size choosing the camera); camera_name: the "
+           "camera in a ViSP file of several; target_size: (width_m, height_m) in metres; progress: learning "
+           "progress on stderr. With a camera and target size every TrackResult carries the pose.")
       .def_static("load", &loadedTracker, py::arg("path"), py::arg("frame") = py::none(),
                   py::arg("corners") = py::none(), py::arg("refine") = track.refine,
                   py::arg("iterations") = track.cascade.iterations,
                   py::arg("min_correlation") = track.loss.min_correlation,
                   py::arg("constant_velocity") = track.constant_velocity, py::arg("camera") = py::none(),
                   py::arg("camera_name") = "", py::arg("target_size") = py::none(),
-                  "Loads a model file; with frame and corners it is placed at once, otherwise call initialize().")
+                  "Loads a model file (OSError when it cannot be read); with frame and corners it is placed at "
+                  "once, otherwise call initialize(). A pose model keeps its camera and target size unless "
+                  "others are given. The other keywords are Tracker()'s.")
       .def("initialize", &Tracker::initialize, py::arg("frame"), py::arg("corners"),
            "Places the tracker on a frame (a learned tracker learns again there; a loaded one only places its model).")
-      .def("track", &Tracker::track, py::arg("frame"), "Tracks the next frame from the previous estimate; a frame of another size than the first is a ValueError.")
-      .def("save", &Tracker::save, py::arg("path"), "Writes the learned model (atomically).")
-      .def_property_readonly("warp", [](const Tracker& t) { return toString(t.model().config.warp); })
-      .def_property_readonly("points", [](const Tracker& t) { return t.model().points.size(); }, "sample points on the template")
-      .def_property_readonly("learn_ms", [](const Tracker& t) { return t.model().learn_ms; })
+      .def("track", &Tracker::track, py::arg("frame"),
+           "Tracks the next frame from the previous estimate and returns a TrackResult; a frame of another size "
+           "or dtype than the first is a ValueError (as invjac-track refuses it), not a lost frame.")
+      .def("save", &Tracker::save, py::arg("path"), "Writes the learned model to `path` (atomically; OSError on failure).")
+      .def_property_readonly("warp", [](const Tracker& t) { return toString(t.model().config.warp); },
+                             "'homography' or 'pose'")
+      .def_property_readonly("points", [](const Tracker& t) { return t.model().points.size(); },
+                             "sample points on the template (may be fewer than points= asked for)")
+      .def_property_readonly("learn_ms", [](const Tracker& t) { return t.model().learn_ms; },
+                             "milliseconds the learning took")
       .def_property_readonly("template_size", [](const Tracker& t) {
         return py::make_tuple(t.model().config.template_width, t.model().config.template_height);
-      });
+      }, "(width, height) of the template in reference pixels");
 
   py::class_<Frames>(m, "FrameSource",
                      "Gray uint8 frames of a video, an image pattern (frames/%04d.png), a sequence folder or a "
-                     "camera index, read as invjac-track reads them. Iterable.")
-      .def(py::init<const std::string&>(), py::arg("spec"))
-      .def("__iter__", [](Frames& f) -> Frames& { return f; })
-      .def("__next__", &Frames::next)
-      .def_property_readonly("index", &Frames::index, "index of the frame read last (0 for the first)")
+                     "camera index, read as invjac-track reads them (16-bit and float frames scaled to 8 bits as "
+                     "the first one). Iterable; len() is the number of frames (TypeError for a camera), fps the "
+                     "video's frame rate (None when unknown).")
+      .def(py::init<const std::string&, int>(), py::arg("spec"), py::arg("start_frame") = -1,
+           "spec: a video file, an image pattern with one %d or %0Nd, a sequence folder or a camera index; "
+           "start_frame: the first frame's number (an image's number for patterns and folders; videos skip that "
+           "many frames), -1: the source's first frame (0 or 1 for a pattern). OSError when it cannot be opened.")
+      .def("__iter__", [](Frames& f) -> Frames& { return f; }, "The source itself (frames are read once).")
+      .def("__next__", &Frames::next, "The next frame (H x W uint8); StopIteration at the end, OSError for an unreadable one.")
+      .def("__len__", &Frames::length,
+           "Frames from the first to the end (an image pattern's consecutive numbered files, a video's frame "
+           "count as its container reports it); TypeError when unknown (a camera).")
+      .def_property_readonly("fps", &Frames::fps, "frames per second of a video or camera; None when unknown (images)")
+      .def_property_readonly("size", &Frames::size, "(width, height) of the frames in pixels")
+      .def_property_readonly("index", &Frames::index,
+                             "number of the frame read last (an image's file number; position in a video from 0)")
       .def_property_readonly("sequence_folder", &Frames::folder, "the sequence folder ('' for other sources)");
 
   m.def("read_track", &readTrack, py::arg("path"),
-        "Reads a track or ground-truth CSV: (frames (N,), corners (N, 4, 2), ok (N,)).");
+        "Reads a track or ground-truth CSV: (frames (N,) int, corners (N, 4, 2) float64 pixels, ok (N,) bool). "
+        "OSError when it cannot be read, ValueError when malformed.");
 }
 
 }  // namespace invjac::python

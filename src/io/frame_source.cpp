@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -113,6 +114,24 @@ double FrameSource::fps() const {
   return std::isfinite(f) && f > 0 && f < 1000 ? f : 0;
 }
 
+int FrameSource::frameCount() const {
+  if (count_ != -2) return count_;
+  if (!pattern_.empty()) {
+    std::error_code ec;
+    int n = 0;
+    while (first_number_ + n < std::numeric_limits<int>::max() &&
+           fs::exists(formatPattern(pattern_, first_number_ + n), ec))
+      ++n;
+    count_ = n;
+  } else {
+    const double total = capture_.isOpened() ? capture_.get(cv::CAP_PROP_FRAME_COUNT) : 0;
+    count_ = std::isfinite(total) && total >= 1 && total < 1e9 && total > skipped_
+                 ? static_cast<int>(total) - skipped_
+                 : -1;
+  }
+  return count_;
+}
+
 bool FrameSource::isSequenceFolder(const std::string& path) {
   std::error_code ec;
   return fs::is_directory(path, ec) && fs::is_directory(fs::path(path) / "frames", ec);
@@ -174,7 +193,7 @@ FrameSource::FrameSource(const std::string& spec, int start_frame) : description
   }
   // Videos and cameras: the frames before the start are read and dropped.
   if (pattern_.empty())
-    for (int i = 0; i < start_frame; ++i)
+    for (int i = 0; i < start_frame; ++i, ++skipped_)
       if (nextRaw(frame) == Status::End)
         throw std::runtime_error("frame source: " + description_ + " ends at frame " + std::to_string(i) +
                                  ", before the start frame " + std::to_string(start_frame));

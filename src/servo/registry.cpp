@@ -36,7 +36,8 @@ std::unique_ptr<ServoLaw> makeLaw(const std::string& method, const ServoContext&
     options.roll_hypotheses = 0;
     return makePhotometricLaw(context, options);
   }
-  throw std::invalid_argument("unknown servo method '" + method + "' (known: " + knownMethods() + ", all)");
+  // One law: "all" is a list (parseMethodList), not a law.
+  throw std::invalid_argument("unknown servo method '" + method + "' (known: " + knownMethods() + ")");
 }
 
 std::vector<std::string> parseMethodList(const std::string& list) {

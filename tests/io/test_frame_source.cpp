@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <stdexcept>
 
 #include "../common/errors.hpp"
@@ -113,6 +114,30 @@ TEST(FrameSource, FrameNumbersFollowTheFilesAndAStartFrame) {
     EXPECT_EQ(maxDiff(g, image8(3)), 0.0);
   }
   EXPECT_NE(errorOf([&] { FrameSource(d / "img_%03d.png", 9); }).find("for the start frame 9"), std::string::npos);
+}
+
+TEST(FrameSource, FrameCountAndFps) {
+  const testing::TempDir d("fs_count");
+  for (int i = 1; i <= 5; ++i) ASSERT_TRUE(cv::imwrite(d / (std::to_string(i) + ".png"), image8(i)));
+  ASSERT_TRUE(cv::imwrite(d / "7.png", image8(7)));  // after a gap: not part of the sequence
+  EXPECT_EQ(FrameSource(d / "%d.png").frameCount(), 5);
+  EXPECT_EQ(FrameSource(d / "%d.png", 3).frameCount(), 3);  // 3, 4, 5
+  EXPECT_EQ(FrameSource(d / "%d.png").fps(), 0.0);
+  // A video: its container's count (less the skipped start frames) and rate.
+  const std::string video = d / "v.avi";
+  {
+    cv::VideoWriter w(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 12.5, cv::Size(64, 48), false);
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 8; ++i) w.write(image8(i));
+  }
+  FrameSource v(video);
+  EXPECT_EQ(v.frameCount(), 8);
+  EXPECT_NEAR(v.fps(), 12.5, 1e-6);
+  EXPECT_EQ(FrameSource(video, 3).frameCount(), 5);
+  int n = 0;
+  cv::Mat g;
+  while (v.next(g) == FrameSource::Status::Frame) ++n;
+  EXPECT_EQ(n, 8);
 }
 
 TEST(FrameSource, AbsurdPatternsAndCameraIndicesAreRefused) {

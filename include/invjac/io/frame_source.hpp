@@ -50,6 +50,12 @@ class FrameSource {
   // Frames per second of a video or camera as its container reports it; 0
   // when unknown (image patterns and sequence folders have none).
   double fps() const;
+  // Number of frames from the first one next() delivers to the end: the
+  // consecutive numbered images of a pattern or sequence folder (counted
+  // once, on the first call), a video's frame count as its container
+  // reports it less the skipped start frames; -1 when unknown (a camera, a
+  // video without a frame count).
+  int frameCount() const;
 
   // True when `path` is a sequence folder (a directory with frames/).
   static bool isSequenceFolder(const std::string& path);
@@ -65,6 +71,8 @@ class FrameSource {
   int next_number_ = 0;
   int number_ = -1;        // of the frame read last by nextRaw
   int first_number_ = 0;
+  int skipped_ = 0;        // start frames dropped from a video
+  mutable int count_ = -2;  // frameCount(), -2: not counted yet
   int type_ = 0;           // OpenCV type of the first frame; later frames must match
   std::string first_type_name_;
   GrayScale scale_;     // to 8 bits, fixed by the first frame
