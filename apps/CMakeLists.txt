@@ -2,6 +2,7 @@
 add_library(invjac_cli INTERFACE)
 target_include_directories(invjac_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(invjac_cli INTERFACE CLI11::CLI11)
+target_compile_definitions(invjac_cli INTERFACE INVJAC_VERSION="${PROJECT_VERSION}")  # --version
 
 # Every apps/invjac-*.cpp is one command-line tool of the same name.
 file(GLOB INVJAC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/invjac-*.cpp)
@@ -9,7 +10,6 @@ foreach(src ${INVJAC_APP_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
-  target_compile_definitions(${name} PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")  # --version
   # Under the sanitizers the apps only parse command lines and call the
   # library: unoptimised, their CLI11 code compiles in half the time.
   if(INVJAC_SANITIZE)

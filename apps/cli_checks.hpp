@@ -8,6 +8,13 @@
 
 namespace invjac::cli {
 
+// What every invjac executable has: --version ("NAME VERSION") and a --help
+// that shows every option's default. Call it before adding options.
+inline void standardOptions(CLI::App& app, const std::string& name) {
+  app.option_defaults()->always_capture_default();
+  app.set_version_flag("--version", name + " " + INVJAC_VERSION);
+}
+
 // A seed or count that fits an unsigned 64-bit integer: digits only.
 inline CLI::Validator nonNegativeInteger() {
   return CLI::Validator(

@@ -19,11 +19,10 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes a synthetic sequence folder: frames/NNNN.png, groundtruth.csv, poses.csv, camera.json, "
                "target.json + texture.png and meta.json (docs/design.md). Camera 640x480, f = 500 px; target about "
                "250 px wide in the image."};
+  invjac::cli::standardOptions(app, "invjac-make-dataset");
   invjac::DatasetOptions opt;
   std::string motion = "slow";
   bool json = false, quiet = false;
-  app.option_defaults()->always_capture_default();  // --help shows every default
-  app.set_version_flag("--version", std::string("invjac-make-dataset ") + INVJAC_VERSION);
   app.add_option("--out", opt.out_dir, "output sequence folder (created)")->required();
   app.add_option("--texture", opt.texture_path, "target texture image (default: the built-in texture)")
       ->check(CLI::ExistingFile);

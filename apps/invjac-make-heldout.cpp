@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes a held-out sequence folder (docs/design.md) ray cast from a photograph or drawn text: "
                "frames/NNNN.png, groundtruth.csv, poses.csv, camera.json, target.json + texture.png, meta.json. "
                "Camera 320x240, f = 250 px."};
+  invjac::cli::standardOptions(app, "invjac-make-heldout");
   invjac::HeldoutOptions o;
   bool json = false, quiet = false;
   app.add_option("--out", o.out_dir, "output sequence folder (created)")->required();

@@ -5,6 +5,7 @@
 // photo), converted to gray and reduced. Deterministic: rerunning writes the
 // same pixels.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -77,6 +78,7 @@ void save(const std::string& path, const cv::Mat& image, const std::vector<int>&
 
 int main(int argc, char** argv) {
   CLI::App app{"Writes the textures of the held-out servo scenes (datasets/servo-heldout)."};
+  invjac::cli::standardOptions(app, "invjac-make-textures");
   std::string out, visp = "/usr/share/visp-images-data/ViSP-images";
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--visp-images", visp, "ViSP-images folder (Klimt/, Solvay/)");

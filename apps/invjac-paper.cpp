@@ -102,12 +102,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Reproduces Section II of Lapresté, Jurie, Dhome, Chaumette (ICRA 2004): learned inverse "
                "Jacobian J⊕ versus the pseudo-inverse J⁺ on a quadratic function, and one-step minimisation "
                "of a translated Rosenbrock function versus Ceres Levenberg-Marquardt."};
+  invjac::cli::standardOptions(app, "invjac-paper");
   invjac::paper::QuadraticOptions qs;
   invjac::paper::RosenbrockOptions rs;
   bool json = false;
   std::uint64_t seed = 2004;
-  app.option_defaults()->always_capture_default();  // --help shows every default
-  app.set_version_flag("--version", std::string("invjac-paper ") + INVJAC_VERSION);
   app.add_option("--features", qs.features, "quadratic example: number p of features")->check(CLI::Range(1, 100000));
   app.add_option("--half-range", qs.half_range, "quadratic example: perturbations uniform in [-h, h]^2")
       ->check(invjac::cli::positiveFinite());

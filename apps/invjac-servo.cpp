@@ -3,6 +3,7 @@
 // intensities and points, classic IBVS and photometric servoing; and a
 // Monte-Carlo convergence-domain study (--study).
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -214,11 +215,10 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
+  invjac::cli::standardOptions(app, "invjac-servo");
   std::string scenario = "paper-rot50", methods = "all", out, cache, levels;
   bool json_out = false, video = false, study = false, no_cache = false, quiet = false, relative = false;
   int trials = 100, study_iterations = 1000;
-  app.option_defaults()->always_capture_default();  // --help shows every default
-  app.set_version_flag("--version", std::string("invjac-servo ") + INVJAC_VERSION);
   app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json")
       ->type_name("NAME|FILE");
   app.add_option("--method", methods,

@@ -124,7 +124,7 @@ void addInputOptions(CLI::App& app, Args& a) {
                    ->type_name("CORNERS");
   auto* init_file = app.add_option("--init-file", r.corner_file,
                                    "read the corners from a file: a line x0,y0,...,y3 or a track/ground-truth CSV "
-                                   "(its first frame's row)")
+                                   "(its first frame's row; none: --init or --select)")
                         ->type_name("FILE");
   auto* select = app.add_flag("--select", a.select,
                               "choose the corners on the first frame with the mouse (needs a display); prints the "
@@ -146,12 +146,13 @@ void addInputOptions(CLI::App& app, Args& a) {
   app.add_option("--target-size", a.target_size,
                  "W_M,H_M target size in metres, both > 0 (pose warp; default: the sequence's target.json)")
       ->type_name("W_M,H_M");
-  app.add_option("--model", r.model_path, "load a learned model instead of learning")->type_name("FILE");
+  app.add_option("--model", r.model_path, "load a learned model instead of learning (none: learn on the first frame)")->type_name("FILE");
   app.add_option("--start-frame", a.start_frame,
                  "learn on and track from this frame number, in [0, 10^9] (the file's number for images; default: "
-                 "the first)")
+                 "the source's first, 0 or 1 for images)")
       ->check(CLI::Range(0, 1000000000))
-      ->type_name("N");
+      ->type_name("N")
+      ->default_str("first");  // not the internal -1, which is outside the range
   app.add_option("--max-frames", a.run.max_frames, "stop after this many frames, in [0, 10^9] (0: all)")
       ->check(CLI::Range(0, 1000000000))
       ->type_name("N");
@@ -164,9 +165,9 @@ void addOutputOptions(CLI::App& app, Args& a) {
       ->required()
       ->type_name("FILE");
   app.add_option("--overlay", a.overlay,
-                 "overlay video (.mp4/.avi/.mkv/.mov, at the input's frame rate) or directory of PNG frames")
+                 "overlay video (.mp4/.avi/.mkv/.mov, at the input's frame rate) or directory of PNG frames (none: no overlay)")
       ->type_name("FILE|DIR");
-  app.add_option("--save-model", a.save_model, "save the learned model")->type_name("FILE");
+  app.add_option("--save-model", a.save_model, "save the learned model (none: not saved)")->type_name("FILE");
   app.add_flag("--json", a.json, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
 }
@@ -419,9 +420,8 @@ void printOutcome(const Args& a, const TrackSetup& setup, const std::string& fol
 
 int run(int argc, char** argv) {
   CLI::App app{"Track a planar template with learned inverse Jacobians (hyperplane tracker) or a baseline."};
+  invjac::cli::standardOptions(app, "invjac-track");
   // --help shows every default ("=VALUE" after the type).
-  app.option_defaults()->always_capture_default();
-  app.set_version_flag("--version", std::string("invjac-track ") + INVJAC_VERSION);
   Args a;
   addInputOptions(app, a);
   addOutputOptions(app, a);

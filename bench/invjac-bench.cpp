@@ -178,6 +178,7 @@ nlohmann::json convergence(const std::vector<double>& sigmas, int trials, std::u
 
 int run(int argc, char** argv) {
   CLI::App app{"Tracker speed and convergence against ECC and LK-Ceres, measured in the same run."};
+  invjac::cli::standardOptions(app, "invjac-bench");
   bool conv = false, json = false, quiet = false;
   std::vector<std::string> inputs;
   std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres";

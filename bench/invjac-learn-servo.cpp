@@ -16,6 +16,7 @@
 //   + SVD (the previous default), "after" = the current default; with
 //   --study-trials N, both laws' convergence study from the same poses.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 
 #include <cstdio>
 #include <ctime>
@@ -264,6 +265,7 @@ json studyBoth(const Scenario& sc, const Laws& laws, int trials) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Learning time of the jplus-intensity cascade: profile and before/after ratio in one process."};
+  invjac::cli::standardOptions(app, "invjac-learn-servo");
   std::string scenario = "paper-rot50", json_path;
   int threads = 0, repeats = 1, study_trials = 0;
   bool profile = true;
@@ -271,7 +273,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "learning threads (0: all cores)");
   app.add_option("--repeats", repeats, "end-to-end repeats (the fastest is kept)")->check(CLI::Range(1, 100));
   app.add_flag("!--no-profile", profile, "skip the per-stage profile");
-  app.add_option("--json", json_path, "write the numbers as JSON");
+  app.add_option("--json", json_path, "write the numbers as JSON to this file (none: not written)");
   app.add_option("--study-trials", study_trials,
                  "also run the study (relative default levels, 300 iterations) with both learned laws")
       ->check(CLI::Range(0, 100000));

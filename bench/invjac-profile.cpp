@@ -10,6 +10,7 @@
 // least disturbed by other load), plus the mean corner error against the
 // ground truth when the folder has one.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -100,6 +101,7 @@ Run trackOnce(const TrackerModel& model, const TrackOptions& options, const Inpu
 
 int run(int argc, char** argv) {
   CLI::App app{"Learning and per-frame time of invjac's tracker on one sequence, frames decoded beforehand."};
+  invjac::cli::standardOptions(app, "invjac-profile");
   std::string input, init;
   int repeat = 5, learn_repeat = 3, max_frames = 0;
   LearnConfig learn;

@@ -8,6 +8,7 @@
 // iteration and the resident memory (/proc/self/statm), as a table on
 // stdout and, with --json, as JSON last on stdout.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -160,6 +161,7 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   CLI::App app{"Soak benchmark: a long tracked sequence rendered on the fly and servo loops back to back; "
                "per-window time and resident memory."};
+  invjac::cli::standardOptions(app, "invjac-soak");
   int frames = 20000, window = 2000, loop_frames = 1000, point_runs = 200, intensity_runs = 20, servo_window = 20;
   bool json_out = false, quiet = false;
   app.add_option("--frames", frames, "tracked frames")->check(CLI::Range(2, 10000000));

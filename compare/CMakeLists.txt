@@ -23,7 +23,7 @@ foreach(src ${INVJAC_COMPARE_MAINS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${INVJAC_WARNINGS})
-  target_link_libraries(${name} PRIVATE invjac_compare CLI11::CLI11)
+  target_link_libraries(${name} PRIVATE invjac_compare invjac_cli)
 endforeach()
 
 # test_compare: the ViSP adapters (built with the tools, so only with ViSP).

@@ -4,6 +4,7 @@
 // number, for docs/RESULTS.md.
 //   invjac-compare-montage --dir A --label default --dir B --label refine --frames 0,100,200 --out fig.png
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
@@ -17,6 +18,7 @@ using namespace invjac;
 
 int main(int argc, char** argv) {
   CLI::App app{"Montage of invjac-track overlay frames (DIR/NNNN.png) with frame labels."};
+  invjac::cli::standardOptions(app, "invjac-compare-montage");
   std::vector<std::string> dirs, labels;
   std::string out, frames_text, title;
   int panel_width = 192;
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--label", labels, "label of each row (as many as --dir)");
   app.add_option("--frames", frames_text, "comma-separated frame numbers")->required();
   app.add_option("--out", out, "PNG to write")->required();
-  app.add_option("--title", title, "title above the panels");
+  app.add_option("--title", title, "title above the panels (none: no title)");
   app.add_option("--panel-width", panel_width, "width of a panel in pixels")->check(CLI::Range(32, 2000));
   CLI11_PARSE(app, argc, argv);
   try {

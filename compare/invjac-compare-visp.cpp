@@ -10,6 +10,7 @@
 // Writes DIR/compare.json (the summary; also printed with --json), CSV tables,
 // tracks and trajectories, and figures in DIR/img/.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -201,6 +202,7 @@ int run(Args& a) {
 
 int main(int argc, char** argv) {
   CLI::App app{"invjac against ViSP (template trackers, vpServo, photometric servoing) on the same frames and scenes."};
+  invjac::cli::standardOptions(app, "invjac-compare-visp");
   Args a;
   addOptions(app, a);
   CLI11_PARSE(app, argc, argv);

@@ -4,9 +4,11 @@
 // (--select and --show with a display: tests/gui, under Xvfb.)
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -47,17 +49,63 @@ testing::AppResult track(const testing::TempDir& tmp, std::vector<std::string> a
   return testing::runApp("invjac-track", all, tmp.str(), 120);
 }
 
+// The entries of a CLI11 --help: "--name TYPE=default" and its description
+// (on the same line or the wrapped ones below).
+std::vector<std::string> helpEntries(const std::string& help) {
+  std::vector<std::string> entries;
+  std::istringstream in(help);
+  std::string line;
+  bool options = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Options:", 0) == 0 || line.rfind("OPTIONS:", 0) == 0) options = true;
+    if (!options || line.empty()) continue;
+    if (line.rfind("  -", 0) == 0) entries.push_back(line);
+    else if (!entries.empty() && line.rfind("    ", 0) == 0) entries.back() += " " + line;
+  }
+  return entries;
+}
+
+// Every executable: --version prints "NAME VERSION", --help shows for every
+// option that takes a value its default (=...), that it is required, or in
+// words what happens without it ("default: ...", "(none: ...)").
 TEST(AppOptions, EveryAppHasVersionAndHelpWithDefaults) {
   const testing::TempDir tmp("app_version");
-  for (const std::string app : {"invjac-track", "invjac-servo", "invjac-paper", "invjac-make-dataset"}) {
+  int checked = 0;
+  for (const std::string app :
+       {"invjac-track", "invjac-servo", "invjac-paper", "invjac-make-dataset", "invjac-make-heldout",
+        "invjac-make-textures", "../bench/invjac-bench", "../bench/invjac-learn-servo", "../bench/invjac-profile",
+        "../bench/invjac-soak", "../compare/invjac-compare-montage", "../compare/invjac-compare-visp"}) {
+    if (app.rfind("../", 0) == 0 && !fs::exists(testing::appPath(app))) continue;  // not built (no ViSP, no bench)
+    const std::string name = fs::path(app).filename().string();
     const auto v = testing::runApp(app, {"--version"}, tmp.str(), 30);
     EXPECT_EQ(v.exit_code, 0) << app << v.err;
-    EXPECT_EQ(v.out.rfind(app + " ", 0), 0u) << v.out;
+    EXPECT_EQ(v.out.rfind(name + " ", 0), 0u) << v.out;
     EXPECT_NE(v.out.find_first_of("0123456789"), std::string::npos) << v.out;
     const auto h = testing::runApp(app, {"--help"}, tmp.str(), 30);
     EXPECT_EQ(h.exit_code, 0) << app;
     EXPECT_NE(h.out.find("--version"), std::string::npos) << app;
+    const std::vector<std::string> entries = helpEntries(h.out);
+    EXPECT_GE(entries.size(), 3u) << app << h.out;
+    for (const std::string& e : entries) {
+      // "--name TYPE" takes a value; a flag has none (or {false}).
+      const std::size_t dashes = e.find("--");
+      const std::size_t space = e.find(' ', dashes);
+      const bool takes_value = space != std::string::npos && space + 1 < e.size() &&
+                               std::isupper(static_cast<unsigned char>(e[space + 1])) &&
+                               e.compare(space + 1, 9, "Excludes:") != 0 && e.compare(space + 1, 6, "Needs:") != 0;
+      if (!takes_value) continue;
+      const std::string head = e.substr(0, e.find("  ", space));
+      const bool shown = head.find('=') != std::string::npos || e.find("REQUIRED") != std::string::npos ||
+                         e.find("default") != std::string::npos || e.find("none") != std::string::npos;
+      EXPECT_TRUE(shown) << app << ": no default in '" << e << "'";
+      ++checked;
+    }
   }
+  EXPECT_GE(checked, 80);
+  // --start-frame's default is within its own range (not the internal -1).
+  const auto track_help = testing::runApp("invjac-track", {"--help"}, tmp.str(), 30).out;
+  EXPECT_NE(track_help.find("--start-frame N:INT in [0 - 1000000000]=first"), std::string::npos) << track_help;
+  EXPECT_EQ(track_help.find("=-1"), std::string::npos) << track_help;
   const auto h = testing::runApp("invjac-track", {"--help"}, tmp.str(), 30).out;
   for (const std::string s : {"--points N=400", "--min-correlation NCC=0.75", "--iterations N=4", "--seed SEED:UINT=1",
                               "[-0.5, W-0.5]", "--init CORNERS", "--select", "--show", "--init-file FILE"})
