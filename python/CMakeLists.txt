@@ -63,10 +63,21 @@ if(INVJAC_BUILD_TESTS)
       # A file whose every test skipped (a missing Debian package) is
       # reported skipped, with pytest's reasons (-rs) in the output.
       set_tests_properties(python.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "(^|\n)[0-9]+ skipped in ")
+      # pip builds in BUILD/setuptools: one at a time (docs.check runs the README's pip install too).
+      if(name STREQUAL "test_pip")
+        set_tests_properties(python.${name} PROPERTIES RESOURCE_LOCK invjac_pip_build)
+      endif()
       set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;INVJAC_SOURCE_DIR=${PROJECT_SOURCE_DIR};INVJAC_BINARY_DIR=${PROJECT_BINARY_DIR}")
     endforeach()
   else()
     message(STATUS "invjac: pytest not found for ${Python3_EXECUTABLE}: the Python tests are not registered")
+  endif()
+  # docs.check: the shell and Python blocks of README.md and docs/*.md run
+  # as a reader would (scripts/check-docs.py; blocks marked 'not run' are not).
+  if(INVJAC_BUILD_APPS)
+    add_test(NAME docs.check
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-docs.py --build ${PROJECT_BINARY_DIR})
+    set_tests_properties(docs.check PROPERTIES TIMEOUT 600 RESOURCE_LOCK invjac_pip_build)
   endif()
 endif()
