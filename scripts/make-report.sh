@@ -572,6 +572,8 @@ summary_section() {
   echo
   echo "\`scripts/make-report.sh\` ran these (BUILD is the build directory, OUT the raw-output directory, \`out/report\` by default):"
   echo
+  # scripts/check-docs.py leaves the report's run to this script.
+  echo "<!-- not run: the report's whole run (scripts/make-report.sh, tens of minutes); BUILD and OUT are placeholders -->"
   echo '```sh'
   cat "$cmdlog"
   echo '```'
