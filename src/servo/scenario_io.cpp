@@ -146,7 +146,21 @@ Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, 
 Scenario loadScenarioFile(const std::string& path) {
   const std::string text = readText(path);
   const fs::path p(path);
-  return scenarioFromJson(text, p.parent_path().string(), p.stem().string());
+  // The messages name the file ("scenario PATH: ..."), not only the scenario.
+  const auto named = [&](const std::string& what) {
+    const std::string by_name = "scenario '" + p.stem().string() + "': ";
+    std::string rest = what;
+    if (rest.rfind("scenario: ", 0) == 0) rest.erase(0, 10);
+    else if (rest.rfind(by_name, 0) == 0) rest.erase(0, by_name.size());
+    return "scenario " + path + ": " + rest;
+  };
+  try {
+    return scenarioFromJson(text, p.parent_path().string(), p.stem().string());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(named(e.what()));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(named(e.what()));
+  }
 }
 
 Scenario loadScenario(const std::string& name_or_path) {

@@ -113,7 +113,8 @@ void placeTemplate(const cv::Mat& frame, const WarpState& ref, TrackerModel& mod
 // edge: interpolation keeps dX numerically full rank). Each parameter must
 // be predicted far better than by guessing zero (less so for the pose,
 // whose tilts and sideways shifts look alike in a narrow field of view).
-void checkObservable(const LearnResult& r, WarpType type, std::size_t level, Eigen::Index points, int samples) {
+void checkObservable(const LearnResult& r, WarpType type, std::size_t level, double range, Eigen::Index points,
+                     int samples) {
   const Eigen::Index n = r.J.rows();
   if (r.diagnostics.rank < n) {
     std::ostringstream os;
@@ -132,6 +133,17 @@ void checkObservable(const LearnResult& r, WarpType type, std::size_t level, Eig
     const double explained = r.diagnostics.explained(i);
     if (!(explained > min_explained)) {
       std::ostringstream os;
+      // Beyond the default coarsest range the perturbed templates show too
+      // little of the reference: the range, not the texture, is at fault.
+      const LearnConfig defaults;
+      if (range > defaults.ranges.front()) {
+        os << "tracker: the cascade range " << range << " of level " << level + 1
+           << " is too large for the template: parameter " << i << " of the " << toString(type)
+           << " warp is not observable at it (the learned predictor explains "
+           << std::lround(100 * std::max(0.0, explained)) << " % of it); use ranges up to "
+           << defaults.ranges.front() << " of the template size, coarse to fine (LearnConfig::ranges)";
+        throw std::runtime_error(os.str());
+      }
       os << "tracker: the template has too little texture: parameter " << i << " of the " << toString(type)
          << " warp is not observable (the learned predictor explains " << std::lround(100 * std::max(0.0, explained))
          << " % of it at cascade level " << level + 1 << "; dX is effectively rank-deficient)";
@@ -239,7 +251,7 @@ TrackerModel learnTrackerModel(const cv::Mat& frame, const Corners& corners, con
           o.label = "learning tracker level " + std::to_string(level + 1) + "/" + std::to_string(levels);
           const LearnResult r = learnInverseJacobian(features, Eigen::VectorXd::Zero(warp->dimension()),
                                                      levelSampler(*warp, ref, cfg.ranges[level], inside), o);
-          checkObservable(r, cfg.warp, level, static_cast<Eigen::Index>(pts.size()), o.samples);
+          checkObservable(r, cfg.warp, level, cfg.ranges[level], static_cast<Eigen::Index>(pts.size()), o.samples);
           CascadeLevel& lv = learned[level];
           lv.range = cfg.ranges[level];
           lv.J = r.J.cast<float>();

@@ -15,6 +15,14 @@ void LearnConfig::validate() const {
   for (double r : ranges)
     if (!(r > 0 && r < 1))
       throw std::invalid_argument("LearnConfig::ranges: cascade ranges must lie in (0, 1) of the template size");
+  // Each level corrects what the one before leaves: coarse to fine.
+  for (std::size_t i = 1; i < ranges.size(); ++i)
+    if (!(ranges[i] < ranges[i - 1])) {
+      std::ostringstream os;
+      for (std::size_t k = 0; k < ranges.size(); ++k) os << (k ? "," : "") << ranges[k];
+      throw std::invalid_argument("LearnConfig::ranges: cascade ranges go coarse to fine, each smaller than the one "
+                                  "before; got " + os.str());
+    }
   if (samples_per_level < 0)
     throw std::invalid_argument("LearnConfig::samples_per_level must be >= 0, got " + std::to_string(samples_per_level));
   // Fewer perturbations than twice the parameters cannot determine them

@@ -13,6 +13,8 @@
 namespace invjac {
 namespace {
 
+namespace fs = std::filesystem;
+
 std::string errorOf(const std::string& json) {
   try {
     scenarioFromJson(json, ".", "test");
@@ -123,6 +125,40 @@ TEST(ScenarioFile, MissingFileNamesThePath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/s.json"), std::string::npos) << e.what();
   }
+}
+
+// Every error of a file names it, with the kind of error kept (the
+// library's contract: content errors runtime_error, impossible values
+// invalid_argument).
+TEST(ScenarioFile, ErrorsNameTheFile) {
+  const fs::path dir = fs::temp_directory_path() / "invjac_scenario_errors";
+  fs::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string unknown = write("unknown.json", R"({"gain": 0.3})");
+  const std::string malformed = write("malformed.json", "{\"lambda\": 0.2,");
+  const std::string negative = write("negative.json", R"({"lambda": -1})");
+  try {
+    loadScenarioFile(unknown);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "scenario " + unknown + ": unknown field 'gain'");
+  }
+  try {
+    loadScenarioFile(malformed);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("scenario " + malformed + ": malformed JSON", 0), 0u) << e.what();
+  }
+  try {
+    loadScenarioFile(negative);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "scenario " + negative + ": lambda must be positive and finite");
+  }
+  fs::remove_all(dir);
 }
 
 TEST(ScenarioFile, MalformedJson) { EXPECT_NE(errorOf("{\"lambda\": 0.2,").find("malformed JSON"), std::string::npos); }

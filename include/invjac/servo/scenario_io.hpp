@@ -13,6 +13,7 @@ namespace invjac {
 
 // base_dir resolves a relative texture path; name becomes Scenario::name.
 Scenario scenarioFromJson(const std::string& text, const std::string& base_dir, const std::string& name);
+// Its messages start "scenario PATH: ".
 Scenario loadScenarioFile(const std::string& path);
 // A paper scenario name, or else a path to a scenario file.
 Scenario loadScenario(const std::string& name_or_path);
