@@ -65,6 +65,7 @@ ServoResult runServo(ServoLaw& law, const PinholeCamera& camera, const PlanarTar
     else if (interrupted()) stop = StopReason::Interrupted;
     if (stop) {
       r.stop_reason = *stop;
+      if (full_renderer) r.views.push_back(full_renderer->render(cMo));  // the last pose too: one view per step
       r.steps.push_back(step);
       break;
     }

@@ -52,7 +52,8 @@ void writeStudyRatesCsv(const std::string& path, const StudyResult& r) {
                                       formatNumber(lv.translation(r.depth_m)),
                                       formatNumber(lv.translation(r.depth_m) / r.depth_m), r.methods[m],
                                       std::to_string(c.successes), std::to_string(c.trials), formatNumber(c.rate()),
-                                      formatNumber(c.mean_iterations)};
+                                      // of the successes: none, no mean (not 0 iterations)
+                                      c.successes > 0 ? formatNumber(c.mean_iterations) : ""};
       const auto n = outcomeCounts(r, l, m);
       for (TrialOutcome o : kFailures) row.push_back(std::to_string(n.count(o) ? n.at(o) : 0));
       t.rows.push_back(row);
@@ -76,7 +77,8 @@ nlohmann::json studyToJson(const StudyResult& r, const std::string& scenario, in
                          {"outcomes", nlohmann::json::object()}};
     for (std::size_t m = 0; m < r.methods.size(); ++m) {
       jl["success_rate"][r.methods[m]] = r.cells[l][m].rate();
-      jl["mean_iterations"][r.methods[m]] = r.cells[l][m].mean_iterations;
+      const StudyCell& c = r.cells[l][m];
+      jl["mean_iterations"][r.methods[m]] = c.successes > 0 ? nlohmann::json(c.mean_iterations) : nlohmann::json();
       nlohmann::json counts = nlohmann::json::object();
       for (const auto& [o, n] : outcomeCounts(r, l, m)) counts[toString(o)] = n;
       jl["outcomes"][r.methods[m]] = counts;

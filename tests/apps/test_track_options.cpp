@@ -238,5 +238,26 @@ TEST(AppOptions, CameraFilesOfEveryFormatGiveTheSamePoses) {
   EXPECT_NE(r.err.find("--camera-name chooses a camera of --camera"), std::string::npos) << r.err;
 }
 
+// invjac-servo --video: one view per pose of the trajectory, the final
+// pose's included (it used to stop one short).
+TEST(AppOptions, ServoVideoHasOneViewPerPose) {
+  const testing::TempDir tmp("app_servo_video");
+  const auto r = testing::runApp("invjac-servo", {"--scenario", "paper-rot50", "--method", "ibvs-mean", "--out",
+                                                  tmp / "out", "--video", "--no-cache", "--quiet"},
+                                 tmp.str(), 120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path method = fs::path(tmp / "out") / "ibvs-mean";
+  std::ifstream trajectory(method / "trajectory.csv");
+  int rows = -1;  // the header
+  for (std::string line; std::getline(trajectory, line);) rows += line.empty() ? 0 : 1;
+  int views = 0;
+  for (const auto& e : fs::directory_iterator(method / "views")) views += e.path().extension() == ".png";
+  EXPECT_GT(rows, 1);
+  EXPECT_EQ(views, rows);
+  char last[32];
+  std::snprintf(last, sizeof last, "%04d.png", rows - 1);
+  EXPECT_TRUE(fs::exists(method / "views" / last)) << last;
+}
+
 }  // namespace
 }  // namespace invjac

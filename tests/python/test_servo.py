@@ -44,8 +44,9 @@ def test_learned_law_with_views(tmp_path):
     sc = invjac.load_scenario("paper-rot50")
     r = invjac.run_servo(sc, "jplus-points", cache=str(tmp_path), max_iterations=3, keep_views=True)
     assert r.iterations == 3 and r.stop_reason == "max_iterations"
-    # One view per control iteration, the target in it.
-    assert len(r.views) == 3 and r.views[0].shape == (480, 640) and r.views[0].dtype == np.uint8
+    # One view per pose (row of the trajectory), the final one included, the target in it.
+    assert len(r.views) == len(r.corners) == 4
+    assert r.views[0].shape == (480, 640) and r.views[0].dtype == np.uint8
     c = r.corners[0].mean(axis=0).round().astype(int)
     assert r.views[0][c[1], c[0]] != 128 or r.views[0].std() > 10
     assert r.summary["learn_ms"] > 0

@@ -1,6 +1,11 @@
 // Displacement distributions, study poses and the convergence study itself.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "invjac/core/angles.hpp"
 #include "invjac/io/plot.hpp"
 #include "invjac/servo/displacement.hpp"
@@ -8,6 +13,7 @@
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/registry.hpp"
 #include "invjac/servo/study.hpp"
+#include "invjac/servo/study_io.hpp"
 
 namespace invjac {
 namespace {
@@ -113,6 +119,40 @@ TEST(Study, SameResultWhateverTheThreadCount) {
       EXPECT_NE(t.outcome, TrialOutcome::StallNearGoal);
     }
   }
+}
+
+// A cell without a success has no mean iteration count: empty in
+// study_rates.csv, null in study.json (not 0, which reads as instant).
+TEST(Study, NoSuccessMeansNoMeanIterations) {
+  StudyResult r;
+  r.levels = parseStudyLevels("tilt:20:0.1");
+  r.methods = {"ibvs-current", "ibvs-desired"};
+  r.depth_m = 3;
+  StudyCell some;
+  some.successes = 2, some.trials = 4, some.mean_iterations = 37.5;
+  StudyCell none;
+  none.trials = 4;
+  r.cells = {{some, none}};
+  const std::string path = (std::filesystem::temp_directory_path() / "invjac_study_rates.csv").string();
+  writeStudyRatesCsv(path, r);
+  std::ifstream in(path);
+  std::string header, first, second;
+  std::getline(in, header), std::getline(in, first), std::getline(in, second);
+  std::filesystem::remove(path);
+  const auto column = [&](const std::string& row, const std::string& name) {
+    std::vector<std::string> h, v;
+    std::stringstream hs(header), vs(row);
+    for (std::string x; std::getline(hs, x, ',');) h.push_back(x);
+    for (std::string x; std::getline(vs, x, ',');) v.push_back(x);
+    const auto at = std::find(h.begin(), h.end(), name) - h.begin();
+    return static_cast<std::size_t>(at) < v.size() ? v[static_cast<std::size_t>(at)] : std::string("<missing>");
+  };
+  EXPECT_EQ(column(first, "mean_iterations"), "37.5") << first;
+  EXPECT_EQ(column(second, "mean_iterations"), "") << second;
+  EXPECT_EQ(column(second, "successes"), "0");
+  const nlohmann::json j = studyToJson(r, "test", 4);
+  EXPECT_EQ(j["levels"][0]["mean_iterations"]["ibvs-current"], 37.5);
+  EXPECT_TRUE(j["levels"][0]["mean_iterations"]["ibvs-desired"].is_null());
 }
 
 TEST(Study, RelativeLevelsScaleWithTheDesiredDepth) {

@@ -63,7 +63,7 @@ struct ServoResult {
   double learn_ms = 0;
   double render_ms = 0, feature_ms = 0, control_ms = 0;  // means per iteration
   double ms_per_iteration = 0;
-  std::vector<cv::Mat> views;         // 8-bit views when keep_views
+  std::vector<cv::Mat> views;         // 8-bit views when keep_views, one per step (the final pose's included)
 };
 
 // Runs `law` from initial_cMo towards desired_cMo.
