@@ -41,8 +41,13 @@ void Progress::print(std::size_t done, bool final) {
     std::fprintf(stderr, "\r%s: %zu %.1fs%s", label_.c_str(), done, secs, final ? "\n" : "");
   } else {
     const double pct = 100.0 * static_cast<double>(done) / static_cast<double>(total_);
-    std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s", label_.c_str(), pct, done, total_, secs,
-                 final ? "\n" : "");
+    // An estimate of the time left at the rate so far; blanks clear what a
+    // longer previous update left on the line.
+    char left[48] = "";
+    if (!final && done > 0 && done < total_)
+      std::snprintf(left, sizeof left, ", ~%.0fs left", secs * static_cast<double>(total_ - done) / static_cast<double>(done));
+    std::fprintf(stderr, "\r%s: %5.1f%% (%zu/%zu) %.1fs%s%s", label_.c_str(), pct, done, total_, secs, left,
+                 final ? "            \n" : "   ");
   }
   std::fflush(stderr);
 }

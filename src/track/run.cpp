@@ -66,8 +66,14 @@ TrackSummary runTracking(FrameSource& source, FrameTracker& tracker, const Corne
   const bool stream = !options.output.empty() && writesThrough(options.output);
   std::size_t checkpoint = stream ? 0 : nextCheckpoint(0, options.checkpoint_every);
   cv::Mat frame;
-  // The frame count is unknown for videos and cameras: show frames done.
-  Progress progress("tracking (" + tracker.method() + ")", gt ? gt->size() : 0, options.progress);
+  // The frames to track: the source's count (image sequences; a video's
+  // container count), else the ground truth's; unknown for a camera (0:
+  // frames done only).
+  std::size_t total = gt ? gt->size() : 0;
+  if (source.frameCount() > 0) total = static_cast<std::size_t>(source.frameCount());
+  if (options.max_frames > 0 && (total == 0 || total > static_cast<std::size_t>(options.max_frames)))
+    total = total == 0 ? 0 : static_cast<std::size_t>(options.max_frames);
+  Progress progress("tracking (" + tracker.method() + ")", total, options.progress);
   while (options.max_frames <= 0 || static_cast<int>(rows.size()) < options.max_frames) {
     if (interrupted()) {
       s.interrupted = true;

@@ -45,8 +45,11 @@ TEST(Interrupt, TrackerStopsWithACompleteTrackFile) {
                            "213.27,124.74,479.67,127.96,490.27,395.01,214.12,406.93", "--points", "144", "--threads",
                            "1", "--json"},
                           d);
-  // Progress shows once tracking has gone on for a while.
+  // Progress shows once tracking has gone on for a while, with the image
+  // sequence's total and an estimate of the time left.
   ASSERT_TRUE(p.waitForStderr("tracking (invjac)", 60)) << p.stderrSoFar();
+  ASSERT_TRUE(p.waitForStderr("/" + std::to_string(n) + ") ", 30)) << p.stderrSoFar();
+  EXPECT_TRUE(p.waitForStderr("s left", 30)) << p.stderrSoFar();
   p.signal(SIGINT);
   const testing::AppResult r = p.wait(60);
   ASSERT_TRUE(r.exited) << "killed by signal " << r.signal;

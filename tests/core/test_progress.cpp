@@ -2,6 +2,7 @@
 // silence when disabled, and exact counts when workers tick concurrently.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,6 +27,21 @@ TEST(Progress, KnownTotalEndsWithPercentAndCount) {
   }
   const std::string line = lastLine(::testing::internal::GetCapturedStderr());
   EXPECT_EQ(line.rfind("learning: 100.0% (40/40) ", 0), 0u) << line;
+}
+
+// Known totals: the time left at the rate so far, on the updates before the end.
+TEST(Progress, KnownTotalEstimatesTheTimeLeft) {
+  ::testing::internal::CaptureStderr();
+  {
+    Progress p("tracking", 100);
+    p.tick(10);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    p.tick(40);  // half done after ~0.25 s: about as long left
+  }
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(out.find("tracking:  50.0% (50/100) 0."), std::string::npos) << out;
+  EXPECT_NE(out.find("s left"), std::string::npos) << out;
+  EXPECT_EQ(lastLine(out).find("left"), std::string::npos) << out;  // the final line has none
 }
 
 // Videos and cameras have no known length: the count alone, no percentage.
