@@ -77,6 +77,39 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/invjacConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/invjacConfig.cmake ${PROJECT_BINARY_DIR}/invjacConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/invjac)
 
+# pkg-config: PREFIX/LIBDIR/pkgconfig/invjac.pc, relocatable (paths from
+# ${pcfiledir}). Ceres is private to the library: a static libinvjac needs
+# it on the consumer's link line (Libs), a shared one only for --static.
+# -lceres, not Ceres::ceres's file: the linker takes the shared libceres,
+# which brings its own dependencies (glog, SuiteSparse, BLAS, ...).
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(INVJAC_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(INVJAC_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+else()
+  string(REGEX REPLACE "[^/]+" ".." invjac_up "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+  set(INVJAC_PC_PREFIX "\${pcfiledir}/${invjac_up}")
+  set(INVJAC_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+endif()
+if(BUILD_SHARED_LIBS)
+  set(invjac_pc_ceres "Libs.private: -lceres")
+else()
+  set(invjac_pc_ceres "Libs.private:")
+  set(invjac_pc_static_libs " -lceres")
+endif()
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/invjac.pc CONTENT "prefix=${INVJAC_PC_PREFIX}
+libdir=${INVJAC_PC_LIBDIR}
+includedir=\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}
+
+Name: invjac
+Description: Learned inverse Jacobians for template tracking and visual servoing
+Version: ${PROJECT_VERSION}
+Requires: opencv4 eigen3 nlohmann_json
+Libs: -L\${libdir} -linvjac${invjac_pc_static_libs} -pthread
+${invjac_pc_ceres}
+Cflags: -I\${includedir} -std=c++17
+")
+install(FILES ${PROJECT_BINARY_DIR}/invjac.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 if(INVJAC_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps)
