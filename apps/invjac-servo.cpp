@@ -156,6 +156,9 @@ void saveSuccessPlots(const Scenario& sc, const StudyResult& res, const std::str
     p.x_label = "initial rotation (deg)";
     p.y_label = "success rate (%)";
     p.y_min = 0, p.y_max = 100;
+    // Rates near 100 % run along the top of the axes, where an inside
+    // legend would cover them: the legend goes in a column to the right.
+    p.legend = Legend::Right;
     for (std::size_t m = 0; m < res.methods.size(); ++m) {
       PlotSeries s{res.methods[m], {}, {}};
       s.marker = Marker::Circle;

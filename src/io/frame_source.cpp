@@ -7,7 +7,10 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <cstdio>
+#include <cstdlib>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio/registry.hpp>
@@ -47,6 +50,36 @@ std::string formatPattern(const std::string& pattern, int number) {
   if (static_cast<int>(digits.size()) < width) digits.insert(0, static_cast<std::size_t>(width) - digits.size(), zero ? '0' : ' ');
   return pattern.substr(0, pc) + digits + pattern.substr(end + 1);
 }
+
+// OpenCV's back-ends report a source they cannot open on stderr (GStreamer
+// and V4L warnings for a camera index, FFmpeg's "moov atom not found" for a
+// broken video) before the app's own error says the same: quiet while a
+// source opens. A level the user set (OPENCV_LOG_LEVEL,
+// OPENCV_FFMPEG_LOGLEVEL) is left alone.
+class QuietOpening {
+ public:
+  QuietOpening() {
+    static std::once_flag ffmpeg;
+    // Read once, when OpenCV first loads FFmpeg: AV_LOG_FATAL (8) only.
+    std::call_once(ffmpeg, [] { ::setenv("OPENCV_FFMPEG_LOGLEVEL", "8", 0); });
+    if (!std::getenv("OPENCV_LOG_LEVEL")) {
+      previous_ = cv::utils::logging::getLogLevel();
+      if (previous_ > cv::utils::logging::LOG_LEVEL_ERROR) {
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        restore_ = true;
+      }
+    }
+  }
+  ~QuietOpening() {
+    if (restore_) cv::utils::logging::setLogLevel(previous_);
+  }
+  QuietOpening(const QuietOpening&) = delete;
+  QuietOpening& operator=(const QuietOpening&) = delete;
+
+ private:
+  cv::utils::logging::LogLevel previous_ = cv::utils::logging::LOG_LEVEL_WARNING;
+  bool restore_ = false;
+};
 
 }  // namespace
 
@@ -145,6 +178,7 @@ FrameSource::FrameSource(const std::string& spec, int start_frame) : description
   if (is_index && !fs::exists(spec, ec)) {
     if (spec.size() > 4)
       throw std::runtime_error("frame source: camera index " + spec + " is out of range (0 to 9999)");
+    const QuietOpening quiet;
     capture_.open(std::stoi(spec));
     description_ = "camera " + spec;
   } else if (isSequenceFolder(spec)) {
@@ -179,6 +213,7 @@ FrameSource::FrameSource(const std::string& spec, int start_frame) : description
     // FFmpeg reads every video file format OpenCV does here; trying the
     // other back-ends on a file it rejects only adds noise (GStreamer
     // prints errors and leaks in its device probing).
+    const QuietOpening quiet;
     if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG))
       capture_.open(spec, cv::CAP_FFMPEG);
     else

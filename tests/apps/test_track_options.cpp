@@ -238,6 +238,23 @@ TEST(AppOptions, CameraFilesOfEveryFormatGiveTheSamePoses) {
   EXPECT_NE(r.err.find("--camera-name chooses a camera of --camera"), std::string::npos) << r.err;
 }
 
+// A source OpenCV cannot open: the app's error is all stderr says (no
+// GStreamer, V4L or FFmpeg warning before it).
+TEST(AppOptions, OpenCVsWarningsDoNotPrecedeTheError) {
+  const testing::TempDir tmp("app_quiet_open");
+  writeText(tmp / "broken.mp4", "not a video\n");
+  const std::vector<std::string> init = {"--init", "1,1,100,1,100,100,1,100", "--output", tmp / "t.csv", "--quiet"};
+  for (const auto& [input, error] : std::vector<std::pair<std::string, std::string>>{
+           {tmp / "broken.mp4", "invjac-track: error: frame source: cannot open " + tmp / "broken.mp4" + "\n"},
+           {"9", "invjac-track: error: frame source: cannot open camera 9\n"}}) {
+    std::vector<std::string> args = {"--input", input};
+    args.insert(args.end(), init.begin(), init.end());
+    const auto r = testing::runApp("invjac-track", args, tmp.str(), 60);
+    EXPECT_EQ(r.exit_code, 1) << input;
+    EXPECT_EQ(r.err, error) << input;
+  }
+}
+
 // invjac-servo --video: one view per pose of the trajectory, the final
 // pose's included (it used to stop one short).
 TEST(AppOptions, ServoVideoHasOneViewPerPose) {
