@@ -42,6 +42,13 @@ if(INVJAC_WERROR)
   list(APPEND INVJAC_WARNINGS -Werror)
 endif()
 
+# A shared libinvjac (BUILD_SHARED_LIBS=ON): the installed apps find it
+# beside them (RPATH relative to their folder; the Python module sets its own).
+if(BUILD_SHARED_LIBS AND NOT DEFINED CMAKE_INSTALL_RPATH)
+  file(RELATIVE_PATH invjac_bin_to_lib "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_LIBDIR}")
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/${invjac_bin_to_lib}")
+endif()
+
 # One library; each module owns a folder under src/ and include/invjac/.
 # Globbing (with CONFIGURE_DEPENDS) keeps module work independent of this file.
 file(GLOB_RECURSE INVJAC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)

@@ -45,6 +45,11 @@ endforeach()
 set(INVJAC_PYTHON_INSTALL_DIR
     "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "Where cmake --install puts the invjac package, relative to the prefix")
+if(BUILD_SHARED_LIBS AND NOT IS_ABSOLUTE "${INVJAC_PYTHON_INSTALL_DIR}")
+  # The installed module finds the installed libinvjac.so from its own folder.
+  file(RELATIVE_PATH invjac_module_to_lib "/p/${INVJAC_PYTHON_INSTALL_DIR}/invjac" "/p/${CMAKE_INSTALL_LIBDIR}")
+  set_target_properties(_invjac PROPERTIES INSTALL_RPATH "$ORIGIN/${invjac_module_to_lib}")
+endif()
 install(TARGETS _invjac LIBRARY DESTINATION ${INVJAC_PYTHON_INSTALL_DIR}/invjac)
 install(FILES ${INVJAC_PYTHON_FILES} DESTINATION ${INVJAC_PYTHON_INSTALL_DIR}/invjac)
 

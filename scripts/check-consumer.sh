@@ -13,7 +13,9 @@ cmake --build "$tmp/build" -j "$(nproc)" >/dev/null
 # The same consumer built with pkg-config alone (invjac.pc), no CMake.
 pc_dir=$(dirname "$(find "$tmp/prefix" -name invjac.pc -print -quit)")
 read -r -a pc_flags <<<"$(PKG_CONFIG_PATH="$pc_dir" pkg-config --cflags --libs invjac)"
-c++ -O1 "$root/tests/consumer/main.cpp" "${pc_flags[@]}" -o "$tmp/consumer-pc"
+# (The RPATH finds a shared libinvjac at run time; a static one needs none.)
+c++ -O1 "$root/tests/consumer/main.cpp" "${pc_flags[@]}" \
+  -Wl,-rpath,"$(PKG_CONFIG_PATH="$pc_dir" pkg-config --variable=libdir invjac)" -o "$tmp/consumer-pc"
 "$tmp/consumer-pc" | sed 's/^consumer:/consumer (pkg-config):/'
 # The Python package, when built, imports from the install prefix alone.
 if [ -n "$(find "$tmp/prefix" -path '*/invjac/__init__.py' -print -quit)" ]; then
