@@ -159,8 +159,9 @@ void addInputOptions(CLI::App& app, Args& a) {
 }
 
 void addOutputOptions(CLI::App& app, Args& a) {
-  app.add_flag("--show", a.show, "live window with the track, status and frame time (needs a display); q/Esc stops "
-                                 "and still writes the outputs");
+  app.add_flag("--show", a.show, "live window with the track, status and frame time (needs a display), played at "
+                                 "the input's frame rate (30 for images); space pauses, f toggles full speed, q/Esc "
+                                 "stops and still writes the outputs");
   app.add_option("--output", a.output, "track CSV to write ('-' or /dev/stdout: the standard output)")
       ->required()
       ->type_name("FILE");
@@ -331,7 +332,7 @@ Outcome track(const Args& a, FrameSource& source, const TrackSetup& setup) {
   const HyperplaneTracker* hyper = hyperplaneOf(*inner);
   TimedTracker tracker(*inner);
   std::unique_ptr<gui::LiveView> live;
-  if (a.show) live = std::make_unique<gui::LiveView>();
+  if (a.show) live = std::make_unique<gui::LiveView>(source.fps());
   Outcome o;
   // Opened at the first tracked frame, so a run that fails at initialisation
   // (bad corners, textureless template) leaves no overlay behind.

@@ -6,6 +6,9 @@
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -38,10 +41,55 @@ inline void openWindow(const std::string& name, const std::string& option) {
   }
 }
 
-inline void putLine(cv::Mat& img, const std::string& text, int y, const cv::Scalar& colour) {
-  // Dark outline first: readable on any texture.
-  cv::putText(img, text, cv::Point(8, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(img, text, cv::Point(8, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
+// The font scale at which `text` fits `width` pixels (0.5 at most, 0.3 at least).
+inline double fittingScale(const std::string& text, int width) {
+  int baseline = 0;
+  const int w = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width;
+  return w <= width ? 0.5 : std::max(0.3, 0.5 * width / w);
+}
+
+// Lines of at most `width` pixels at `scale`, broken at blanks.
+inline std::vector<std::string> wrapText(const std::string& text, int width, double scale) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  int baseline = 0;
+  const auto fits = [&](const std::string& t) {
+    return cv::getTextSize(t, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width <= width;
+  };
+  std::size_t i = 0;
+  while (i <= text.size()) {
+    const std::size_t j = std::min(text.find(' ', i), text.size());
+    word = text.substr(i, j - i);
+    i = j + 1;
+    if (word.empty()) continue;
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && !fits(longer)) {
+      lines.push_back(line);
+      line = word;
+    } else {
+      line = longer;
+    }
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+// Text in the window, shrunk and wrapped to fit its width (384 px wide
+// frames too); `y` is the first line's baseline, `up` stacks the lines
+// upwards from it (the bottom status). Returns the y after the last line.
+inline int putLine(cv::Mat& img, const std::string& text, int y, const cv::Scalar& colour, bool up = false) {
+  const int width = img.cols - 16;
+  const double scale = fittingScale(text, width);
+  const std::vector<std::string> lines = wrapText(text, width, scale);
+  const int step = static_cast<int>(std::lround(40 * scale));
+  if (up) y -= step * (static_cast<int>(lines.size()) - 1);
+  for (const std::string& l : lines) {
+    // Dark outline first: readable on any texture.
+    cv::putText(img, l, cv::Point(8, y), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+    cv::putText(img, l, cv::Point(8, y), cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
+    y += step;
+  }
+  return y;
 }
 
 // The mouse state of --select: up to four clicked corners, or a dragged rectangle.
@@ -78,17 +126,25 @@ inline cv::Mat drawSelection(const cv::Mat& gray, const Selection& s) {
   cv::Mat img;
   cv::cvtColor(gray, img, cv::COLOR_GRAY2BGR);
   const cv::Scalar colour(0, 220, 255);
+  // Each label outside its corner (TL up-left, TR up-right, BR down-right,
+  // BL down-left), so that the labels of a small template do not overlap.
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     cv::circle(img, s.points[i], 4, colour, 2, cv::LINE_AA);
-    cv::putText(img, names[i], s.points[i] + cv::Point2d(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+    int baseline = 0;
+    const cv::Size t = cv::getTextSize(names[i], cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    const bool left = i == 0 || i == 3, top = i == 0 || i == 1;
+    cv::Point2d at = s.points[i] + cv::Point2d(left ? -6.0 - t.width : 6.0, top ? -6.0 : 6.0 + t.height);
+    at.x = std::clamp(at.x, 2.0, static_cast<double>(img.cols - t.width - 2));
+    at.y = std::clamp(at.y, static_cast<double>(t.height + 2), static_cast<double>(img.rows - 2));
+    cv::putText(img, names[i], at, cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
     if (i > 0) cv::line(img, s.points[i - 1], s.points[i], colour, 1, cv::LINE_AA);
   }
   if (s.points.size() == 4) cv::line(img, s.points[3], s.points[0], colour, 1, cv::LINE_AA);
   if (s.dragging) cv::rectangle(img, s.drag_start, s.drag_now, colour, 1, cv::LINE_AA);
   const std::string next = s.points.size() < 4 ? std::string("click corner ") + names[s.points.size()]
                                                 : std::string("Enter/Space: accept");
-  putLine(img, "click the corners TL, TR, BR, BL (clockwise from top-left) or drag a rectangle", 18, colour);
-  putLine(img, next + "   Backspace: undo   Esc/q: cancel", 38, colour);
+  const int y = putLine(img, "click the corners TL, TR, BR, BL (clockwise from top-left) or drag a rectangle", 18, colour);
+  putLine(img, next + " | Backspace: undo | Esc/q: cancel", y, colour);
   return img;
 }
 
@@ -123,10 +179,15 @@ inline Corners selectCorners(const cv::Mat& frame) {
 }
 
 // The --show window: the frame with the track (OverlayWriter's drawing), the
-// status and the frame time. update() returns false once q or Esc is pressed.
+// status and the frame time, played at the input's frame rate (`fps`; 0:
+// unknown, 30). Space pauses and resumes, f toggles full speed (as fast as
+// the tracker goes); update() returns false once q or Esc is pressed.
 class LiveView {
  public:
-  LiveView() { openWindow(window_, "--show"); }
+  explicit LiveView(double fps = 0) : interval_ms_(1000.0 / (fps > 0 ? fps : 30.0)) {
+    openWindow(window_, "--show");
+    last_ = std::chrono::steady_clock::now();
+  }
   ~LiveView() {
     try {
       cv::destroyWindow(window_);
@@ -140,16 +201,31 @@ class LiveView {
   bool update(const cv::Mat& frame, const TrackRow& row, const TrackRow* gt, double ms,
               const OverlayGeometry* geometry = nullptr) {
     cv::Mat img = OverlayWriter::draw(frame, row, gt, geometry);
-    char text[96];
-    std::snprintf(text, sizeof text, "%.2f ms/frame   q/Esc: stop (outputs are written)", ms);
-    putLine(img, text, img.rows - 10, cv::Scalar(255, 255, 255));
+    char text[160];
+    std::snprintf(text, sizeof text, "%.2f ms/frame | %s | space: pause | f: %s | q/Esc: stop (outputs are written)",
+                  ms, full_speed_ ? "full speed" : "real time", full_speed_ ? "real time" : "full speed");
+    putLine(img, text, img.rows - 10, cv::Scalar(255, 255, 255), true);
     cv::imshow(window_, img);
-    const int key = cv::waitKey(1);
+    // Wait out the rest of the frame interval (at least 1 ms: the window needs its events).
+    const double spent = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last_).count();
+    const int wait = full_speed_ ? 1 : std::max(1, static_cast<int>(std::lround(interval_ms_ - spent)));
+    int key = cv::waitKey(wait);
+    for (bool paused = key == ' '; paused;) {  // paused: only space, f, q and Esc count
+      key = cv::waitKey(50);
+      if (key == 27 || key == 'q' || key == 'Q') break;
+      if (key == 'f' || key == 'F') full_speed_ = !full_speed_;
+      paused = key != ' ';
+    }
+    if (key == 'f' || key == 'F') full_speed_ = !full_speed_;
+    last_ = std::chrono::steady_clock::now();
     return !(key == 27 || key == 'q' || key == 'Q');
   }
 
  private:
   std::string window_ = "invjac-track --show";
+  double interval_ms_;
+  bool full_speed_ = false;
+  std::chrono::steady_clock::time_point last_;
 };
 
 }  // namespace invjac::gui

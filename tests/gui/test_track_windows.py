@@ -193,3 +193,91 @@ def test_show_and_stop_with_q(display, tmp_path, apps):
     assert sum(r["status"] == "ok" for r in track) == len(track)
     assert len(list(overlay.glob("*.png"))) == len(track)  # outputs written up to the stop
     assert '"stopped_by_user": true' in stdout
+
+
+def window_box(display, win):
+    """(x, y, width, height) of a window on the screen."""
+    g = dict(l.split("=") for l in xdotool(display, "getwindowgeometry", "--shell", win).stdout.split())
+    return int(g["X"]), int(g["Y"]), int(g["WIDTH"]), int(g["HEIGHT"])
+
+
+def linked_frames(folder, n):
+    folder.mkdir()
+    order = list(range(100)) + list(range(98, 0, -1))
+    for k in range(n):
+        (folder / f"{k:04d}.png").symlink_to(SLOW / "frames" / f"{order[k % len(order)]:04d}.png")
+    return folder / "%04d.png"
+
+
+def test_show_plays_at_the_frame_rate(display, tmp_path, apps):
+    # 60 images, no rate of their own: 30 frames per second, so about 2 s
+    # of playback (at full speed the tracker takes a fraction of that).
+    pattern = linked_frames(tmp_path / "frames", 60)
+    init = ",".join(str(v) for v in first_gt())
+    p = start(apps, display, "--input", pattern, "--init", init, "--show", "--output", tmp_path / "t.csv",
+              "--points", 200, "--quiet")
+    wait_window(display, "invjac-track --show", p)
+    t = time.time()
+    _, stderr = p.communicate(timeout=60)
+    assert p.returncode == 0, stderr
+    assert time.time() - t > 1.5
+    assert len(rows(tmp_path / "t.csv")) == 60
+
+
+def test_show_f_plays_at_full_speed_and_space_pauses(display, tmp_path, apps):
+    pattern = linked_frames(tmp_path / "frames", 900)  # 30 s in real time
+    init = ",".join(str(v) for v in first_gt())
+    p = start(apps, display, "--input", pattern, "--init", init, "--show", "--output", tmp_path / "t.csv",
+              "--points", 200, "--quiet", "--json")
+    win = wait_window(display, "invjac-track --show", p)
+    t = time.time()
+    xdotool(display, "key", "--window", win, "f")
+    _, stderr = p.communicate(timeout=60)
+    assert p.returncode == 0, stderr
+    # Well under the 30 s of real time, even on a loaded machine (~20 ms a
+    # frame for tracking, drawing and showing it).
+    assert time.time() - t < 20
+    assert len(rows(tmp_path / "t.csv")) == 900
+    # Paused: no frame goes by until space again (q stops from the pause).
+    q = start(apps, display, "--input", pattern, "--init", init, "--show", "--output", tmp_path / "p.csv",
+              "--points", 200, "--quiet", "--json")
+    win = wait_window(display, "invjac-track --show", q)
+    xdotool(display, "key", "--window", win, "space")
+    time.sleep(0.5)
+    a = screenshot(display, "show_paused_a.png")
+    time.sleep(1.0)
+    b = screenshot(display, "show_paused_b.png")
+    assert list(a.getdata()) == list(b.getdata())  # the same frame on screen
+    xdotool(display, "key", "--window", win, "q")
+    stdout, stderr = q.communicate(timeout=60)
+    assert q.returncode == 0, stderr
+    assert len(rows(tmp_path / "p.csv")) < 100  # stopped within the first seconds
+
+
+def test_select_text_fits_a_small_frame(display, tmp_path, apps):
+    from PIL import Image
+    small = tmp_path / "small"
+    small.mkdir()
+    for k in range(3):
+        Image.open(SLOW / "frames" / f"{k:04d}.png").resize((384, 288)).save(small / f"{k:04d}.png")
+    p = start(apps, display, "--input", small / "%04d.png", "--select", "--output", tmp_path / "t.csv", "--quiet")
+    win = wait_window(display, "invjac-track --select", p)
+    # Four clicks close together: a small template.
+    for x, y in [(180, 130), (204, 130), (204, 154), (180, 154)]:
+        xdotool(display, "mousemove", "--window", win, x, y)
+        xdotool(display, "click", 1)
+        time.sleep(0.15)
+    time.sleep(0.3)
+    shot = screenshot(display, "select_small_frame.png").convert("RGB")
+    x0, y0, w, h = window_box(display, win)
+    assert (w, h) == (384, 288)
+    # The instructions (yellow: 255, 220, 0) end before the right border:
+    # shrunk and wrapped, not cut off by it.
+    def yellow(px):
+        r, g, b = px
+        return r > 200 and 170 < g < 240 and b < 80
+    right = [shot.getpixel((x0 + x, y0 + y)) for x in range(w - 6, w) for y in range(0, 60)]
+    assert not any(yellow(px) for px in right)
+    assert any(yellow(shot.getpixel((x0 + x, y0 + y))) for x in range(8, 60) for y in range(0, 60))
+    xdotool(display, "key", "--window", win, "Escape")
+    p.communicate(timeout=60)
