@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes a held-out sequence folder (docs/design.md) ray cast from a photograph or drawn text: "
                "frames/NNNN.png, groundtruth.csv, poses.csv, camera.json, target.json + texture.png, meta.json. "
                "Camera 320x240, f = 250 px."};
+  invjac::cli::standardOptions(app, "invjac-make-heldout");
   invjac::HeldoutOptions o;
   bool json = false, quiet = false;
-  app.set_version_flag("--version", std::string("invjac-make-heldout ") + INVJAC_VERSION);
   app.add_option("--out", o.out_dir, "output sequence folder (created)")->required();
   app.add_option("--texture", o.texture_path, "target texture: an image file, or 'text' for a drawn page of text")
       ->required();

@@ -3,6 +3,7 @@
 // intensities and points, classic IBVS and photometric servoing; and a
 // Monte-Carlo convergence-domain study (--study).
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -163,6 +164,9 @@ void saveSuccessPlots(const std::string& name, const StudyResult& res, const std
     p.x_label = "initial rotation (deg)";
     p.y_label = "success rate (%)";
     p.y_min = 0, p.y_max = 100;
+    // Rates near 100 % run along the top of the axes, where an inside
+    // legend would cover them: the legend goes in a column to the right.
+    p.legend = Legend::Right;
     for (std::size_t m = 0; m < res.methods.size(); ++m) {
       PlotSeries s{res.methods[m], {}, {}};
       s.marker = Marker::Circle;
@@ -289,13 +293,12 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   CLI::App app{"6-DOF visual servoing of a simulated eye-in-hand camera with learned inverse Jacobians (J⊕ on "
                "intensities and on points) against classic IBVS and photometric servoing."};
+  invjac::cli::standardOptions(app, "invjac-servo");  // --version, and --help shows every default
   std::string scenario = "paper-rot50", methods = "all", out, cache, shard, views = "render";
   std::vector<std::string> merge;
   bool json_out = false, video = false, study = false, no_cache = false, quiet = false, relative = false;
   StudyCommand cmd;
   double converge_mm = 0, converge_deg = 0;
-  app.option_defaults()->always_capture_default();  // --help shows every default
-  app.set_version_flag("--version", std::string("invjac-servo ") + INVJAC_VERSION);
   app.add_option("--scenario", scenario, "paper-rot50|paper-rot160|paper-rot180|paper-complex or a scenario .json")
       ->type_name("NAME|FILE");
   app.add_option("--method", methods,

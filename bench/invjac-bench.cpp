@@ -366,6 +366,7 @@ std::vector<SpeedInput> speedInputs(std::vector<std::string> folders, const std:
 int run(int argc, char** argv) {
   CLI::App app{"Tracker speed, convergence and benchmark scores against ECC and LK-Ceres (and ViSP's trackers when "
                "built with ViSP), measured in the same run."};
+  invjac::cli::standardOptions(app, "invjac-bench");
   bool conv = false, json = false, quiet = false;
   std::vector<std::string> inputs;
   std::string csv = "convergence.csv", methods_text = "invjac,ecc,lk-ceres", plot = "precision.png";
@@ -404,7 +405,6 @@ int run(int argc, char** argv) {
       ->check(invjac::cli::positiveFinite());
   app.add_flag("--json", json, "JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
-  app.set_version_flag("--version", std::string("invjac-bench ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   invjac::ignoreFileSizeSignal();

@@ -10,6 +10,7 @@
 // least disturbed by other load), plus the mean corner error against the
 // ground truth when the folder has one.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -103,6 +104,7 @@ Run trackOnce(const TrackerModel& model, const TrackOptions& options, const Inpu
 
 int run(int argc, char** argv) {
   CLI::App app{"Learning and per-frame time of invjac's tracker on one sequence, frames decoded beforehand."};
+  invjac::cli::standardOptions(app, "invjac-profile");
   std::string input, init;
   int repeat = 5, learn_repeat = 3, max_frames = 0;
   TrackerLearnOptions learn;
@@ -122,7 +124,6 @@ int run(int argc, char** argv) {
   app.add_option("--align-points", align.points, "final alignment points")->check(CLI::Range(9, 1000000));
   app.add_option("--align-candidates", align.candidates, "grid candidates per alignment point")->check(CLI::Range(1, 64));
   app.add_option("--align-stop", align.min_update_px, "alignment stop rule, px")->check(CLI::Range(0.0, 10.0));
-  app.set_version_flag("--version", std::string("invjac-profile ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
   ignoreFileSizeSignal();
   OutputPlan plan;  // no outputs: the inputs must be files that can be read (no FIFO)

@@ -8,6 +8,7 @@
 // iteration and the resident memory (/proc/self/statm), as a table on
 // stdout and, with --json, as JSON last on stdout.
 #include <CLI/CLI.hpp>
+#include "cli_checks.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -161,6 +162,7 @@ int main(int argc, char** argv) {
   installInterruptHandler();
   CLI::App app{"Soak benchmark: a long tracked sequence rendered on the fly and servo loops back to back; "
                "per-window time and resident memory."};
+  invjac::cli::standardOptions(app, "invjac-soak");
   int frames = 20000, window = 2000, loop_frames = 1000, point_runs = 200, intensity_runs = 20, servo_window = 20;
   bool json_out = false, quiet = false;
   app.add_option("--frames", frames, "tracked frames")->check(CLI::Range(2, 10000000));
@@ -172,7 +174,6 @@ int main(int argc, char** argv) {
   app.add_option("--servo-window", servo_window, "servo runs per reported window")->check(CLI::Range(1, 1000000));
   app.add_flag("--json", json_out, "print a JSON summary as the last thing on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
-  app.set_version_flag("--version", std::string("invjac-soak ") + INVJAC_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (quiet) Progress::setEnabled(false);
   try {

@@ -59,7 +59,8 @@ void writeStudyRatesCsv(const std::string& path, const StudyResult& r) {
                                       formatNumber(lv.translation(r.depth_m)),
                                       formatNumber(lv.translation(r.depth_m) / r.depth_m), r.methods[m],
                                       std::to_string(c.successes), std::to_string(c.trials), formatNumber(c.rate()),
-                                      formatNumber(c.mean_iterations)};
+                                      // of the successes: none, no mean (not 0 iterations)
+                                      c.successes > 0 ? formatNumber(c.mean_iterations) : ""};
       const auto n = outcomeCounts(r, l, m);
       for (TrialOutcome o : kFailures) row.push_back(std::to_string(n.count(o) ? n.at(o) : 0));
       for (double e : {c.median_translation_error_m, c.median_rotation_error_deg, c.max_translation_error_m,
@@ -99,7 +100,7 @@ nlohmann::json studyToJson(const StudyResult& r, const std::string& scenario, in
     for (std::size_t m = 0; m < r.methods.size(); ++m) {
       jl["success_rate"][r.methods[m]] = r.cells[l][m].rate();
       const StudyCell& c = r.cells[l][m];
-      jl["mean_iterations"][r.methods[m]] = c.mean_iterations;
+      jl["mean_iterations"][r.methods[m]] = c.successes > 0 ? nlohmann::json(c.mean_iterations) : nlohmann::json();
       jl["final_error"][r.methods[m]] = {{"median_translation_m", c.median_translation_error_m},
                                          {"median_rotation_deg", c.median_rotation_error_deg},
                                          {"max_translation_m", c.max_translation_error_m},
