@@ -180,6 +180,8 @@ TEST(Study, ShardsSplitTheTrialsAndMergeBackToTheWholeStudy) {
   StudyResult other = shards[2];
   other.seed = 8;
   EXPECT_THROW(mergeStudyShards({shards[0], shards[1], other}), std::invalid_argument);
+}
+
 // A cell without a success has no mean iteration count: empty in
 // study_rates.csv, null in study.json (not 0, which reads as instant).
 TEST(Study, NoSuccessMeansNoMeanIterations) {
