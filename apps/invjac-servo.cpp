@@ -280,7 +280,7 @@ void addStudyOptions(CLI::App& app, bool& study, StudyCommand& cmd, bool& relati
       ->type_name("N");
   app.add_option("--shard", shard,
                  "study: run part K of N (trials whose number is K-1 modulo N), for a job array; "
-                 "merge the N folders with --merge-study")
+                 "merge the N folders with --merge-study (none: the whole study)")
       ->type_name("K/N");
   app.add_option("--merge-study", merge, "merge the study folders of the N shards of one study into --out")
       ->type_name("DIR...")
