@@ -30,9 +30,9 @@ void appendUtf8(std::string& out, unsigned long cp) {
   }
 }
 
-class Parser {
+class XmlParser {
  public:
-  Parser(const std::string& text, const std::string& context) : s_(text), context_(context) {}
+  XmlParser(const std::string& text, const std::string& context) : s_(text), context_(context) {}
 
   XmlElement document() {
     if (s_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // UTF-8 byte order mark
@@ -195,6 +195,6 @@ std::string XmlElement::trimmedText() const {
   return text.substr(b, e - b + 1);
 }
 
-XmlElement parseXml(const std::string& text, const std::string& context) { return Parser(text, context).document(); }
+XmlElement parseXml(const std::string& text, const std::string& context) { return XmlParser(text, context).document(); }
 
 }  // namespace invjac::io

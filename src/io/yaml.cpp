@@ -33,9 +33,9 @@ std::string withoutComment(const std::string& s) {
   return s;
 }
 
-class Parser {
+class YamlParser {
  public:
-  Parser(const std::string& text, const std::string& context) : context_(context) {
+  YamlParser(const std::string& text, const std::string& context) : context_(context) {
     std::size_t b = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
     int number = 0;
     while (b <= text.size()) {
@@ -262,6 +262,6 @@ const YamlNode* YamlNode::find(const std::string& key) const {
   return nullptr;
 }
 
-YamlNode parseYaml(const std::string& text, const std::string& context) { return Parser(text, context).document(); }
+YamlNode parseYaml(const std::string& text, const std::string& context) { return YamlParser(text, context).document(); }
 
 }  // namespace invjac::io

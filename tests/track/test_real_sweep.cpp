@@ -204,14 +204,14 @@ std::vector<std::string> entryNames() {
   return names;
 }
 
-std::string testName(const ::testing::TestParamInfo<std::string>& p) {
+std::string entryTestName(const ::testing::TestParamInfo<std::string>& p) {
   std::string n = p.param;
   for (char& c : n)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return n;
 }
 
-INSTANTIATE_TEST_SUITE_P(Entries, RealSweep, ::testing::ValuesIn(entryNames()), testName);
+INSTANTIATE_TEST_SUITE_P(Entries, RealSweep, ::testing::ValuesIn(entryNames()), entryTestName);
 
 TEST(RealSweepSetup, ManifestIsCompleteAndReferencesMatchIt) {
   // The sweep of the docs: 4 POT quadrilaterals, ViSP's three sequences, 5 seeds.
