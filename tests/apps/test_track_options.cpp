@@ -101,7 +101,9 @@ TEST(AppOptions, EveryAppHasVersionAndHelpWithDefaults) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 80);
+  // Every option that takes a value, over every executable built (the
+  // sanitizer build has no bench/ tools).
+  EXPECT_GE(checked, fs::exists(testing::appPath("../bench/invjac-bench")) ? 80 : 50);
   // --start-frame's default is within its own range (not the internal -1).
   const auto track_help = testing::runApp("invjac-track", {"--help"}, tmp.str(), 30).out;
   EXPECT_NE(track_help.find("--start-frame N:INT in [0 - 1000000000]=first"), std::string::npos) << track_help;
@@ -239,20 +241,16 @@ TEST(AppOptions, CameraFilesOfEveryFormatGiveTheSamePoses) {
 }
 
 // A source OpenCV cannot open: the app's error is all stderr says (no
-// GStreamer, V4L or FFmpeg warning before it).
+// GStreamer, V4L or FFmpeg warning before it). (A camera index is not
+// tried: it would probe the machine's own video devices.)
 TEST(AppOptions, OpenCVsWarningsDoNotPrecedeTheError) {
   const testing::TempDir tmp("app_quiet_open");
   writeText(tmp / "broken.mp4", "not a video\n");
-  const std::vector<std::string> init = {"--init", "1,1,100,1,100,100,1,100", "--output", tmp / "t.csv", "--quiet"};
-  for (const auto& [input, error] : std::vector<std::pair<std::string, std::string>>{
-           {tmp / "broken.mp4", "invjac-track: error: frame source: cannot open " + tmp / "broken.mp4" + "\n"},
-           {"9", "invjac-track: error: frame source: cannot open camera 9\n"}}) {
-    std::vector<std::string> args = {"--input", input};
-    args.insert(args.end(), init.begin(), init.end());
-    const auto r = testing::runApp("invjac-track", args, tmp.str(), 60);
-    EXPECT_EQ(r.exit_code, 1) << input;
-    EXPECT_EQ(r.err, error) << input;
-  }
+  const std::vector<std::string> args = {"--input", tmp / "broken.mp4", "--init", "1,1,100,1,100,100,1,100",
+                                         "--output", tmp / "t.csv", "--quiet"};
+  const auto r = testing::runApp("invjac-track", args, tmp.str(), 60);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "invjac-track: error: frame source: cannot open " + tmp / "broken.mp4" + "\n");
 }
 
 // invjac-servo --video: one view per pose of the trajectory, the final
