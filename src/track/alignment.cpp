@@ -240,24 +240,44 @@ void InverseCompositionalAligner::PointSet::secondOrder(const Eigen::VectorXf& I
 
 namespace {
 
-// Least-squares gain and bias mapping the samples I onto the template
-// values T (inside the frame): where robust weights start from.
-void leastSquaresGainBias(const Eigen::VectorXf& I, const Eigen::VectorXf& T, const std::vector<char>& inside,
-                          double& gain, double& bias) {
-  double si = 0, st = 0, sii = 0, sit = 0, n = 0;
+// Means, variances and covariance of the samples I and the template values
+// T over the points inside the frame: what the best gain and bias and the
+// least-squares cost with them are made of.
+struct SampleMoments {
+  double n = 0, mi = 0, mt = 0, vi = 0, vt = 0, cov = 0;
+};
+
+SampleMoments sampleMoments(const Eigen::VectorXf& I, const Eigen::VectorXf& T, const std::vector<char>& inside) {
+  double si = 0, st = 0, sii = 0, stt = 0, sit = 0, n = 0;
   for (Eigen::Index k = 0; k < I.size(); ++k) {
     if (!inside[static_cast<std::size_t>(k)]) continue;
     const double a = static_cast<double>(I(k)), b = static_cast<double>(T(k));
     si += a;
     st += b;
     sii += a * a;
+    stt += b * b;
     sit += a * b;
     n += 1;
   }
-  if (n < 1) return;
-  const double var = sii / n - (si / n) * (si / n);
-  gain = var > 1e-9 ? (sit / n - (si / n) * (st / n)) / var : 1.0;
-  bias = st / n - gain * si / n;
+  SampleMoments m;
+  if (n < 1) return m;
+  m.n = n;
+  m.mi = si / n;
+  m.mt = st / n;
+  m.vi = sii / n - m.mi * m.mi;
+  m.vt = stt / n - m.mt * m.mt;
+  m.cov = sit / n - m.mi * m.mt;
+  return m;
+}
+
+// Least-squares gain and bias mapping the samples I onto the template
+// values T (inside the frame): where robust weights start from.
+void leastSquaresGainBias(const Eigen::VectorXf& I, const Eigen::VectorXf& T, const std::vector<char>& inside,
+                          double& gain, double& bias) {
+  const SampleMoments m = sampleMoments(I, T, inside);
+  if (m.n < 1) return;
+  gain = m.vi > 1e-9 ? m.cov / m.vi : 1.0;
+  bias = m.mt - gain * m.mi;
 }
 
 }  // namespace
@@ -290,23 +310,10 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
   return res;
 }
 
-
 double InverseCompositionalAligner::PointSet::cost(const Eigen::VectorXf& I, const std::vector<char>& inside) const {
-  double si = 0, st = 0, sii = 0, stt = 0, sit = 0, n = 0;
-  for (Eigen::Index k = 0; k < I.size(); ++k) {
-    if (!inside[static_cast<std::size_t>(k)]) continue;
-    const double a = static_cast<double>(I(k)), b = static_cast<double>(values(k));
-    si += a;
-    st += b;
-    sii += a * a;
-    stt += b * b;
-    sit += a * b;
-    n += 1;
-  }
-  if (n < 1) return std::numeric_limits<double>::infinity();
-  const double vi = sii / n - (si / n) * (si / n), vt = stt / n - (st / n) * (st / n);
-  const double c = sit / n - (si / n) * (st / n);
-  return vi > 1e-12 ? vt - c * c / vi : vt;
+  const SampleMoments m = sampleMoments(I, values, inside);
+  if (m.n < 1) return std::numeric_limits<double>::infinity();
+  return m.vi > 1e-12 ? m.vt - m.cov * m.cov / m.vi : m.vt;
 }
 
 bool InverseCompositionalAligner::iterate(const Octave& octave, const cv::Mat& image, const Eigen::Matrix3d& to_image,
