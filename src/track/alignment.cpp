@@ -288,7 +288,9 @@ InverseCompositionalAligner::Result InverseCompositionalAligner::align(const cv:
   Result res;
   Eigen::Matrix3d H = H_start;
   // The frame's octaves, over the template's neighbourhood only.
-  const int halvings = octaves_.front().factor > 1 ? static_cast<int>(std::log2(octaves_.front().factor)) : 0;
+  // (Robust alignment runs on the full resolution only.)
+  const int halvings =
+      !robust && octaves_.front().factor > 1 ? static_cast<int>(std::log2(octaves_.front().factor)) : 0;
   const FramePyramid pyramid = framePyramid(image, H, width_, height_, halvings);
   for (const Octave& octave : octaves_) {
     // Robust weights start from where least squares, coarse to fine, has

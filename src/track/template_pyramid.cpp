@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <type_traits>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "invjac/track/features.hpp"
@@ -15,10 +16,36 @@ namespace invjac {
 
 namespace {
 
+// One row of the 2 x 2 box average of 8-bit rows a and b into o (n
+// outputs), rounded to nearest: 16 outputs at a time with OpenCV's
+// universal intrinsics (SSE2 / NEON), the rest one by one. Halving the
+// template's neighbourhood is redone on every aligned frame (about 0.3
+// megapixel at 720p), too much for a scalar loop.
+void halveRow(const uchar* a, const uchar* b, uchar* o, int n) {
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_uint16x8 two = cv::v_setall_u16(2);
+  for (; x + 16 <= n; x += 16) {
+    cv::v_uint8x16 a_even, a_odd, b_even, b_odd;
+    cv::v_load_deinterleave(a + 2 * x, a_even, a_odd);
+    cv::v_load_deinterleave(b + 2 * x, b_even, b_odd);
+    cv::v_uint16x8 ae[2], ao[2], be[2], bo[2];
+    cv::v_expand(a_even, ae[0], ae[1]);
+    cv::v_expand(a_odd, ao[0], ao[1]);
+    cv::v_expand(b_even, be[0], be[1]);
+    cv::v_expand(b_odd, bo[0], bo[1]);
+    const cv::v_uint16x8 lo = (ae[0] + ao[0] + be[0] + bo[0] + two) >> 2;
+    const cv::v_uint16x8 hi = (ae[1] + ao[1] + be[1] + bo[1] + two) >> 2;
+    cv::v_store(o + x, cv::v_pack(lo, hi));
+  }
+#endif
+  for (; x < n; ++x) o[x] = static_cast<uchar>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) >> 2);
+}
+
 // The 2 x 2 box average of `in` (its size halved, rounded down), in its own
 // depth: what cv::resize with INTER_AREA gives for exactly one half, without
 // OpenCV's thread pool, whose dispatch costs more than halving a template's
-// neighbourhood (once per aligned frame).
+// neighbourhood.
 template <typename T>
 cv::Mat halveAs(const cv::Mat& in) {
   cv::Mat out(in.rows / 2, in.cols / 2, in.type());
@@ -26,12 +53,10 @@ cv::Mat halveAs(const cv::Mat& in) {
     const T* a = in.ptr<T>(2 * y);
     const T* b = in.ptr<T>(2 * y + 1);
     T* o = out.ptr<T>(y);
-    for (int x = 0; x < out.cols; ++x) {
-      if constexpr (std::is_same_v<T, uchar>) {
-        o[x] = static_cast<uchar>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) >> 2);
-      } else {
-        o[x] = 0.25f * (a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1]);
-      }
+    if constexpr (std::is_same_v<T, uchar>) {
+      halveRow(a, b, o, out.cols);
+    } else {
+      for (int x = 0; x < out.cols; ++x) o[x] = 0.25f * (a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1]);
     }
   }
   return out;
