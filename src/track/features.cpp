@@ -153,31 +153,44 @@ double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
   dy.resize(m);
   in.resize(static_cast<std::size_t>(m));
   // Inside means a pixel of margin for the differences.
+  const double h00 = H(0, 0), h01 = H(0, 1), h02 = H(0, 2), h10 = H(1, 0), h11 = H(1, 1), h12 = H(1, 2),
+               h20 = H(2, 0), h21 = H(2, 1), h22 = H(2, 2);
   const double xmax = image.cols - 2, ymax = image.rows - 2;
-  const int x0max = image.cols - 2, y0max = image.rows - 2;
+  const int x0max = image.cols - 3, y0max = image.rows - 3;
   int inside = 0;
   double sum = 0;
   for (Eigen::Index k = 0; k < m; ++k) {
     const double px = points[static_cast<std::size_t>(k)].x(), py = points[static_cast<std::size_t>(k)].y();
-    const double w = H(2, 0) * px + H(2, 1) * py + H(2, 2);
+    const double w = h20 * px + h21 * py + h22;
     const double iw = 1.0 / w;
-    const double x = (H(0, 0) * px + H(0, 1) * py + H(0, 2)) * iw;
-    const double y = (H(1, 0) * px + H(1, 1) * py + H(1, 2)) * iw;
+    const double x = (h00 * px + h01 * py + h02) * iw;
+    const double y = (h10 * px + h11 * py + h12) * iw;
     const bool ok = w > 0 && x >= 1 && y >= 1 && x <= xmax && y <= ymax;
     in[static_cast<std::size_t>(k)] = ok;
     if (!ok) {
       dx(k) = dy(k) = 0;
       continue;
     }
-    const float v = bilinear<T>(image.data, image.step, x0max, y0max, x, y);
+    // The value and its four neighbours one pixel away (the central
+    // differences) share one 4 x 4 neighbourhood: rows y0 - 1 .. y0 + 2,
+    // columns x0 - 1 .. x0 + 2.
+    const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
+    const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+    const T* rows[4];
+    for (int r = 0; r < 4; ++r) rows[r] = image.ptr<T>(y0 - 1 + r) + x0;
+    auto lookup = [&](int r, int c) {  // bilinear with its top-left pixel at (y0 - 1 + r, x0 + c)
+      const float a = static_cast<float>(rows[r][c]), b = static_cast<float>(rows[r][c + 1]);
+      const float e = static_cast<float>(rows[r + 1][c]), f = static_cast<float>(rows[r + 1][c + 1]);
+      const float top = a + ax * (b - a), bottom = e + ax * (f - e);
+      return top + ay * (bottom - top);
+    };
+    const float v = lookup(1, 0);
     out(k) = v;
     // Central differences one pixel apart, then the chain rule through H.
-    const double gx = 0.5 * static_cast<double>(bilinear<T>(image.data, image.step, x0max, y0max, x + 1, y) -
-                                                bilinear<T>(image.data, image.step, x0max, y0max, x - 1, y));
-    const double gy = 0.5 * static_cast<double>(bilinear<T>(image.data, image.step, x0max, y0max, x, y + 1) -
-                                                bilinear<T>(image.data, image.step, x0max, y0max, x, y - 1));
-    dx(k) = static_cast<float>((gx * (H(0, 0) - x * H(2, 0)) + gy * (H(1, 0) - y * H(2, 0))) * iw);
-    dy(k) = static_cast<float>((gx * (H(0, 1) - x * H(2, 1)) + gy * (H(1, 1) - y * H(2, 1))) * iw);
+    const double gx = 0.5 * static_cast<double>(lookup(1, 1) - lookup(1, -1));
+    const double gy = 0.5 * static_cast<double>(lookup(2, 0) - lookup(0, 0));
+    dx(k) = static_cast<float>((gx * (h00 - x * h20) + gy * (h10 - y * h20)) * iw);
+    dy(k) = static_cast<float>((gx * (h01 - x * h21) + gy * (h11 - y * h21)) * iw);
     sum += static_cast<double>(v);
     ++inside;
   }

@@ -112,6 +112,9 @@ void TrackOptions::validate() const {
   inRange("TrackOptions::min_template_constraint", min_template_constraint, 0.0, 10.0);
   cascade.validate();
   inRange("TrackOptions::robust_below", robust_below, 0.0, 1.0);
+  atLeast("TrackOptions::robust_drop", robust_drop, 1.0);
+  inRange("TrackOptions::robust_slack", robust_slack, 0.0, 2.0);
+  atLeast("TrackOptions::robust_gain", robust_gain, 0.0);
   inRange("TrackOptions::robust_refine_range", robust_refine_range, 0.0, 1.0);
   inRange("TrackOptions::astray_below", astray_below, -1.0, 1.0);
   atLeast("TrackOptions::align_tolerance", align_tolerance, 0.0);

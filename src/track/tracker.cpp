@@ -103,6 +103,7 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   last_good_ = state_;
   have_previous_ = false;
   recent_ncc_.clear();
+  recent_match_.clear();
   recent_salient_.clear();
   occluded_ = false;
   frames_since_good_ = 0;
@@ -134,6 +135,32 @@ void HyperplaneTracker::initialize(const cv::Mat& frame, const Corners& corners)
   if (options_.redetect) redetector_ = std::make_unique<Redetector>(frame, corners, options_.redetection);
   init_ms_ = watch.ms();
 }
+
+namespace {
+
+// 1 - the median of the last good frames' agreement (NCC, or a share that
+// agrees); 0 before any.
+double usualMismatch(const std::deque<double>& recent) {
+  if (recent.empty()) return 0;
+  std::vector<double> v(recent.begin(), recent.end());
+  return 1.0 - median(v);
+}
+
+// The least agreement (NCC, or a share that agrees) a frame may show when
+// the last good frames showed `recent`: the disagreement 1 - a may grow to
+// `drop` times the usual one or by `slack`, whichever allows more.
+double relativeFloor(const std::deque<double>& recent, double drop, double slack) {
+  if (recent.empty() || drop <= 0) return -1;
+  const double usual = usualMismatch(recent);
+  return 1.0 - std::max(drop * usual, usual + slack);
+}
+
+void remember(std::deque<double>& recent, double value) {
+  recent.push_back(value);
+  if (recent.size() > 15) recent.pop_front();
+}
+
+}  // namespace
 
 HyperplaneTracker::Alignment HyperplaneTracker::align(const cv::Mat& frame, const WarpState& start) const {
   const Cascade::Pass p = cascade().run(frame, start);
@@ -173,11 +200,16 @@ HyperplaneTracker::Candidate HyperplaneTracker::firstPass(const cv::Mat& frame, 
 }
 
 void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step) {
-  // Run when the match is imperfect, or when the robust pass won on the
-  // previous frame (occluders stay a while).
+  // Run when the match is worse than usual, or when the robust pass won
+  // clearly on the previous frame (occluders stay a while).
   const bool was_occluded = occluded_;
   occluded_ = false;
-  if (!(options_.robust_below > 0 && (c.match.ncc < options_.robust_below || was_occluded))) return;
+  if (!(options_.robust_below > 0)) return;
+  const double below = recent_match_.empty()
+                           ? options_.robust_below
+                           : std::min(options_.robust_below,
+                                      relativeFloor(recent_match_, options_.robust_drop, options_.robust_slack));
+  if (!(c.match.ncc < below || was_occluded)) return;
   // From the first pass's result only the fine levels are needed; the
   // coarse ones would only risk a blurred frame's extrapolation again.
   Candidate best = pass(frame, c.state, true, cascade().firstLevelWithin(options_.robust_refine_range), step);
@@ -187,8 +219,10 @@ void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start,
     if (restart.match.ncc > best.match.ncc) best = restart;
   }
   if (best.match.ncc > c.match.ncc) {
+    // On real footage a robust pass also wins by the noise of the match:
+    // only a clear win says that outliers are there.
+    occluded_ = best.match.ncc - c.match.ncc > options_.robust_gain * usualMismatch(recent_match_);
     c = best;
-    occluded_ = true;
   }
 }
 
@@ -229,24 +263,6 @@ void HyperplaneTracker::refine(const cv::Mat& frame, Candidate& c) const {
   c = examine(frame, warp_->fromHomography(refiner_->align(frame, c.state.H), c.state));
 }
 
-namespace {
-
-// The least agreement (NCC, or a share that agrees) a frame may show when
-// the last good frames showed `recent`: the disagreement 1 - a may grow to
-// `drop` times the usual one or by `slack`, whichever allows more.
-double relativeFloor(const std::deque<double>& recent, double drop, double slack) {
-  if (recent.empty() || drop <= 0) return -1;
-  std::vector<double> v(recent.begin(), recent.end());
-  const double usual = 1.0 - median(v);
-  return 1.0 - std::max(drop * usual, usual + slack);
-}
-
-void remember(std::deque<double>& recent, double value) {
-  recent.push_back(value);
-  if (recent.size() > 15) recent.pop_front();
-}
-
-}  // namespace
 
 double HyperplaneTracker::correlationFloor(bool doubt) const {
   const double loose = relativeFloor(recent_ncc_, options_.correlation_drop, options_.correlation_slack);
@@ -407,6 +423,7 @@ void HyperplaneTracker::accept(const Candidate& c, TrackStep& step) {
   frames_since_good_ = 0;
   unconfirmed_ = false;
   remember(recent_ncc_, c.verification.ncc);
+  remember(recent_match_, c.match.ncc);
   remember(recent_salient_, c.verification.salient_inliers);
   previous_ = state_;
   have_previous_ = true;

@@ -33,11 +33,20 @@ namespace invjac {
 struct TrackOptions {
   CascadeOptions cascade;
   bool constant_velocity = false;
-  // When a pass ends with NCC below this (or the robust pass won on the
-  // previous frame), run a second pass that leaves out samples beyond 3
-  // robust sigmas (occlusions) and keep the better one; recovery passes are
-  // robust too. 0: never.
+  // When a pass ends with NCC below this, run a second pass that leaves out
+  // samples beyond 3 robust sigmas (occlusions) and keep the better one;
+  // recovery passes are robust too. 0: never.
   double robust_below = 0.99;
+  // ...and only when the match is worse than usual: a mismatch 1 - NCC
+  // over robust_drop times that of the last good frames and over it by
+  // robust_slack. Real footage never matches to 0.99 (POT-210: 0.96-0.99),
+  // and a robust pass on every frame doubled its cost; a clean sequence
+  // (0.998) keeps the threshold above.
+  double robust_drop = 2;
+  double robust_slack = 0.005;
+  // The robust pass runs on the next frame too when it beat the first pass
+  // by more than this share of the usual mismatch (occluders stay a while).
+  double robust_gain = 0.5;
   // The robust pass refines the first pass's result with the levels of
   // range up to this (an occluder drags the first pass by a few px at most
   // when it does not make it go astray)...
@@ -218,7 +227,7 @@ class HyperplaneTracker : public FrameTracker {
   std::size_t recovery_turn_ = 0;  // which start of the recovery pool comes next
   bool unconfirmed_ = false;  // state_ is a recovery after lost frames, not yet confirmed
   // Verification NCC and salient agreement of the last good frames.
-  std::deque<double> recent_ncc_, recent_salient_;
+  std::deque<double> recent_ncc_, recent_salient_, recent_match_;
   // The least verification NCC and salient agreement a frame may show
   // (doubt: the alignment did not converge on it).
   double correlationFloor(bool doubt) const;
