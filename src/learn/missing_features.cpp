@@ -28,14 +28,16 @@ void MissingFeatureImputer::fill(const Eigen::MatrixXf& P, const std::vector<int
     Eigen::MatrixXd Poo(k, k);
     for (Eigen::Index i = 0; i < k; ++i)
       for (Eigen::Index j = 0; j < k; ++j) Poo(i, j) = static_cast<double>(P(missing[i], missing[j]));
-    factor_.compute(Poo);
+    llt_.compute(Poo);
+    pivoted_ = llt_.info() != Eigen::Success;
+    if (pivoted_) ldlt_.compute(Poo);
     precision_ = P.data();
     missing_ = missing;
   }
   // P is symmetric: row o of P is column o, contiguous in Eigen's layout.
   Eigen::VectorXd y(k);
   for (Eigen::Index i = 0; i < k; ++i) y(i) = static_cast<double>(P.col(missing[i]).dot(dx));
-  const Eigen::VectorXd xo = factor_.solve(y);
+  const Eigen::VectorXd xo = pivoted_ ? Eigen::VectorXd(ldlt_.solve(y)) : Eigen::VectorXd(llt_.solve(y));
   for (Eigen::Index i = 0; i < k; ++i) dx(missing[i]) = static_cast<float>(-xo(i));
 }
 

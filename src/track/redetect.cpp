@@ -31,13 +31,19 @@ Redetector::Redetector(const cv::Mat& first_frame, const Corners& corners, const
   for (const Eigen::Vector2d& c : corners)
     poly.emplace_back(static_cast<int>(std::lround(c.x())) - box_.x, static_cast<int>(std::lround(c.y())) - box_.y);
   cv::fillConvexPoly(mask, poly, cv::Scalar(255));
-  scale_ = std::min(1.0, options.coarse_side / static_cast<double>(std::min(box_.width, box_.height)));
-  const cv::Size coarse(std::max(2, static_cast<int>(std::lround(box_.width * scale_))),
-                        std::max(2, static_cast<int>(std::lround(box_.height * scale_))));
+  // Shrunk by a whole factor: area averaging then adds whole blocks, which
+  // OpenCV does several times faster than fractional ones (a 720p frame
+  // shrunk 1/17.5 took 1.3 ms, a third of a lost frame).
+  const int shorter = std::min(box_.width, box_.height);
+  const int factor = std::max(1, (shorter + options.coarse_side - 1) / options.coarse_side);
+  scale_ = 1.0 / factor;
+  box_.width -= box_.width % factor;
+  box_.height -= box_.height % factor;
+  const cv::Size coarse(std::max(2, box_.width / factor), std::max(2, box_.height / factor));
   cv::Mat t, m;
   first_frame(box_).convertTo(t, CV_32F);
   cv::resize(t, template_, coarse, 0, 0, cv::INTER_AREA);
-  mask.convertTo(m, CV_32F, 1.0 / 255);
+  mask(cv::Rect(cv::Point(0, 0), box_.size())).convertTo(m, CV_32F, 1.0 / 255);
   cv::resize(m, m, coarse, 0, 0, cv::INTER_AREA);
   // A coarse pixel counts when it is mostly the template's.
   cv::threshold(m, mask_, 0.5, 1.0, cv::THRESH_BINARY);
@@ -98,12 +104,14 @@ cv::Rect Redetector::window(const cv::Size& size, const Eigen::Vector2d& centre,
 
 std::vector<Redetector::Place> Redetector::searchIn(const cv::Mat& frame, const cv::Rect& region) const {
   std::vector<Place> places;
-  // The region at the template's coarse scale (both shrunk the same way).
-  const cv::Size coarse(static_cast<int>(std::lround(region.width * scale_)),
-                        static_cast<int>(std::lround(region.height * scale_)));
+  // The region at the template's coarse scale (both shrunk the same way,
+  // by whole blocks).
+  const int factor = static_cast<int>(std::lround(1.0 / scale_));
+  const cv::Size coarse(region.width / factor, region.height / factor);
   if (coarse.width < template_.cols || coarse.height < template_.rows) return places;
+  const cv::Rect blocks(region.x, region.y, coarse.width * factor, coarse.height * factor);
   cv::Mat small8, small, score;
-  cv::resize(frame(region), small8, coarse, 0, 0, cv::INTER_AREA);  // 8-bit: several times faster than in float
+  cv::resize(frame(blocks), small8, coarse, 0, 0, cv::INTER_AREA);  // 8-bit: several times faster than in float
   small8.convertTo(small, CV_32F);
   cv::matchTemplate(small, template_, score, cv::TM_CCOEFF_NORMED, mask_);
   // Flat windows divide by zero (OpenCV then gives 0, 1 or NaN): no
@@ -118,7 +126,7 @@ std::vector<Redetector::Place> Redetector::searchIn(const cv::Mat& frame, const 
   score.setTo(-1.0, flat);
   cv::threshold(score, score, 1.0, 1.0, cv::THRESH_TRUNC);
   const int rx = std::max(1, template_.cols / 2), ry = std::max(1, template_.rows / 2);
-  const double sx = static_cast<double>(region.width) / coarse.width, sy = static_cast<double>(region.height) / coarse.height;
+  const double sx = factor, sy = factor;
   for (int k = 0; k < options_.peaks; ++k) {
     double best = 0;
     cv::Point at;

@@ -32,7 +32,13 @@ class MissingFeatureImputer {
  private:
   const float* precision_ = nullptr;
   std::vector<int> missing_;
-  Eigen::LDLT<Eigen::MatrixXd> factor_;
+  // P_OO is a principal block of a positive definite matrix: Cholesky
+  // (blocked, several times faster than the pivoted LDLT at the 100-200
+  // missing samples of a robust pass on a lost frame), with the LDLT
+  // kept for a block that rounding has left indefinite.
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  bool pivoted_ = false;
 };
 
 }  // namespace invjac

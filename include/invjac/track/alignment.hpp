@@ -60,7 +60,9 @@ struct AlignmentOptions {
   double min_update_px = 0.03;
   // A coarse octave only has to bring the estimate into the next one's
   // basin: it stops when the corners move less than this (its own pixels).
-  double coarse_update_px = 0.25;
+  // A quarter of a pixel took an iteration more per octave for the same
+  // final error (POT-210, the real-footage sweep, the bundled sequences).
+  double coarse_update_px = 0.5;
   // Least squares must go downhill: a step that raises the cost is halved
   // up to this many times before the octave stops.
   int max_halvings = 2;

@@ -5,7 +5,8 @@
 //
 // Cheap first: the frame and the first frame's template (the pixels inside
 // the initial quadrilateral, those outside the first frame masked out) are
-// both shrunk so the template's shorter side is `coarse_side` px, and their
+// both shrunk by the whole factor that leaves the template's shorter side
+// `coarse_side` px or a little less, and their
 // masked NCC (cv::matchTemplate, TM_CCOEFF_NORMED) is computed at every
 // position. Its best few peaks, apart by at least half the template, are the
 // places worth a full cascade pass; nothing found here is accepted without
