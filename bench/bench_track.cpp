@@ -46,22 +46,34 @@ BENCHMARK(BM_TrackFrameInvjac)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::k
 
 // A frame without the target but with texture (the target's texture
 // upside down, elsewhere), once it is lost: the first pass, the recovery
-// from the last good estimate and its 8 shifts, and (Arg 1) the global
-// re-detection with the passes from its places. What a lost frame costs.
+// from the last good estimate and its 8 shifts, and (first Arg 1) the
+// global re-detection with the passes from its places. What a lost frame
+// costs, on a 640 x 480 frame with a 200 px template or (second Arg 720)
+// on a 1280 x 720 frame with the template at 1.5 times the size, the
+// scale of hand-held HD video.
 void BM_LostFrameInvjac(benchmark::State& state) {
-  const cv::Mat f0 = texturedFrame(exampleQuad());
-  Corners away = exampleQuad();
-  for (Eigen::Vector2d& c : away) c += Eigen::Vector2d(-150, 60);
+  const bool hd = state.range(1) == 720;
+  const int width = hd ? 1280 : 640, height = hd ? 720 : 480;
+  const double scale = hd ? 1.5 : 1.0;
+  Corners q = exampleQuad();
+  for (Eigen::Vector2d& c : q) c *= scale;
+  Corners away = q;
+  for (Eigen::Vector2d& c : away) c += scale * Eigen::Vector2d(-150, 60);
+  const cv::Mat f0 = texturedFrame(q, width, height, hd ? 384 : 256);
   cv::Mat blank;
-  cv::flip(texturedFrame(away), blank, 0);
+  cv::flip(texturedFrame(away, width, height, hd ? 384 : 256), blank, 0);
   TrackOptions o;
   o.redetect = state.range(0) != 0;
   HyperplaneTracker t(TrackerLearnOptions{}, o);
-  t.initialize(f0, exampleQuad());
+  t.initialize(f0, q);
   for (auto _ : state) benchmark::DoNotOptimize(t.track(blank));
-  state.SetLabel(o.redetect ? "with re-detection" : "shifts only");
+  state.SetLabel(std::string(o.redetect ? "with re-detection" : "shifts only") + (hd ? ", 1280 x 720" : ", 640 x 480"));
 }
-BENCHMARK(BM_LostFrameInvjac)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LostFrameInvjac)
+    ->Args({0, 480})
+    ->Args({1, 480})
+    ->Args({1, 720})
+    ->Unit(benchmark::kMillisecond);
 
 // The coarse global search alone, on a frame showing the target elsewhere.
 void BM_RedetectSearch(benchmark::State& state) {

@@ -25,20 +25,20 @@ void MissingFeatureImputer::fill(const Eigen::MatrixXf& P, const std::vector<int
   for (int o : missing) dx(o) = 0.0f;
   if (k == m) return;  // nothing to predict from
   if (precision_ != P.data() || missing_ != missing) {
-    Eigen::MatrixXd Poo(k, k);
-    for (Eigen::Index i = 0; i < k; ++i)
-      for (Eigen::Index j = 0; j < k; ++j) Poo(i, j) = static_cast<double>(P(missing[i], missing[j]));
+    Eigen::MatrixXf Poo(k, k);
+    for (Eigen::Index j = 0; j < k; ++j)
+      for (Eigen::Index i = 0; i < k; ++i) Poo(i, j) = P(missing[i], missing[j]);
     llt_.compute(Poo);
     pivoted_ = llt_.info() != Eigen::Success;
-    if (pivoted_) ldlt_.compute(Poo);
+    if (pivoted_) ldlt_.compute(Poo.cast<double>());
     precision_ = P.data();
     missing_ = missing;
   }
   // P is symmetric: row o of P is column o, contiguous in Eigen's layout.
-  Eigen::VectorXd y(k);
-  for (Eigen::Index i = 0; i < k; ++i) y(i) = static_cast<double>(P.col(missing[i]).dot(dx));
-  const Eigen::VectorXd xo = pivoted_ ? Eigen::VectorXd(ldlt_.solve(y)) : Eigen::VectorXd(llt_.solve(y));
-  for (Eigen::Index i = 0; i < k; ++i) dx(missing[i]) = static_cast<float>(-xo(i));
+  Eigen::VectorXf y(k);
+  for (Eigen::Index i = 0; i < k; ++i) y(i) = P.col(missing[i]).dot(dx);
+  const Eigen::VectorXf xo = pivoted_ ? Eigen::VectorXf(ldlt_.solve(y.cast<double>()).cast<float>()) : Eigen::VectorXf(llt_.solve(y));
+  for (Eigen::Index i = 0; i < k; ++i) dx(missing[i]) = -xo(i);
 }
 
 }  // namespace invjac

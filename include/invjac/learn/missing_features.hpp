@@ -32,11 +32,12 @@ class MissingFeatureImputer {
  private:
   const float* precision_ = nullptr;
   std::vector<int> missing_;
-  // P_OO is a principal block of a positive definite matrix: Cholesky
-  // (blocked, several times faster than the pivoted LDLT at the 100-200
-  // missing samples of a robust pass on a lost frame), with the LDLT
-  // kept for a block that rounding has left indefinite.
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // P_OO is a principal block of a positive definite matrix: Cholesky in
+  // P's own single precision (blocked, several times faster than a pivoted
+  // LDLT in double at the 100-200 missing samples of a robust pass on a
+  // lost frame), with the LDLT kept for a block that rounding has left
+  // indefinite.
+  Eigen::LLT<Eigen::MatrixXf> llt_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
   bool pivoted_ = false;
 };
