@@ -436,7 +436,7 @@ visp_section() {
   if jq -e '.servo.scenarios' "$c" >/dev/null; then
     echo "### Servoing"
     echo
-    echo "Converged: translation error < 1 cm and rotation error < 1° within the scenario's iterations. \`visp-klimt\` is"
+    echo "Converged: translation error < 1 mm and rotation error < 0.1° (the scenarios' default) within the scenario's iterations. \`visp-klimt\` is"
     echo "ViSP's photometric example scene: Klimt texture on a 0.6 m x 0.43 m plane, 320x240 image, fx = fy = 870,"
     echo "desired pose 1 m in front, start cMo = (0, 0, 1.2 m, θu = 15°, -5°, 20°); invjac's J⊕ are learned there"
     echo "within 30° and 0.3 m. Image trajectories: each corner's path, start (circle) and goal (cross); in the error"
@@ -639,7 +639,7 @@ summary_section() {
   if [ $have_visp = 0 ]; then
     echo "## Servoing: invjac-servo on the paper's scenarios"
     echo
-    echo "Converged: translation error < 1 cm and rotation error < 1° within the scenario's iterations."
+    echo "Converged: translation error < 1 mm and rotation error < 0.1° (the scenarios' default) within the scenario's iterations."
     echo
     for s in "${scenarios[@]}"; do
       echo "### $s"
