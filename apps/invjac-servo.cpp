@@ -264,8 +264,10 @@ void addStudyOptions(CLI::App& app, bool& study, StudyCommand& cmd, bool& relati
   app.add_flag("--study", study, "run the Monte-Carlo convergence-domain study instead");
   app.add_option("--trials", cmd.trials, "study: trials per level")->check(CLI::Range(1, 100000))->type_name("N");
   app.add_option("--levels", cmd.levels,
-                 "study: levels as tilt|roll:DEG:METRES or tilt|roll:DEG:FRACTIONZ (times the desired depth)[,...], "
-                 "DEG in [0, 180], METRES >= 0 (default: 10 levels, translations in shares of the desired depth)")
+                 "study: levels as tilt|roll|axial:DEG:METRES or tilt|roll|axial:DEG:FRACTIONZ (times the desired "
+                 "depth; axial: along the optical axis, random sign), or lookat:XY:Z (camera centre uniform in +-XY, "
+                 "+-Z about the desired one, aimed at the target; METRES or FRACTIONZ)[,...], DEG in [0, 180], "
+                 "METRES >= 0 (default: 10 levels, translations in shares of the desired depth)")
       ->type_name("LEVELS");
   auto* rel = app.add_flag("--translation-rel", relative,
                            "study: the default levels' translations in shares of the desired depth (the default)");
