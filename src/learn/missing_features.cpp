@@ -37,7 +37,8 @@ void MissingFeatureImputer::fill(const Eigen::MatrixXf& P, const std::vector<int
   // P is symmetric: row o of P is column o, contiguous in Eigen's layout.
   Eigen::VectorXf y(k);
   for (Eigen::Index i = 0; i < k; ++i) y(i) = P.col(missing[i]).dot(dx);
-  const Eigen::VectorXf xo = pivoted_ ? Eigen::VectorXf(ldlt_.solve(y.cast<double>()).cast<float>()) : Eigen::VectorXf(llt_.solve(y));
+  const Eigen::VectorXf xo =
+      pivoted_ ? Eigen::VectorXf(ldlt_.solve(y.cast<double>()).cast<float>()) : Eigen::VectorXf(llt_.solve(y));
   for (Eigen::Index i = 0; i < k; ++i) dx(missing[i]) = -xo(i);
 }
 

@@ -33,7 +33,7 @@ Redetector::Redetector(const cv::Mat& first_frame, const Corners& corners, const
   cv::fillConvexPoly(mask, poly, cv::Scalar(255));
   // Shrunk by a whole factor: area averaging then adds whole blocks, which
   // OpenCV does several times faster than fractional ones (a 720p frame
-  // shrunk 1/17.5 took 1.3 ms, a third of a lost frame).
+  // shrunk 1/17.5 took 1.3 ms, a sixth of a lost frame).
   const int shorter = std::min(box_.width, box_.height);
   const int factor = std::max(1, (shorter + options.coarse_side - 1) / options.coarse_side);
   scale_ = 1.0 / factor;

@@ -263,7 +263,6 @@ void HyperplaneTracker::refine(const cv::Mat& frame, Candidate& c) const {
   c = examine(frame, warp_->fromHomography(refiner_->align(frame, c.state.H), c.state));
 }
 
-
 double HyperplaneTracker::correlationFloor(bool doubt) const {
   const double loose = relativeFloor(recent_ncc_, options_.correlation_drop, options_.correlation_slack);
   const double strict = doubt ? relativeFloor(recent_ncc_, options_.doubt_drop, options_.doubt_slack) : -1;

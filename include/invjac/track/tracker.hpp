@@ -226,7 +226,8 @@ class HyperplaneTracker : public FrameTracker {
   double template_constraint_ = 0;
   std::size_t recovery_turn_ = 0;  // which start of the recovery pool comes next
   bool unconfirmed_ = false;  // state_ is a recovery after lost frames, not yet confirmed
-  // Verification NCC and salient agreement of the last good frames.
+  // Verification NCC, salient agreement and the template's match NCC of
+  // the last good frames.
   std::deque<double> recent_ncc_, recent_salient_, recent_match_;
   // The least verification NCC and salient agreement a frame may show
   // (doubt: the alignment did not converge on it).
