@@ -23,7 +23,7 @@ TEST(RobustPass, SkippedOnUsualNoiseAndRunUnderAnOccluder) {
   cv::RNG rng(3);
   auto frame = [&](int k) {
     cv::Mat f = texturedFrame(truth(k));
-    // Sensor noise: every match ends near 0.97, as on hand-held video.
+    // Sensor noise: every match ends near 0.95, as on hand-held video.
     cv::Mat noise(f.size(), CV_16S);
     rng.fill(noise, cv::RNG::NORMAL, 0, 14);
     cv::Mat noisy;
