@@ -35,11 +35,10 @@ Redetector::Redetector(const cv::Mat& first_frame, const Corners& corners, const
   // OpenCV does several times faster than fractional ones (a 720p frame
   // shrunk 1/17.5 took 1.3 ms, a sixth of a lost frame).
   const int shorter = std::min(box_.width, box_.height);
-  const int factor = std::max(1, (shorter + options.coarse_side - 1) / options.coarse_side);
-  scale_ = 1.0 / factor;
-  box_.width -= box_.width % factor;
-  box_.height -= box_.height % factor;
-  const cv::Size coarse(std::max(2, box_.width / factor), std::max(2, box_.height / factor));
+  factor_ = std::max(1, (shorter + options.coarse_side - 1) / options.coarse_side);
+  box_.width -= box_.width % factor_;
+  box_.height -= box_.height % factor_;
+  const cv::Size coarse(std::max(2, box_.width / factor_), std::max(2, box_.height / factor_));
   cv::Mat t, m;
   first_frame(box_).convertTo(t, CV_32F);
   cv::resize(t, template_, coarse, 0, 0, cv::INTER_AREA);
@@ -68,7 +67,7 @@ cv::Rect Redetector::window(const cv::Size& size, const Eigen::Vector2d& centre,
   // The largest half side whose window stays within max_positions coarse
   // positions (the template's own extent added: a window holds whole
   // template positions).
-  const double cap = 0.5 * (std::sqrt(static_cast<double>(options_.max_positions)) / scale_ + side);
+  const double cap = 0.5 * (std::sqrt(static_cast<double>(options_.max_positions)) * factor_ + side);
   const int growing = std::max(0, attempt);
   double half = options_.window_sides * side * (growing + 1);
   Eigen::Vector2d c = centre;
@@ -106,10 +105,9 @@ std::vector<Redetector::Place> Redetector::searchIn(const cv::Mat& frame, const 
   std::vector<Place> places;
   // The region at the template's coarse scale (both shrunk the same way,
   // by whole blocks).
-  const int factor = static_cast<int>(std::lround(1.0 / scale_));
-  const cv::Size coarse(region.width / factor, region.height / factor);
+  const cv::Size coarse(region.width / factor_, region.height / factor_);
   if (coarse.width < template_.cols || coarse.height < template_.rows) return places;
-  const cv::Rect blocks(region.x, region.y, coarse.width * factor, coarse.height * factor);
+  const cv::Rect blocks(region.x, region.y, coarse.width * factor_, coarse.height * factor_);
   cv::Mat small8, small, score;
   cv::resize(frame(blocks), small8, coarse, 0, 0, cv::INTER_AREA);  // 8-bit: several times faster than in float
   small8.convertTo(small, CV_32F);
@@ -126,7 +124,7 @@ std::vector<Redetector::Place> Redetector::searchIn(const cv::Mat& frame, const 
   score.setTo(-1.0, flat);
   cv::threshold(score, score, 1.0, 1.0, cv::THRESH_TRUNC);
   const int rx = std::max(1, template_.cols / 2), ry = std::max(1, template_.rows / 2);
-  const double sx = factor, sy = factor;
+  const double sx = factor_, sy = factor_;
   for (int k = 0; k < options_.peaks; ++k) {
     double best = 0;
     cv::Point at;

@@ -63,7 +63,7 @@ class Redetector {
   RedetectOptions options_;
   Corners corners_;
   cv::Rect box_;         // the template's bounding box on the first frame (clipped to it)
-  double scale_ = 1;     // coarse px per image px
+  int factor_ = 1;       // image px per coarse px (a whole number)
   cv::Mat template_, mask_;  // coarse, CV_32F
   // The best places within `region` of the frame (image px).
   std::vector<Place> searchIn(const cv::Mat& frame, const cv::Rect& region) const;
