@@ -9,6 +9,12 @@
 // the model learned once (the run with the lowest median is reported, the
 // least disturbed by other load), plus the mean corner error against the
 // ground truth when the folder has one.
+//
+// Each frame is first copied into one buffer, off the clock: in an
+// application the decoder has just written the frame, so it is in the
+// caches. --cold tracks the frames where they lie, all of them decoded
+// beforehand and evicted from the caches by the others: the cost of
+// fetching the template's neighbourhood from memory comes on top.
 #include <CLI/CLI.hpp>
 #include "cli_checks.hpp"
 
@@ -69,21 +75,25 @@ struct Run {
   int lost = 0, silent = 0;
 };
 
-Run trackOnce(const TrackerModel& model, const TrackOptions& options, const Inputs& in) {
+Run trackOnce(const TrackerModel& model, const TrackOptions& options, const Inputs& in, bool cold) {
   HyperplaneTracker t(model, options);
   Run run;
   const Stopwatch wi;
   t.initialize(in.frames[0], in.first);
   run.init_ms = wi.ms();
   std::vector<double> ms;
-  const double c0 = cpuMs();
+  double cpu = 0;
   double err = 0;
   int n_err = 0;
   long iterations = 0;
+  cv::Mat fresh;
   for (std::size_t i = 1; i < in.frames.size(); ++i) {
+    if (!cold) in.frames[i].copyTo(fresh);
+    const double c0 = cpuMs();
     const Stopwatch w;
-    const TrackStep s = t.track(in.frames[i]);
+    const TrackStep s = t.track(cold ? in.frames[i] : fresh);
     ms.push_back(w.ms());
+    cpu += cpuMs() - c0;
     run.lost += !s.ok();
     iterations += s.iterations;
     if (i < in.truth.size()) {
@@ -95,7 +105,7 @@ Run trackOnce(const TrackerModel& model, const TrackOptions& options, const Inpu
   }
   const auto n = static_cast<double>(ms.size());
   run.median_ms = median(ms);
-  run.cpu_ms = (cpuMs() - c0) / n;
+  run.cpu_ms = cpu / n;
   run.iterations = static_cast<double>(iterations) / n;
   run.mean_ms = std::accumulate(ms.begin(), ms.end(), 0.0) / n;
   run.error = n_err ? err / n_err : -1;
@@ -119,6 +129,10 @@ int run(int argc, char** argv) {
   app.add_option("--threads", learn.threads, "learning threads (0: all)")->check(CLI::Range(0, 256));
   app.add_option("--seed", learn.seed, "learning seed");
   app.add_flag("--no-align", no_align, "without the final alignment");
+  bool cold = false;
+  app.add_flag("--cold", cold,
+               "track each frame where it was decoded, out of the caches (default: copied first into one buffer, "
+               "in the caches as a decoder leaves it)");
   TrackOptions options;
   AlignmentOptions& align = options.alignment;
   app.add_option("--align-points", align.points, "final alignment points")->check(CLI::Range(9, 1000000));
@@ -149,13 +163,13 @@ int run(int argc, char** argv) {
   Run best;
   best.median_ms = 1e300;
   for (int r = 0; r < repeat; ++r) {
-    const Run run = trackOnce(model, options, in);
+    const Run run = trackOnce(model, options, in, cold);
     if (run.median_ms < best.median_ms) best = run;
   }
   std::printf("%s: %zu frames; learn %.1f ms wall, %.1f ms CPU (medians of %d); placing the model %.2f ms; track "
-              "%.4f ms/frame median, %.4f mean, %.4f CPU (best of %d runs); %.1f iterations per frame; corner error mean %.4f px; lost %d; silent %d\n",
+              "%.4f ms/frame median, %.4f mean, %.4f CPU (best of %d runs, frames %s); %.1f iterations per frame; corner error mean %.4f px; lost %d; silent %d\n",
               input.c_str(), in.frames.size(), median(learn_ms), median(learn_cpu), learn_repeat, best.init_ms,
-              best.median_ms, best.mean_ms, best.cpu_ms, repeat, best.iterations, best.error, best.lost, best.silent);
+              best.median_ms, best.mean_ms, best.cpu_ms, repeat, cold ? "cold" : "fresh", best.iterations, best.error, best.lost, best.silent);
   return 0;
 }
 

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -101,6 +106,89 @@ float bilinear(const unsigned char* data, std::size_t step, int x0max, int y0max
   return top + ay * (bot - top);
 }
 
+// The bilinear lookup of one point through H, as sampleWarpedT does it:
+// false when the point falls outside [0, W-1] x [0, H-1] (or behind).
+template <typename T>
+bool samplePoint(const unsigned char* data, std::size_t step, const double* h, double xmax, double ymax, int x0max,
+                 int y0max, double px, double py, float& v) {
+  const double w = h[6] * px + h[7] * py + h[8];
+  const double iw = 1.0 / w;
+  const double x = (h[0] * px + h[1] * py + h[2]) * iw;
+  const double y = (h[3] * px + h[4] * py + h[5]) * iw;
+  if (!(w > 0 && x >= 0 && y >= 0 && x <= xmax && y <= ymax)) return false;
+  v = bilinear<T>(data, step, x0max, y0max, x, y);
+  return true;
+}
+
+// Points outside take the mean of those inside (128 when none is), so
+// they add no contrast.
+void fillOutside(Eigen::VectorXf& out, const char* inside_flags, int inside) {
+  const Eigen::Index m = out.size();
+  if (inside >= m) return;
+  double sum = 0;
+  for (Eigen::Index k = 0; k < m; ++k)
+    if (inside_flags[k]) sum += static_cast<double>(out(k));
+  const float fill = inside > 0 ? static_cast<float>(sum / inside) : 128.0f;
+  for (Eigen::Index k = 0; k < m; ++k)
+    if (!inside_flags[k]) out(k) = fill;
+}
+
+// Whether every byte offset into the image fits an int (the four-point
+// paths compute offsets in 32-bit lanes).
+bool fitsInt(const cv::Mat& image) {
+  return static_cast<double>(image.step) * (image.rows + 1) < static_cast<double>(std::numeric_limits<int>::max());
+}
+
+// The points are read as x, y, x, y, ... doubles.
+static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double), "Eigen::Vector2d must be two packed doubles");
+
+#if CV_SIMD128_64F
+// Four points at once for an 8-bit image, with the very operations of
+// samplePoint in the same order (SSE2 and NEON have no fused multiply-add
+// here), so the values are the same to the bit. False, with nothing
+// written, when any of the four falls outside: the caller takes them one
+// by one. The mapping runs two points per register in double; the four
+// pixel pairs are gathered as 16-bit loads and interpolated in float.
+bool sampleFourU8(const unsigned char* data, int step, const double* h, double xmax, double ymax, int x0max,
+                  int y0max, const double* p, float* out) {
+  using namespace cv;
+  v_float64x2 xa, ya, xb, yb;
+  v_load_deinterleave(p, xa, ya);
+  v_load_deinterleave(p + 4, xb, yb);
+  const auto at = [h](int i) { return v_setall_f64(h[i]); };
+  const v_float64x2 wa = at(6) * xa + at(7) * ya + at(8), wb = at(6) * xb + at(7) * yb + at(8);
+  const v_float64x2 one = v_setall_f64(1.0), iwa = one / wa, iwb = one / wb;
+  const v_float64x2 Xa = (at(0) * xa + at(1) * ya + at(2)) * iwa, Xb = (at(0) * xb + at(1) * yb + at(2)) * iwb;
+  const v_float64x2 Ya = (at(3) * xa + at(4) * ya + at(5)) * iwa, Yb = (at(3) * xb + at(4) * yb + at(5)) * iwb;
+  const v_float64x2 zero = v_setzero_f64(), vxmax = v_setall_f64(xmax), vymax = v_setall_f64(ymax);
+  const auto ok = [&](const v_float64x2& w, const v_float64x2& x, const v_float64x2& y) {
+    return v_check_all((w > zero) & (x >= zero) & (y >= zero) & (x <= vxmax) & (y <= vymax));
+  };
+  if (!ok(wa, Xa, Ya) || !ok(wb, Xb, Yb)) return false;
+  const v_int32x4 xi = v_min(v_combine_low(v_trunc(Xa), v_trunc(Xb)), v_setall_s32(x0max));
+  const v_int32x4 yi = v_min(v_combine_low(v_trunc(Ya), v_trunc(Yb)), v_setall_s32(y0max));
+  const v_float32x4 ax = v_cvt_f32(Xa - v_cvt_f64(xi), Xb - v_cvt_f64_high(xi));
+  const v_float32x4 ay = v_cvt_f32(Ya - v_cvt_f64(yi), Yb - v_cvt_f64_high(yi));
+  alignas(16) int offset[4];
+  v_store_aligned(offset, yi * v_setall_s32(step) + xi);
+  alignas(16) unsigned top_pair[4], bottom_pair[4];
+  for (int j = 0; j < 4; ++j) {
+    std::uint16_t a, b;
+    std::memcpy(&a, data + offset[j], 2);
+    std::memcpy(&b, data + offset[j] + step, 2);
+    top_pair[j] = a;
+    bottom_pair[j] = b;
+  }
+  // Little-endian pairs: the left pixel in the low byte.
+  const v_uint32x4 t = v_load_aligned(top_pair), b = v_load_aligned(bottom_pair), low = v_setall_u32(255);
+  const auto gray = [](const v_uint32x4& u) { return v_cvt_f32(v_reinterpret_as_s32(u)); };
+  const v_float32x4 t0 = gray(t & low), t1 = gray(t >> 8), b0 = gray(b & low), b1 = gray(b >> 8);
+  const v_float32x4 top = t0 + ax * (t1 - t0), bottom = b0 + ax * (b1 - b0);
+  v_store(out, top + ay * (bottom - top));
+  return true;
+}
+#endif
+
 template <typename T>
 double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
                      Eigen::VectorXf& out, std::vector<char>& in) {
@@ -108,40 +196,132 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
   out.resize(m);
   in.resize(static_cast<std::size_t>(m));
   // Bilinear lookup with pixel centres at integers; inside means
-  // [0, W-1] x [0, H-1]. The tracker's inner loop: H's entries in locals,
+  // [0, W-1] x [0, H-1]. The tracker's inner loop: H's entries row by row,
   // one reciprocal per point, row pointers from the step.
-  const double h00 = H(0, 0), h01 = H(0, 1), h02 = H(0, 2), h10 = H(1, 0), h11 = H(1, 1), h12 = H(1, 2),
-               h20 = H(2, 0), h21 = H(2, 1), h22 = H(2, 2);
+  const double h[9] = {H(0, 0), H(0, 1), H(0, 2), H(1, 0), H(1, 1), H(1, 2), H(2, 0), H(2, 1), H(2, 2)};
   const double xmax = image.cols - 1, ymax = image.rows - 1;
   const int x0max = image.cols - 2, y0max = image.rows - 2;
   const unsigned char* data = image.data;
   const std::size_t step = image.step;
+  const double* p = m > 0 ? points.front().data() : nullptr;  // x, y, x, y, ...
   float* o = out.data();
   char* f = in.data();
   int inside = 0;
-  double sum = 0;
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const double px = points[static_cast<std::size_t>(k)].x(), py = points[static_cast<std::size_t>(k)].y();
-    const double w = h20 * px + h21 * py + h22;
-    const double iw = 1.0 / w;
-    const double x = (h00 * px + h01 * py + h02) * iw;
-    const double y = (h10 * px + h11 * py + h12) * iw;
-    const bool ok = w > 0 && x >= 0 && y >= 0 && x <= xmax && y <= ymax;
-    f[k] = ok;
-    if (!ok) continue;
-    const float v = bilinear<T>(data, step, x0max, y0max, x, y);
-    o[k] = v;
-    sum += static_cast<double>(v);
-    ++inside;
+  Eigen::Index k = 0;
+#if CV_SIMD128_64F
+  if constexpr (std::is_same_v<T, unsigned char>) {
+    if (fitsInt(image))
+      for (; k + 4 <= m; k += 4) {
+        if (sampleFourU8(data, static_cast<int>(step), h, xmax, ymax, x0max, y0max, p + 2 * k, o + k)) {
+          std::memset(f + k, 1, 4);
+          inside += 4;
+          continue;
+        }
+        for (Eigen::Index j = k; j < k + 4; ++j) {
+          f[j] = samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * j], p[2 * j + 1], o[j]);
+          inside += f[j];
+        }
+      }
   }
-  if (inside < m) {
-    const float fill = inside > 0 ? static_cast<float>(sum / inside) : 128.0f;
-    for (Eigen::Index k = 0; k < m; ++k)
-      if (!f[k]) o[k] = fill;
+#endif
+  for (; k < m; ++k) {
+    f[k] = samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * k], p[2 * k + 1], o[k]);
+    inside += f[k];
   }
+  fillOutside(out, f, inside);
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
 
+
+// The value and the gradient of one point, as sampleWarpedGradientT does
+// it: false when the point falls within a pixel of the border (or behind).
+template <typename T>
+bool gradientPoint(const cv::Mat& image, const double* h, double xmax, double ymax, int x0max, int y0max, double px,
+                   double py, float& value, float& dx, float& dy) {
+  const double w = h[6] * px + h[7] * py + h[8];
+  const double iw = 1.0 / w;
+  const double x = (h[0] * px + h[1] * py + h[2]) * iw;
+  const double y = (h[3] * px + h[4] * py + h[5]) * iw;
+  if (!(w > 0 && x >= 1 && y >= 1 && x <= xmax && y <= ymax)) return false;
+  // The value and its four neighbours one pixel away (the central
+  // differences) share one 4 x 4 neighbourhood: rows y0 - 1 .. y0 + 2,
+  // columns x0 - 1 .. x0 + 2.
+  const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const T* rows[4];
+  for (int r = 0; r < 4; ++r) rows[r] = image.ptr<T>(y0 - 1 + r) + x0;
+  auto lookup = [&](int r, int c) {  // bilinear with its top-left pixel at (y0 - 1 + r, x0 + c)
+    const float a = static_cast<float>(rows[r][c]), b = static_cast<float>(rows[r][c + 1]);
+    const float e = static_cast<float>(rows[r + 1][c]), f = static_cast<float>(rows[r + 1][c + 1]);
+    const float top = a + ax * (b - a), bottom = e + ax * (f - e);
+    return top + ay * (bottom - top);
+  };
+  value = lookup(1, 0);
+  // Central differences one pixel apart, then the chain rule through H.
+  const double gx = 0.5 * static_cast<double>(lookup(1, 1) - lookup(1, -1));
+  const double gy = 0.5 * static_cast<double>(lookup(2, 0) - lookup(0, 0));
+  dx = static_cast<float>((gx * (h[0] - x * h[6]) + gy * (h[3] - y * h[6])) * iw);
+  dy = static_cast<float>((gx * (h[1] - x * h[7]) + gy * (h[4] - y * h[7])) * iw);
+  return true;
+}
+
+#if CV_SIMD128_64F
+// gradientPoint for four points of an 8-bit image at once, to the bit (as
+// sampleFourU8 does for the value alone); false, with nothing written,
+// when any of the four falls near the border.
+bool gradientFourU8(const unsigned char* data, int step, const double* h, double xmax, double ymax, int x0max,
+                    int y0max, const double* p, float* value, float* dx, float* dy) {
+  using namespace cv;
+  v_float64x2 px[2], py[2];
+  v_load_deinterleave(p, px[0], py[0]);
+  v_load_deinterleave(p + 4, px[1], py[1]);
+  const auto at = [h](int i) { return v_setall_f64(h[i]); };
+  const v_float64x2 one = v_setall_f64(1.0), zero = v_setzero_f64(), vxmax = v_setall_f64(xmax),
+                    vymax = v_setall_f64(ymax);
+  v_float64x2 iw[2], x[2], y[2];
+  for (int i = 0; i < 2; ++i) {
+    const v_float64x2 w = at(6) * px[i] + at(7) * py[i] + at(8);
+    iw[i] = one / w;
+    x[i] = (at(0) * px[i] + at(1) * py[i] + at(2)) * iw[i];
+    y[i] = (at(3) * px[i] + at(4) * py[i] + at(5)) * iw[i];
+    if (!v_check_all((w > zero) & (x[i] >= one) & (y[i] >= one) & (x[i] <= vxmax) & (y[i] <= vymax))) return false;
+  }
+  const v_int32x4 xi = v_min(v_combine_low(v_trunc(x[0]), v_trunc(x[1])), v_setall_s32(x0max));
+  const v_int32x4 yi = v_min(v_combine_low(v_trunc(y[0]), v_trunc(y[1])), v_setall_s32(y0max));
+  const v_float32x4 ax = v_cvt_f32(x[0] - v_cvt_f64(xi), x[1] - v_cvt_f64_high(xi));
+  const v_float32x4 ay = v_cvt_f32(y[0] - v_cvt_f64(yi), y[1] - v_cvt_f64_high(yi));
+  alignas(16) int offset[4];
+  v_store_aligned(offset, yi * v_setall_s32(step) + xi);
+  // Row r of the 4 x 4 neighbourhood, columns x0 - 1 .. x0 + 2, one 32-bit
+  // word per point (little-endian: the leftmost pixel in the low byte).
+  v_float32x4 g[4][4];
+  for (int r = 0; r < 4; ++r) {
+    alignas(16) std::uint32_t word[4];
+    for (int j = 0; j < 4; ++j) std::memcpy(&word[j], data + offset[j] + (r - 1) * step - 1, 4);
+    const v_uint32x4 u = v_load_aligned(word), low = v_setall_u32(255);
+    for (int c = 0; c < 4; ++c) g[r][c] = v_cvt_f32(v_reinterpret_as_s32((u >> (8 * c)) & low));
+  }
+  // As gradientPoint's lookup(r, c), with column c + 1 of g for its c.
+  const auto lookup = [&](int r, int c) {
+    const v_float32x4 &a = g[r][c + 1], &b = g[r][c + 2], &e = g[r + 1][c + 1], &f = g[r + 1][c + 2];
+    const v_float32x4 top = a + ax * (b - a), bottom = e + ax * (f - e);
+    return top + ay * (bottom - top);
+  };
+  v_store(value, lookup(1, 0));
+  const v_float32x4 across = lookup(1, 1) - lookup(1, -1), down = lookup(2, 0) - lookup(0, 0);
+  const v_float64x2 half = v_setall_f64(0.5);
+  const v_float64x2 gx[2] = {half * v_cvt_f64(across), half * v_cvt_f64_high(across)};
+  const v_float64x2 gy[2] = {half * v_cvt_f64(down), half * v_cvt_f64_high(down)};
+  v_float64x2 ddx[2], ddy[2];
+  for (int i = 0; i < 2; ++i) {
+    ddx[i] = (gx[i] * (at(0) - x[i] * at(6)) + gy[i] * (at(3) - y[i] * at(6))) * iw[i];
+    ddy[i] = (gx[i] * (at(1) - x[i] * at(7)) + gy[i] * (at(4) - y[i] * at(7))) * iw[i];
+  }
+  v_store(dx, v_cvt_f32(ddx[0], ddx[1]));
+  v_store(dy, v_cvt_f32(ddy[0], ddy[1]));
+  return true;
+}
+#endif
 
 template <typename T>
 double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
@@ -153,52 +333,34 @@ double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
   dy.resize(m);
   in.resize(static_cast<std::size_t>(m));
   // Inside means a pixel of margin for the differences.
-  const double h00 = H(0, 0), h01 = H(0, 1), h02 = H(0, 2), h10 = H(1, 0), h11 = H(1, 1), h12 = H(1, 2),
-               h20 = H(2, 0), h21 = H(2, 1), h22 = H(2, 2);
+  const double h[9] = {H(0, 0), H(0, 1), H(0, 2), H(1, 0), H(1, 1), H(1, 2), H(2, 0), H(2, 1), H(2, 2)};
   const double xmax = image.cols - 2, ymax = image.rows - 2;
   const int x0max = image.cols - 3, y0max = image.rows - 3;
+  const double* p = m > 0 ? points.front().data() : nullptr;  // x, y, x, y, ...
+  char* f = in.data();
   int inside = 0;
-  double sum = 0;
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const double px = points[static_cast<std::size_t>(k)].x(), py = points[static_cast<std::size_t>(k)].y();
-    const double w = h20 * px + h21 * py + h22;
-    const double iw = 1.0 / w;
-    const double x = (h00 * px + h01 * py + h02) * iw;
-    const double y = (h10 * px + h11 * py + h12) * iw;
-    const bool ok = w > 0 && x >= 1 && y >= 1 && x <= xmax && y <= ymax;
-    in[static_cast<std::size_t>(k)] = ok;
-    if (!ok) {
-      dx(k) = dy(k) = 0;
-      continue;
-    }
-    // The value and its four neighbours one pixel away (the central
-    // differences) share one 4 x 4 neighbourhood: rows y0 - 1 .. y0 + 2,
-    // columns x0 - 1 .. x0 + 2.
-    const int x0 = std::min(static_cast<int>(x), x0max), y0 = std::min(static_cast<int>(y), y0max);
-    const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-    const T* rows[4];
-    for (int r = 0; r < 4; ++r) rows[r] = image.ptr<T>(y0 - 1 + r) + x0;
-    auto lookup = [&](int r, int c) {  // bilinear with its top-left pixel at (y0 - 1 + r, x0 + c)
-      const float a = static_cast<float>(rows[r][c]), b = static_cast<float>(rows[r][c + 1]);
-      const float e = static_cast<float>(rows[r + 1][c]), f = static_cast<float>(rows[r + 1][c + 1]);
-      const float top = a + ax * (b - a), bottom = e + ax * (f - e);
-      return top + ay * (bottom - top);
-    };
-    const float v = lookup(1, 0);
-    out(k) = v;
-    // Central differences one pixel apart, then the chain rule through H.
-    const double gx = 0.5 * static_cast<double>(lookup(1, 1) - lookup(1, -1));
-    const double gy = 0.5 * static_cast<double>(lookup(2, 0) - lookup(0, 0));
-    dx(k) = static_cast<float>((gx * (h00 - x * h20) + gy * (h10 - y * h20)) * iw);
-    dy(k) = static_cast<float>((gx * (h01 - x * h21) + gy * (h11 - y * h21)) * iw);
-    sum += static_cast<double>(v);
-    ++inside;
+  auto one = [&](Eigen::Index k) {
+    f[k] = gradientPoint<T>(image, h, xmax, ymax, x0max, y0max, p[2 * k], p[2 * k + 1], out(k), dx(k), dy(k));
+    if (!f[k]) dx(k) = dy(k) = 0;
+    inside += f[k];
+  };
+  Eigen::Index k = 0;
+#if CV_SIMD128_64F
+  if constexpr (std::is_same_v<T, unsigned char>) {
+    if (fitsInt(image))
+      for (; k + 4 <= m; k += 4) {
+        if (gradientFourU8(image.data, static_cast<int>(image.step), h, xmax, ymax, x0max, y0max, p + 2 * k,
+                           out.data() + k, dx.data() + k, dy.data() + k)) {
+          std::memset(f + k, 1, 4);
+          inside += 4;
+          continue;
+        }
+        for (Eigen::Index j = k; j < k + 4; ++j) one(j);
+      }
   }
-  if (inside < m) {
-    const float fill = inside > 0 ? static_cast<float>(sum / inside) : 128.0f;
-    for (Eigen::Index k = 0; k < m; ++k)
-      if (!in[static_cast<std::size_t>(k)]) out(k) = fill;
-  }
+#endif
+  for (; k < m; ++k) one(k);
+  fillOutside(out, f, inside);
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
 

@@ -20,11 +20,13 @@ LONG_CALLS = {
         with open(path, "w") as f:
             json.dump({"learning": {"intensity": {"stages": stages}}}, f)
         invjac.run_servo(invjac.load_scenario(path), "jplus-intensity", cache=None)"""),
-    # 6 levels of 400 points x 30000 samples (100 MB): many seconds of learning.
+    # 16 levels of 400 points x 30000 samples on one thread: about 7 s of learning (4 default levels
+    # took under the 1.5 s below once the sampler got faster).
     "tracker": textwrap.dedent(f"""
         frames = invjac.FrameSource("{DATASETS / 'slow'}")
         gt = invjac.read_track("{DATASETS / 'slow' / 'groundtruth.csv'}")[1]
-        invjac.Tracker(next(frames), gt[0], points=400, samples=30000)"""),
+        invjac.Tracker(next(frames), gt[0], points=400, samples=30000, threads=1,
+                       ranges=[0.25 - 0.012 * k for k in range(16)])"""),
 }
 
 

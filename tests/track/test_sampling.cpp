@@ -3,7 +3,10 @@
 // differences are exact, they must equal the ramp and its derivative.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <opencv2/core.hpp>
+#include <random>
 
 #include "track/sampling.hpp"
 
@@ -63,6 +66,54 @@ TEST(SampleWarpedGradient, PointsOnTheMarginAreOutside) {
   EXPECT_DOUBLE_EQ(share, 0.5);
   EXPECT_FLOAT_EQ(value(0), 50.0f);
   EXPECT_FLOAT_EQ(dx(0), 0.0f);
+}
+
+// 8-bit images are sampled four points at a time; that path must give the
+// one-point path's values to the bit, on a region of a larger image (a row
+// step longer than the row), with points on, near and past the border.
+TEST(SampleWarped, FourAtATimeEqualsOneByOne) {
+  cv::Mat big(70, 90, CV_8U);
+  cv::randu(big, 0, 256);
+  const cv::Mat image = big(cv::Rect(7, 5, 61, 47));
+  Eigen::Matrix3d H;
+  H << 0.8, 0.15, 3.25, -0.1, 0.9, 2.5, 2e-3, -1e-3, 1;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-6, 72);
+  std::vector<Eigen::Vector2d> points;
+  for (int k = 0; k < 203; ++k) points.emplace_back(u(rng), u(rng));
+  // Just inside the last pixel centre, one pixel in from it, and just
+  // inside the first.
+  const Eigen::Matrix3d H_inv = H.inverse();
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(59.999, 45.999), Eigen::Vector2d(58.999, 44.999), Eigen::Vector2d(1e-3, 1e-3)}) {
+    const Eigen::Vector3d r = H_inv * Eigen::Vector3d(q.x(), q.y(), 1);
+    points.emplace_back(r.head<2>() / r.z());
+  }
+  Eigen::VectorXf all, one, value, dx, dy, one_value, one_dx, one_dy;
+  std::vector<char> in_all, in_one, in_grad, in_grad_one;
+  sampleWarped(image, H, points, all, &in_all);
+  sampleWarpedGradient(image, H, points, value, dx, dy, in_grad);
+  int inside = 0, inside_grad = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    sampleWarped(image, H, {points[k]}, one, &in_one);
+    ASSERT_EQ(in_all[k], in_one[0]) << "point " << k;
+    if (in_one[0]) EXPECT_EQ(all(i), one(0)) << "point " << k;
+    inside += in_one[0];
+    sampleWarpedGradient(image, H, {points[k]}, one_value, one_dx, one_dy, in_grad_one);
+    ASSERT_EQ(in_grad[k], in_grad_one[0]) << "point " << k;
+    if (!in_grad_one[0]) continue;
+    ++inside_grad;
+    EXPECT_EQ(value(i), one_value(0)) << "point " << k;
+    EXPECT_EQ(dx(i), one_dx(0)) << "point " << k;
+    EXPECT_EQ(dy(i), one_dy(0)) << "point " << k;
+  }
+  // Most groups of four are whole inside, and some are not.
+  EXPECT_GT(inside, 100);
+  EXPECT_LT(inside, static_cast<int>(points.size()) - 10);
+  EXPECT_GT(inside_grad, 90);
+  const std::size_t n = points.size();
+  EXPECT_TRUE(in_all[n - 3] && in_all[n - 2] && in_all[n - 1]);
+  EXPECT_TRUE(!in_grad[n - 3] && in_grad[n - 2] && !in_grad[n - 1]);
 }
 
 }  // namespace
