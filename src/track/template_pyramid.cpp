@@ -18,25 +18,24 @@ namespace {
 
 // One row of the 2 x 2 box average of 8-bit rows a and b into o (n
 // outputs), rounded to nearest: 16 outputs at a time with OpenCV's
-// universal intrinsics (SSE2 / NEON), the rest one by one. Halving the
+// universal intrinsics (SSE2 / NEON, little-endian), the rest one by one. Halving the
 // template's neighbourhood is redone on every aligned frame (about 0.3
 // megapixel at 720p), too much for a scalar loop.
 void halveRow(const uchar* a, const uchar* b, uchar* o, int n) {
   int x = 0;
 #if CV_SIMD128
-  const cv::v_uint16x8 two = cv::v_setall_u16(2);
+  // Eight pixel pairs per 16-bit lane view of 16 bytes: the left pixel is
+  // the lane's low byte, the right one its high byte (little-endian), so a
+  // mask and a shift split them without shuffles.
+  const cv::v_uint16x8 low = cv::v_setall_u16(0xFF), two = cv::v_setall_u16(2);
+  const auto pairSums = [&](const uchar* row) {
+    const cv::v_uint16x8 u = cv::v_reinterpret_as_u16(cv::v_load(row));
+    return (u & low) + (u >> 8);
+  };
   for (; x + 16 <= n; x += 16) {
-    cv::v_uint8x16 a_even, a_odd, b_even, b_odd;
-    cv::v_load_deinterleave(a + 2 * x, a_even, a_odd);
-    cv::v_load_deinterleave(b + 2 * x, b_even, b_odd);
-    cv::v_uint16x8 ae[2], ao[2], be[2], bo[2];
-    cv::v_expand(a_even, ae[0], ae[1]);
-    cv::v_expand(a_odd, ao[0], ao[1]);
-    cv::v_expand(b_even, be[0], be[1]);
-    cv::v_expand(b_odd, bo[0], bo[1]);
-    const cv::v_uint16x8 lo = (ae[0] + ao[0] + be[0] + bo[0] + two) >> 2;
-    const cv::v_uint16x8 hi = (ae[1] + ao[1] + be[1] + bo[1] + two) >> 2;
-    cv::v_store(o + x, cv::v_pack(lo, hi));
+    const cv::v_uint16x8 left = (pairSums(a + 2 * x) + pairSums(b + 2 * x) + two) >> 2;
+    const cv::v_uint16x8 right = (pairSums(a + 2 * x + 16) + pairSums(b + 2 * x + 16) + two) >> 2;
+    cv::v_store(o + x, cv::v_pack(left, right));
   }
 #endif
   for (; x < n; ++x) o[x] = static_cast<uchar>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) >> 2);
