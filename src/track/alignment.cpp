@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -249,8 +250,7 @@ struct SampleMoments {
 
 SampleMoments sampleMoments(const Eigen::VectorXf& I, const Eigen::VectorXf& T, const std::vector<char>& inside) {
   double si = 0, st = 0, sii = 0, stt = 0, sit = 0, n = 0;
-  for (Eigen::Index k = 0; k < I.size(); ++k) {
-    if (!inside[static_cast<std::size_t>(k)]) continue;
+  const auto add = [&](Eigen::Index k) {
     const double a = static_cast<double>(I(k)), b = static_cast<double>(T(k));
     si += a;
     st += b;
@@ -258,7 +258,13 @@ SampleMoments sampleMoments(const Eigen::VectorXf& I, const Eigen::VectorXf& T, 
     stt += b * b;
     sit += a * b;
     n += 1;
-  }
+  };
+  // All inside, as on most frames: no test per point (the same sums).
+  if (std::memchr(inside.data(), 0, inside.size()) == nullptr)
+    for (Eigen::Index k = 0; k < I.size(); ++k) add(k);
+  else
+    for (Eigen::Index k = 0; k < I.size(); ++k)
+      if (inside[static_cast<std::size_t>(k)]) add(k);
   SampleMoments m;
   if (n < 1) return m;
   m.n = n;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "sampling.hpp"
@@ -14,25 +15,54 @@ namespace invjac {
 
 namespace {
 
+// In index order: what presentResidual sums over the present samples when
+// all are.
+ReferenceSums referenceSums(const Eigen::VectorXf& reference) {
+  ReferenceSums r;
+  for (Eigen::Index k = 0; k < reference.size(); ++k) {
+    const double f = static_cast<double>(reference(k));
+    r.sum += f;
+    r.squares += f * f;
+  }
+  return r;
+}
+
 // dx over the present samples (raw gray levels in r.raw); missing ones get 0.
-void presentResidual(const TrackerModel& m, SampleResidual& r) {
+void presentResidual(const TrackerModel& m, const ReferenceSums& all, SampleResidual& r) {
   const Eigen::Index n = r.raw.size();
+  // Every sample present, as on most frames: the loops without a test per
+  // sample, and the reference's sums known (the same sums, in the same order).
+  const bool whole = std::memchr(r.present.data(), 0, r.present.size()) == nullptr;
   if (!m.config.normalize) {
-    for (Eigen::Index k = 0; k < n; ++k) r.dx(k) = r.present[static_cast<std::size_t>(k)] ? r.raw(k) - m.reference(k) : 0.0f;
+    if (whole)
+      r.dx = r.raw - m.reference;
+    else
+      for (Eigen::Index k = 0; k < n; ++k) r.dx(k) = r.present[static_cast<std::size_t>(k)] ? r.raw(k) - m.reference(k) : 0.0f;
     return;
   }
   // Map the present samples to the mean and spread the reference has on
   // them: with every sample present this is plain normalisation.
   double sc = 0, scc = 0, sr = 0, srr = 0;
   int count = 0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    if (!r.present[static_cast<std::size_t>(k)]) continue;
-    const double c = static_cast<double>(r.raw(k)), f = static_cast<double>(m.reference(k));
-    sc += c;
-    scc += c * c;
-    sr += f;
-    srr += f * f;
-    ++count;
+  if (whole) {
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double c = static_cast<double>(r.raw(k));
+      sc += c;
+      scc += c * c;
+    }
+    sr = all.sum;
+    srr = all.squares;
+    count = static_cast<int>(n);
+  } else {
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (!r.present[static_cast<std::size_t>(k)]) continue;
+      const double c = static_cast<double>(r.raw(k)), f = static_cast<double>(m.reference(k));
+      sc += c;
+      scc += c * c;
+      sr += f;
+      srr += f * f;
+      ++count;
+    }
   }
   if (count == 0) {
     r.dx.setZero();
@@ -41,10 +71,14 @@ void presentResidual(const TrackerModel& m, SampleResidual& r) {
   const double mc = sc / count, mr = sr / count;
   const double vc = std::max(0.0, scc / count - mc * mc), vr = std::max(0.0, srr / count - mr * mr);
   const double gain = vc > 1e-8 ? std::sqrt(vr / vc) : 0.0;
-  for (Eigen::Index k = 0; k < n; ++k)
-    r.dx(k) = r.present[static_cast<std::size_t>(k)]
-                  ? static_cast<float>(mr + gain * (static_cast<double>(r.raw(k)) - mc)) - m.reference(k)
-                  : 0.0f;
+  if (whole)
+    for (Eigen::Index k = 0; k < n; ++k)
+      r.dx(k) = static_cast<float>(mr + gain * (static_cast<double>(r.raw(k)) - mc)) - m.reference(k);
+  else
+    for (Eigen::Index k = 0; k < n; ++k)
+      r.dx(k) = r.present[static_cast<std::size_t>(k)]
+                    ? static_cast<float>(mr + gain * (static_cast<double>(r.raw(k)) - mc)) - m.reference(k)
+                    : 0.0f;
 }
 
 void listMissing(SampleResidual& r) {
@@ -61,7 +95,7 @@ void Cascade::residual(const cv::Mat& frame, const WarpState& s, bool robust, Sa
   const std::size_t n = r.inside.size();
   r.present = r.inside;
   r.dx.resize(static_cast<Eigen::Index>(n));
-  presentResidual(m, r);
+  presentResidual(m, reference_sums_, r);
   if (robust) {
     // Occlusions and specularities show up as samples with residuals far
     // above the rest: beyond 3 robust standard deviations (MAD) they are left
@@ -81,7 +115,7 @@ void Cascade::residual(const cv::Mat& frame, const WarpState& s, bool robust, Sa
           changed = true;
         }
       if (!changed) break;
-      presentResidual(m, r);
+      presentResidual(m, reference_sums_, r);
     }
   }
   listMissing(r);
@@ -91,16 +125,28 @@ void Cascade::residual(const cv::Mat& frame, const WarpState& s, bool robust, Sa
   // pass also caps the present ones there.
   const double cap = 2.0;
   double cost = cap * static_cast<double>(r.missing.size());
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!r.present[k]) continue;
-    const double e = static_cast<double>(r.dx(static_cast<Eigen::Index>(k)));
-    cost += robust ? std::min(e * e, cap) : e * e;
+  if (r.missing.empty() && !robust) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = static_cast<double>(r.dx(static_cast<Eigen::Index>(k)));
+      cost += e * e;
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!r.present[k]) continue;
+      const double e = static_cast<double>(r.dx(static_cast<Eigen::Index>(k)));
+      cost += robust ? std::min(e * e, cap) : e * e;
+    }
   }
   r.cost = cost;
 }
 
 Cascade::Cascade(const TrackerModel& model, const WarpModel& warp, const CascadeOptions& options, bool aligned)
-    : model_(model), warp_(warp), options_(options), aligned_(aligned), reference_(model.referenceState()) {}
+    : model_(model),
+      warp_(warp),
+      options_(options),
+      aligned_(aligned),
+      reference_(model.referenceState()),
+      reference_sums_(referenceSums(model.reference)) {}
 
 std::size_t Cascade::firstLevelWithin(double range) const {
   std::size_t l = 0;

@@ -35,6 +35,11 @@ struct SampleResidual {
 TemplateMatch matchSamples(const cv::Mat& frame, const Eigen::Matrix3d& H, const std::vector<Eigen::Vector2d>& points,
                            const Eigen::VectorXf& reference_raw, bool salient = false);
 
+// Sums of the model's reference gray levels and of their squares.
+struct ReferenceSums {
+  double sum = 0, squares = 0;
+};
+
 class Cascade {
  public:
   // Keeps references: model and warp must outlive the cascade. aligned: a
@@ -66,6 +71,7 @@ class Cascade {
   CascadeOptions options_;
   bool aligned_;
   WarpState reference_;
+  ReferenceSums reference_sums_;
 };
 
 }  // namespace invjac
