@@ -185,8 +185,9 @@ void InverseCompositionalAligner::PointSet::robust(const Eigen::VectorXf& I, con
     e(k) = values(k) - static_cast<float>(gain) * I(k) - static_cast<float>(bias);
     if (inside[static_cast<std::size_t>(k)]) scratch.push_back(std::abs(e(k)));
   }
-  const double sigma =
-      std::max(options.min_scale, kMadToSigma<double> * static_cast<double>(upperMedianInPlace(scratch)));
+  std::vector<float> median_scratch;
+  const double sigma = std::max(options.min_scale, kMadToSigma<double> * static_cast<double>(
+                                                       upperMedianOfNonNegative(scratch, median_scratch)));
   const double c = (tukey ? options.tukey_c : options.huber_k) * sigma;
   for (Eigen::Index k = 0; k < m; ++k) {
     const double r = std::abs(static_cast<double>(e(k)));

@@ -107,7 +107,7 @@ void Cascade::residual(const cv::Mat& frame, const WarpState& s, bool robust, Sa
       for (std::size_t k = 0; k < n; ++k)
         if (r.present[k]) r.scratch.push_back(std::abs(r.dx(static_cast<Eigen::Index>(k))));
       if (r.scratch.size() < 16) break;
-      const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianInPlace(r.scratch));
+      const float limit = std::max(0.3f, 3.0f * kMadToSigma<float> * upperMedianOfNonNegative(r.scratch, r.median_scratch));
       bool changed = false;
       for (std::size_t k = 0; k < n; ++k)
         if (r.present[k] && std::abs(r.dx(static_cast<Eigen::Index>(k))) > limit) {

@@ -24,7 +24,7 @@ struct SampleResidual {
   Eigen::VectorXf raw, dx;       // gray levels; dx = x - x_ref, 0 where missing
   std::vector<char> inside, present;
   std::vector<int> missing;      // ascending
-  std::vector<float> scratch;
+  std::vector<float> scratch, median_scratch;
   double cost = 0;               // what a pass minimises over the states it visits
 };
 

@@ -413,37 +413,12 @@ double normalizedCorrelation(const Eigen::VectorXf& a, const Eigen::VectorXf& b)
 
 namespace {
 
-// The upper median of absolute differences (what nth_element gives at
-// n / 2, exactly), through a histogram: one pass bins the values, and
-// nth_element sorts out the median's bin alone. The robust correlation
-// runs on every candidate of every frame; nth_element on all the samples
-// was a tenth of the tracker's time.
+// The upper median of absolute differences: nth_element on all the
+// samples was a tenth of the tracker's time (the robust correlation runs on
+// every candidate of every frame).
 float upperMedianOfAbs(const Eigen::ArrayXf& r) {
-  const Eigen::Index n = r.size();
-  const double mean = static_cast<double>(r.sum()) / static_cast<double>(std::max<Eigen::Index>(1, n));
-  if (n < 64 || !(mean > 0) || !std::isfinite(mean)) {
-    std::vector<float> all(r.data(), r.data() + n);
-    return upperMedianInPlace(all);
-  }
-  // Bins over [0, 4 mean) (the median of non-negative values is below
-  // twice their mean); larger values share the last bin. Binning is
-  // monotone, so the k-th smallest value lies in the bin where the counts
-  // pass k.
-  constexpr int kBins = 128;
-  const float scale = static_cast<float>(kBins / (4.0 * mean));
-  const auto bin = [scale](float v) { return std::min(kBins - 1, static_cast<int>(v * scale)); };
-  int counts[kBins] = {};
-  for (Eigen::Index k = 0; k < n; ++k) ++counts[bin(r(k))];
-  const int k = static_cast<int>(n / 2);
-  int b = 0, below = 0;
-  while (below + counts[b] <= k) below += counts[b++];
-  std::vector<float> in_bin;
-  in_bin.reserve(static_cast<std::size_t>(counts[b]));
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (bin(r(i)) == b) in_bin.push_back(r(i));
-  const auto nth = in_bin.begin() + (k - below);
-  std::nth_element(in_bin.begin(), nth, in_bin.end());
-  return *nth;
+  std::vector<float> values(r.data(), r.data() + r.size()), scratch;
+  return upperMedianOfNonNegative(values, scratch);
 }
 
 // Residuals up to this agree with the template: 3 robust sigmas (MAD),

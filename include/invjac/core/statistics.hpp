@@ -20,6 +20,13 @@ T upperMedianInPlace(std::vector<T>& values) {
   return *mid;
 }
 
+// upperMedianInPlace for values that are all >= 0 (absolute residuals),
+// the same value found through a histogram: one pass bins them and only
+// the median's bin is ordered, several times faster on hundreds of values
+// (robust scales are taken in the trackers' inner loops). `values` may be
+// reordered, `scratch` is a reused buffer.
+float upperMedianOfNonNegative(std::vector<float>& values, std::vector<float>& scratch);
+
 // The median, the two middle values averaged for an even count (0 when
 // empty); reorders `values`.
 inline double medianInPlace(std::vector<double>& values) {
