@@ -69,6 +69,13 @@ target_link_libraries(invjac
 # OpenCV's imported targets carry no include dirs on some distributions.
 target_include_directories(invjac SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 target_compile_definitions(invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")
+# The samplers' four- and eight-point kernels give the one-point path's
+# values to the bit only if neither side fuses a multiply and an add (as
+# -march=native would allow); the AVX2 kernels keep their helper names to
+# themselves (out of unity batches).
+set_source_files_properties(src/track/features.cpp src/track/sampling_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>"
+  SKIP_UNITY_BUILD_INCLUSION ON)
 
 install(TARGETS invjac EXPORT invjacTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sampling.hpp"
+#include "sampling_avx2.hpp"
 
 #include "invjac/core/statistics.hpp"
 
@@ -207,27 +208,38 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
   float* o = out.data();
   char* f = in.data();
   int inside = 0;
+  auto one = [&](Eigen::Index j) {
+    f[j] = samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * j], p[2 * j + 1], o[j]);
+    inside += f[j];
+  };
   Eigen::Index k = 0;
 #if CV_SIMD128_64F
   if constexpr (std::is_same_v<T, unsigned char>) {
-    if (fitsInt(image))
-      for (; k + 4 <= m; k += 4) {
-        if (sampleFourU8(data, static_cast<int>(step), h, xmax, ymax, x0max, y0max, p + 2 * k, o + k)) {
-          std::memset(f + k, 1, 4);
-          inside += 4;
-          continue;
+    if (fitsInt(image)) {
+      const int istep = static_cast<int>(step);
+      auto four = [&](Eigen::Index j) {
+        if (!sampleFourU8(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * j, o + j)) {
+          for (Eigen::Index i = j; i < j + 4; ++i) one(i);
+          return;
         }
-        for (Eigen::Index j = k; j < k + 4; ++j) {
-          f[j] = samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * j], p[2 * j + 1], o[j]);
-          inside += f[j];
+        std::memset(f + j, 1, 4);
+        inside += 4;
+      };
+      if (haveAvx2())
+        for (; k + 8 <= m; k += 8) {
+          if (sampleEightAvx2(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * k, o + k)) {
+            std::memset(f + k, 1, 8);
+            inside += 8;
+            continue;
+          }
+          four(k);
+          four(k + 4);
         }
-      }
+      for (; k + 4 <= m; k += 4) four(k);
+    }
   }
 #endif
-  for (; k < m; ++k) {
-    f[k] = samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * k], p[2 * k + 1], o[k]);
-    inside += f[k];
-  }
+  for (; k < m; ++k) one(k);
   fillOutside(out, f, inside);
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
@@ -347,16 +359,31 @@ double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
   Eigen::Index k = 0;
 #if CV_SIMD128_64F
   if constexpr (std::is_same_v<T, unsigned char>) {
-    if (fitsInt(image))
-      for (; k + 4 <= m; k += 4) {
-        if (gradientFourU8(image.data, static_cast<int>(image.step), h, xmax, ymax, x0max, y0max, p + 2 * k,
-                           out.data() + k, dx.data() + k, dy.data() + k)) {
-          std::memset(f + k, 1, 4);
-          inside += 4;
-          continue;
+    if (fitsInt(image)) {
+      const unsigned char* data = image.data;
+      const int step = static_cast<int>(image.step);
+      auto four = [&](Eigen::Index j) {
+        if (!gradientFourU8(data, step, h, xmax, ymax, x0max, y0max, p + 2 * j, out.data() + j, dx.data() + j,
+                            dy.data() + j)) {
+          for (Eigen::Index i = j; i < j + 4; ++i) one(i);
+          return;
         }
-        for (Eigen::Index j = k; j < k + 4; ++j) one(j);
-      }
+        std::memset(f + j, 1, 4);
+        inside += 4;
+      };
+      if (haveAvx2())
+        for (; k + 8 <= m; k += 8) {
+          if (gradientEightAvx2(data, step, h, xmax, ymax, x0max, y0max, p + 2 * k, out.data() + k, dx.data() + k,
+                                dy.data() + k)) {
+            std::memset(f + k, 1, 8);
+            inside += 8;
+            continue;
+          }
+          four(k);
+          four(k + 4);
+        }
+      for (; k + 4 <= m; k += 4) four(k);
+    }
   }
 #endif
   for (; k < m; ++k) one(k);

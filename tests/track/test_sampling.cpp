@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 
 #include <opencv2/core.hpp>
+#include <algorithm>
 #include <random>
 
 #include "track/sampling.hpp"
@@ -71,7 +72,7 @@ TEST(SampleWarpedGradient, PointsOnTheMarginAreOutside) {
 // 8-bit images are sampled four points at a time; that path must give the
 // one-point path's values to the bit, on a region of a larger image (a row
 // step longer than the row), with points on, near and past the border.
-TEST(SampleWarped, FourAtATimeEqualsOneByOne) {
+TEST(SampleWarped, ManyAtATimeEqualsOneByOne) {
   cv::Mat big(70, 90, CV_8U);
   cv::randu(big, 0, 256);
   const cv::Mat image = big(cv::Rect(7, 5, 61, 47));
@@ -88,6 +89,15 @@ TEST(SampleWarped, FourAtATimeEqualsOneByOne) {
     const Eigen::Vector3d r = H_inv * Eigen::Vector3d(q.x(), q.y(), 1);
     points.emplace_back(r.head<2>() / r.z());
   }
+  // Whole groups of eight inside the image: beside its left column, in the
+  // middle (where the eight-point kernel gathers pixels as 32-bit words)
+  // and beside its right column (where it loads pixel pairs one by one).
+  while (points.size() % 8) points.emplace_back(u(rng), u(rng));
+  for (const double x : {0.25, 30.5, 59.75})
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d r = H_inv * Eigen::Vector3d(x + 0.02 * k, 10 + 3.5 * k, 1);
+      points.emplace_back(r.head<2>() / r.z());
+    }
   Eigen::VectorXf all, one, value, dx, dy, one_value, one_dx, one_dy;
   std::vector<char> in_all, in_one, in_grad, in_grad_one;
   sampleWarped(image, H, points, all, &in_all);
@@ -97,7 +107,9 @@ TEST(SampleWarped, FourAtATimeEqualsOneByOne) {
     const Eigen::Index i = static_cast<Eigen::Index>(k);
     sampleWarped(image, H, {points[k]}, one, &in_one);
     ASSERT_EQ(in_all[k], in_one[0]) << "point " << k;
-    if (in_one[0]) EXPECT_EQ(all(i), one(0)) << "point " << k;
+    if (in_one[0]) {
+      EXPECT_EQ(all(i), one(0)) << "point " << k;
+    }
     inside += in_one[0];
     sampleWarpedGradient(image, H, {points[k]}, one_value, one_dx, one_dy, in_grad_one);
     ASSERT_EQ(in_grad[k], in_grad_one[0]) << "point " << k;
@@ -111,9 +123,10 @@ TEST(SampleWarped, FourAtATimeEqualsOneByOne) {
   EXPECT_GT(inside, 100);
   EXPECT_LT(inside, static_cast<int>(points.size()) - 10);
   EXPECT_GT(inside_grad, 90);
-  const std::size_t n = points.size();
+  const std::size_t n = 206;  // the three points by the corners
   EXPECT_TRUE(in_all[n - 3] && in_all[n - 2] && in_all[n - 1]);
   EXPECT_TRUE(!in_grad[n - 3] && in_grad[n - 2] && !in_grad[n - 1]);
+  EXPECT_TRUE(std::all_of(in_all.end() - 24, in_all.end(), [](char c) { return c; }));
 }
 
 }  // namespace
