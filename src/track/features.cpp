@@ -225,7 +225,7 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
         std::memset(f + j, 1, 4);
         inside += 4;
       };
-      if (haveAvx2())
+      if (useAvx2())
         for (; k + 8 <= m; k += 8) {
           if (sampleEightAvx2(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * k, o + k)) {
             std::memset(f + k, 1, 8);
@@ -371,7 +371,7 @@ double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
         std::memset(f + j, 1, 4);
         inside += 4;
       };
-      if (haveAvx2())
+      if (useAvx2())
         for (; k + 8 <= m; k += 8) {
           if (gradientEightAvx2(data, step, h, xmax, ymax, x0max, y0max, p + 2 * k, out.data() + k, dx.data() + k,
                                 dy.data() + k)) {

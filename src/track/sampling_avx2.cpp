@@ -1,5 +1,6 @@
 #include "sampling_avx2.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 
@@ -12,10 +13,17 @@ namespace invjac {
 
 #ifdef INVJAC_AVX2
 
-bool haveAvx2() {
-  static const bool have = __builtin_cpu_supports("avx2");
-  return have;
-}
+namespace {
+// (libgcc's test also asks the system whether it saves the AVX registers.)
+const bool kHaveAvx2 = [] {
+  __builtin_cpu_init();  // this may run before libgcc's own constructor
+  return __builtin_cpu_supports("avx2") != 0;
+}();
+std::atomic<bool> use_avx2{kHaveAvx2};
+}  // namespace
+
+bool useAvx2() { return use_avx2.load(std::memory_order_relaxed); }
+void setUseAvx2(bool on) { use_avx2.store(on && kHaveAvx2, std::memory_order_relaxed); }
 
 namespace {
 
@@ -173,7 +181,8 @@ INVJAC_AVX2 bool gradientEightAvx2(const unsigned char* data, int step, const do
 
 #else
 
-bool haveAvx2() { return false; }
+bool useAvx2() { return false; }
+void setUseAvx2(bool) {}
 bool sampleEightAvx2(const unsigned char*, int, const double*, double, double, int, int, const double*, float*) {
   return false;
 }

@@ -14,8 +14,12 @@
 
 namespace invjac {
 
-// Whether this processor runs the kernels below.
-bool haveAvx2();
+// Whether the samplers use the kernels below: by default where the
+// processor runs them. setUseAvx2(false) makes them take four points at a
+// time (SSE2 / NEON) as on other processors, for tests; true is ignored
+// where the processor lacks AVX2.
+bool useAvx2();
+void setUseAvx2(bool on);
 
 bool sampleEightAvx2(const unsigned char* data, int step, const double* h, double xmax, double ymax, int x0max,
                      int y0max, const double* p, float* out);

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "track/sampling.hpp"
+#include "track/sampling_avx2.hpp"
 
 namespace invjac {
 namespace {
@@ -72,7 +73,7 @@ TEST(SampleWarpedGradient, PointsOnTheMarginAreOutside) {
 // 8-bit images are sampled four points at a time; that path must give the
 // one-point path's values to the bit, on a region of a larger image (a row
 // step longer than the row), with points on, near and past the border.
-TEST(SampleWarped, ManyAtATimeEqualsOneByOne) {
+void expectManyAtATimeEqualsOneByOne() {
   cv::Mat big(70, 90, CV_8U);
   cv::randu(big, 0, 256);
   const cv::Mat image = big(cv::Rect(7, 5, 61, 47));
@@ -127,6 +128,16 @@ TEST(SampleWarped, ManyAtATimeEqualsOneByOne) {
   EXPECT_TRUE(in_all[n - 3] && in_all[n - 2] && in_all[n - 1]);
   EXPECT_TRUE(!in_grad[n - 3] && in_grad[n - 2] && !in_grad[n - 1]);
   EXPECT_TRUE(std::all_of(in_all.end() - 24, in_all.end(), [](char c) { return c; }));
+}
+
+TEST(SampleWarped, ManyAtATimeEqualsOneByOne) {
+  const bool avx2 = useAvx2();
+  for (const bool on : {false, true}) {
+    SCOPED_TRACE(on ? "eight points at a time where the processor has AVX2" : "four points at a time");
+    setUseAvx2(on);
+    expectManyAtATimeEqualsOneByOne();
+  }
+  setUseAvx2(avx2);
 }
 
 }  // namespace
