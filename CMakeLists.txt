@@ -73,7 +73,7 @@ target_compile_definitions(invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")
 # values to the bit only if neither side fuses a multiply and an add (as
 # -march=native would allow); the AVX2 kernels keep their helper names to
 # themselves (out of unity batches).
-set_source_files_properties(src/track/features.cpp src/track/sampling_avx2.cpp PROPERTIES
+set_source_files_properties(src/track/features.cpp src/track/avx2_kernels.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>"
   SKIP_UNITY_BUILD_INCLUSION ON)
 

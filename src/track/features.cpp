@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "sampling.hpp"
-#include "sampling_avx2.hpp"
+#include "avx2_kernels.hpp"
 
 #include "invjac/core/statistics.hpp"
 

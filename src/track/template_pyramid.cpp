@@ -11,6 +11,7 @@
 #include "invjac/track/homography.hpp"
 #include "invjac/track/learning.hpp"
 #include "sampling.hpp"
+#include "avx2_kernels.hpp"
 
 namespace invjac {
 
@@ -22,7 +23,7 @@ namespace {
 // template's neighbourhood is redone on every aligned frame (about 0.3
 // megapixel at 720p), too much for a scalar loop.
 void halveRow(const uchar* a, const uchar* b, uchar* o, int n) {
-  int x = 0;
+  int x = useAvx2() ? halveRowAvx2(a, b, o, n) : 0;
 #if CV_SIMD128
   // Eight pixel pairs per 16-bit lane view of 16 bytes: the left pixel is
   // the lane's low byte, the right one its high byte (little-endian), so a

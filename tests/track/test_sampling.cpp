@@ -10,7 +10,7 @@
 #include <random>
 
 #include "track/sampling.hpp"
-#include "track/sampling_avx2.hpp"
+#include "track/avx2_kernels.hpp"
 
 namespace invjac {
 namespace {

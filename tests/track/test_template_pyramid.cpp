@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
+#include "track/avx2_kernels.hpp"
 #include "track/template_pyramid.hpp"
 
 namespace invjac {
@@ -18,12 +19,13 @@ cv::Mat noiseFrame(int cols, int rows) {
 }
 
 // A template whose neighbourhood is an odd number of pixels wide, so the
-// halving has both whole 16-pixel runs and a remainder.
-TEST(FramePyramid, HalvesLikeOpenCvAreaResampling) {
+// halving has whole 32- and 16-pixel runs and a remainder; with the AVX2
+// kernel and without.
+void expectHalvesLikeOpenCv() {
   const cv::Mat frame = noiseFrame(640, 480);
   Eigen::Matrix3d H;
   H << 1.0, 0.05, 201.3, -0.03, 1.0, 97.8, 0, 0, 1;
-  const FramePyramid p = framePyramid(frame, H, 173, 121, 2);
+  const FramePyramid p = framePyramid(frame, H, 185, 121, 2);
   ASSERT_EQ(p.images.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     const cv::Mat& level = p.images[i];
@@ -44,6 +46,17 @@ TEST(FramePyramid, HalvesLikeOpenCvAreaResampling) {
     EXPECT_EQ(cv::norm(level, expected, cv::NORM_INF), 0.0) << "level " << i + 1;
   }
   EXPECT_GT(p.images[0].cols % 16, 0) << "the test should cover a partial run";
+  EXPECT_GE(p.images[0].cols % 32, 16) << "the test should cover a 16-pixel run after the 32-pixel ones";
+}
+
+TEST(FramePyramid, HalvesLikeOpenCvAreaResampling) {
+  const bool avx2 = useAvx2();
+  for (const bool on : {false, true}) {
+    SCOPED_TRACE(on ? "32 pixels at a time where the processor has AVX2" : "16 pixels at a time");
+    setUseAvx2(on);
+    expectHalvesLikeOpenCv();
+  }
+  setUseAvx2(avx2);
 }
 
 TEST(FramePyramid, NoneForATemplateTooSmallOrRunAway) {

@@ -1,4 +1,4 @@
-#include "sampling_avx2.hpp"
+#include "avx2_kernels.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -179,9 +179,28 @@ INVJAC_AVX2 bool gradientEightAvx2(const unsigned char* data, int step, const do
   return true;
 }
 
+INVJAC_AVX2 int halveRowAvx2(const unsigned char* a, const unsigned char* b, unsigned char* o, int n) {
+  // maddubs with ones sums each pixel pair into a 16-bit lane.
+  const __m256i ones = _mm256_set1_epi8(1), two = _mm256_set1_epi16(2);
+  const auto pairs = [ones](const unsigned char* row) INVJAC_AVX2 {
+    return _mm256_maddubs_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row)), ones);
+  };
+  int x = 0;
+  for (; x + 32 <= n; x += 32) {
+    const __m256i left = _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(pairs(a + 2 * x), pairs(b + 2 * x)), two), 2);
+    const __m256i right =
+        _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(pairs(a + 2 * x + 32), pairs(b + 2 * x + 32)), two), 2);
+    // packus packs within 128-bit lanes: put the four quarters in order.
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + x),
+                        _mm256_permute4x64_epi64(_mm256_packus_epi16(left, right), 0xD8));
+  }
+  return x;
+}
+
 #else
 
 bool useAvx2() { return false; }
+int halveRowAvx2(const unsigned char*, const unsigned char*, unsigned char*, int) { return 0; }
 void setUseAvx2(bool) {}
 bool sampleEightAvx2(const unsigned char*, int, const double*, double, double, int, int, const double*, float*) {
   return false;
