@@ -236,6 +236,9 @@ pot_section() {
   echo "|---|---|---|---|---|---|---|---|"
   jq -r "$J"'.sequences[] | .methods | to_entries[] | "| \(.key) | \(.value.scored) | \(.value.p5 | r(2)) | \(.value.p15 | r(2)) | \(.value.mean_px | r(2)) | \(.value.lost) | \(.value.silent) | \(.value.ms_per_frame_median | g) |"' "$e"
   echo
+  echo "ms/frame includes what decoding each frame between the tracker's calls costs it (its code and data leave the"
+  echo "caches); the tracker alone, and how much these times move on shared cores: \`docs/tracker.md\`, \"Time\"."
+  echo
   echo "![POT V25_2 precision plot](img/pot_precision.png)"
   echo
 }
