@@ -140,6 +140,40 @@ bool fitsInt(const cv::Mat& image) {
   return static_cast<double>(image.step) * (image.rows + 1) < static_cast<double>(std::numeric_limits<int>::max());
 }
 
+// Runs the kernels over m points, marking in `inside` those inside: eight
+// points at a time where AVX2 is in use, four after that or where eight
+// declined, one by one where four declined and for the rest; without simd,
+// one by one throughout. A group kernel takes the points from index j on
+// and returns false, with nothing written, when it declines them (one
+// falls outside). Returns how many are inside.
+template <class Eight, class Four, class One>
+int inGroups(Eigen::Index m, bool simd, const Eight& eight, const Four& four, const One& one, char* inside) {
+  int count = 0;
+  const auto group = [&](const auto& kernel, Eigen::Index j, int n) {
+    if (!kernel(j)) return false;
+    std::memset(inside + j, 1, static_cast<std::size_t>(n));
+    count += n;
+    return true;
+  };
+  const auto single = [&](Eigen::Index j) { count += inside[j] = one(j) ? 1 : 0; };
+  const auto fours = [&](Eigen::Index j) {
+    if (!group(four, j, 4))
+      for (Eigen::Index i = j; i < j + 4; ++i) single(i);
+  };
+  Eigen::Index k = 0;
+  if (simd) {
+    if (useAvx2())
+      for (; k + 8 <= m; k += 8)
+        if (!group(eight, k, 8)) {
+          fours(k);
+          fours(k + 4);
+        }
+    for (; k + 4 <= m; k += 4) fours(k);
+  }
+  for (; k < m; ++k) single(k);
+  return count;
+}
+
 // The points are read as x, y, x, y, ... doubles.
 static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double), "Eigen::Vector2d must be two packed doubles");
 
@@ -207,39 +241,25 @@ double sampleWarpedT(const cv::Mat& image, const Eigen::Matrix3d& H, const std::
   const double* p = m > 0 ? points.front().data() : nullptr;  // x, y, x, y, ...
   float* o = out.data();
   char* f = in.data();
-  int inside = 0;
-  auto one = [&](Eigen::Index j) {
-    f[j] = samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * j], p[2 * j + 1], o[j]);
-    inside += f[j];
+  const auto one = [&](Eigen::Index j) {
+    return samplePoint<T>(data, step, h, xmax, ymax, x0max, y0max, p[2 * j], p[2 * j + 1], o[j]);
   };
-  Eigen::Index k = 0;
+  const int inside = [&] {
 #if CV_SIMD128_64F
-  if constexpr (std::is_same_v<T, unsigned char>) {
-    if (fitsInt(image)) {
+    if constexpr (std::is_same_v<T, unsigned char>) {
       const int istep = static_cast<int>(step);
-      auto four = [&](Eigen::Index j) {
-        if (!sampleFourU8(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * j, o + j)) {
-          for (Eigen::Index i = j; i < j + 4; ++i) one(i);
-          return;
-        }
-        std::memset(f + j, 1, 4);
-        inside += 4;
+      const auto eight = [&](Eigen::Index j) {
+        return sampleEightAvx2(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * j, o + j);
       };
-      if (useAvx2())
-        for (; k + 8 <= m; k += 8) {
-          if (sampleEightAvx2(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * k, o + k)) {
-            std::memset(f + k, 1, 8);
-            inside += 8;
-            continue;
-          }
-          four(k);
-          four(k + 4);
-        }
-      for (; k + 4 <= m; k += 4) four(k);
+      const auto four = [&](Eigen::Index j) {
+        return sampleFourU8(data, istep, h, xmax, ymax, x0max, y0max, p + 2 * j, o + j);
+      };
+      return inGroups(m, fitsInt(image), eight, four, one, f);
     }
-  }
 #endif
-  for (; k < m; ++k) one(k);
+    const auto none = [](Eigen::Index) { return false; };
+    return inGroups(m, false, none, none, one, f);
+  }();
   fillOutside(out, f, inside);
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }
@@ -350,43 +370,31 @@ double sampleWarpedGradientT(const cv::Mat& image, const Eigen::Matrix3d& H,
   const int x0max = image.cols - 3, y0max = image.rows - 3;
   const double* p = m > 0 ? points.front().data() : nullptr;  // x, y, x, y, ...
   char* f = in.data();
-  int inside = 0;
-  auto one = [&](Eigen::Index k) {
-    f[k] = gradientPoint<T>(image, h, xmax, ymax, x0max, y0max, p[2 * k], p[2 * k + 1], out(k), dx(k), dy(k));
-    if (!f[k]) dx(k) = dy(k) = 0;
-    inside += f[k];
+  const auto one = [&](Eigen::Index k) {
+    if (gradientPoint<T>(image, h, xmax, ymax, x0max, y0max, p[2 * k], p[2 * k + 1], out(k), dx(k), dy(k)))
+      return true;
+    dx(k) = dy(k) = 0;
+    return false;
   };
-  Eigen::Index k = 0;
+  const int inside = [&] {
 #if CV_SIMD128_64F
-  if constexpr (std::is_same_v<T, unsigned char>) {
-    if (fitsInt(image)) {
+    if constexpr (std::is_same_v<T, unsigned char>) {
       const unsigned char* data = image.data;
       const int step = static_cast<int>(image.step);
-      auto four = [&](Eigen::Index j) {
-        if (!gradientFourU8(data, step, h, xmax, ymax, x0max, y0max, p + 2 * j, out.data() + j, dx.data() + j,
-                            dy.data() + j)) {
-          for (Eigen::Index i = j; i < j + 4; ++i) one(i);
-          return;
-        }
-        std::memset(f + j, 1, 4);
-        inside += 4;
+      const auto eight = [&](Eigen::Index j) {
+        return gradientEightAvx2(data, step, h, xmax, ymax, x0max, y0max, p + 2 * j, out.data() + j, dx.data() + j,
+                                 dy.data() + j);
       };
-      if (useAvx2())
-        for (; k + 8 <= m; k += 8) {
-          if (gradientEightAvx2(data, step, h, xmax, ymax, x0max, y0max, p + 2 * k, out.data() + k, dx.data() + k,
-                                dy.data() + k)) {
-            std::memset(f + k, 1, 8);
-            inside += 8;
-            continue;
-          }
-          four(k);
-          four(k + 4);
-        }
-      for (; k + 4 <= m; k += 4) four(k);
+      const auto four = [&](Eigen::Index j) {
+        return gradientFourU8(data, step, h, xmax, ymax, x0max, y0max, p + 2 * j, out.data() + j, dx.data() + j,
+                              dy.data() + j);
+      };
+      return inGroups(m, fitsInt(image), eight, four, one, f);
     }
-  }
 #endif
-  for (; k < m; ++k) one(k);
+    const auto none = [](Eigen::Index) { return false; };
+    return inGroups(m, false, none, none, one, f);
+  }();
   fillOutside(out, f, inside);
   return m > 0 ? static_cast<double>(inside) / static_cast<double>(m) : 0.0;
 }

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "track/sampling.hpp"
-#include "track/avx2_kernels.hpp"
+#include "kernel_paths.hpp"
 
 namespace invjac {
 namespace {
@@ -130,15 +130,7 @@ void expectManyAtATimeEqualsOneByOne() {
   EXPECT_TRUE(std::all_of(in_all.end() - 24, in_all.end(), [](char c) { return c; }));
 }
 
-TEST(SampleWarped, ManyAtATimeEqualsOneByOne) {
-  const bool avx2 = useAvx2();
-  for (const bool on : {false, true}) {
-    SCOPED_TRACE(on ? "eight points at a time where the processor has AVX2" : "four points at a time");
-    setUseAvx2(on);
-    expectManyAtATimeEqualsOneByOne();
-  }
-  setUseAvx2(avx2);
-}
+TEST(SampleWarped, ManyAtATimeEqualsOneByOne) { onEveryKernelPath(expectManyAtATimeEqualsOneByOne); }
 
 }  // namespace
 }  // namespace invjac

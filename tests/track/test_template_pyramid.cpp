@@ -5,7 +5,7 @@
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
-#include "track/avx2_kernels.hpp"
+#include "kernel_paths.hpp"
 #include "track/template_pyramid.hpp"
 
 namespace invjac {
@@ -49,15 +49,7 @@ void expectHalvesLikeOpenCv() {
   EXPECT_GE(p.images[0].cols % 32, 16) << "the test should cover a 16-pixel run after the 32-pixel ones";
 }
 
-TEST(FramePyramid, HalvesLikeOpenCvAreaResampling) {
-  const bool avx2 = useAvx2();
-  for (const bool on : {false, true}) {
-    SCOPED_TRACE(on ? "32 pixels at a time where the processor has AVX2" : "16 pixels at a time");
-    setUseAvx2(on);
-    expectHalvesLikeOpenCv();
-  }
-  setUseAvx2(avx2);
-}
+TEST(FramePyramid, HalvesLikeOpenCvAreaResampling) { onEveryKernelPath(expectHalvesLikeOpenCv); }
 
 TEST(FramePyramid, NoneForATemplateTooSmallOrRunAway) {
   const cv::Mat frame = noiseFrame(64, 48);
