@@ -32,9 +32,16 @@ struct Mapped {
   __m256d x[2], y[2], iw[2];
 };
 
-// False when any point falls outside [lo, xmax] x [lo, ymax] or behind.
+// Entry i of the homography (row by row) in every lane.
 INVJAC_AVX2 inline __m256d entry(const double* h, int i) { return _mm256_set1_pd(h[i]); }
 
+// Row r of H times (px, py, 1), summed as the one-point path sums it.
+INVJAC_AVX2 inline __m256d homogeneousRow(const double* h, int r, __m256d px, __m256d py) {
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(entry(h, 3 * r), px), _mm256_mul_pd(entry(h, 3 * r + 1), py)),
+                       entry(h, 3 * r + 2));
+}
+
+// False when any point falls outside [lo, xmax] x [lo, ymax] or behind.
 INVJAC_AVX2 bool mapEight(const double* h, const double* p, double lo, double xmax, double ymax, Mapped& m) {
   const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd(), vlo = _mm256_set1_pd(lo);
   const __m256d vxmax = _mm256_set1_pd(xmax), vymax = _mm256_set1_pd(ymax);
@@ -43,16 +50,14 @@ INVJAC_AVX2 bool mapEight(const double* h, const double* p, double lo, double xm
     const __m256d a = _mm256_loadu_pd(p + 8 * i), b = _mm256_loadu_pd(p + 8 * i + 4);
     const __m256d px = _mm256_permute4x64_pd(_mm256_unpacklo_pd(a, b), 0xD8);
     const __m256d py = _mm256_permute4x64_pd(_mm256_unpackhi_pd(a, b), 0xD8);
-    const __m256d w = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(entry(h, 6), px), _mm256_mul_pd(entry(h, 7), py)), entry(h, 8));
+    const __m256d w = homogeneousRow(h, 2, px, py);
     m.iw[i] = _mm256_div_pd(one, w);
-    m.x[i] = _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(entry(h, 0), px), _mm256_mul_pd(entry(h, 1), py)), entry(h, 2)),
-                           m.iw[i]);
-    m.y[i] = _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(entry(h, 3), px), _mm256_mul_pd(entry(h, 4), py)), entry(h, 5)),
-                           m.iw[i]);
+    m.x[i] = _mm256_mul_pd(homogeneousRow(h, 0, px, py), m.iw[i]);
+    m.y[i] = _mm256_mul_pd(homogeneousRow(h, 1, px, py), m.iw[i]);
     const __m256d ok = _mm256_and_pd(
         _mm256_and_pd(_mm256_cmp_pd(w, zero, _CMP_GT_OQ), _mm256_cmp_pd(m.x[i], vlo, _CMP_GE_OQ)),
-        _mm256_and_pd(_mm256_cmp_pd(m.y[i], vlo, _CMP_GE_OQ),
-                      _mm256_and_pd(_mm256_cmp_pd(m.x[i], vxmax, _CMP_LE_OQ), _mm256_cmp_pd(m.y[i], vymax, _CMP_LE_OQ))));
+        _mm256_and_pd(_mm256_cmp_pd(m.y[i], vlo, _CMP_GE_OQ), _mm256_and_pd(_mm256_cmp_pd(m.x[i], vxmax, _CMP_LE_OQ),
+                                                                            _mm256_cmp_pd(m.y[i], vymax, _CMP_LE_OQ))));
     if (_mm256_movemask_pd(ok) != 0xF) return false;
   }
   return true;
@@ -80,10 +85,13 @@ INVJAC_AVX2 void cellOf(const Mapped& m, int step, int x0max, int y0max, Cell& c
   c.ay = _mm256_set_m128(ay[1], ay[0]);
   const __m256i x = _mm256_set_m128i(xi[1], xi[0]), y = _mm256_set_m128i(yi[1], yi[0]);
   c.x0 = x;
-  _mm256_store_si256(reinterpret_cast<__m256i*>(c.offset), _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(step)), x));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(c.offset),
+                     _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(step)), x));
 }
 
-INVJAC_AVX2 inline __m256 lerp(__m256 a, __m256 b, __m256 t) { return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a))); }
+INVJAC_AVX2 inline __m256 lerp(__m256 a, __m256 b, __m256 t) {
+  return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
+}
 
 // Byte `byte` of each 32-bit lane, as float.
 INVJAC_AVX2 inline __m256 grayByte(__m256i words, int byte) {
@@ -167,10 +175,10 @@ INVJAC_AVX2 bool gradientEightAvx2(const unsigned char* data, int step, const do
   const __m256d half = _mm256_set1_pd(0.5);
   __m128 out_dx[2], out_dy[2];
   for (int i = 0; i < 2; ++i) {
-    const __m256d gx = _mm256_mul_pd(half, _mm256_cvtps_pd(i == 0 ? _mm256_castps256_ps128(across)
-                                                                   : _mm256_extractf128_ps(across, 1)));
-    const __m256d gy = _mm256_mul_pd(half, _mm256_cvtps_pd(i == 0 ? _mm256_castps256_ps128(down)
-                                                                   : _mm256_extractf128_ps(down, 1)));
+    const __m256d gx = _mm256_mul_pd(
+        half, _mm256_cvtps_pd(i == 0 ? _mm256_castps256_ps128(across) : _mm256_extractf128_ps(across, 1)));
+    const __m256d gy =
+        _mm256_mul_pd(half, _mm256_cvtps_pd(i == 0 ? _mm256_castps256_ps128(down) : _mm256_extractf128_ps(down, 1)));
     out_dx[i] = _mm256_cvtpd_ps(chainRule(gx, gy, m.x[i], m.y[i], m.iw[i], entry(h, 0), entry(h, 3), entry(h, 6)));
     out_dy[i] = _mm256_cvtpd_ps(chainRule(gx, gy, m.x[i], m.y[i], m.iw[i], entry(h, 1), entry(h, 4), entry(h, 7)));
   }
@@ -187,7 +195,8 @@ INVJAC_AVX2 int halveRowAvx2(const unsigned char* a, const unsigned char* b, uns
   };
   int x = 0;
   for (; x + 32 <= n; x += 32) {
-    const __m256i left = _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(pairs(a + 2 * x), pairs(b + 2 * x)), two), 2);
+    const __m256i left =
+        _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(pairs(a + 2 * x), pairs(b + 2 * x)), two), 2);
     const __m256i right =
         _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(pairs(a + 2 * x + 32), pairs(b + 2 * x + 32)), two), 2);
     // packus packs within 128-bit lanes: put the four quarters in order.
