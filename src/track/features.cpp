@@ -179,8 +179,8 @@ static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double), "Eigen::Vector2d mu
 
 #if CV_SIMD128_64F
 // Four points at once for an 8-bit image, with the very operations of
-// samplePoint in the same order (SSE2 and NEON have no fused multiply-add
-// here), so the values are the same to the bit. False, with nothing
+// samplePoint in the same order (this file is built without fused
+// multiply-adds, CMakeLists.txt), so the values are the same to the bit. False, with nothing
 // written, when any of the four falls outside: the caller takes them one
 // by one. The mapping runs two points per register in double; the four
 // pixel pairs are gathered as 16-bit loads and interpolated in float.
