@@ -24,7 +24,7 @@ T upperMedianInPlace(std::vector<T>& values) {
 // the same value found through a histogram: one pass bins them and only
 // the median's bin is ordered, several times faster on hundreds of values
 // (robust scales are taken in the trackers' inner loops). `values` may be
-// reordered, `scratch` is a reused buffer.
+// reordered, `scratch` is a reused buffer; `values` must not be empty.
 float upperMedianOfNonNegative(std::vector<float>& values, std::vector<float>& scratch);
 
 // The median, the two middle values averaged for an even count (0 when
