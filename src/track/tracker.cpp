@@ -199,7 +199,8 @@ HyperplaneTracker::Candidate HyperplaneTracker::firstPass(const cv::Mat& frame, 
   return pass(frame, start, false, 0, step);
 }
 
-void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step) {
+void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step,
+                                   RobustRestart* restart) {
   // Run when the match is worse than usual, or when the robust pass won
   // clearly on the previous frame (occluders stay a while).
   const bool was_occluded = occluded_;
@@ -215,8 +216,10 @@ void HyperplaneTracker::robustPass(const cv::Mat& frame, const WarpState& start,
   Candidate best = pass(frame, c.state, true, cascade().firstLevelWithin(options_.robust_refine_range), step);
   if (c.match.ncc < options_.astray_below) {
     // The first pass went astray: start over from the frame's start too.
-    const Candidate restart = pass(frame, start, true, 0, step);
-    if (restart.match.ncc > best.match.ncc) best = restart;
+    restart->made = true;
+    restart->start = start;
+    restart->result = pass(frame, start, true, 0, step);
+    if (restart->result.match.ncc > best.match.ncc) best = restart->result;
   }
   if (best.match.ncc > c.match.ncc) {
     // On real footage a robust pass also wins by the noise of the match:
@@ -303,7 +306,7 @@ LossReason HyperplaneTracker::verify(const Candidate& c, std::string* message, b
 }
 
 HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& frame, Candidate& c, TrackStep& step,
-                                                             double* ambiguity) const {
+                                                             double* ambiguity, const RobustRestart& known) const {
   // Starts, most promising first: the last good estimate (and its
   // extrapolation by the last motion); the places where
   // the re-detection finds the template (the learned quadrilateral moved
@@ -369,8 +372,13 @@ HyperplaneTracker::RecoveryResult HyperplaneTracker::recover(const cv::Mat& fram
   // learning draw once gave a warp 13 px off a better NCC than the right
   // one). The frame is then lost, not guessed.
   std::vector<Candidate> verified;
+  const auto same = [](const WarpState& a, const WarpState& b) {
+    return a.H == b.H && a.cMo.rotation() == b.cMo.rotation() && a.cMo.translation() == b.cMo.translation();
+  };
   for (const WarpState& start : starts) {
-    Candidate cand = pass(frame, start, options_.robust_below > 0, 0, step);
+    // (A restart is robust: it is made only when robust_below > 0.)
+    Candidate cand = known.made && same(start, known.start) ? known.result
+                                                           : pass(frame, start, options_.robust_below > 0, 0, step);
     // A pass that ends matching this poorly started nowhere near the target:
     // no alignment would bring it to the verification.
     if (!(cand.match.ncc >= options_.loss.min_correlation - options_.recovery_margin)) continue;
@@ -449,14 +457,16 @@ TrackStep HyperplaneTracker::track(const cv::Mat& frame) {
   TrackStep step;
   const WarpState start = predict();
   Candidate c = firstPass(frame, start, step);
-  robustPass(frame, start, c, step);
+  RobustRestart restart;
+  robustPass(frame, start, c, step, &restart);
   finalAlign(frame, c, occluded_, &step.iterations);
   refine(frame, c);
   std::string message;
   const LossReason reason = verify(c, &message);
   step.correlation = c.match.ncc;
   double apart = 0;
-  const RecoveryResult recovered = reason == LossReason::None ? RecoveryResult::Found : recover(frame, c, step, &apart);
+  const RecoveryResult recovered =
+      reason == LossReason::None ? RecoveryResult::Found : recover(frame, c, step, &apart, restart);
   if (recovered == RecoveryResult::Found && frames_since_good_ > 0 && !unconfirmed_) {
     // Found again after lost frames: it starts far from the target and ends,
     // verified, where an occluder leaving or blur may still bias it (a

@@ -186,9 +186,19 @@ class HyperplaneTracker : public FrameTracker {
   // The phases of track(), in order.
   WarpState predict() const;  // where the search starts
   Candidate firstPass(const cv::Mat& frame, const WarpState& start, TrackStep& step) const;
+  // A robust pass from the whole cascade's first level and where it started:
+  // the robust pass's restart, which the recovery would make again from the
+  // same start (the same frame gives the same candidate).
+  struct RobustRestart {
+    bool made = false;
+    WarpState start;
+    Candidate result;
+  };
   // Something covers part of the target: a pass that leaves outlying
-  // samples out, kept when it matches better.
-  void robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step);
+  // samples out, kept when it matches better; *restart receives its
+  // restart from `start` when it made one.
+  void robustPass(const cv::Mat& frame, const WarpState& start, Candidate& c, TrackStep& step,
+                  RobustRestart* restart);
   // robust: the frame has outliers (the robust pass won).
   // Its iterations are added to *iterations.
   void finalAlign(const cv::Mat& frame, Candidate& c, bool robust, int* iterations = nullptr) const;
@@ -203,7 +213,9 @@ class HyperplaneTracker : public FrameTracker {
   // Ambiguous: verified candidates disagree by more than ambiguity_px
   // (*ambiguity receives by how much).
   enum class RecoveryResult { NotFound, Found, Ambiguous };
-  RecoveryResult recover(const cv::Mat& frame, Candidate& c, TrackStep& step, double* ambiguity) const;
+  // known: a robust restart of this frame, not made again.
+  RecoveryResult recover(const cv::Mat& frame, Candidate& c, TrackStep& step, double* ambiguity,
+                         const RobustRestart& known) const;
   // Whether a verified recovery candidate is where the tracker settles:
   // passes from it until one moves it less than settle_px (c becomes the
   // last), each verified again.
