@@ -69,11 +69,12 @@ target_link_libraries(invjac
 # OpenCV's imported targets carry no include dirs on some distributions.
 target_include_directories(invjac SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 target_compile_definitions(invjac PRIVATE INVJAC_VERSION="${PROJECT_VERSION}")
-# The samplers' four- and eight-point kernels give the one-point path's
-# values to the bit only if neither side fuses a multiply and an add (as
-# -march=native would allow); the AVX2 kernels keep their helper names to
-# themselves (out of unity batches).
-set_source_files_properties(src/track/features.cpp src/track/avx2_kernels.cpp PROPERTIES
+# The samplers' four- and eight-point kernels and the renderer's four-pixel
+# filter give the portable paths' values to the bit only if neither side
+# fuses a multiply and an add (as -march=native would allow); the AVX2
+# kernels keep their helper names to themselves (out of unity batches).
+set_source_files_properties(src/track/features.cpp src/track/avx2_kernels.cpp src/scene/view.cpp
+  src/scene/view_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>"
   SKIP_UNITY_BUILD_INCLUSION ON)
 

@@ -1,29 +1,15 @@
 #include "avx2_kernels.hpp"
 
-#include <atomic>
 #include <cstdint>
 #include <cstring>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#ifdef INVJAC_AVX2
 #include <immintrin.h>
-#define INVJAC_AVX2 __attribute__((target("avx2")))
 #endif
 
 namespace invjac {
 
 #ifdef INVJAC_AVX2
-
-namespace {
-// (libgcc's test also asks the system whether it saves the AVX registers.)
-const bool kHaveAvx2 = [] {
-  __builtin_cpu_init();  // this may run before libgcc's own constructor
-  return __builtin_cpu_supports("avx2") != 0;
-}();
-std::atomic<bool> use_avx2{kHaveAvx2};
-}  // namespace
-
-bool useAvx2() { return use_avx2.load(std::memory_order_relaxed); }
-void setUseAvx2(bool on) { use_avx2.store(on && kHaveAvx2, std::memory_order_relaxed); }
 
 namespace {
 
@@ -208,9 +194,7 @@ INVJAC_AVX2 int halveRowAvx2(const unsigned char* a, const unsigned char* b, uns
 
 #else
 
-bool useAvx2() { return false; }
 int halveRowAvx2(const unsigned char*, const unsigned char*, unsigned char*, int) { return 0; }
-void setUseAvx2(bool) {}
 bool sampleEightAvx2(const unsigned char*, int, const double*, double, double, int, int, const double*, float*) {
   return false;
 }

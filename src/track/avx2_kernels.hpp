@@ -14,14 +14,13 @@
 // step: the image's row step in bytes (every offset must fit an int);
 // xmax, ymax, x0max, y0max: the bounds the one-point path uses.
 
+#include "core/avx2.hpp"
+
 namespace invjac {
 
-// Whether the kernels below are used: by default where the processor runs
-// them. setUseAvx2(false) makes the samplers take four points at a time
-// and the halving 16 pixels (SSE2 / NEON) as on other processors, for
-// tests; true is ignored where the processor lacks AVX2.
-bool useAvx2();
-void setUseAvx2(bool on);
+// The kernels below are used where useAvx2() (core/avx2.hpp) says so;
+// otherwise the samplers take four points at a time and the halving 16
+// pixels (SSE2 / NEON) as on other processors.
 
 bool sampleEightAvx2(const unsigned char* data, int step, const double* h, double xmax, double ymax, int x0max,
                      int y0max, const double* p, float* out);

@@ -9,6 +9,7 @@
 #include "invjac/core/angles.hpp"
 #include "invjac/core/random.hpp"
 #include "invjac/scene/view.hpp"
+#include "../common/kernel_paths.hpp"
 
 namespace invjac {
 namespace {
@@ -78,6 +79,67 @@ TEST(ViewRenderer, FastPathEqualsRenderAtPixelCentres) {
       ASSERT_EQ(fast[static_cast<Eigen::Index>(k)], expected) << "point " << k;
     }
   }
+}
+
+// Poses from magnified to minified 20x, tilted up to 80 degrees (footprints
+// past the filter's 8 taps), the target partly out of the view or behind.
+std::vector<Pose> randomPoses(int count, unsigned seed) {
+  Rng rng(seed);
+  std::vector<Pose> poses;
+  for (int k = 0; k < count; ++k) {
+    const double z = rng.uniform(0.5, 12.0), tilt = rng.uniform(0, 80) * kDegree, az = rng.uniform(0, 2 * kPi);
+    poses.push_back(Pose::fromThetaU({rng.uniform(-0.3, 0.3) * z, rng.uniform(-0.3, 0.3) * z, z},
+                                     {tilt * std::cos(az), tilt * std::sin(az), rng.uniform(-kPi, kPi)}));
+  }
+  return poses;
+}
+
+double largestDifference(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
+
+TEST(ViewRenderer, TheFourPixelFilterEqualsThePortablePathToTheBit) {
+  const PinholeCamera cam;
+  RenderOptions options;
+  options.continuous_filter = true;
+  const ViewRenderer renderer(cam, PlanarTarget::builtin(), options);
+  const bool avx2 = useAvx2();
+  for (const Pose& cMo : randomPoses(40, 3)) {
+    setUseAvx2(false);
+    const cv::Mat portable = renderer.renderFloat(cMo);
+    setUseAvx2(true);
+    const cv::Mat fast = renderer.renderFloat(cMo);
+    ASSERT_EQ(largestDifference(portable, fast), 0.0) << "pose t=" << cMo.translation().transpose();
+    // The one-point path (ViewRenderer::sample) is the portable one too.
+    std::vector<Eigen::Vector2d> centres;
+    for (int y = 0; y < cam.height; y += 7)
+      for (int x = 0; x < cam.width; x += 3) centres.emplace_back(x, y);
+    Eigen::VectorXf at;
+    renderer.sample(cMo, centres, at);
+    for (std::size_t k = 0; k < centres.size(); ++k)
+      ASSERT_EQ(at[static_cast<Eigen::Index>(k)],
+                fast.at<float>(static_cast<int>(centres[k].y()), static_cast<int>(centres[k].x())));
+  }
+  setUseAvx2(avx2);
+}
+
+TEST(ViewRenderer, ARegionHoldsThatPartOfTheWholeView) {
+  const PinholeCamera cam;
+  for (const bool continuous : {false, true}) {
+    RenderOptions options;
+    options.continuous_filter = continuous;
+    const ViewRenderer renderer(cam, PlanarTarget::builtin(), options);
+    onEveryKernelPath([&] {
+      for (const Pose& cMo : randomPoses(6, 5)) {
+        const cv::Mat whole = renderer.renderFloat(cMo);
+        for (const cv::Rect& box : {cv::Rect(0, 0, cam.width, cam.height), cv::Rect(13, 7, 101, 57),
+                                    cv::Rect(cam.width - 3, cam.height - 2, 3, 2), cv::Rect(0, 200, cam.width, 1)})
+          ASSERT_EQ(largestDifference(renderer.renderFloat(cMo, box), whole(box)), 0.0) << box;
+      }
+    });
+  }
+  const ViewRenderer renderer(cam, PlanarTarget::builtin());
+  const Pose cMo = testPoses()[0];
+  for (const cv::Rect& bad : {cv::Rect(0, 0, 0, 5), cv::Rect(-1, 0, 10, 10), cv::Rect(600, 400, 41, 10)})
+    EXPECT_THROW(renderer.renderFloat(cMo, bad), std::invalid_argument) << bad;
 }
 
 TEST(ViewRenderer, FastPathAgreesWithRenderThenSampleAtSubpixelPoints) {

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "track/sampling.hpp"
-#include "kernel_paths.hpp"
+#include "../common/kernel_paths.hpp"
 
 namespace invjac {
 namespace {

@@ -5,7 +5,7 @@
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
-#include "kernel_paths.hpp"
+#include "../common/kernel_paths.hpp"
 #include "track/template_pyramid.hpp"
 
 namespace invjac {

@@ -49,6 +49,9 @@ class ViewRenderer {
 
   // Full view, CV_32FC1 (gray levels 0..255, not rounded).
   cv::Mat renderFloat(const Pose& cMo) const;
+  // The part of that view inside `region` (which must lie in the image),
+  // the same values, at the cost of its pixels only.
+  cv::Mat renderFloat(const Pose& cMo, const cv::Rect& region) const;
   // Full view, CV_8UC1 (rounded and saturated).
   cv::Mat render(const Pose& cMo) const;
 
