@@ -93,12 +93,18 @@ json profileStage(const Setup& u, std::size_t k, const std::shared_ptr<const Smo
   auto features = std::make_shared<const IntensityFeatures>(u.cam, *u.sc.target, cdMo, spec.layout);
   const json per_view = profileFullView(*u.renderer, *features, cdMo, 20);
   const DisplacementDistribution dist = stageDistribution(u.opts, spec, planeDepth(cdMo, 0, 0));
-  // The law's own check: 8 draws of the stage's distribution.
-  const Eigen::MatrixXd check = displacementSampler(dist).draw(8, Rng::deriveSeed(u.ctx.seed, 0xA6EE0000 + k));
-  const double gap_before = samplerDisagreement(*u.renderer, *sampler_no_border, *features, cdMo, check);
-  const double gap_after = samplerDisagreement(*u.renderer, *sampler, *features, cdMo, check);
-  // Before: the threshold was 6 % (raised to 8 % with the border model, docs/servo.md).
-  const bool fb_before = gap_before > 0.06, fb_after = gap_after > kMaxSamplerDisagreement;
+  // The law's own check (checkSampler: 8 draws, 32 near the threshold);
+  // before: 8 draws, threshold 6 % (8 % with the border model, docs/servo.md).
+  // How much 8 draws move: the four groups of 8 among the first 32.
+  const FunctionSampler draws = displacementSampler(dist);
+  const Eigen::MatrixXd check = draws.draw(32, Rng::deriveSeed(u.ctx.seed, 0xA6EE0000 + k));
+  const double gap_before = samplerDisagreement(*u.renderer, *sampler_no_border, *features, cdMo, check.leftCols(8));
+  const SamplerCheck after = checkSampler(*u.renderer, *sampler, *features, cdMo, draws, u.ctx.seed, k);
+  json groups = json::array();
+  for (int g = 0; g < 4; ++g)
+    groups.push_back(samplerDisagreement(*u.renderer, *sampler, *features, cdMo, check.middleCols(8 * g, 8)));
+  const double gap_after = after.disagreement;
+  const bool fb_before = gap_before > 0.06, fb_after = after.fallBack();
   const Eigen::MatrixXd dTheta = displacementSampler(dist).draw(spec.samples, Rng::deriveSeed(u.ctx.seed, k));
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   json st = {{"stage", k},
@@ -108,6 +114,8 @@ json profileStage(const Setup& u, std::size_t k, const std::shared_ptr<const Smo
              {"full_view", per_view},
              {"disagreement_no_border", gap_before},
              {"disagreement", gap_after},
+             {"disagreement_draws", after.draws},
+             {"disagreement_of_groups_of_8", groups},
              {"fallback_no_border", fb_before},
              {"fallback", fb_after}};
   Eigen::MatrixXd dX_full, dX_points, dX_nb, dX_crop;
@@ -159,6 +167,10 @@ void printStage(const json& st) {
   std::printf("      crop %s px: dX in %.1f ms (max |dX_crop - dX_full| = %.2g)\n",
               st["crop_px"].get<std::string>().c_str(), st["crop_dX_ms"].get<double>(),
               st["crop_vs_full_max_abs"].get<double>());
+  const json& g = st["disagreement_of_groups_of_8"];
+  std::printf("      the check on %d draws; on the four groups of 8 among the first 32: %.1f / %.1f / %.1f / %.1f %%\n",
+              st["disagreement_draws"].get<int>(), 100 * g[0].get<double>(), 100 * g[1].get<double>(),
+              100 * g[2].get<double>(), 100 * g[3].get<double>());
   std::printf("      over the N draws |dX_points - dX_full| / |dX_full|: %.4f without the border model, %.4f with "
               "it; |J - J_svd| / |J_svd|: gram %.2g, normal %.2g, float %.2g\n",
               st["points_no_border_vs_full_relative_rms"].get<double>(), st["points_vs_full_relative_rms"].get<double>(),

@@ -367,7 +367,7 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
     stage.max_rotation_rad = (spec.max_rotation_deg + spec.max_roll_deg) * kDegree;
     stage.max_translation_m = spec.max_translation_m;
     const DisplacementDistribution dist = stageDistribution(options, spec, p.depth);
-    const std::string key = "jplus-intensity-v4;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
+    const std::string key = "jplus-intensity-v5;" + describe(context.camera) + ";" + describe(*context.target) + ";" +
                             describe(cdMo) + ";downscale=" + std::to_string(options.downscale) + ";" +
                             spec.layout.describe() + ";" + dist.describe() + ";N=" + std::to_string(spec.samples) +
                             ";ridge=" + std::to_string(spec.ridge) + ";seed=" + std::to_string(context.seed) +
@@ -384,12 +384,14 @@ std::unique_ptr<IntensityCascadeLaw> makeJPlusIntensityLaw(const ServoContext& c
       // need not say which).
       IntensityLearningRender render = options.learning_render;
       if (render == IntensityLearningRender::Points) {
-        const double gap = samplerDisagreement(*p.renderer, *sampler, *features, cdMo,
-                                               displacementSampler(dist).draw(8, Rng::deriveSeed(context.seed, 0xA6EE0000 + k)));
-        if (gap > kMaxSamplerDisagreement) render = IntensityLearningRender::Crop;
+        const SamplerCheck check =
+            checkSampler(*p.renderer, *sampler, *features, cdMo, displacementSampler(dist), context.seed, k);
+        if (check.fallBack()) render = IntensityLearningRender::Crop;
         if (context.progress)
-          std::fprintf(stderr, "jplus-intensity stage %zu: point sampler within %.1f %% of the views, learning from %s\n",
-                       k + 1, 100 * gap, render == IntensityLearningRender::Points ? "points" : "rendered views");
+          std::fprintf(stderr,
+                       "jplus-intensity stage %zu: point sampler within %.1f %% of the views (%d draws), learning from %s\n",
+                       k + 1, 100 * check.disagreement, check.draws,
+                       render == IntensityLearningRender::Points ? "points" : "rendered views");
       }
       const VectorFunction f = stageFeatureFunction(render, p.renderer, sampler, features, cdMo);
       LearnOptions learn;

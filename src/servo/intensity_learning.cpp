@@ -49,24 +49,63 @@ std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCam
   return std::make_shared<const SmoothedPointSampler>(camera, target, 128.0f, 0.5 * smallest, model_border);
 }
 
+namespace {
+
+// Crop's features: render the crop, smooth it, read the samples.
+class CropFeatures {
+ public:
+  explicit CropFeatures(const IntensityFeatures& features)
+      : box_(stageCrop(features)), local_(features.points()), sigma_(features.layout().blur_sigma_px) {
+    for (Eigen::Vector2d& p : local_) p -= Eigen::Vector2d(box_.x, box_.y);
+  }
+
+  Eigen::VectorXd operator()(const ViewRenderer& renderer, const IntensityFeatures& features, const Pose& cMo) const {
+    const cv::Mat crop = renderer.renderFloat(cMo, box_);
+    cv::Mat smoothed = crop;
+    if (sigma_ > 0) cv::GaussianBlur(crop, smoothed, cv::Size(0, 0), sigma_, sigma_, cv::BORDER_REPLICATE);
+    Eigen::VectorXf values;
+    sampleBilinear(smoothed, local_, values);
+    return features.fromSamples(values);
+  }
+
+ private:
+  cv::Rect box_;
+  std::vector<Eigen::Vector2d> local_;
+  double sigma_;
+};
+
+}  // namespace
+
 double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
                            const IntensityFeatures& features, const Pose& cdMo, const Eigen::MatrixXd& poses) {
   const double sigma = features.layout().blur_sigma_px;
-  auto full = [&](const Pose& cMo) { return features.extract(renderer.renderFloat(cMo)); };
+  const CropFeatures crop(features);
+  auto rendered = [&](const Pose& cMo) { return crop(renderer, features, cMo); };
   auto points = [&](const Pose& cMo) {
     Eigen::VectorXf v;
     sampler.sample(cMo, features.points(), sigma, v);
     return features.fromSamples(v);
   };
-  const Eigen::VectorXd f0 = full(cdMo), s0 = points(cdMo);
+  const Eigen::VectorXd f0 = rendered(cdMo), s0 = points(cdMo);
   double diff = 0, change = 0;
   for (Eigen::Index k = 0; k < poses.cols(); ++k) {
     const Pose cMo = applyTwist(cdMo, Vector6d(poses.col(k)));
-    const Eigen::VectorXd df = full(cMo) - f0;
+    const Eigen::VectorXd df = rendered(cMo) - f0;
     diff += (points(cMo) - s0 - df).squaredNorm();
     change += df.squaredNorm();
   }
   return change > 0 ? std::sqrt(diff / change) : 0.0;
+}
+
+SamplerCheck checkSampler(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
+                          const IntensityFeatures& features, const Pose& desired_cMo, const FunctionSampler& draws,
+                          std::uint64_t seed, std::size_t stage) {
+  // Each draw comes from its own stream: the first 8 of 32 are the 8.
+  const Eigen::MatrixXd poses = draws.draw(32, Rng::deriveSeed(seed, 0xA6EE0000 + stage));
+  SamplerCheck c{samplerDisagreement(renderer, sampler, features, desired_cMo, poses.leftCols(8)), 8};
+  if (std::abs(c.disagreement - kMaxSamplerDisagreement) < 0.02)
+    c = {samplerDisagreement(renderer, sampler, features, desired_cMo, poses), 32};
+  return c;
 }
 
 VectorFunction stageFeatureFunction(IntensityLearningRender render, std::shared_ptr<const ViewRenderer> renderer,
@@ -83,22 +122,9 @@ VectorFunction stageFeatureFunction(IntensityLearningRender render, std::shared_
     if (!renderer) throw std::invalid_argument("stage features: no renderer");
     // Where the crop's edge is the image's, BORDER_REPLICATE repeats the
     // same pixels as on the whole view; elsewhere no sample's kernel reaches it.
-    const cv::Rect box = stageCrop(*features);
-    auto pixels = std::make_shared<std::vector<Eigen::Vector2d>>();
-    for (int y = box.y; y < box.y + box.height; ++y)
-      for (int x = box.x; x < box.x + box.width; ++x) pixels->emplace_back(x, y);
-    auto local = std::make_shared<std::vector<Eigen::Vector2d>>(features->points());
-    for (Eigen::Vector2d& p : *local) p -= Eigen::Vector2d(box.x, box.y);
-    const double sigma = features->layout().blur_sigma_px;
-    return [renderer, features, desired_cMo, box, pixels, local, sigma](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
-      Eigen::VectorXf shade;
-      renderer->sample(applyTwist(desired_cMo, theta), *pixels, shade);
-      const cv::Mat crop(box.height, box.width, CV_32FC1, shade.data());  // row-major, as the pixels were listed
-      cv::Mat smoothed = crop;
-      if (sigma > 0) cv::GaussianBlur(crop, smoothed, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
-      Eigen::VectorXf values;
-      sampleBilinear(smoothed, *local, values);
-      return features->fromSamples(values);
+    auto crop = std::make_shared<const CropFeatures>(*features);
+    return [renderer, features, desired_cMo, crop](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
+      return (*crop)(*renderer, *features, applyTwist(desired_cMo, theta));
     };
   }
   if (!sampler) throw std::invalid_argument("stage features: no point sampler");

@@ -6,12 +6,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "invjac/core/angles.hpp"
 #include "invjac/servo/displacement.hpp"
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/intensity_learning.hpp"
+#include "invjac/servo/interaction.hpp"
 #include "invjac/servo/law.hpp"
+#include "invjac/servo/scenario_io.hpp"
 
 namespace invjac {
 namespace {
@@ -86,7 +89,7 @@ TEST(StageFeatures, SamplerAgreesWithViewsOnATargetThatFillsTheView) {
   const auto without = makeLearningSampler(cam, *ctx.target, ctx.desired_cMo, min_blur, false);
   for (std::size_t k = 0; k < o.stages.size(); ++k) {
     const IntensityFeatures f(cam, *ctx.target, ctx.desired_cMo, o.stages[k].layout);
-    // The law's own check: its 8 draws for this stage (makeJPlusIntensityLaw).
+    // The first 8 draws of the law's check for this stage (checkSampler).
     const Eigen::MatrixXd poses = displacementSampler(stageDistribution(o, o.stages[k], 1.0))
                                       .draw(8, Rng::deriveSeed(ctx.seed, 0xA6EE0000 + k));
     const double gap = samplerDisagreement(renderer, *with, f, ctx.desired_cMo, poses);
@@ -98,6 +101,48 @@ TEST(StageFeatures, SamplerAgreesWithViewsOnATargetThatFillsTheView) {
       EXPECT_LT(gap, 0.7 * gap_before) << "stage " << k;
     } else {
       EXPECT_LT(gap, gap_before) << "stage " << k;
+    }
+  }
+}
+
+// The check looks a second time, on 32 draws, only near its threshold: the
+// paper scene's stages are far below it on their first 8; the tilted
+// Solvay's fine stage is 8.1 % on its first 8 draws, which alone would send
+// it to rendered crops, but 7.3 % over the 1,500 of its learning
+// (invjac-learn-servo), and the 32 agree: it learns from the sampler, with
+// the same outcome on each of the 220 trials of the scene's study
+// (docs/servo.md, "Learning time per held-out scene").
+TEST(SamplerCheck, LooksAgainOnlyNearTheThreshold) {
+  struct Expected {
+    std::string scene;
+    std::size_t stage;
+    int draws;
+    bool fall_back;
+  };
+  const std::vector<Expected> expected = {{"paper-rot50", 0, 8, false},     {"paper-rot50", 1, 8, false},
+                                          {"paper-rot50", 2, 8, false},     {"solvay-tilted30", 2, 32, false},
+                                          {"text-wide", 2, 8, true}};
+  for (const Expected& e : expected) {
+    const Scenario sc = loadScenario(e.scene == "paper-rot50"
+                                         ? e.scene
+                                         : std::string(INVJAC_SOURCE_DIR) + "/datasets/servo-heldout/" + e.scene + ".json");
+    const ServoContext ctx = sc.context();
+    const IntensityLawOptions o = intensityOptionsFor(ctx);
+    const PinholeCamera cam = downscaledCamera(ctx.camera, o.downscale);
+    const ViewRenderer renderer(cam, *ctx.target, servoRenderOptions());
+    double min_blur = 1e300;
+    for (const auto& s : o.stages) min_blur = std::min(min_blur, s.layout.blur_sigma_px);
+    const auto sampler = makeLearningSampler(cam, *ctx.target, ctx.desired_cMo, min_blur);
+    const IntensityStageSpec& spec = o.stages[e.stage];
+    const IntensityFeatures f(cam, *ctx.target, ctx.desired_cMo, spec.layout);
+    const FunctionSampler draws = displacementSampler(stageDistribution(o, spec, planeDepth(ctx.desired_cMo, 0, 0)));
+    const SamplerCheck c = checkSampler(renderer, *sampler, f, ctx.desired_cMo, draws, ctx.seed, e.stage);
+    std::printf("%s stage %zu: %.1f %% on %d draws\n", e.scene.c_str(), e.stage + 1, 100 * c.disagreement, c.draws);
+    EXPECT_EQ(c.draws, e.draws) << e.scene << " stage " << e.stage + 1;
+    EXPECT_EQ(c.fallBack(), e.fall_back) << e.scene << " stage " << e.stage + 1 << ": " << c.disagreement;
+    if (c.draws == 32) {  // the first look alone would have fallen back
+      const Eigen::MatrixXd first = draws.draw(8, Rng::deriveSeed(ctx.seed, 0xA6EE0000 + e.stage));
+      EXPECT_GT(samplerDisagreement(renderer, *sampler, f, ctx.desired_cMo, first), kMaxSamplerDisagreement);
     }
   }
 }

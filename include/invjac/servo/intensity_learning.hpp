@@ -44,16 +44,31 @@ std::shared_ptr<const SmoothedPointSampler> makeLearningSampler(const PinholeCam
 // How far the sampler's features are from the rendered views' on `poses`
 // perturbations (columns, twists): RMS over samples of the difference of
 // their changes from the goal, over the RMS change of the rendered ones.
-// Measured 0.01-0.05 on the paper scene and coarse stages, 0.054-0.066 on
-// photographs' fine stages and Klimt filling the view (border modelled),
-// 0.089 on the tilted Solvay fine stage, 0.095-0.2 on thin text strokes
-// (docs/servo.md, "Learning time per held-out scene").
+// The rendered side reads crops (IntensityLearningRender::Crop: the same
+// features as whole views). Measured 0.01-0.05 on the paper scene and
+// coarse stages, 0.054-0.066 on photographs' fine stages and Klimt filling
+// the view (border modelled), 0.073 on the tilted Solvay fine stage, 0.089-0.18
+// on thin text strokes (1,500 draws; docs/servo.md, "Learning time per
+// held-out scene").
 double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
                            const IntensityFeatures& features, const Pose& desired_cMo, const Eigen::MatrixXd& poses);
 // Learning falls back to rendered crops for a stage above this disagreement
-// (at 0.054-0.066 learning from the sampler converged as often as from
-// full views; at 0.095-0.2 on text it did not).
+// (at 0.054-0.073 learning from the sampler converged as often as from
+// rendered views; at 0.095-0.2 on text it did not).
 constexpr double kMaxSamplerDisagreement = 0.08;
+
+// The law's check of a stage: the disagreement on the first 8 draws of
+// the stage's distribution (seed, stage), or on the first 32 when the 8
+// leave it within 2 points of kMaxSamplerDisagreement, where 8 draws alone
+// cannot tell (they move by up to 1.5 points with the draws).
+struct SamplerCheck {
+  double disagreement;
+  int draws;
+  bool fallBack() const { return disagreement > kMaxSamplerDisagreement; }
+};
+SamplerCheck checkSampler(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
+                          const IntensityFeatures& features, const Pose& desired_cMo, const FunctionSampler& draws,
+                          std::uint64_t seed, std::size_t stage);
 
 // The pixels Crop renders for `features`: the samples' bounding box grown
 // by the blur's kernel radius (OpenCV's, about 4 sigma) and the bilinear
