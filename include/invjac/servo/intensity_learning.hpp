@@ -60,7 +60,7 @@ constexpr double kMaxSamplerDisagreement = 0.08;
 // The law's check of a stage: the disagreement on the first 8 draws of
 // the stage's distribution (seed, stage), or on the first 32 when the 8
 // leave it within 2 points of kMaxSamplerDisagreement, where 8 draws alone
-// cannot tell (they move by up to 1.5 points with the draws).
+// cannot tell (measured: they move by up to 2 points with the draws).
 struct SamplerCheck {
   double disagreement;
   int draws;
