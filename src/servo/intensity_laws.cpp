@@ -1,6 +1,7 @@
 #include "invjac/servo/intensity_laws.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
@@ -94,6 +95,7 @@ IntensityLawOptions intensityOptionsFor(const ServoContext& context) {
   const IntensityLearningOptions& set = context.intensity;
   if (set.downscale) o.downscale = *set.downscale;
   if (set.roll_hypotheses) o.roll_hypotheses = *set.roll_hypotheses;
+  if (set.far_refinements) o.far_refinements = *set.far_refinements;
   // The paper's ranges and smoothing, scaled to the scene: translations by
   // depth and apparent size, blur by the visible target's size in working
   // pixels (image motions scale with it), so every stage meets the same
@@ -140,6 +142,7 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
       margin_(options.switch_margin),
       depth_(planeDepth(context.desired_cMo, 0, 0)),
       roll_hypotheses_(options.roll_hypotheses),
+      far_refinements_(options.far_refinements),
       roll_preference_(options.roll_preference),
       stages_(std::move(stages)),
       learn_ms_(learn_ms) {
@@ -184,6 +187,55 @@ IntensityCascadeLaw::IntensityCascadeLaw(std::string name, const ServoContext& c
       if (std::isfinite(e) && e >= kTwinShare * median) turns_.push_back(t);
   }
   complete_.assign(stages_.size(), true);
+  plane_n_ = context.desired_cMo.rotation().col(2);
+  plane_d_ = plane_n_.dot(context.desired_cMo.translation());
+}
+
+Eigen::Matrix3d IntensityCascadeLaw::warpOf(const Pose& cdMc) const {
+  const Pose cMcd = cdMc.inverse();
+  return cMcd.rotation() + cMcd.translation() * plane_n_.transpose() / plane_d_;
+}
+
+void IntensityCascadeLaw::refineFar(const std::vector<cv::Mat>& smoothed) {
+  refined_ = false;
+  // Only with the target's outline in the grid to anchor the match: on a
+  // painting filling the view the re-reads lowered the residual on wrong
+  // estimates (Klimt tilt 60°: 70 -> 40 %).
+  if (far_refinements_ <= 0 || stages_.size() < 2 || !stages_[0].features->coversTarget()) return;
+  const Stage& s0 = stages_[0];
+  // The coarse grid read for a camera at cdMc: its error to the goal's,
+  // samples out of the view counted as at the goal; the mean squared error
+  // of those read (infinite under half of them).
+  const auto read = [&](const Pose& cdMc, Eigen::VectorXd& error) {
+    std::vector<bool> inside;
+    Eigen::VectorXd x = s0.features->sampleTurned(smoothed[0], warpOf(cdMc), &inside);
+    int n = 0;
+    double sum = 0;
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      if (inside[static_cast<std::size_t>(i)])
+        sum += (x(i) - s0.x_star(i)) * (x(i) - s0.x_star(i)), ++n;
+      else
+        x(i) = s0.x_star(i);
+    error = x - s0.x_star;
+    return 2 * n < x.size() ? std::numeric_limits<double>::infinity() : sum / n;
+  };
+  // From the roll search's hypothesis (the grid as the cascade reads it).
+  Pose estimate = roll_ == 0 && !panned_ ? Pose() : Pose(turn().transpose(), Eigen::Vector3d::Zero());
+  Eigen::VectorXd error;
+  double residual = read(estimate, error);
+  Vector6d d = *s0.C * error;
+  double rot = 0, trans = 0;
+  displacementSize(Pose::exp(d), depth_, &rot, &trans);
+  if (rot < margin_ * stages_[1].max_rotation_rad && trans < margin_ * stages_[1].max_translation_m) return;
+  for (int k = 0; k < far_refinements_; ++k) {
+    const Pose next = Pose::exp(d) * estimate;
+    Eigen::VectorXd next_error;
+    const double next_residual = read(next, next_error);
+    if (!(next_residual < residual)) break;
+    estimate = next, residual = next_residual, d = *s0.C * next_error;
+    refined_ = true;
+  }
+  if (refined_) refined_cdMc_ = estimate, refined_warp_ = warpOf(estimate);
 }
 
 Eigen::Matrix3d IntensityCascadeLaw::turnOf(const Turn& t) const {
@@ -239,17 +291,18 @@ Eigen::VectorXd IntensityCascadeLaw::features(const Observation& obs) {
     }
     roll_ = step * pick;
   }
+  refineFar(smoothed);
   Eigen::Index total = 0;
   for (const auto& s : stages_) total += s.x_star.size();
   Eigen::VectorXd x(total);
   Eigen::Index at = 0;
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     Eigen::VectorXd xk;
-    if (panned_) {
+    if (panned_ || refined_) {
       // Samples the turned grid cannot read count as at the goal; control()
       // uses a stage beyond the first only when it read all of them.
       std::vector<bool> inside;
-      xk = stages_[k].features->sampleTurned(smoothed[k], turn(), &inside);
+      xk = stages_[k].features->sampleTurned(smoothed[k], refined_ ? refined_warp_ : turn(), &inside);
       complete_[k] = std::find(inside.begin(), inside.end(), false) == inside.end();
       for (Eigen::Index i = 0; i < xk.size(); ++i)
         if (!inside[static_cast<std::size_t>(i)]) xk(i) = stages_[k].x_star(i);
@@ -279,8 +332,8 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   Vector6d d = Vector6d::Zero();
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const Stage& s = stages_[k];
-    if (k > 0 && roll_ != 0 && !s.features->rollSafe()) break;  // its features are not the rolled camera's
-    if (k > 0 && panned_ && !complete_[k]) break;
+    if (k > 0 && !refined_ && roll_ != 0 && !s.features->rollSafe()) break;  // its features are not the rolled camera's
+    if (k > 0 && (panned_ || refined_) && !complete_[k]) break;
     const Eigen::Index m = s.x_star.size();
     const Eigen::VectorXd e = x.segment(at, m) - s.x_star;
     at += m;
@@ -296,7 +349,8 @@ Vector6d IntensityCascadeLaw::control(const Eigen::VectorXd& x, const Observatio
   // Features were sampled as the camera turned by turn() (rolled by roll_,
   // panned) would see them, so the estimate is of that virtual camera:
   // cdMc = exp(d) * turn()^-1.
-  const Vector6d log_cdMc = roll_ == 0 && !panned_
+  const Vector6d log_cdMc = refined_ ? (Pose::exp(d) * refined_cdMc_).log()
+                            : roll_ == 0 && !panned_
                                 ? Vector6d(d)
                                 : (Pose::exp(d) * Pose(turn().transpose(), Eigen::Vector3d::Zero())).log();
   const Vector6d twist = -lambda_ * log_cdMc;

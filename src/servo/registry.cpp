@@ -34,6 +34,7 @@ std::unique_ptr<ServoLaw> makeLaw(const std::string& method, const ServoContext&
   if (method == "photometric") {
     IntensityLawOptions options = intensityOptionsFor(context);
     options.roll_hypotheses = 0;
+    options.far_refinements = 0;  // the classic law: one step of its maps per view
     return makePhotometricLaw(context, options);
   }
   // One law: "all" is a list (parseMethodList), not a law.

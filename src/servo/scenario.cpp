@@ -54,6 +54,7 @@ void validateLearning(const PointsLearningOptions& p, const IntensityLearningOpt
   checkNonNegative(p.ridge, "learning.ridge");
   checkRange(in.downscale, 1, 16, "learning.intensity.downscale");
   checkRange(in.roll_hypotheses, 0, 360, "learning.intensity.roll_hypotheses");
+  checkRange(in.far_refinements, 0, 20, "learning.intensity.far_refinements");
   if (in.stages.size() > 8) throw std::invalid_argument("scenario: learning.intensity.stages: at most 8 stages");
   for (std::size_t k = 0; k < in.stages.size(); ++k) {
     const IntensityStageOptions& st = in.stages[k];

@@ -79,9 +79,10 @@ void readLearning(const json& l, Scenario& s) {
   }
   if (!l.contains("intensity")) return;
   const json& in = l["intensity"];
-  checkKeys(in, "learning.intensity", {"downscale", "roll_hypotheses", "stages"});
+  checkKeys(in, "learning.intensity", {"downscale", "roll_hypotheses", "far_refinements", "stages"});
   optionalField(in, "downscale", "learning.intensity", s.intensity.downscale);
   optionalField(in, "roll_hypotheses", "learning.intensity", s.intensity.roll_hypotheses);
+  optionalField(in, "far_refinements", "learning.intensity", s.intensity.far_refinements);
   if (in.contains("stages")) {
     const json& st = in["stages"];
     if (!st.is_array()) throw std::runtime_error("scenario: 'learning.intensity.stages' must be an array of objects");

@@ -1,6 +1,7 @@
 // J⊕ on intensities (cascade with roll search) and photometric servoing.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "invjac/scene/view.hpp"
@@ -8,6 +9,7 @@
 #include "invjac/servo/intensity_laws.hpp"
 #include "invjac/servo/loop.hpp"
 #include "invjac/servo/scenario.hpp"
+#include "invjac/servo/study.hpp"
 
 namespace invjac {
 namespace {
@@ -145,6 +147,32 @@ TEST(JPlusIntensity, SecondRunLoadsTheCache) {
   o.stages[0].samples = 61;  // anything that changes the result changes the key
   EXPECT_GT(makeJPlusIntensityLaw(sc.context(dir), o)->learnMilliseconds(), 0);
   std::filesystem::remove_all(dir);
+}
+
+// Far refinements (opt-in): the paper scene's 60° tilts, the first six
+// starts of that level in the studies of docs/servo.md (seed 7, the fourth
+// level, 0.133 Z*). Measured: the default law converges from 4 of them (2
+// end behind the camera), with 4 re-reads all 6 converge.
+TEST(JPlusIntensity, FarRefinementsBringSixtyDegreeTiltsIn) {
+  const Scenario sc = paperScenario("paper-rot50");
+  const ServoContext ctx = sc.context();
+  IntensityLawOptions o = intensityOptionsFor(ctx);
+  const auto plain = makeJPlusIntensityLaw(ctx, o);
+  o.far_refinements = 4;
+  const auto refined = makeJPlusIntensityLaw(ctx, o);
+  const StudyLevel level = parseStudyLevels("tilt:60:0.13333333333333333Z").front();
+  int plain_in = 0, refined_in = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Pose cdMc = studyDisplacement(level, 3.0, 7, 3, trial);
+    const Pose initial = cdMc.inverse() * sc.desired_cMo;
+    plain_in += run(*plain, sc, initial).converged() ? 1 : 0;
+    const ServoResult r = run(*refined, sc, initial);
+    EXPECT_TRUE(r.converged()) << "trial " << trial << ": " << toString(r.stop_reason) << ", "
+                               << r.final_translation_error_m << " m, " << r.final_rotation_error_deg << " deg";
+    refined_in += r.converged() ? 1 : 0;
+  }
+  std::printf("paper 60 deg tilts: %d of 6 converge, %d with far refinements\n", plain_in, refined_in);
+  EXPECT_GT(refined_in, plain_in);
 }
 
 }  // namespace

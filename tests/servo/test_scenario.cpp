@@ -57,7 +57,7 @@ TEST(ScenarioFile, ReadsEveryField) {
 TEST(ScenarioFile, LearningBlockReachesEveryStageOfBothLaws) {
   const Scenario s = scenarioFromJson(R"({"learning": {
       "samples": 300, "max_rotation_deg": 40, "max_translation_m": 0.3, "roll_fraction": 0.2, "ridge": 1e-6,
-      "intensity": {"downscale": 1, "roll_hypotheses": 12,
+      "intensity": {"downscale": 1, "roll_hypotheses": 12, "far_refinements": 3,
                     "stages": [{"samples": 100, "grid": 8, "blur_px": 6, "max_rotation_deg": 30,
                                 "max_translation_m": 0.2, "max_roll_deg": 10, "ridge": 0.01}, {"grid": 10}]}}})",
                                       ".", "x");
@@ -75,6 +75,8 @@ TEST(ScenarioFile, LearningBlockReachesEveryStageOfBothLaws) {
   const IntensityLawOptions o = intensityOptionsFor(ctx);
   EXPECT_EQ(o.downscale, 1);
   EXPECT_EQ(o.roll_hypotheses, 12);
+  EXPECT_EQ(o.far_refinements, 3);
+  EXPECT_EQ(intensityOptionsFor(paperScenario("paper-rot50").context()).far_refinements, 0);  // off unless asked for
   ASSERT_EQ(o.stages.size(), 2u);  // the list replaces the cascade
   EXPECT_EQ(o.stages[0].samples, 100);
   EXPECT_EQ(o.stages[0].layout.grid, 8);
@@ -99,6 +101,9 @@ TEST(ScenarioFile, LearningValuesOutOfRangeNameTheField) {
   EXPECT_NE(errorOf(R"({"learning": {"roll_fraction": 1.5}})").find("learning.roll_fraction"), std::string::npos);
   EXPECT_NE(errorOf(R"({"learning": {"ridge": -1}})").find("learning.ridge"), std::string::npos);
   EXPECT_NE(errorOf(R"({"learning": {"intensity": {"downscale": 0}}})").find("learning.intensity.downscale"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"learning": {"intensity": {"far_refinements": 21}}})")
+                .find("learning.intensity.far_refinements must be in [0, 20]"),
             std::string::npos);
   EXPECT_NE(errorOf(R"({"learning": {"intensity": {"stages": [{}, {"grid": 1}]}}})")
                 .find("learning.intensity.stages[1].grid must be in [2, 64]"),

@@ -52,6 +52,13 @@ struct IntensityLawOptions {
   // shift the image by these shares of the visible target's half-size (8
   // directions each, with every roll), for targets off the image centre.
   std::vector<double> pan_shifts = {0.5, 1.0, 1.5};
+  // Far from the goal (the coarse estimate beyond the next stage's range)
+  // and when the coarse grid holds the whole target: up to this many
+  // re-reads of the coarse grid through the plane's homography for the
+  // pose estimated so far, each kept only if it lowers the coarse residual;
+  // the cascade then reads every stage there (docs/servo.md, "Refining far
+  // from the goal"). Off by default.
+  int far_refinements = 0;
   double mu = 1e-4;                         // photometric: Levenberg-Marquardt damping
   DisplacementDistribution::Shape shape = DisplacementDistribution::Shape::Ball;
   DisplacementDistribution::Centre centre = DisplacementDistribution::Centre::Target;
@@ -96,7 +103,7 @@ class IntensityCascadeLaw : public ServoLaw {
   double featureError() const override { return error_; }
   std::unique_ptr<ServoLaw> clone() const override { return std::make_unique<IntensityCascadeLaw>(*this); }
   double learnMilliseconds() const override { return learn_ms_; }
-  void reset() override { roll_ = 0, predicted_roll_ = 0, panned_ = false; }
+  void reset() override { roll_ = 0, predicted_roll_ = 0, panned_ = false, refined_ = false; }
   void setGoalView(const cv::Mat& view) override;
 
   const std::vector<Stage>& stages() const { return stages_; }
@@ -112,6 +119,7 @@ class IntensityCascadeLaw : public ServoLaw {
   PinholeCamera camera_;
   double lambda_, margin_, depth_;
   int roll_hypotheses_;
+  int far_refinements_;
   double roll_preference_;
   std::vector<Stage> stages_;
   double learn_ms_;
@@ -129,6 +137,18 @@ class IntensityCascadeLaw : public ServoLaw {
   std::vector<Turn> turns_;
   Eigen::Matrix3d pan_ = Eigen::Matrix3d::Identity();
   bool panned_ = false;
+  // The goal's plane in the desired camera frame (n . X = plane_d_), and
+  // the far refinement's estimate when it moved (the grids are then read
+  // through refined_warp_ = warpOf(refined_cdMc_)).
+  Eigen::Vector3d plane_n_ = Eigen::Vector3d::UnitZ();
+  double plane_d_ = 1.0;
+  bool refined_ = false;
+  Pose refined_cdMc_;
+  Eigen::Matrix3d refined_warp_ = Eigen::Matrix3d::Identity();
+  // The homography (normalized coordinates) taking the goal's rays of the
+  // target's plane to those of a camera at cdMc.
+  Eigen::Matrix3d warpOf(const Pose& cdMc) const;
+  void refineFar(const std::vector<cv::Mat>& smoothed);
   std::vector<bool> complete_;  // per stage: the turned grid read every sample
   // The roll the camera is expected to have at the next features(): the
   // last estimate moved by the commanded twist. The roll search keeps the

@@ -23,6 +23,7 @@ struct IntensityStageOptions {
 struct IntensityLearningOptions {
   std::optional<int> downscale;        // working view = scenario camera / downscale
   std::optional<int> roll_hypotheses;  // grid rotations tried by the roll search (<= 1: none)
+  std::optional<int> far_refinements;  // jplus-intensity: coarse re-reads far from the goal (0: none)
   // Empty: the default cascade. Otherwise one entry per stage, coarse to
   // fine; an entry's unset fields take the default of the stage at that
   // index (the finest default stage beyond the default count).
