@@ -76,25 +76,51 @@ class CropFeatures {
 
 }  // namespace
 
+namespace {
+
+// The sums of samplerDisagreement over poses' columns, added to in order so
+// that a check can go on from where it stopped.
+class DisagreementSums {
+ public:
+  DisagreementSums(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
+                   const IntensityFeatures& features, const Pose& cdMo)
+      : renderer_(renderer), sampler_(sampler), features_(features), cdMo_(cdMo), crop_(features),
+        f0_(rendered(cdMo)), s0_(points(cdMo)) {}
+
+  void add(const Eigen::MatrixXd& poses) {
+    for (Eigen::Index k = 0; k < poses.cols(); ++k) {
+      const Pose cMo = applyTwist(cdMo_, Vector6d(poses.col(k)));
+      const Eigen::VectorXd df = rendered(cMo) - f0_;
+      diff_ += (points(cMo) - s0_ - df).squaredNorm();
+      change_ += df.squaredNorm();
+    }
+  }
+  double ratio() const { return change_ > 0 ? std::sqrt(diff_ / change_) : 0.0; }
+
+ private:
+  Eigen::VectorXd rendered(const Pose& cMo) const { return crop_(renderer_, features_, cMo); }
+  Eigen::VectorXd points(const Pose& cMo) const {
+    Eigen::VectorXf v;
+    sampler_.sample(cMo, features_.points(), features_.layout().blur_sigma_px, v);
+    return features_.fromSamples(v);
+  }
+
+  const ViewRenderer& renderer_;
+  const SmoothedPointSampler& sampler_;
+  const IntensityFeatures& features_;
+  Pose cdMo_;
+  CropFeatures crop_;
+  Eigen::VectorXd f0_, s0_;
+  double diff_ = 0, change_ = 0;
+};
+
+}  // namespace
+
 double samplerDisagreement(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
                            const IntensityFeatures& features, const Pose& cdMo, const Eigen::MatrixXd& poses) {
-  const double sigma = features.layout().blur_sigma_px;
-  const CropFeatures crop(features);
-  auto rendered = [&](const Pose& cMo) { return crop(renderer, features, cMo); };
-  auto points = [&](const Pose& cMo) {
-    Eigen::VectorXf v;
-    sampler.sample(cMo, features.points(), sigma, v);
-    return features.fromSamples(v);
-  };
-  const Eigen::VectorXd f0 = rendered(cdMo), s0 = points(cdMo);
-  double diff = 0, change = 0;
-  for (Eigen::Index k = 0; k < poses.cols(); ++k) {
-    const Pose cMo = applyTwist(cdMo, Vector6d(poses.col(k)));
-    const Eigen::VectorXd df = rendered(cMo) - f0;
-    diff += (points(cMo) - s0 - df).squaredNorm();
-    change += df.squaredNorm();
-  }
-  return change > 0 ? std::sqrt(diff / change) : 0.0;
+  DisagreementSums sums(renderer, sampler, features, cdMo);
+  sums.add(poses);
+  return sums.ratio();
 }
 
 SamplerCheck checkSampler(const ViewRenderer& renderer, const SmoothedPointSampler& sampler,
@@ -102,9 +128,13 @@ SamplerCheck checkSampler(const ViewRenderer& renderer, const SmoothedPointSampl
                           std::uint64_t seed, std::size_t stage) {
   // Each draw comes from its own stream: the first 8 of 32 are the 8.
   const Eigen::MatrixXd poses = draws.draw(32, Rng::deriveSeed(seed, 0xA6EE0000 + stage));
-  SamplerCheck c{samplerDisagreement(renderer, sampler, features, desired_cMo, poses.leftCols(8)), 8};
-  if (std::abs(c.disagreement - kMaxSamplerDisagreement) < 0.02)
-    c = {samplerDisagreement(renderer, sampler, features, desired_cMo, poses), 32};
+  DisagreementSums sums(renderer, sampler, features, desired_cMo);
+  sums.add(poses.leftCols(8));
+  SamplerCheck c{sums.ratio(), 8};
+  if (std::abs(c.disagreement - kMaxSamplerDisagreement) < 0.02) {
+    sums.add(poses.rightCols(24));
+    c = {sums.ratio(), 32};
+  }
   return c;
 }
 
