@@ -1,16 +1,20 @@
 // invjac-make-textures: writes the textures of the held-out servo scenes
-// (datasets/servo-heldout/, see its README.md): three drawn here (text, a
-// low-texture target with a few blobs, a repetitive dot pattern) and two
-// photographs from ViSP's image data (the Klimt painting, the Solvay group
-// photo), converted to gray and reduced. Deterministic: rerunning writes the
-// same pixels.
+// (datasets/servo-heldout/, see its README.md): five drawn here (text, a
+// low-texture target with a few blobs, a repetitive dot pattern, random
+// shapes, a checkerboard), three photographs from ViSP's image data (the
+// Klimt painting, the Solvay group photo, a desk with AprilTags), converted
+// to gray and reduced, and the printed target of a real video (POT's V25_2,
+// frame 1), rectified from its annotated corners. Deterministic: rerunning
+// writes the same pixels.
 #include <CLI/CLI.hpp>
 #include "cli_checks.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "invjac/core/atomic_file.hpp"
 #include "invjac/core/interrupt.hpp"
@@ -59,6 +63,51 @@ cv::Mat dotTexture() {
   return t;
 }
 
+// Random shapes: 40 filled ellipses, rectangles and lines of random gray
+// levels on mid-gray, slightly blurred; no symmetry, large flat areas.
+// std::mt19937's outputs are fixed by the standard (its distributions are
+// not), so the pixels are the same with every standard library.
+cv::Mat shapeTexture() {
+  std::mt19937 rng(2026);
+  const auto draw = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<std::uint32_t>(hi - lo + 1)); };
+  cv::Mat t(384, 512, CV_8UC1, cv::Scalar(128));
+  for (int i = 0; i < 40; ++i) {
+    const cv::Scalar gray(draw(0, 255));
+    const cv::Point p(draw(0, 511), draw(0, 383));
+    if (i % 3 == 0) {
+      const int a = draw(8, 70);
+      cv::ellipse(t, p, {a, a / 2 + 4}, draw(0, 179), 0, 360, gray, cv::FILLED, cv::LINE_AA);
+    } else if (i % 3 == 1) {
+      cv::rectangle(t, p, p + cv::Point(draw(8, 70), draw(8, 70)), gray, cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::line(t, p, {draw(0, 511), draw(0, 383)}, gray, 1 + draw(8, 70) / 20, cv::LINE_AA);
+    }
+  }
+  cv::GaussianBlur(t, t, cv::Size(0, 0), 1.2);
+  return t;
+}
+
+// Repetitive and sharp: an 8 x 6 checkerboard, the same after a half turn.
+cv::Mat checkerTexture() {
+  cv::Mat t(384, 512, CV_8UC1, cv::Scalar(230));
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 8; ++j)
+      if ((i + j) % 2) cv::rectangle(t, {64 * j, 64 * i}, {64 * j + 63, 64 * i + 63}, cv::Scalar(25), cv::FILLED);
+  return t;
+}
+
+// POT V25_2's printed cover (0.75:1), rectified from frame 1's annotated
+// corners (gt_points.txt, first row: TL, TR, BR, BL).
+cv::Mat rectifiedCover(const std::string& frame) {
+  const cv::Mat in = cv::imread(frame, cv::IMREAD_GRAYSCALE);
+  if (in.empty()) throw std::runtime_error("cannot read '" + frame + "'");
+  const std::vector<cv::Point2f> corners = {{452, 183}, {733, 189}, {730, 565}, {447, 565}};
+  const std::vector<cv::Point2f> square = {{0, 0}, {299, 0}, {299, 399}, {0, 399}};
+  cv::Mat out;
+  cv::warpPerspective(in, out, cv::getPerspectiveTransform(corners, square), cv::Size(300, 400), cv::INTER_AREA);
+  return out;
+}
+
 cv::Mat photo(const std::string& path, int width) {
   const cv::Mat in = cv::imread(path, cv::IMREAD_GRAYSCALE);
   if (in.empty()) throw std::runtime_error("cannot read '" + path + "' (install visp-images-data)");
@@ -82,20 +131,26 @@ int main(int argc, char** argv) {
   CLI::App app{"Writes the textures of the held-out servo scenes (datasets/servo-heldout)."};
   invjac::cli::standardOptions(app, "invjac-make-textures");
   std::string out, visp = "/usr/share/visp-images-data/ViSP-images";
+  std::string pot = "datasets/real/pot-V25_2/frames/00000001.jpg";
   app.add_option("--out", out, "output folder")->required();
-  app.add_option("--visp-images", visp, "ViSP-images folder (Klimt/, Solvay/)");
+  app.add_option("--visp-images", visp, "ViSP-images folder (Klimt/, Solvay/, AprilTag/)");
+  app.add_option("--pot-frame", pot, "POT V25_2's first frame");
   CLI11_PARSE(app, argc, argv);
   invjac::ignoreFileSizeSignal();
   const invjac::NewFolder created(out);
   try {
     const std::string klimt = visp + "/Klimt/Klimt.pgm";
     const std::string solvay = visp + "/Solvay/Solvay_conference_1927_Version2_640x440.png";
-    const std::vector<std::string> names = {"text.png", "blobs.png", "dots.png", "klimt.jpg", "solvay.jpg"};
+    const std::string desk = visp + "/AprilTag/AprilTag.pgm";
+    const std::vector<std::string> names = {"text.png",   "blobs.png",   "dots.png", "klimt.jpg", "solvay.jpg",
+                                            "shapes.png", "checker.png", "desk.jpg", "pot-cover.jpg"};
     invjac::checkOutputDirectory("--out", out);  // before any work
     invjac::OutputPlan plan;
     plan.inputFolder("ViSP images folder (--visp-images)", visp);
     plan.input("Klimt photograph", klimt);
     plan.input("Solvay photograph", solvay);
+    plan.input("AprilTag photograph", desk);
+    plan.input("POT frame (--pot-frame)", pot);
     for (const std::string& n : names) plan.output("--out", out + "/" + n);
     plan.check();
     invjac::createDirectories(out, "output folder");
@@ -105,6 +160,10 @@ int main(int argc, char** argv) {
     const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, 90};
     save(out + "/" + names[3], photo(klimt, 279), jpeg);
     save(out + "/" + names[4], photo(solvay, 512), jpeg);
+    save(out + "/" + names[5], shapeTexture());
+    save(out + "/" + names[6], checkerTexture());
+    save(out + "/" + names[7], photo(desk, 512), jpeg);
+    save(out + "/" + names[8], rectifiedCover(pot), jpeg);
     return invjac::finishStandardOutput("invjac-make-textures", 0);
   } catch (const std::exception& e) {
     created.removeIfNew();  // no partial folder

@@ -89,5 +89,30 @@ TEST(HeldOut, KlimtComesBackFromAHalfTurn) {
   }
 }
 
+// Far refinements on a scene added after they were chosen: the printed
+// cover of a real video (POT-210 V25_2) at 0.45 m, the first eight 60°
+// tilts of the study in docs/servo.md (seed 7, its fifth level, 0.133 Z*).
+// Measured: all 8 converge with the default 4 re-reads; without them
+// trial 5 diverges.
+TEST(HeldOut, TheRealCoverComesBackFromSixtyDegreeTilts) {
+  const Scenario sc = heldout("pot-cover");
+  const ServoContext ctx = sc.context();
+  IntensityLawOptions o = intensityOptionsFor(ctx);
+  const auto refined = makeJPlusIntensityLaw(ctx, o);
+  o.far_refinements = 0;
+  const auto plain = makeJPlusIntensityLaw(ctx, o);
+  const StudyLevel level = parseStudyLevels("tilt:60:0.13333333333333333Z").front();
+  const double depth = planeDepth(sc.desired_cMo, 0, 0);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Pose initial = studyDisplacement(level, depth, 7, 4, trial).inverse() * sc.desired_cMo;
+    const ServoResult r = runFrom(*refined, sc, initial, 300);
+    EXPECT_TRUE(r.converged()) << "trial " << trial << ": " << toString(r.stop_reason) << ", "
+                               << r.final_translation_error_m << " m, " << r.final_rotation_error_deg << " deg";
+    if (trial == 5) {
+      EXPECT_FALSE(runFrom(*plain, sc, initial, 300).converged());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace invjac

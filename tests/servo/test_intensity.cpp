@@ -149,17 +149,18 @@ TEST(JPlusIntensity, SecondRunLoadsTheCache) {
   std::filesystem::remove_all(dir);
 }
 
-// Far refinements (opt-in): the paper scene's 60° tilts, the first six
-// starts of that level in the studies of docs/servo.md (seed 7, the fourth
-// level, 0.133 Z*). Measured: the default law converges from 4 of them (2
-// end behind the camera), with 4 re-reads all 6 converge.
+// Far refinements: the paper scene's 60° tilts, the first six starts of
+// that level in the studies of docs/servo.md (seed 7, the fourth level,
+// 0.133 Z*). Measured: without them the law converges from 4 of them (2
+// end behind the camera), with the default 4 re-reads all 6 converge.
 TEST(JPlusIntensity, FarRefinementsBringSixtyDegreeTiltsIn) {
   const Scenario sc = paperScenario("paper-rot50");
   const ServoContext ctx = sc.context();
   IntensityLawOptions o = intensityOptionsFor(ctx);
-  const auto plain = makeJPlusIntensityLaw(ctx, o);
-  o.far_refinements = 4;
+  EXPECT_EQ(o.far_refinements, 4);
   const auto refined = makeJPlusIntensityLaw(ctx, o);
+  o.far_refinements = 0;
+  const auto plain = makeJPlusIntensityLaw(ctx, o);
   const StudyLevel level = parseStudyLevels("tilt:60:0.13333333333333333Z").front();
   int plain_in = 0, refined_in = 0;
   for (int trial = 0; trial < 6; ++trial) {

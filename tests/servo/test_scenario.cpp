@@ -76,7 +76,7 @@ TEST(ScenarioFile, LearningBlockReachesEveryStageOfBothLaws) {
   EXPECT_EQ(o.downscale, 1);
   EXPECT_EQ(o.roll_hypotheses, 12);
   EXPECT_EQ(o.far_refinements, 3);
-  EXPECT_EQ(intensityOptionsFor(paperScenario("paper-rot50").context()).far_refinements, 0);  // off unless asked for
+  EXPECT_EQ(intensityOptionsFor(paperScenario("paper-rot50").context()).far_refinements, 4);  // on by default
   ASSERT_EQ(o.stages.size(), 2u);  // the list replaces the cascade
   EXPECT_EQ(o.stages[0].samples, 100);
   EXPECT_EQ(o.stages[0].layout.grid, 8);

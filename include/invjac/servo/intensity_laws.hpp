@@ -57,8 +57,9 @@ struct IntensityLawOptions {
   // re-reads of the coarse grid through the plane's homography for the
   // pose estimated so far, each kept only if it lowers the coarse residual;
   // the cascade then reads every stage there (docs/servo.md, "Refining far
-  // from the goal"). Off by default.
-  int far_refinements = 0;
+  // from the goal"). 4: on five scenes it was not chosen on, of 2,200
+  // paired study starts 40 converged only with it, 25 only without.
+  int far_refinements = 4;
   double mu = 1e-4;                         // photometric: Levenberg-Marquardt damping
   DisplacementDistribution::Shape shape = DisplacementDistribution::Shape::Ball;
   DisplacementDistribution::Centre centre = DisplacementDistribution::Centre::Target;
