@@ -79,6 +79,9 @@ TEST(ScenarioDoc, TheCompleteExampleRunsAsDocumented) {
     ASSERT_GE(cells.size(), 2u) << row;
     const auto& m = summary.at("methods").at(cells[0]);
     EXPECT_EQ(m.at("stop_reason").get<std::string>(), cells[1]) << cells[0];
+    ASSERT_GE(cells.size(), 3u) << row;
+    const int iterations = std::stoi(cells[2]);  // the table's, within a tenth and 2
+    EXPECT_NEAR(m.at("iterations").get<int>(), iterations, 0.1 * iterations + 2) << cells[0];
     if (cells[1] == "converged") {
       EXPECT_LT(m.at("final_translation_error_m").get<double>(), 0.001) << cells[0];
       EXPECT_LT(m.at("final_rotation_error_deg").get<double>(), 0.1) << cells[0];
