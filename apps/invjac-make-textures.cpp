@@ -153,17 +153,15 @@ int main(int argc, char** argv) {
     plan.input("POT frame (--pot-frame)", pot);
     for (const std::string& n : names) plan.output("--out", out + "/" + n);
     plan.check();
+    // Every input read before the first file is written: a missing photo
+    // leaves the folder as it was.
+    const std::vector<cv::Mat> images = {textTexture(),  blobTexture(),    dotTexture(),
+                                         photo(klimt, 279), photo(solvay, 512), shapeTexture(),
+                                         checkerTexture(),  photo(desk, 512),   rectifiedCover(pot)};
     invjac::createDirectories(out, "output folder");
-    save(out + "/" + names[0], textTexture());
-    save(out + "/" + names[1], blobTexture());
-    save(out + "/" + names[2], dotTexture());
     const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, 90};
-    save(out + "/" + names[3], photo(klimt, 279), jpeg);
-    save(out + "/" + names[4], photo(solvay, 512), jpeg);
-    save(out + "/" + names[5], shapeTexture());
-    save(out + "/" + names[6], checkerTexture());
-    save(out + "/" + names[7], photo(desk, 512), jpeg);
-    save(out + "/" + names[8], rectifiedCover(pot), jpeg);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      save(out + "/" + names[k], images[k], fs::path(names[k]).extension() == ".jpg" ? jpeg : std::vector<int>{});
     return invjac::finishStandardOutput("invjac-make-textures", 0);
   } catch (const std::exception& e) {
     created.removeIfNew();  // no partial folder
