@@ -74,10 +74,6 @@ class CropFeatures {
   double sigma_;
 };
 
-}  // namespace
-
-namespace {
-
 // The sums of samplerDisagreement over poses' columns, added to in order so
 // that a check can go on from where it stopped.
 class DisagreementSums {
